@@ -1,0 +1,77 @@
+cmake_minimum_required(VERSION 3.18)
+project(scpcore VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(SCPCORE_BUILD_TESTS "Build the C++ unit tests (ctest)" OFF)
+option(SCPCORE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(PkgConfig REQUIRED)
+# Double-precision Bullet: contact-rich scenes stay stable and states keep full precision.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+pkg_check_modules(EIGEN REQUIRED IMPORTED_TARGET eigen3)
+# Headers only: libEGL and libOSMesa are opened with dlopen at run time (render/*_context.cpp).
+pkg_check_modules(EGL REQUIRED egl)
+pkg_check_modules(OSMESA REQUIRED osmesa)
+find_package(nlohmann_json 3 REQUIRED)
+
+set(SCPCORE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-unused-parameter)
+if(SCPCORE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_library(scpcore_engine STATIC
+  cpp/src/model/file_text.cpp
+  cpp/src/model/urdf_loader.cpp
+  cpp/src/model/scene_loader.cpp
+  cpp/src/model/model.cpp
+  cpp/src/physics/world.cpp
+  cpp/src/physics/world_state.cpp
+  cpp/src/physics/start_sampler.cpp
+  cpp/src/render/gl_api.cpp
+  cpp/src/render/gl_context.cpp
+  cpp/src/render/egl_context.cpp
+  cpp/src/render/osmesa_context.cpp
+  cpp/src/render/primitive_mesh.cpp
+  cpp/src/render/renderer.cpp
+)
+target_include_directories(scpcore_engine PUBLIC cpp/include cpp/src)
+target_include_directories(scpcore_engine SYSTEM PRIVATE ${EGL_INCLUDE_DIRS} ${OSMESA_INCLUDE_DIRS})
+target_compile_options(scpcore_engine PRIVATE ${SCPCORE_WARNINGS})
+target_link_libraries(scpcore_engine PUBLIC PkgConfig::BULLET PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::EIGEN
+  nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+
+add_library(scpcore SHARED cpp/src/capi/scpcore_capi.cpp)
+target_compile_options(scpcore PRIVATE ${SCPCORE_WARNINGS})
+target_link_libraries(scpcore PRIVATE scpcore_engine)
+# Export only the scp_ C ABI; the engine and its dependencies stay internal.
+target_link_options(scpcore PRIVATE "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/capi/exports.map"
+  "-Wl,--no-undefined")
+
+if(SKBUILD)
+  install(TARGETS scpcore LIBRARY DESTINATION scpcore)
+  install(FILES cpp/include/scpcore/scpcore.h DESTINATION scpcore/include/scpcore)
+  install(DIRECTORY assets/ DESTINATION scpcore/assets)
+endif()
+
+if(SCPCORE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  foreach(test_name test_model test_physics test_determinism test_render test_capi)
+    add_executable(${test_name} cpp/tests/${test_name}.cpp)
+    target_compile_options(${test_name} PRIVATE ${SCPCORE_WARNINGS})
+    target_compile_definitions(${test_name} PRIVATE SCPCORE_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/assets")
+    target_link_libraries(${test_name} PRIVATE scpcore_engine GTest::gtest GTest::gtest_main)
+    add_test(NAME ${test_name} COMMAND ${test_name})
+  endforeach()
+  target_link_libraries(test_capi PRIVATE scpcore)
+endif()

@@ -1,0 +1,209 @@
+/* scpcore: deterministic robot simulation and rendering for Sensory Commutativity experiments.
+ *
+ * The one public C header. Conventions (kept simple so cffi's cdef can read the declarations):
+ *  - every symbol starts with scp_, every constant with SCP_; no struct is passed by value;
+ *  - every fallible call returns scp_status; scp_last_error() gives a thread-local message that names the
+ *    offending input;
+ *  - option structs are filled by scp_*_options_default() and only ever grow by new trailing fields;
+ *  - outputs go to caller buffers whose sizes are passed explicitly; no call returns a pointer into a cache;
+ *  - scp_model is immutable once created and may be shared by threads; scp_world and scp_renderer are
+ *    used by one thread at a time. A world or renderer keeps its model alive, so free order does not matter;
+ *  - *_free(NULL) is a no-op.
+ */
+#ifndef SCPCORE_SCPCORE_H
+#define SCPCORE_SCPCORE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------- status and version */
+
+typedef enum scp_status {
+    SCP_OK = 0,
+    SCP_ERR_INVALID_ARGUMENT = 1, /* a value, shape, size, name or index outside what is accepted */
+    SCP_ERR_IO = 2,               /* a file that cannot be read or written */
+    SCP_ERR_PARSE = 3,            /* malformed URDF or scene JSON (the message has file and line) */
+    SCP_ERR_GL = 4,               /* no OpenGL context could be started, or a GL call failed */
+    SCP_ERR_STATE = 5,            /* a state buffer that is truncated, corrupt or from another model */
+    SCP_ERR_OUT_OF_MEMORY = 6,
+    SCP_ERR_INTERNAL = 7          /* a bug: please report the message */
+} scp_status;
+
+/* Library version "MAJOR.MINOR.PATCH"; the Python package refuses a library of another version. */
+const char* scp_version(void);
+
+/* Message of the last failed call on this thread ("" when none). Valid until the next scp_ call here. */
+const char* scp_last_error(void);
+
+/* Constant name of a status, e.g. "SCP_ERR_PARSE". */
+const char* scp_status_name(scp_status status);
+
+/* ---------------------------------------------------------------- model (immutable) */
+
+typedef struct scp_model scp_model;
+
+typedef struct scp_model_options {
+    const char* urdf_path;        /* robot description; required */
+    const char* scene_path;       /* scene JSON (schema in assets/scenes/README.md); NULL: a bare floor */
+    const char* camera_link;      /* link whose +x axis the camera looks along; default "eyes" */
+    const char* dofs;             /* comma-separated joint names to act on, in this order; NULL or "": every
+                                     non-fixed joint of the URDF, in URDF order */
+    double physics_dt;            /* seconds per physics step; default 1/240 */
+    int32_t steps_per_action;     /* physics steps one action lasts; default 24 (0.1 s) */
+    int32_t solver_iterations;    /* sequential-impulse iterations per step; default 50 */
+    double solver_residual;       /* early-exit residual of the solver; default 1e-7 (pybullet's) */
+    double gravity;               /* m/s^2 along -z; default 9.81 */
+    double motor_effort_scale;    /* multiplies each URDF effort limit used as motor force; default 1 */
+    int32_t self_collision;       /* 1: robot links collide with each other (adjacent and initially touching
+                                     pairs excluded); default 1 */
+} scp_model_options;
+
+typedef enum scp_joint_type {
+    SCP_JOINT_REVOLUTE = 0,
+    SCP_JOINT_CONTINUOUS = 1,
+    SCP_JOINT_PRISMATIC = 2
+} scp_joint_type;
+
+typedef struct scp_dof_info {
+    scp_joint_type type;
+    int32_t has_limits;           /* 0 for continuous joints and revolute joints without limits */
+    double lower;                 /* rad or m (meaningful when has_limits) */
+    double upper;
+    double max_velocity;          /* rad/s or m/s: an action a gives velocity target a * max_velocity */
+    double max_effort;            /* N m or N, after motor_effort_scale */
+    int32_t body_id;              /* body id of the joint's child link */
+} scp_dof_info;
+
+typedef enum scp_body_kind {
+    SCP_BODY_ROBOT_LINK = 0,
+    SCP_BODY_STATIC = 1,          /* floor, walls, furniture */
+    SCP_BODY_MOVABLE = 2          /* dynamic scene objects */
+} scp_body_kind;
+
+typedef struct scp_model_info {
+    int32_t dof_count;
+    int32_t body_count;           /* body ids run 1..body_count; 0 means "nothing" in id images */
+    int32_t robot_link_count;     /* robot links are bodies 1..robot_link_count, in URDF order */
+    int32_t object_count;         /* movable scene objects */
+    int32_t static_count;         /* static scene elements */
+    int32_t fixed_base;           /* 1 if the robot's root link is welded to the world */
+    int32_t camera_body_id;
+    size_t state_size;            /* bytes of a world state of this model */
+} scp_model_info;
+
+void scp_model_options_default(scp_model_options* options);
+scp_status scp_model_create(const scp_model_options* options, scp_model** out_model);
+void scp_model_free(scp_model* model);
+scp_status scp_model_get_info(const scp_model* model, scp_model_info* out_info);
+
+/* Names live as long as the model. NULL (and an error message) for an index out of range. */
+const char* scp_model_dof_name(const scp_model* model, int32_t dof_index);
+const char* scp_model_body_name(const scp_model* model, int32_t body_id);
+scp_status scp_model_get_dof_info(const scp_model* model, int32_t dof_index, scp_dof_info* out_info);
+scp_status scp_model_get_body_kind(const scp_model* model, int32_t body_id, scp_body_kind* out_kind);
+/* Body id of movable object i (0 <= i < object_count). */
+scp_status scp_model_object_body_id(const scp_model* model, int32_t object_index, int32_t* out_body_id);
+scp_status scp_model_find_dof(const scp_model* model, const char* joint_name, int32_t* out_dof_index);
+scp_status scp_model_find_body(const scp_model* model, const char* name, int32_t* out_body_id);
+
+/* ---------------------------------------------------------------- world (mutable simulation) */
+
+typedef struct scp_world scp_world;
+
+scp_status scp_world_create(const scp_model* model, scp_world** out_world);
+void scp_world_free(scp_world* world);
+
+/* Back to the model's initial configuration: robot at the origin with all joints at 0 (clamped into
+ * limits), objects where the scene puts them, all at rest. */
+scp_status scp_world_reset(scp_world* world);
+
+/* One action: actions[dof_count] in [-1, 1] set each DOF's velocity target to a * max_velocity for
+ * steps_per_action physics steps. Non-finite or out-of-range values are rejected, never clamped. */
+scp_status scp_world_step(scp_world* world, const double* actions, size_t action_count);
+
+/* Flat, self-contained state (layout documented in cpp/src/physics/state_codec.h). Getting a state also
+ * drops the world's contact caches, exactly as setting one does, so that a state determines the future
+ * bit for bit: continuing after get_state equals restoring that state anywhere. */
+size_t scp_world_state_size(const scp_world* world);
+scp_status scp_world_get_state(scp_world* world, uint8_t* buffer, size_t buffer_size);
+scp_status scp_world_set_state(scp_world* world, const uint8_t* buffer, size_t buffer_size);
+
+typedef struct scp_sampler_options {
+    int32_t near_furniture;       /* 1: base placed beside a random piece of furniture, facing it; 0: anywhere
+                                     on free floor inside a room; default 1 */
+    double min_gap;               /* free space between the base footprint and the furniture, m; default 0.05 */
+    double max_gap;               /* default 0.45 */
+    double yaw_noise_deg;         /* heading deviation from facing the furniture, uniform +-; default 30 */
+    double joint_limit_margin_s;  /* joints start at least margin * max_velocity from each limit (the middle
+                                     of the range if it is narrower); default 0.5 */
+    double settle_s;              /* simulated seconds with all motors holding before the state is taken;
+                                     default 0.5 */
+    int32_t max_attempts;         /* collision-free placements tried before giving up; default 500 */
+} scp_sampler_options;
+
+void scp_sampler_options_default(scp_sampler_options* options);
+/* Puts the world into a start state drawn from seed (the same seed gives the same state bytes). */
+scp_status scp_world_sample_start(scp_world* world, uint64_t seed, const scp_sampler_options* options);
+
+/* Joint positions and velocities, one per DOF (rad or m). */
+scp_status scp_world_get_joint_positions(const scp_world* world, double* out, size_t count);
+scp_status scp_world_get_joint_velocities(const scp_world* world, double* out, size_t count);
+/* World pose of a body's frame (robot link frame as in the URDF, object frame as in the scene):
+ * out[7] = x, y, z, qx, qy, qz, qw. */
+scp_status scp_world_get_body_pose(const scp_world* world, int32_t body_id, double* out, size_t count);
+/* Poses of all movable objects, out[object_count * 7], layout as scp_world_get_body_pose. */
+scp_status scp_world_get_object_poses(const scp_world* world, double* out, size_t count);
+/* Body-id pairs (a < b) in contact now, from the last collision pass: out[2 * max_pairs]. */
+scp_status scp_world_get_contacts(const scp_world* world, int32_t* out_pairs, size_t max_pairs,
+                                  size_t* out_pair_count);
+double scp_world_time(const scp_world* world);
+
+/* ---------------------------------------------------------------- renderer (off-screen OpenGL) */
+
+typedef struct scp_renderer scp_renderer;
+
+typedef enum scp_gl_backend {
+    SCP_GL_AUTO = 0,              /* SCP_GL=egl|osmesa if set, else EGL, then OSMesa */
+    SCP_GL_EGL = 1,
+    SCP_GL_OSMESA = 2
+} scp_gl_backend;
+
+typedef struct scp_renderer_options {
+    int32_t width;                /* default 128 */
+    int32_t height;               /* default 128 */
+    double fov_y_deg;             /* vertical field of view; default 90 */
+    double near_clip;             /* default 0.02 m */
+    double far_clip;              /* default 50 m */
+    scp_gl_backend backend;       /* default SCP_GL_AUTO */
+} scp_renderer_options;
+
+typedef struct scp_renderer_info {
+    scp_gl_backend backend;       /* the backend that started */
+    int32_t width;
+    int32_t height;
+    char gl_vendor[128];
+    char gl_renderer[128];
+    char gl_version[128];
+} scp_renderer_info;
+
+void scp_renderer_options_default(scp_renderer_options* options);
+scp_status scp_renderer_create(const scp_model* model, const scp_renderer_options* options,
+                               scp_renderer** out_renderer);
+void scp_renderer_free(scp_renderer* renderer);
+scp_status scp_renderer_get_info(const scp_renderer* renderer, scp_renderer_info* out_info);
+
+/* The robot camera's view of the world. rgb[height * width * 3] uint8, row 0 at the top; body_ids
+ * [height * width] int32 (0 = background) or NULL. Sizes are element counts. The world must come from
+ * the renderer's model. */
+scp_status scp_render(scp_renderer* renderer, const scp_world* world, uint8_t* rgb, size_t rgb_size,
+                      int32_t* body_ids, size_t body_ids_size);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SCPCORE_SCPCORE_H */

@@ -1,0 +1,474 @@
+// The C ABI: the only extern "C" code. Each entry point checks its arguments, runs the C++ engine inside a
+// try/catch, and turns any failure into an scp_status plus a thread-local message. Nothing throws, aborts or
+// exits across this boundary.
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <new>
+#include <sstream>
+#include <string>
+
+#include "common/error.h"
+#include "model/model.h"
+#include "physics/world.h"
+#include "render/renderer.h"
+#include "scpcore/scpcore.h"
+
+struct scp_model {
+    std::shared_ptr<const scp::Model> model;
+};
+struct scp_world {
+    std::unique_ptr<scp::World> world;
+};
+struct scp_renderer {
+    std::unique_ptr<scp::Renderer> renderer;
+};
+
+namespace {
+
+constexpr const char* kVersion = "0.1.0";
+
+thread_local std::string last_error;
+
+template <typename Body>
+scp_status guarded(Body&& body) noexcept {
+    try {
+        body();
+        return SCP_OK;
+    } catch (const scp::Error& error) {
+        last_error = error.what();
+        return error.status();
+    } catch (const std::bad_alloc&) {
+        last_error = "out of memory";
+        return SCP_ERR_OUT_OF_MEMORY;
+    } catch (const std::exception& error) {
+        last_error = std::string("internal error: ") + error.what();
+        return SCP_ERR_INTERNAL;
+    } catch (...) {
+        last_error = "internal error: unknown exception";
+        return SCP_ERR_INTERNAL;
+    }
+}
+
+void require(const void* pointer, const char* name) {
+    if (!pointer) scp::fail(SCP_ERR_INVALID_ARGUMENT, std::string(name) + ": NULL pointer");
+}
+
+void require_count(size_t given, size_t expected, const char* name) {
+    if (given != expected)
+        scp::fail(SCP_ERR_INVALID_ARGUMENT, std::string(name) + ": expected " + std::to_string(expected) +
+                                                " elements, got " + std::to_string(given));
+}
+
+const scp::Model& model_of(const scp_model* model) {
+    require(model, "model");
+    return *model->model;
+}
+
+scp::World& world_of(const scp_world* world) {
+    require(world, "world");
+    return *world->world;
+}
+
+std::vector<std::string> split_names(const char* text) {
+    std::vector<std::string> names;
+    if (!text) return names;
+    std::stringstream stream(text);
+    std::string name;
+    while (std::getline(stream, name, ',')) {
+        const size_t first = name.find_first_not_of(" \t");
+        const size_t last = name.find_last_not_of(" \t");
+        if (first == std::string::npos) continue;
+        names.push_back(name.substr(first, last - first + 1));
+    }
+    return names;
+}
+
+void copy_text(char* out, size_t size, const std::string& text) {
+    std::strncpy(out, text.c_str(), size - 1);
+    out[size - 1] = '\0';
+}
+
+void write_pose(const Eigen::Isometry3d& pose, double* out) {
+    const Eigen::Quaterniond rotation(pose.linear());
+    out[0] = pose.translation().x();
+    out[1] = pose.translation().y();
+    out[2] = pose.translation().z();
+    out[3] = rotation.x();
+    out[4] = rotation.y();
+    out[5] = rotation.z();
+    out[6] = rotation.w();
+}
+
+}  // namespace
+
+extern "C" {
+
+const char* scp_version(void) { return kVersion; }
+
+const char* scp_last_error(void) { return last_error.c_str(); }
+
+const char* scp_status_name(scp_status status) {
+    switch (status) {
+        case SCP_OK: return "SCP_OK";
+        case SCP_ERR_INVALID_ARGUMENT: return "SCP_ERR_INVALID_ARGUMENT";
+        case SCP_ERR_IO: return "SCP_ERR_IO";
+        case SCP_ERR_PARSE: return "SCP_ERR_PARSE";
+        case SCP_ERR_GL: return "SCP_ERR_GL";
+        case SCP_ERR_STATE: return "SCP_ERR_STATE";
+        case SCP_ERR_OUT_OF_MEMORY: return "SCP_ERR_OUT_OF_MEMORY";
+        case SCP_ERR_INTERNAL: return "SCP_ERR_INTERNAL";
+    }
+    return "SCP_ERR_UNKNOWN";
+}
+
+// ------------------------------------------------------------------------------------------------ model
+
+void scp_model_options_default(scp_model_options* options) {
+    if (!options) return;
+    const scp::ModelOptions defaults;
+    options->urdf_path = nullptr;
+    options->scene_path = nullptr;
+    options->camera_link = "eyes";
+    options->dofs = nullptr;
+    options->physics_dt = defaults.physics_dt;
+    options->steps_per_action = defaults.steps_per_action;
+    options->solver_iterations = defaults.solver_iterations;
+    options->solver_residual = defaults.solver_residual;
+    options->gravity = defaults.gravity;
+    options->motor_effort_scale = defaults.motor_effort_scale;
+    options->self_collision = defaults.self_collision ? 1 : 0;
+}
+
+scp_status scp_model_create(const scp_model_options* options, scp_model** out_model) {
+    if (out_model) *out_model = nullptr;
+    return guarded([&] {
+        require(options, "options");
+        require(out_model, "out_model");
+        if (!options->urdf_path || !*options->urdf_path)
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.urdf_path: a URDF file is required");
+        scp::ModelOptions parsed;
+        parsed.urdf_path = options->urdf_path;
+        parsed.scene_path = options->scene_path ? options->scene_path : "";
+        parsed.camera_link = options->camera_link ? options->camera_link : "";
+        parsed.dof_names = split_names(options->dofs);
+        parsed.physics_dt = options->physics_dt;
+        parsed.steps_per_action = options->steps_per_action;
+        parsed.solver_iterations = options->solver_iterations;
+        parsed.solver_residual = options->solver_residual;
+        parsed.gravity = options->gravity;
+        parsed.motor_effort_scale = options->motor_effort_scale;
+        if (options->self_collision != 0 && options->self_collision != 1)
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.self_collision: expected 0 or 1");
+        parsed.self_collision = options->self_collision == 1;
+        auto model = std::make_shared<scp::Model>(scp::load_model(parsed));
+        scp::finish_model_physics(*model);
+        *out_model = new scp_model{std::move(model)};
+    });
+}
+
+void scp_model_free(scp_model* model) { delete model; }
+
+scp_status scp_model_get_info(const scp_model* model, scp_model_info* out_info) {
+    return guarded([&] {
+        const scp::Model& m = model_of(model);
+        require(out_info, "out_info");
+        out_info->dof_count = static_cast<int32_t>(m.dof_joints.size());
+        out_info->body_count = static_cast<int32_t>(m.bodies.size());
+        out_info->robot_link_count = static_cast<int32_t>(m.robot.links.size());
+        out_info->object_count = static_cast<int32_t>(m.object_elements.size());
+        out_info->static_count = static_cast<int32_t>(m.scene.elements.size() - m.object_elements.size());
+        out_info->fixed_base = m.robot.fixed_base ? 1 : 0;
+        out_info->camera_body_id = m.camera_body_id;
+        out_info->state_size = m.state_size;
+    });
+}
+
+const char* scp_model_dof_name(const scp_model* model, int32_t dof_index) {
+    const char* name = nullptr;
+    guarded([&] {
+        const scp::Model& m = model_of(model);
+        if (dof_index < 0 || dof_index >= static_cast<int32_t>(m.dof_joints.size()))
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "dof index " + std::to_string(dof_index) + " is outside [0, " +
+                                                    std::to_string(m.dof_joints.size()) + ")");
+        name = m.robot.joints[m.dof_joints[dof_index]].name.c_str();
+    });
+    return name;
+}
+
+const char* scp_model_body_name(const scp_model* model, int32_t body_id) {
+    const char* name = nullptr;
+    guarded([&] {
+        const scp::Model& m = model_of(model);
+        if (body_id < 1 || body_id > static_cast<int32_t>(m.bodies.size()))
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "body id " + std::to_string(body_id) + " is outside [1, " +
+                                                    std::to_string(m.bodies.size()) + "]");
+        name = m.bodies[body_id - 1].name.c_str();
+    });
+    return name;
+}
+
+scp_status scp_model_get_dof_info(const scp_model* model, int32_t dof_index, scp_dof_info* out_info) {
+    return guarded([&] {
+        const scp::Model& m = model_of(model);
+        require(out_info, "out_info");
+        if (dof_index < 0 || dof_index >= static_cast<int32_t>(m.dof_joints.size()))
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "dof index " + std::to_string(dof_index) + " is outside [0, " +
+                                                    std::to_string(m.dof_joints.size()) + ")");
+        const scp::RobotJoint& joint = m.robot.joints[m.dof_joints[dof_index]];
+        out_info->type = joint.type == scp::JointType::Prismatic   ? SCP_JOINT_PRISMATIC
+                         : joint.type == scp::JointType::Continuous ? SCP_JOINT_CONTINUOUS
+                                                                    : SCP_JOINT_REVOLUTE;
+        out_info->has_limits = joint.has_limits ? 1 : 0;
+        out_info->lower = joint.lower;
+        out_info->upper = joint.upper;
+        out_info->max_velocity = joint.max_velocity;
+        out_info->max_effort = joint.max_effort * m.options.motor_effort_scale;
+        out_info->body_id = m.robot_body_id(joint.child_link);
+    });
+}
+
+scp_status scp_model_get_body_kind(const scp_model* model, int32_t body_id, scp_body_kind* out_kind) {
+    return guarded([&] {
+        const scp::Model& m = model_of(model);
+        require(out_kind, "out_kind");
+        if (body_id < 1 || body_id > static_cast<int32_t>(m.bodies.size()))
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "body id " + std::to_string(body_id) + " is outside [1, " +
+                                                    std::to_string(m.bodies.size()) + "]");
+        *out_kind = m.bodies[body_id - 1].kind;
+    });
+}
+
+scp_status scp_model_object_body_id(const scp_model* model, int32_t object_index, int32_t* out_body_id) {
+    return guarded([&] {
+        const scp::Model& m = model_of(model);
+        require(out_body_id, "out_body_id");
+        if (object_index < 0 || object_index >= static_cast<int32_t>(m.object_body_ids.size()))
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "object index " + std::to_string(object_index) +
+                                                    " is outside [0, " + std::to_string(m.object_body_ids.size()) + ")");
+        *out_body_id = m.object_body_ids[object_index];
+    });
+}
+
+scp_status scp_model_find_dof(const scp_model* model, const char* joint_name, int32_t* out_dof_index) {
+    return guarded([&] {
+        const scp::Model& m = model_of(model);
+        require(joint_name, "joint_name");
+        require(out_dof_index, "out_dof_index");
+        std::string names;
+        for (size_t d = 0; d < m.dof_joints.size(); ++d) {
+            const std::string& name = m.robot.joints[m.dof_joints[d]].name;
+            if (name == joint_name) {
+                *out_dof_index = static_cast<int32_t>(d);
+                return;
+            }
+            names += (names.empty() ? "" : ", ") + name;
+        }
+        scp::fail(SCP_ERR_INVALID_ARGUMENT, std::string("unknown DOF '") + joint_name + "' (DOFs: " + names + ")");
+    });
+}
+
+scp_status scp_model_find_body(const scp_model* model, const char* name, int32_t* out_body_id) {
+    return guarded([&] {
+        const scp::Model& m = model_of(model);
+        require(name, "name");
+        require(out_body_id, "out_body_id");
+        for (size_t b = 0; b < m.bodies.size(); ++b) {
+            if (m.bodies[b].name == name) {
+                *out_body_id = static_cast<int32_t>(b + 1);
+                return;
+            }
+        }
+        scp::fail(SCP_ERR_INVALID_ARGUMENT, std::string("no body named '") + name + "'");
+    });
+}
+
+// ------------------------------------------------------------------------------------------------ world
+
+scp_status scp_world_create(const scp_model* model, scp_world** out_world) {
+    if (out_world) *out_world = nullptr;
+    return guarded([&] {
+        model_of(model);
+        require(out_world, "out_world");
+        *out_world = new scp_world{std::make_unique<scp::World>(model->model)};
+    });
+}
+
+void scp_world_free(scp_world* world) { delete world; }
+
+scp_status scp_world_reset(scp_world* world) {
+    return guarded([&] { world_of(world).reset(); });
+}
+
+scp_status scp_world_step(scp_world* world, const double* actions, size_t action_count) {
+    return guarded([&] {
+        scp::World& w = world_of(world);
+        require(actions, "actions");
+        w.step(actions, action_count);
+    });
+}
+
+size_t scp_world_state_size(const scp_world* world) { return world ? world->world->state_size() : 0; }
+
+scp_status scp_world_get_state(scp_world* world, uint8_t* buffer, size_t buffer_size) {
+    return guarded([&] {
+        scp::World& w = world_of(world);
+        require(buffer, "buffer");
+        w.get_state(buffer, buffer_size);
+    });
+}
+
+scp_status scp_world_set_state(scp_world* world, const uint8_t* buffer, size_t buffer_size) {
+    return guarded([&] {
+        scp::World& w = world_of(world);
+        require(buffer, "buffer");
+        w.set_state(buffer, buffer_size);
+    });
+}
+
+void scp_sampler_options_default(scp_sampler_options* options) {
+    if (!options) return;
+    const scp::SamplerOptions defaults;
+    options->near_furniture = defaults.near_furniture ? 1 : 0;
+    options->min_gap = defaults.min_gap;
+    options->max_gap = defaults.max_gap;
+    options->yaw_noise_deg = defaults.yaw_noise_deg;
+    options->joint_limit_margin_s = defaults.joint_limit_margin_s;
+    options->settle_s = defaults.settle_s;
+    options->max_attempts = defaults.max_attempts;
+}
+
+scp_status scp_world_sample_start(scp_world* world, uint64_t seed, const scp_sampler_options* options) {
+    return guarded([&] {
+        scp::World& w = world_of(world);
+        require(options, "options");
+        if (options->near_furniture != 0 && options->near_furniture != 1)
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "sampler options.near_furniture: expected 0 or 1");
+        scp::SamplerOptions parsed;
+        parsed.near_furniture = options->near_furniture == 1;
+        parsed.min_gap = options->min_gap;
+        parsed.max_gap = options->max_gap;
+        parsed.yaw_noise_deg = options->yaw_noise_deg;
+        parsed.joint_limit_margin_s = options->joint_limit_margin_s;
+        parsed.settle_s = options->settle_s;
+        parsed.max_attempts = options->max_attempts;
+        w.sample_start(seed, parsed);
+    });
+}
+
+scp_status scp_world_get_joint_positions(const scp_world* world, double* out, size_t count) {
+    return guarded([&] {
+        const scp::World& w = world_of(world);
+        require(out, "out");
+        require_count(count, w.model().dof_joints.size(), "joint positions");
+        w.joint_positions(out);
+    });
+}
+
+scp_status scp_world_get_joint_velocities(const scp_world* world, double* out, size_t count) {
+    return guarded([&] {
+        const scp::World& w = world_of(world);
+        require(out, "out");
+        require_count(count, w.model().dof_joints.size(), "joint velocities");
+        w.joint_velocities(out);
+    });
+}
+
+scp_status scp_world_get_body_pose(const scp_world* world, int32_t body_id, double* out, size_t count) {
+    return guarded([&] {
+        const scp::World& w = world_of(world);
+        require(out, "out");
+        require_count(count, 7, "body pose");
+        write_pose(w.body_pose(body_id), out);
+    });
+}
+
+scp_status scp_world_get_object_poses(const scp_world* world, double* out, size_t count) {
+    return guarded([&] {
+        const scp::World& w = world_of(world);
+        require(out, "out");
+        const auto& ids = w.model().object_body_ids;
+        require_count(count, ids.size() * 7, "object poses");
+        for (size_t i = 0; i < ids.size(); ++i) write_pose(w.body_pose(ids[i]), out + 7 * i);
+    });
+}
+
+scp_status scp_world_get_contacts(const scp_world* world, int32_t* out_pairs, size_t max_pairs,
+                                  size_t* out_pair_count) {
+    return guarded([&] {
+        const scp::World& w = world_of(world);
+        require(out_pair_count, "out_pair_count");
+        if (max_pairs > 0) require(out_pairs, "out_pairs");
+        const auto pairs = w.contacts();
+        *out_pair_count = pairs.size();
+        for (size_t i = 0; i < pairs.size() && i < max_pairs; ++i) {
+            out_pairs[2 * i] = pairs[i].first;
+            out_pairs[2 * i + 1] = pairs[i].second;
+        }
+    });
+}
+
+double scp_world_time(const scp_world* world) { return world ? world->world->time() : 0.0; }
+
+// ------------------------------------------------------------------------------------------------ renderer
+
+void scp_renderer_options_default(scp_renderer_options* options) {
+    if (!options) return;
+    const scp::RendererOptions defaults;
+    options->width = defaults.width;
+    options->height = defaults.height;
+    options->fov_y_deg = defaults.fov_y_deg;
+    options->near_clip = defaults.near_clip;
+    options->far_clip = defaults.far_clip;
+    options->backend = defaults.backend;
+}
+
+scp_status scp_renderer_create(const scp_model* model, const scp_renderer_options* options,
+                               scp_renderer** out_renderer) {
+    if (out_renderer) *out_renderer = nullptr;
+    return guarded([&] {
+        model_of(model);
+        require(options, "options");
+        require(out_renderer, "out_renderer");
+        scp::RendererOptions parsed;
+        parsed.width = options->width;
+        parsed.height = options->height;
+        parsed.fov_y_deg = options->fov_y_deg;
+        parsed.near_clip = options->near_clip;
+        parsed.far_clip = options->far_clip;
+        parsed.backend = options->backend;
+        *out_renderer = new scp_renderer{std::make_unique<scp::Renderer>(model->model, parsed)};
+    });
+}
+
+void scp_renderer_free(scp_renderer* renderer) { delete renderer; }
+
+scp_status scp_renderer_get_info(const scp_renderer* renderer, scp_renderer_info* out_info) {
+    return guarded([&] {
+        require(renderer, "renderer");
+        require(out_info, "out_info");
+        const scp::Renderer& r = *renderer->renderer;
+        out_info->backend = r.backend();
+        out_info->width = r.options().width;
+        out_info->height = r.options().height;
+        copy_text(out_info->gl_vendor, sizeof out_info->gl_vendor, r.gl_vendor());
+        copy_text(out_info->gl_renderer, sizeof out_info->gl_renderer, r.gl_renderer());
+        copy_text(out_info->gl_version, sizeof out_info->gl_version, r.gl_version());
+    });
+}
+
+scp_status scp_render(scp_renderer* renderer, const scp_world* world, uint8_t* rgb, size_t rgb_size,
+                      int32_t* body_ids, size_t body_ids_size) {
+    return guarded([&] {
+        require(renderer, "renderer");
+        const scp::World& w = world_of(world);
+        require(rgb, "rgb");
+        scp::Renderer& r = *renderer->renderer;
+        const size_t pixels = static_cast<size_t>(r.options().width) * r.options().height;
+        require_count(rgb_size, pixels * 3, "rgb (height * width * 3)");
+        if (body_ids) require_count(body_ids_size, pixels, "body_ids (height * width)");
+        r.render(w, rgb, body_ids);
+    });
+}
+
+}  // extern "C"

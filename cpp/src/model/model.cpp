@@ -1,0 +1,145 @@
+// Assembles robot + scene + options into a Model: DOF selection, body table, camera, fingerprint.
+#include <cmath>
+#include <map>
+
+#include "common/error.h"
+#include "common/fnv.h"
+#include "model/file_text.h"
+#include "model/model.h"
+#include "model/scene_loader.h"
+#include "model/urdf_loader.h"
+
+namespace scp {
+namespace {
+
+void check_options(const ModelOptions& options) {
+    auto positive_finite = [](double value) { return std::isfinite(value) && value > 0.0; };
+    if (!positive_finite(options.physics_dt) || options.physics_dt > 0.1)
+        fail(SCP_ERR_INVALID_ARGUMENT, "physics_dt must lie in (0, 0.1] s, got " + std::to_string(options.physics_dt));
+    if (options.steps_per_action < 1 || options.steps_per_action > 100000)
+        fail(SCP_ERR_INVALID_ARGUMENT, "steps_per_action must lie in [1, 100000], got " +
+                                           std::to_string(options.steps_per_action));
+    if (options.solver_iterations < 1 || options.solver_iterations > 10000)
+        fail(SCP_ERR_INVALID_ARGUMENT, "solver_iterations must lie in [1, 10000], got " +
+                                           std::to_string(options.solver_iterations));
+    if (!(std::isfinite(options.solver_residual) && options.solver_residual >= 0.0))
+        fail(SCP_ERR_INVALID_ARGUMENT, "solver_residual must be a finite number >= 0");
+    if (!(std::isfinite(options.gravity) && options.gravity >= 0.0))
+        fail(SCP_ERR_INVALID_ARGUMENT, "gravity must be a finite number >= 0 (it points along -z)");
+    if (!positive_finite(options.motor_effort_scale))
+        fail(SCP_ERR_INVALID_ARGUMENT, "motor_effort_scale must be a positive finite number");
+}
+
+std::string joint_list(const RobotDesc& robot) {
+    std::string list;
+    for (const RobotJoint& joint : robot.joints)
+        if (joint.type != JointType::Fixed) list += (list.empty() ? "" : ", ") + joint.name;
+    return list;
+}
+
+// Without a scene file: a 20 m x 20 m floor whose top is at z = 0.
+SceneDesc bare_floor_scene() {
+    SceneDesc scene;
+    scene.name = "bare floor";
+    SceneElement floor;
+    floor.name = "floor";
+    floor.category = SceneCategory::Floor;
+    Shape slab;
+    slab.type = ShapeType::Box;
+    slab.size = Eigen::Vector3d(20.0, 20.0, 0.1);
+    slab.origin.translation() = Eigen::Vector3d(0.0, 0.0, -0.05);
+    slab.colour = {0.55f, 0.55f, 0.5f};
+    floor.parts.push_back(slab);
+    scene.elements.push_back(floor);
+    return scene;
+}
+
+}  // namespace
+
+Model load_model(const ModelOptions& options) {
+    check_options(options);
+    Model model;
+    model.options = options;
+    model.robot = load_urdf(options.urdf_path);
+    if (!options.scene_path.empty()) {
+        model.scene = load_scene(options.scene_path);
+    } else {
+        model.scene = bare_floor_scene();
+    }
+
+    const RobotDesc& robot = model.robot;
+    std::map<std::string, int> joint_by_name;
+    for (size_t j = 0; j < robot.joints.size(); ++j) joint_by_name[robot.joints[j].name] = static_cast<int>(j);
+    if (options.dof_names.empty()) {
+        for (size_t j = 0; j < robot.joints.size(); ++j)
+            if (robot.joints[j].type != JointType::Fixed) model.dof_joints.push_back(static_cast<int>(j));
+    } else {
+        for (const std::string& name : options.dof_names) {
+            auto found = joint_by_name.find(name);
+            if (found == joint_by_name.end() || robot.joints[found->second].type == JointType::Fixed)
+                fail(SCP_ERR_INVALID_ARGUMENT, "unknown DOF '" + name + "' in " + robot.source_path +
+                                                   " (movable joints: " + joint_list(robot) + ")");
+            for (int existing : model.dof_joints)
+                if (existing == found->second) fail(SCP_ERR_INVALID_ARGUMENT, "DOF '" + name + "' is listed twice");
+            model.dof_joints.push_back(found->second);
+        }
+    }
+    if (model.dof_joints.empty())
+        fail(SCP_ERR_INVALID_ARGUMENT, robot.source_path + ": the robot has no actuated (non-fixed) joint");
+    for (const RobotJoint& joint : robot.joints) {
+        if (joint.type == JointType::Fixed) continue;
+        const std::string at = robot.source_path + ":" + std::to_string(joint.line) + ": joint '" + joint.name + "'";
+        if (!(joint.max_velocity > 0.0))
+            fail(SCP_ERR_PARSE, at + " needs <limit velocity=\"..\"> > 0: actions are scaled by it");
+        if (!(joint.max_effort > 0.0)) fail(SCP_ERR_PARSE, at + " needs <limit effort=\"..\"> > 0 to drive its motor");
+        if (!(robot.links[joint.child_link].mass > 0.0))
+            fail(SCP_ERR_PARSE, at + " moves link '" + robot.links[joint.child_link].name +
+                                    "', which needs an <inertial> with positive mass");
+    }
+
+    for (size_t i = 0; i < robot.links.size(); ++i)
+        model.bodies.push_back({robot.links[i].name, SCP_BODY_ROBOT_LINK, static_cast<int>(i)});
+    std::map<std::string, int> body_by_name;
+    for (const Body& body : model.bodies) body_by_name[body.name] = 1;
+    for (size_t e = 0; e < model.scene.elements.size(); ++e) {
+        const SceneElement& element = model.scene.elements[e];
+        if (body_by_name.count(element.name))
+            fail(SCP_ERR_PARSE, model.scene.source_path + ": element '" + element.name +
+                                    "' has the name of a robot link; body names must be unique");
+        model.bodies.push_back({element.name, element.movable() ? SCP_BODY_MOVABLE : SCP_BODY_STATIC,
+                                static_cast<int>(e)});
+        if (element.movable()) {
+            model.object_elements.push_back(static_cast<int>(e));
+            model.object_body_ids.push_back(model.element_body_id(static_cast<int>(e)));
+        }
+    }
+
+    const std::string camera = options.camera_link.empty() ? "eyes" : options.camera_link;
+    model.options.camera_link = camera;
+    for (size_t i = 0; i < robot.links.size(); ++i)
+        if (robot.links[i].name == camera) model.camera_link = static_cast<int>(i);
+    if (model.camera_link < 0) {
+        std::string links;
+        for (const RobotLink& link : robot.links) links += (links.empty() ? "" : ", ") + link.name;
+        fail(SCP_ERR_INVALID_ARGUMENT, "camera link '" + camera + "' is not a link of " + robot.source_path +
+                                           " (links: " + links + ")");
+    }
+    model.camera_body_id = model.robot_body_id(model.camera_link);
+
+    // Same files + same options = same model: states move freely between such models, in any process.
+    Fnv1a64 hash;
+    hash.add(read_text_file(options.urdf_path, "URDF"));
+    if (!options.scene_path.empty()) hash.add(read_text_file(options.scene_path, "scene"));
+    for (int joint : model.dof_joints) hash.add_value(joint);
+    hash.add_value(options.physics_dt);
+    hash.add_value(options.steps_per_action);
+    hash.add_value(options.solver_iterations);
+    hash.add_value(options.solver_residual);
+    hash.add_value(options.gravity);
+    hash.add_value(options.motor_effort_scale);
+    hash.add_value(options.self_collision);
+    model.fingerprint = hash.value();
+    return model;
+}
+
+}  // namespace scp

@@ -1,0 +1,139 @@
+// The immutable description of what a world simulates: one robot (from URDF), one scene (from JSON) and the
+// options that fix the physics. Built once, then shared read-only by every world and renderer.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "scpcore/scpcore.h"
+
+namespace scp {
+
+using Colour = std::array<float, 3>;
+
+enum class ShapeType { Box, Cylinder, Sphere };
+
+// A primitive in its owner's frame. Box: full extents in size; cylinder: axis along local z.
+struct Shape {
+    ShapeType type = ShapeType::Box;
+    Eigen::Vector3d size = Eigen::Vector3d::Zero();
+    double radius = 0.0;
+    double length = 0.0;
+    Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
+    Colour colour{0.7f, 0.7f, 0.7f};
+};
+
+enum class JointType { Fixed, Revolute, Continuous, Prismatic };
+
+struct RobotLink {
+    std::string name;
+    int line = 0;                 // line of <link> in the URDF, for messages
+    double mass = 0.0;
+    // Inertial frame in the link frame, rotated onto the principal axes so the inertia is diagonal.
+    Eigen::Isometry3d inertial_frame = Eigen::Isometry3d::Identity();
+    Eigen::Vector3d principal_inertia = Eigen::Vector3d::Zero();
+    std::vector<Shape> visuals;
+    std::vector<Shape> collisions;
+    double friction = 0.8;        // from <contact><lateral_friction value=".."/></contact> if given
+    int parent_joint = -1;        // index into RobotDesc::joints, -1 for the root
+};
+
+struct RobotJoint {
+    std::string name;
+    int line = 0;
+    JointType type = JointType::Fixed;
+    int parent_link = -1;
+    int child_link = -1;
+    Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // child joint frame in the parent link frame
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitX();           // unit, in the joint frame
+    bool has_limits = false;
+    double lower = 0.0;
+    double upper = 0.0;
+    double max_velocity = 0.0;
+    double max_effort = 0.0;
+};
+
+struct RobotDesc {
+    std::string name;
+    std::string source_path;
+    std::vector<RobotLink> links;    // URDF file order; body id = index + 1
+    std::vector<RobotJoint> joints;  // URDF file order
+    int root_link = -1;              // the multibody base; a URDF "world" link is not a body
+    bool fixed_base = false;         // root welded to the world through a fixed joint from link "world"
+    Eigen::Isometry3d fixed_base_origin = Eigen::Isometry3d::Identity();  // that joint's origin
+    std::vector<int> topological_links;  // root first, every parent before its children
+};
+
+enum class SceneCategory { Floor, Wall, Furniture, Object };
+
+struct SceneElement {
+    std::string name;
+    SceneCategory category = SceneCategory::Furniture;
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    std::vector<Shape> parts;
+    double mass = 0.0;            // movable objects only
+    double friction = 0.8;
+    bool movable() const { return category == SceneCategory::Object; }
+};
+
+struct Room {
+    std::string name;
+    Eigen::Vector2d min = Eigen::Vector2d::Zero();
+    Eigen::Vector2d max = Eigen::Vector2d::Zero();
+};
+
+struct SceneDesc {
+    std::string name;
+    std::string source_path;
+    std::vector<SceneElement> elements;  // file order: static elements, then objects
+    std::vector<Room> rooms;
+};
+
+struct ModelOptions {
+    std::string urdf_path;
+    std::string scene_path;
+    std::string camera_link;
+    std::vector<std::string> dof_names;  // empty: every non-fixed joint
+    double physics_dt = 1.0 / 240.0;
+    int steps_per_action = 24;
+    int solver_iterations = 50;
+    double solver_residual = 1e-7;
+    double gravity = 9.81;
+    double motor_effort_scale = 1.0;
+    bool self_collision = true;
+};
+
+struct Body {
+    std::string name;
+    scp_body_kind kind = SCP_BODY_STATIC;
+    int index = -1;  // robot link index or scene element index
+};
+
+struct Model {
+    ModelOptions options;
+    RobotDesc robot;
+    SceneDesc scene;
+    std::vector<int> dof_joints;       // joint index per DOF
+    std::vector<Body> bodies;          // body id - 1
+    std::vector<int> object_elements;  // scene element index per movable object
+    std::vector<int> object_body_ids;
+    int camera_link = -1;
+    int camera_body_id = 0;
+    uint64_t fingerprint = 0;
+    // Robot link pairs (body ids, a < b) that never collide: touching in the zero pose. Filled by physics.
+    std::vector<std::pair<int, int>> excluded_link_pairs;
+    size_t state_size = 0;             // filled by physics
+
+    int robot_body_id(int link_index) const { return link_index + 1; }
+    int element_body_id(int element_index) const { return static_cast<int>(robot.links.size()) + element_index + 1; }
+};
+
+// Loads and validates everything but the physics-derived fields (see physics/model_physics.h).
+Model load_model(const ModelOptions& options);
+
+}  // namespace scp

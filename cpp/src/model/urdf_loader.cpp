@@ -1,0 +1,286 @@
+// URDF -> RobotDesc. urdfdom does the parsing and semantic checks; TinyXML (which urdfdom itself uses) gives the
+// file order of links and joints and the line numbers that error messages need.
+#include "model/urdf_loader.h"
+
+#include <console_bridge/console.h>
+#include <tinyxml.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "common/error.h"
+#include "model/file_text.h"
+
+namespace scp {
+namespace {
+
+// console_bridge has one global handler; urdfdom reports its errors only through it.
+class CapturingHandler : public console_bridge::OutputHandler {
+public:
+    void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+        if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors.push_back(text);
+    }
+    std::vector<std::string> errors;
+};
+
+std::mutex& urdfdom_mutex() {
+    static std::mutex mutex;
+    return mutex;
+}
+
+struct ElementLines {
+    int robot_line = 1;
+    std::vector<std::pair<std::string, int>> links;   // file order
+    std::vector<std::pair<std::string, int>> joints;  // file order
+    std::map<std::string, const TiXmlElement*> link_elements;
+};
+
+std::string where(const std::string& path, int line) { return path + ":" + std::to_string(line); }
+
+// The line of the first link or joint whose name the message quotes, else the <robot> line.
+int line_for_message(const std::string& message, const ElementLines& lines) {
+    size_t best_position = std::string::npos;
+    int best_line = lines.robot_line;
+    auto consider = [&](const std::vector<std::pair<std::string, int>>& named) {
+        for (const auto& [name, line] : named) {
+            for (const char* quote : {"[", "'", "\"", " "}) {
+                const std::string closing = std::string(quote) == "[" ? "]" : quote;
+                const size_t position = message.find(std::string(quote) + name + closing);
+                if (position != std::string::npos && position < best_position) {
+                    best_position = position;
+                    best_line = line;
+                }
+            }
+        }
+    };
+    consider(lines.joints);
+    consider(lines.links);
+    return best_line;
+}
+
+Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
+    Eigen::Isometry3d result = Eigen::Isometry3d::Identity();
+    result.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+    Eigen::Quaterniond rotation(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+    result.linear() = rotation.normalized().toRotationMatrix();
+    return result;
+}
+
+Shape to_shape(const urdf::GeometrySharedPtr& geometry, const urdf::Pose& origin, const std::string& path,
+               int line, const std::string& link_name) {
+    Shape shape;
+    shape.origin = to_isometry(origin);
+    if (!geometry) fail(SCP_ERR_PARSE, where(path, line) + ": link '" + link_name + "' has a shape without geometry");
+    switch (geometry->type) {
+        case urdf::Geometry::BOX: {
+            const auto& box = static_cast<const urdf::Box&>(*geometry);
+            shape.type = ShapeType::Box;
+            shape.size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+            if (!(shape.size.minCoeff() > 0.0))
+                fail(SCP_ERR_PARSE, where(path, line) + ": link '" + link_name + "': box size must be positive");
+            break;
+        }
+        case urdf::Geometry::CYLINDER: {
+            const auto& cylinder = static_cast<const urdf::Cylinder&>(*geometry);
+            shape.type = ShapeType::Cylinder;
+            shape.radius = cylinder.radius;
+            shape.length = cylinder.length;
+            if (!(shape.radius > 0.0 && shape.length > 0.0))
+                fail(SCP_ERR_PARSE, where(path, line) + ": link '" + link_name +
+                                        "': cylinder radius and length must be positive");
+            break;
+        }
+        case urdf::Geometry::SPHERE: {
+            const auto& sphere = static_cast<const urdf::Sphere&>(*geometry);
+            shape.type = ShapeType::Sphere;
+            shape.radius = sphere.radius;
+            if (!(shape.radius > 0.0))
+                fail(SCP_ERR_PARSE, where(path, line) + ": link '" + link_name + "': sphere radius must be positive");
+            break;
+        }
+        case urdf::Geometry::MESH:
+            fail(SCP_ERR_PARSE, where(path, line) + ": link '" + link_name +
+                                    "' uses a mesh; this version supports box, cylinder and sphere geometry");
+    }
+    return shape;
+}
+
+// Optional Bullet-style <contact><lateral_friction value=".."/></contact> inside a <link>.
+double read_friction(const TiXmlElement* link_element, double fallback) {
+    if (!link_element) return fallback;
+    const TiXmlElement* contact = link_element->FirstChildElement("contact");
+    if (!contact) return fallback;
+    const TiXmlElement* friction = contact->FirstChildElement("lateral_friction");
+    double value = fallback;
+    if (friction && friction->QueryDoubleAttribute("value", &value) == TIXML_SUCCESS && value >= 0.0) return value;
+    return fallback;
+}
+
+void set_inertial(RobotLink& link, const urdf::InertialSharedPtr& inertial, const std::string& path) {
+    if (!inertial) return;
+    if (!(inertial->mass >= 0.0) || !std::isfinite(inertial->mass))
+        fail(SCP_ERR_PARSE, where(path, link.line) + ": link '" + link.name + "': mass must be >= 0");
+    link.mass = inertial->mass;
+    Eigen::Matrix3d inertia;
+    inertia << inertial->ixx, inertial->ixy, inertial->ixz, inertial->ixy, inertial->iyy, inertial->iyz,
+        inertial->ixz, inertial->iyz, inertial->izz;
+    // Featherstone links need a diagonal inertia: move the inertial frame onto the principal axes.
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(inertia);
+    Eigen::Matrix3d axes = solver.eigenvectors();
+    if (axes.determinant() < 0.0) axes.col(2) = -axes.col(2);
+    link.principal_inertia = solver.eigenvalues();
+    if (link.mass > 0.0 && !(link.principal_inertia.minCoeff() > 0.0))
+        fail(SCP_ERR_PARSE, where(path, link.line) + ": link '" + link.name +
+                                "': inertia must be positive definite for a link with mass");
+    link.inertial_frame = to_isometry(inertial->origin);
+    link.inertial_frame.linear() = link.inertial_frame.linear() * axes;
+}
+
+}  // namespace
+
+RobotDesc load_urdf(const std::string& path) {
+    const std::string text = read_text_file(path, "URDF");
+
+    TiXmlDocument document;
+    document.Parse(text.c_str());
+    if (document.Error()) {
+        fail(SCP_ERR_PARSE, where(path, document.ErrorRow()) + ": malformed XML: " + document.ErrorDesc());
+    }
+    const TiXmlElement* robot_element = document.FirstChildElement("robot");
+    if (!robot_element) fail(SCP_ERR_PARSE, path + ":1: no <robot> element (is this a URDF file?)");
+
+    ElementLines lines;
+    lines.robot_line = robot_element->Row();
+    for (const TiXmlElement* element = robot_element->FirstChildElement(); element;
+         element = element->NextSiblingElement()) {
+        const char* name = element->Attribute("name");
+        const std::string tag = element->ValueStr();
+        if (tag == "link") {
+            lines.links.emplace_back(name ? name : "", element->Row());
+            if (name) lines.link_elements[name] = element;
+        } else if (tag == "joint") {
+            lines.joints.emplace_back(name ? name : "", element->Row());
+        }
+    }
+
+    urdf::ModelInterfaceSharedPtr parsed;
+    {
+        std::lock_guard<std::mutex> lock(urdfdom_mutex());
+        CapturingHandler handler;
+        console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
+        console_bridge::useOutputHandler(&handler);
+        try {
+            parsed = urdf::parseURDF(text);
+        } catch (const std::exception& error) {
+            handler.errors.push_back(error.what());
+            parsed.reset();
+        }
+        console_bridge::useOutputHandler(previous);
+        if (!parsed) {
+            std::string message = handler.errors.empty() ? "urdfdom rejected the file" : handler.errors.front();
+            fail(SCP_ERR_PARSE, where(path, line_for_message(message, lines)) + ": invalid URDF: " + message);
+        }
+    }
+
+    RobotDesc robot;
+    robot.name = parsed->getName();
+    robot.source_path = path;
+
+    std::map<std::string, int> link_index;
+    for (const auto& [name, line] : lines.links) {
+        if (name == "world") continue;  // the fixed-base convention: not a body
+        urdf::LinkConstSharedPtr source = parsed->getLink(name);
+        if (!source) fail(SCP_ERR_PARSE, where(path, line) + ": link without a usable name");
+        RobotLink link;
+        link.name = name;
+        link.line = line;
+        set_inertial(link, source->inertial, path);
+        for (const auto& visual : source->visual_array) {
+            Shape shape = to_shape(visual->geometry, visual->origin, path, line, name);
+            if (visual->material) {
+                shape.colour = {visual->material->color.r, visual->material->color.g, visual->material->color.b};
+            }
+            link.visuals.push_back(shape);
+        }
+        for (const auto& collision : source->collision_array) {
+            link.collisions.push_back(to_shape(collision->geometry, collision->origin, path, line, name));
+        }
+        link.friction = read_friction(lines.link_elements[name], link.friction);
+        link_index[name] = static_cast<int>(robot.links.size());
+        robot.links.push_back(std::move(link));
+    }
+
+    for (const auto& [name, line] : lines.joints) {
+        urdf::JointConstSharedPtr source = parsed->getJoint(name);
+        if (!source) fail(SCP_ERR_PARSE, where(path, line) + ": joint without a usable name");
+        if (source->parent_link_name == "world") {
+            if (source->type != urdf::Joint::FIXED)
+                fail(SCP_ERR_PARSE, where(path, line) + ": joint '" + name +
+                                        "' attaches to 'world'; only a fixed joint may do that");
+            robot.fixed_base = true;
+            robot.fixed_base_origin = to_isometry(source->parent_to_joint_origin_transform);
+            continue;
+        }
+        RobotJoint joint;
+        joint.name = name;
+        joint.line = line;
+        switch (source->type) {
+            case urdf::Joint::FIXED: joint.type = JointType::Fixed; break;
+            case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
+            case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;
+            case urdf::Joint::PRISMATIC: joint.type = JointType::Prismatic; break;
+            default:
+                fail(SCP_ERR_PARSE, where(path, line) + ": joint '" + name +
+                                        "': floating and planar joints are not supported");
+        }
+        joint.parent_link = link_index.at(source->parent_link_name);
+        joint.child_link = link_index.at(source->child_link_name);
+        joint.origin = to_isometry(source->parent_to_joint_origin_transform);
+        Eigen::Vector3d axis(source->axis.x, source->axis.y, source->axis.z);
+        if (joint.type != JointType::Fixed) {
+            if (!(axis.norm() > 1e-9)) fail(SCP_ERR_PARSE, where(path, line) + ": joint '" + name + "': zero axis");
+            joint.axis = axis.normalized();
+        }
+        if (source->limits) {
+            joint.lower = source->limits->lower;
+            joint.upper = source->limits->upper;
+            joint.max_velocity = source->limits->velocity;
+            joint.max_effort = source->limits->effort;
+            // A revolute joint with lower >= upper (or no bounds given) is treated as unlimited, as pybullet does.
+            joint.has_limits = joint.type != JointType::Continuous && joint.lower < joint.upper;
+        }
+        robot.links[joint.child_link].parent_joint = static_cast<int>(robot.joints.size());
+        robot.joints.push_back(std::move(joint));
+    }
+
+    if (robot.links.empty()) fail(SCP_ERR_PARSE, where(path, lines.robot_line) + ": the robot has no links");
+    for (size_t i = 0; i < robot.links.size(); ++i) {
+        if (robot.links[i].parent_joint < 0) {
+            if (robot.root_link >= 0)
+                fail(SCP_ERR_PARSE, where(path, robot.links[i].line) + ": link '" + robot.links[i].name +
+                                        "' has no parent joint, but '" + robot.links[robot.root_link].name +
+                                        "' is already the root");
+            robot.root_link = static_cast<int>(i);
+        }
+    }
+    // Parents before children; children in URDF joint order.
+    robot.topological_links.push_back(robot.root_link);
+    for (size_t cursor = 0; cursor < robot.topological_links.size(); ++cursor) {
+        const int parent = robot.topological_links[cursor];
+        for (const RobotJoint& joint : robot.joints)
+            if (joint.parent_link == parent) robot.topological_links.push_back(joint.child_link);
+    }
+    const RobotLink& root = robot.links[robot.root_link];
+    if (!robot.fixed_base && !(root.mass > 0.0))
+        fail(SCP_ERR_PARSE, where(path, root.line) + ": root link '" + root.name +
+                                "' of a mobile robot needs an <inertial> with positive mass");
+    return robot;
+}
+
+}  // namespace scp

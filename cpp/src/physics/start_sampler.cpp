@@ -1,0 +1,190 @@
+// Seeded start states for SC-experiments.
+//
+// Distribution (documented in README.md, "Start states"):
+//  - base: with near_furniture, a piece of furniture is drawn uniformly, then one side of its floor-plan bounding
+//    box with probability proportional to the side's length, a point uniformly along that side, and the base is
+//    put outside it at footprint radius + gap (gap uniform in [min_gap, max_gap]), facing the side, heading noise
+//    uniform in +-yaw_noise_deg; without it, a room is drawn in proportion to its area and the base uniformly in
+//    it with a uniform heading. The footprint must lie inside the room that holds the furniture.
+//  - joints: every DOF with limits uniformly in [lower + m, upper - m], m = joint_limit_margin_s * max_velocity
+//    (the middle of the range when narrower than 2m); unlimited joints uniformly in [-pi, pi). The same rule for
+//    every DOF: it keeps a length-l sequence from reaching a limit in most experiments, since a limit makes the
+//    order of actions matter whatever the environment does. Non-DOF movable joints sit at 0 (clamped).
+//  - a placement is accepted when no robot link penetrates another link, furniture, walls, objects, or the floor
+//    (links that touch the floor in the zero pose, wheels and casters, may); then all motors hold still for
+//    settle_s simulated seconds so objects come to rest, and the state is taken with time reset to 0.
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "common/error.h"
+#include "common/random.h"
+#include "physics/world_impl.h"
+
+namespace scp {
+namespace {
+
+struct Rect {
+    Eigen::Vector2d min, max;
+    bool contains(const Eigen::Vector2d& p, double inset) const {
+        return p.x() - inset >= min.x() && p.x() + inset <= max.x() && p.y() - inset >= min.y() &&
+               p.y() + inset <= max.y();
+    }
+    double area() const { return (max - min).prod(); }
+};
+
+void check_sampler_options(const SamplerOptions& o) {
+    auto finite_nonnegative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+    if (!finite_nonnegative(o.min_gap) || !finite_nonnegative(o.max_gap) || o.min_gap > o.max_gap)
+        fail(SCP_ERR_INVALID_ARGUMENT, "sampler: need 0 <= min_gap <= max_gap (finite), got " +
+                                           std::to_string(o.min_gap) + ", " + std::to_string(o.max_gap));
+    if (!finite_nonnegative(o.yaw_noise_deg) || o.yaw_noise_deg > 180.0)
+        fail(SCP_ERR_INVALID_ARGUMENT, "sampler: yaw_noise_deg must lie in [0, 180]");
+    if (!finite_nonnegative(o.joint_limit_margin_s))
+        fail(SCP_ERR_INVALID_ARGUMENT, "sampler: joint_limit_margin_s must be a finite number >= 0");
+    if (!finite_nonnegative(o.settle_s) || o.settle_s > 60.0)
+        fail(SCP_ERR_INVALID_ARGUMENT, "sampler: settle_s must lie in [0, 60]");
+    if (o.max_attempts < 1 || o.max_attempts > 1000000)
+        fail(SCP_ERR_INVALID_ARGUMENT, "sampler: max_attempts must lie in [1, 1000000]");
+}
+
+Rect floor_plan_box(const btCollisionObject& object) {
+    btVector3 low, high;
+    object.getCollisionShape()->getAabb(object.getWorldTransform(), low, high);
+    return {Eigen::Vector2d(low.x(), low.y()), Eigen::Vector2d(high.x(), high.y())};
+}
+
+}  // namespace
+
+void World::sample_start(uint64_t seed, const SamplerOptions& options) {
+    check_sampler_options(options);
+    Impl& w = *impl_;
+    const Model& m = model();
+    const RobotDesc& robot = m.robot;
+    Random random(seed);
+
+    std::vector<Rect> rooms;
+    for (const Room& room : m.scene.rooms) rooms.push_back({room.min, room.max});
+    std::vector<int> furniture;
+    for (size_t e = 0; e < m.scene.elements.size(); ++e) {
+        const SceneCategory category = m.scene.elements[e].category;
+        if (category == SceneCategory::Furniture) furniture.push_back(static_cast<int>(e));
+        if (rooms.empty() && category == SceneCategory::Floor) rooms.push_back(floor_plan_box(*w.statics[e]));
+    }
+    if (rooms.empty()) fail(SCP_ERR_INVALID_ARGUMENT, "sampler: the scene has neither rooms nor a floor");
+
+    // Footprint radius and the links allowed to touch the floor, both from the zero pose at rest.
+    reset();
+    double footprint = 0.0;
+    std::set<int> ground_links;
+    for (size_t link = 0; link < robot.links.size(); ++link) {
+        const auto& collider = w.link_colliders[link];
+        if (!collider) continue;
+        btVector3 low, high;
+        collider->getCollisionShape()->getAabb(collider->getWorldTransform(), low, high);
+        if (static_cast<int>(link) == robot.root_link)
+            footprint = std::max({std::fabs(low.x()), std::fabs(low.y()), std::fabs(high.x()), std::fabs(high.y())});
+        if (low.z() < 0.01) ground_links.insert(m.robot_body_id(static_cast<int>(link)));
+    }
+    const int robot_bodies = static_cast<int>(robot.links.size());
+
+    auto robot_collides = [&]() {
+        btDispatcher* dispatcher = w.dynamics->getDispatcher();
+        for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
+            const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(i);
+            bool penetrating = false;
+            for (int p = 0; p < manifold->getNumContacts(); ++p)
+                penetrating = penetrating || manifold->getContactPoint(p).getDistance() < 0.0;
+            if (!penetrating) continue;
+            int a = manifold->getBody0()->getUserIndex(), b = manifold->getBody1()->getUserIndex();
+            if (a > b) std::swap(a, b);
+            if (a > robot_bodies) continue;  // scene-only contact
+            if (b <= robot_bodies) return true;  // self-collision
+            const Body& other = m.bodies[b - 1];
+            const bool floor = other.kind == SCP_BODY_STATIC &&
+                               m.scene.elements[other.index].category == SceneCategory::Floor;
+            if (!floor || !ground_links.count(a)) return true;
+        }
+        return false;
+    };
+
+    const double yaw_noise = options.yaw_noise_deg * M_PI / 180.0;
+    for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
+        Eigen::Vector2d position;
+        double yaw = 0.0;
+        if (options.near_furniture && !furniture.empty()) {
+            const int element = furniture[random.below(furniture.size())];
+            const Rect box = floor_plan_box(*w.statics[element]);
+            const Eigen::Vector2d size = box.max - box.min;
+            const double pick = random.uniform(0.0, 2.0 * (size.x() + size.y()));
+            const double along = random.uniform();
+            const double offset = footprint + random.uniform(options.min_gap, options.max_gap);
+            if (pick < size.y()) {  // -x side, face +x
+                position = {box.min.x() - offset, box.min.y() + along * size.y()};
+                yaw = 0.0;
+            } else if (pick < 2.0 * size.y()) {  // +x side, face -x
+                position = {box.max.x() + offset, box.min.y() + along * size.y()};
+                yaw = M_PI;
+            } else if (pick < 2.0 * size.y() + size.x()) {  // -y side, face +y
+                position = {box.min.x() + along * size.x(), box.min.y() - offset};
+                yaw = M_PI / 2.0;
+            } else {  // +y side, face -y
+                position = {box.min.x() + along * size.x(), box.max.y() + offset};
+                yaw = -M_PI / 2.0;
+            }
+            yaw += random.uniform(-yaw_noise, yaw_noise);
+            const Eigen::Vector2d centre = 0.5 * (box.min + box.max);
+            bool inside = true;
+            for (const Rect& room : rooms)
+                if (room.contains(centre, 0.0)) inside = room.contains(position, footprint);
+            if (!inside) continue;
+        } else {
+            double total = 0.0;
+            for (const Rect& room : rooms) total += room.area();
+            double pick = random.uniform(0.0, total);
+            const Rect* chosen = &rooms.back();
+            for (const Rect& room : rooms) {
+                if (pick < room.area()) {
+                    chosen = &room;
+                    break;
+                }
+                pick -= room.area();
+            }
+            position = {random.uniform(chosen->min.x(), chosen->max.x()), random.uniform(chosen->min.y(), chosen->max.y())};
+            yaw = random.uniform(-M_PI, M_PI);
+            if (!chosen->contains(position, footprint)) continue;
+        }
+
+        std::vector<double> joints = w.zero_joint_positions();
+        for (int joint_index : m.dof_joints) {
+            const RobotJoint& joint = robot.joints[joint_index];
+            if (joint.has_limits) {
+                const double margin = options.joint_limit_margin_s * joint.max_velocity;
+                double low = joint.lower + margin, high = joint.upper - margin;
+                if (low > high) low = high = 0.5 * (joint.lower + joint.upper);
+                joints[joint_index] = random.uniform(low, high);
+            } else {
+                joints[joint_index] = random.uniform(-M_PI, M_PI);
+            }
+        }
+
+        Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
+        root.translation() = Eigen::Vector3d(position.x(), position.y(), w.resting_base_height);
+        root.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        w.place_objects_as_in_scene();
+        w.set_robot_configuration(root, joints);
+        w.canonicalize_caches();
+        w.dynamics->performDiscreteCollisionDetection();
+        if (robot_collides()) continue;
+
+        w.step_physics(static_cast<int>(std::lround(options.settle_s / m.options.physics_dt)));
+        w.time = 0.0;
+        w.canonicalize_caches();
+        return;
+    }
+    fail(SCP_ERR_INVALID_ARGUMENT, "sampler: no collision-free start state in " + std::to_string(options.max_attempts) +
+                                       " attempts (seed " + std::to_string(seed) + "); try more attempts or a wider gap");
+}
+
+}  // namespace scp

@@ -1,0 +1,442 @@
+// Building a Bullet world from a Model, stepping it with actions, and reading it back.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "common/error.h"
+#include "physics/world_impl.h"
+
+namespace scp {
+
+namespace {
+
+// A thin margin keeps small objects (books, cups) from being rounded off by Bullet's default 4 cm margin.
+constexpr double kShapeMargin = 0.002;
+// Objects fall asleep only when nearly still, so slow sliding or rolling is simulated to the end.
+constexpr double kSleepLinear = 0.02;
+constexpr double kSleepAngular = 0.05;
+
+double part_volume(const Shape& shape) {
+    switch (shape.type) {
+        case ShapeType::Box: return shape.size.prod();
+        case ShapeType::Cylinder: return M_PI * shape.radius * shape.radius * shape.length;
+        case ShapeType::Sphere: return 4.0 / 3.0 * M_PI * std::pow(shape.radius, 3);
+    }
+    return 0.0;
+}
+
+}  // namespace
+
+btTransform to_bt(const Eigen::Isometry3d& pose) {
+    const Eigen::Matrix3d& r = pose.linear();
+    btMatrix3x3 basis(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2));
+    return btTransform(basis, to_bt(Eigen::Vector3d(pose.translation())));
+}
+
+Eigen::Isometry3d to_eigen(const btTransform& pose) {
+    Eigen::Isometry3d result = Eigen::Isometry3d::Identity();
+    const btMatrix3x3& b = pose.getBasis();
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) result.linear()(i, j) = b[i][j];
+    result.translation() = to_eigen(pose.getOrigin());
+    return result;
+}
+
+PairFilter::PairFilter(int robot_bodies, const std::vector<std::pair<int, int>>& excluded)
+    : robot_bodies_(robot_bodies), excluded_((robot_bodies + 1) * (robot_bodies + 1), 0) {
+    for (const auto& [a, b] : excluded) {
+        excluded_[a * (robot_bodies_ + 1) + b] = 1;
+        excluded_[b * (robot_bodies_ + 1) + a] = 1;
+    }
+}
+
+bool PairFilter::needBroadphaseCollision(btBroadphaseProxy* a, btBroadphaseProxy* b) const {
+    if (!(a->m_collisionFilterGroup & b->m_collisionFilterMask) || !(b->m_collisionFilterGroup & a->m_collisionFilterMask))
+        return false;
+    const int id_a = static_cast<const btCollisionObject*>(a->m_clientObject)->getUserIndex();
+    const int id_b = static_cast<const btCollisionObject*>(b->m_clientObject)->getUserIndex();
+    if (id_a >= 1 && id_b >= 1 && id_a <= robot_bodies_ && id_b <= robot_bodies_)
+        return !excluded_[id_a * (robot_bodies_ + 1) + id_b];
+    return true;
+}
+
+World::Impl::Impl(std::shared_ptr<const Model> model_in) : model(std::move(model_in)) {
+    configuration = std::make_unique<btDefaultCollisionConfiguration>();
+    dispatcher = std::make_unique<btCollisionDispatcher>(configuration.get());
+    broadphase = std::make_unique<btDbvtBroadphase>();
+    solver = std::make_unique<btMultiBodyConstraintSolver>();
+    dynamics = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
+                                                          configuration.get());
+    const ModelOptions& options = model->options;
+    dynamics->setGravity(btVector3(0, 0, -options.gravity));
+    btContactSolverInfo& info = dynamics->getSolverInfo();
+    info.m_numIterations = options.solver_iterations;
+    info.m_leastSquaresResidualThreshold = options.solver_residual;
+    info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // randomised order would make replays diverge
+    filter = std::make_unique<PairFilter>(static_cast<int>(model->robot.links.size()), model->excluded_link_pairs);
+    dynamics->getPairCache()->setOverlapFilterCallback(filter.get());
+
+    build_robot();
+    build_scene();
+    set_robot_configuration(Eigen::Isometry3d::Identity(), zero_joint_positions());
+    canonicalize_caches();
+}
+
+World::Impl::~Impl() {
+    for (auto& constraint : motors)
+        if (constraint) dynamics->removeMultiBodyConstraint(constraint.get());
+    for (auto& constraint : limits)
+        if (constraint) dynamics->removeMultiBodyConstraint(constraint.get());
+    for (auto it = registrations.rbegin(); it != registrations.rend(); ++it) {
+        if (!it->object->getBroadphaseHandle()) continue;
+        if (it->rigid) dynamics->removeRigidBody(it->rigid);
+        else dynamics->removeCollisionObject(it->object);
+    }
+    if (multibody) dynamics->removeMultiBody(multibody.get());
+}
+
+btCollisionShape* World::Impl::make_shape(const Shape& shape) {
+    std::unique_ptr<btConvexInternalShape> result;
+    double smallest = 0.0;
+    switch (shape.type) {
+        case ShapeType::Box:
+            result = std::make_unique<btBoxShape>(to_bt(Eigen::Vector3d(shape.size * 0.5)));
+            smallest = 0.5 * shape.size.minCoeff();
+            break;
+        case ShapeType::Cylinder:
+            result = std::make_unique<btCylinderShapeZ>(btVector3(shape.radius, shape.radius, 0.5 * shape.length));
+            smallest = std::min(shape.radius, 0.5 * shape.length);
+            break;
+        case ShapeType::Sphere:
+            return shapes.emplace_back(std::make_unique<btSphereShape>(shape.radius)).get();
+    }
+    result->setMargin(std::min(kShapeMargin, 0.25 * smallest));
+    return shapes.emplace_back(std::move(result)).get();
+}
+
+btCompoundShape* World::Impl::make_compound(const std::vector<Shape>& parts, const Eigen::Isometry3d& frame_in_body) {
+    auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(parts.size()));
+    for (const Shape& part : parts) compound->addChildShape(to_bt(frame_in_body * part.origin), make_shape(part));
+    auto* raw = compound.get();
+    shapes.push_back(std::move(compound));
+    return raw;
+}
+
+std::vector<double> World::Impl::zero_joint_positions() const {
+    std::vector<double> positions(model->robot.joints.size(), 0.0);
+    for (size_t j = 0; j < positions.size(); ++j) {
+        const RobotJoint& joint = model->robot.joints[j];
+        if (joint.has_limits) positions[j] = std::clamp(0.0, joint.lower, joint.upper);
+    }
+    return positions;
+}
+
+void World::Impl::build_robot() {
+    const RobotDesc& robot = model->robot;
+    const std::vector<int>& order = robot.topological_links;
+    link_to_multibody.assign(robot.links.size(), -1);
+    for (size_t k = 1; k < order.size(); ++k) link_to_multibody[order[k]] = static_cast<int>(k) - 1;
+
+    const RobotLink& root = robot.links[robot.root_link];
+    multibody = std::make_unique<btMultiBody>(static_cast<int>(order.size()) - 1, root.mass, to_bt(root.principal_inertia),
+                                              robot.fixed_base, false);
+    for (size_t k = 1; k < order.size(); ++k) {
+        const RobotLink& link = robot.links[order[k]];
+        const RobotJoint& joint = robot.joints[link.parent_joint];
+        const RobotLink& parent = robot.links[joint.parent_link];
+        // Multibody links live in their centre-of-mass frames: express the joint in the parent's and child's.
+        const Eigen::Isometry3d joint_in_parent_com = parent.inertial_frame.inverse() * joint.origin;
+        const Eigen::Isometry3d link_in_child_com = link.inertial_frame.inverse();
+        const Eigen::Quaterniond rotation_parent_to_this(link_in_child_com.linear() *
+                                                         joint_in_parent_com.linear().transpose());
+        const btQuaternion rotation(rotation_parent_to_this.x(), rotation_parent_to_this.y(),
+                                    rotation_parent_to_this.z(), rotation_parent_to_this.w());
+        const btVector3 axis = to_bt(Eigen::Vector3d(link_in_child_com.linear() * joint.axis));
+        const btVector3 parent_com_to_pivot = to_bt(Eigen::Vector3d(joint_in_parent_com.translation()));
+        const btVector3 pivot_to_com = -to_bt(Eigen::Vector3d(link_in_child_com.translation()));
+        const int mb = link_to_multibody[order[k]];
+        const int mb_parent = link_to_multibody[joint.parent_link];
+        const btVector3 inertia = to_bt(link.principal_inertia);
+        switch (joint.type) {
+            case JointType::Fixed:
+                multibody->setupFixed(mb, link.mass, inertia, mb_parent, rotation, parent_com_to_pivot, pivot_to_com);
+                break;
+            case JointType::Revolute:
+            case JointType::Continuous:
+                multibody->setupRevolute(mb, link.mass, inertia, mb_parent, rotation, axis, parent_com_to_pivot,
+                                         pivot_to_com, true);
+                break;
+            case JointType::Prismatic:
+                multibody->setupPrismatic(mb, link.mass, inertia, mb_parent, rotation, axis, parent_com_to_pivot,
+                                          pivot_to_com, true);
+                break;
+        }
+    }
+    multibody->finalizeMultiDof();
+    multibody->setHasSelfCollision(model->options.self_collision);
+    multibody->setCanSleep(false);
+    dynamics->addMultiBody(multibody.get());
+
+    link_colliders.resize(robot.links.size());
+    for (int link_index : order) {
+        const RobotLink& link = robot.links[link_index];
+        if (link.collisions.empty()) continue;
+        const int mb = link_to_multibody[link_index];
+        auto collider = std::make_unique<btMultiBodyLinkCollider>(multibody.get(), mb);
+        collider->setCollisionShape(make_compound(link.collisions, link.inertial_frame.inverse()));
+        collider->setFriction(link.friction);
+        collider->setUserIndex(model->robot_body_id(link_index));
+        const bool welded = robot.fixed_base && mb == -1;
+        const int group = welded ? btBroadphaseProxy::StaticFilter : btBroadphaseProxy::DefaultFilter;
+        const int mask = welded ? btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter
+                                : btBroadphaseProxy::AllFilter;
+        if (mb == -1) multibody->setBaseCollider(collider.get());
+        else multibody->getLink(mb).m_collider = collider.get();
+        registrations.push_back({collider.get(), nullptr, group, mask});
+        link_colliders[link_index] = std::move(collider);
+    }
+
+    const double dt = model->options.physics_dt;
+    motors.resize(robot.joints.size());
+    limits.resize(robot.joints.size());
+    motor_targets.assign(robot.joints.size(), 0.0);
+    for (size_t j = 0; j < robot.joints.size(); ++j) {
+        const RobotJoint& joint = robot.joints[j];
+        if (joint.type == JointType::Fixed) continue;
+        const int mb = link_to_multibody[joint.child_link];
+        const double max_impulse = joint.max_effort * model->options.motor_effort_scale * dt;
+        motors[j] = std::make_unique<btMultiBodyJointMotor>(multibody.get(), mb, 0.0, max_impulse);
+        dynamics->addMultiBodyConstraint(motors[j].get());
+        if (joint.has_limits) {
+            limits[j] = std::make_unique<btMultiBodyJointLimitConstraint>(multibody.get(), mb, joint.lower, joint.upper);
+            dynamics->addMultiBodyConstraint(limits[j].get());
+        }
+    }
+}
+
+void World::Impl::build_scene() {
+    const SceneDesc& scene = model->scene;
+    statics.resize(scene.elements.size());
+    for (size_t e = 0; e < scene.elements.size(); ++e) {
+        const SceneElement& element = scene.elements[e];
+        const int body_id = model->element_body_id(static_cast<int>(e));
+        if (element.movable()) {
+            // Uniform density over the parts; the body frame sits at the centre of mass on the principal axes.
+            std::vector<double> masses;
+            double total_volume = 0.0;
+            for (const Shape& part : element.parts) total_volume += part_volume(part);
+            for (const Shape& part : element.parts) masses.push_back(element.mass * part_volume(part) / total_volume);
+            btCompoundShape* compound = make_compound(element.parts, Eigen::Isometry3d::Identity());
+            btTransform principal;
+            btVector3 inertia;
+            compound->calculatePrincipalAxisTransform(masses.data(), principal, inertia);
+            const btTransform to_com = principal.inverse();
+            for (int c = 0; c < compound->getNumChildShapes(); ++c)
+                compound->updateChildTransform(c, to_com * compound->getChildTransform(c), false);
+            compound->recalculateLocalAabb();
+            btRigidBody::btRigidBodyConstructionInfo info(element.mass, nullptr, compound, inertia);
+            info.m_friction = element.friction;
+            info.m_linearSleepingThreshold = kSleepLinear;
+            info.m_angularSleepingThreshold = kSleepAngular;
+            auto body = std::make_unique<btRigidBody>(info);
+            body->setUserIndex(body_id);
+            registrations.push_back({body.get(), body.get(), btBroadphaseProxy::DefaultFilter,
+                                     btBroadphaseProxy::AllFilter});
+            objects.push_back(std::move(body));
+            object_com_offsets.push_back(principal);
+        } else {
+            auto object = std::make_unique<btCollisionObject>();
+            object->setCollisionShape(make_compound(element.parts, Eigen::Isometry3d::Identity()));
+            object->setWorldTransform(to_bt(element.pose));
+            object->setFriction(element.friction);
+            object->setCollisionFlags(object->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+            object->setUserIndex(body_id);
+            registrations.push_back({object.get(), nullptr, btBroadphaseProxy::StaticFilter,
+                                     btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter});
+            statics[e] = std::move(object);
+        }
+    }
+    place_objects_as_in_scene();
+
+    // Resting height: the robot's lowest collision point at the zero pose touches the top of the floor.
+    if (!model->robot.fixed_base) {
+        set_robot_configuration(Eigen::Isometry3d::Identity(), zero_joint_positions());
+        double lowest = 0.0;
+        bool any = false;
+        for (const auto& collider : link_colliders) {
+            if (!collider) continue;
+            btVector3 low, high;
+            collider->getCollisionShape()->getAabb(collider->getWorldTransform(), low, high);
+            lowest = any ? std::min(lowest, static_cast<double>(low.z())) : low.z();
+            any = true;
+        }
+        double floor_top = 0.0;
+        bool any_floor = false;
+        for (size_t e = 0; e < scene.elements.size(); ++e) {
+            if (scene.elements[e].category != SceneCategory::Floor) continue;
+            btVector3 low, high;
+            statics[e]->getCollisionShape()->getAabb(statics[e]->getWorldTransform(), low, high);
+            floor_top = any_floor ? std::max(floor_top, static_cast<double>(high.z())) : high.z();
+            any_floor = true;
+        }
+        resting_base_height = floor_top - lowest;
+    }
+}
+
+void World::Impl::place_objects_as_in_scene() {
+    for (size_t i = 0; i < objects.size(); ++i) {
+        const SceneElement& element = model->scene.elements[model->object_elements[i]];
+        btRigidBody& body = *objects[i];
+        body.setCenterOfMassTransform(to_bt(element.pose) * object_com_offsets[i]);
+        body.setInterpolationWorldTransform(body.getWorldTransform());
+        body.setLinearVelocity(btVector3(0, 0, 0));
+        body.setAngularVelocity(btVector3(0, 0, 0));
+        body.setInterpolationLinearVelocity(btVector3(0, 0, 0));
+        body.setInterpolationAngularVelocity(btVector3(0, 0, 0));
+        body.clearForces();
+        body.forceActivationState(ACTIVE_TAG);
+        body.setDeactivationTime(0);
+    }
+}
+
+void World::Impl::set_robot_configuration(const Eigen::Isometry3d& root_frame,
+                                          const std::vector<double>& joint_positions) {
+    const RobotDesc& robot = model->robot;
+    const Eigen::Isometry3d placed = robot.fixed_base ? robot.fixed_base_origin : root_frame;
+    multibody->setBaseWorldTransform(to_bt(placed * robot.links[robot.root_link].inertial_frame));
+    multibody->setBaseVel(btVector3(0, 0, 0));
+    multibody->setBaseOmega(btVector3(0, 0, 0));
+    for (size_t j = 0; j < robot.joints.size(); ++j) {
+        if (robot.joints[j].type == JointType::Fixed) continue;
+        const int mb = link_to_multibody[robot.joints[j].child_link];
+        multibody->setJointPos(mb, joint_positions[j]);
+        multibody->setJointVel(mb, 0.0);
+        set_motor_target(static_cast<int>(j), 0.0);
+    }
+    refresh_robot_kinematics();
+}
+
+void World::Impl::set_motor_target(int joint, double velocity) {
+    motors[joint]->setVelocityTarget(velocity);
+    motor_targets[joint] = velocity;
+}
+
+void World::Impl::refresh_robot_kinematics() {
+    multibody->clearForcesAndTorques();
+    multibody->clearConstraintForces();
+    multibody->forwardKinematics(scratch_rotations, scratch_origins);
+    multibody->updateCollisionObjectWorldTransforms(scratch_rotations, scratch_origins);
+}
+
+void World::Impl::step_physics(int steps) {
+    const double dt = model->options.physics_dt;
+    for (int s = 0; s < steps; ++s) {
+        dynamics->stepSimulation(dt, 0, dt);  // maxSubSteps = 0: exactly one fixed step, no accumulator
+        time += dt;
+    }
+}
+
+btTransform World::Impl::link_com(int link) const {
+    const int mb = link_to_multibody[link];
+    if (mb < 0) return multibody->getBaseWorldTransform();
+    const btVector3 origin = multibody->localPosToWorld(mb, btVector3(0, 0, 0));
+    const btMatrix3x3 basis = multibody->localFrameToWorld(mb, btMatrix3x3::getIdentity());
+    return btTransform(basis, origin);
+}
+
+Eigen::Isometry3d World::Impl::link_frame(int link) const {
+    return to_eigen(link_com(link)) * model->robot.links[link].inertial_frame.inverse();
+}
+
+// ------------------------------------------------------------------------------------------------ World
+
+World::World(std::shared_ptr<const Model> model) : impl_(std::make_unique<Impl>(std::move(model))) { reset(); }
+World::~World() = default;
+
+const Model& World::model() const { return *impl_->model; }
+const std::shared_ptr<const Model>& World::model_ptr() const { return impl_->model; }
+double World::time() const { return impl_->time; }
+
+void World::reset() {
+    Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
+    root.translation().z() = impl_->resting_base_height;
+    impl_->set_robot_configuration(root, impl_->zero_joint_positions());
+    impl_->place_objects_as_in_scene();
+    impl_->time = 0.0;
+    impl_->canonicalize_caches();
+}
+
+void World::step(const double* actions, size_t count) {
+    const Model& m = model();
+    if (count != m.dof_joints.size())
+        fail(SCP_ERR_INVALID_ARGUMENT, "actions: expected " + std::to_string(m.dof_joints.size()) +
+                                           " values (one per DOF), got " + std::to_string(count));
+    if (!actions) fail(SCP_ERR_INVALID_ARGUMENT, "actions: NULL pointer");
+    for (size_t d = 0; d < count; ++d) {
+        const double a = actions[d];
+        const std::string& name = m.robot.joints[m.dof_joints[d]].name;
+        if (!std::isfinite(a))
+            fail(SCP_ERR_INVALID_ARGUMENT, "actions[" + std::to_string(d) + "] (" + name + ") is not finite");
+        if (a < -1.0 || a > 1.0)
+            fail(SCP_ERR_INVALID_ARGUMENT, "actions[" + std::to_string(d) + "] (" + name + ") = " +
+                                               std::to_string(a) + " is outside [-1, 1]");
+    }
+    for (size_t d = 0; d < count; ++d) {
+        const int joint = m.dof_joints[d];
+        impl_->set_motor_target(joint, actions[d] * m.robot.joints[joint].max_velocity);
+    }
+    impl_->step_physics(m.options.steps_per_action);
+}
+
+void World::joint_positions(double* out) const {
+    const Model& m = model();
+    for (size_t d = 0; d < m.dof_joints.size(); ++d)
+        out[d] = impl_->multibody->getJointPos(impl_->link_to_multibody[m.robot.joints[m.dof_joints[d]].child_link]);
+}
+
+void World::joint_velocities(double* out) const {
+    const Model& m = model();
+    for (size_t d = 0; d < m.dof_joints.size(); ++d)
+        out[d] = impl_->multibody->getJointVel(impl_->link_to_multibody[m.robot.joints[m.dof_joints[d]].child_link]);
+}
+
+Eigen::Isometry3d World::body_pose(int body_id) const {
+    const Model& m = model();
+    if (body_id < 1 || body_id > static_cast<int>(m.bodies.size()))
+        fail(SCP_ERR_INVALID_ARGUMENT, "body id " + std::to_string(body_id) + " is outside [1, " +
+                                           std::to_string(m.bodies.size()) + "]");
+    const Body& body = m.bodies[body_id - 1];
+    if (body.kind == SCP_BODY_ROBOT_LINK) return impl_->link_frame(body.index);
+    const SceneElement& element = m.scene.elements[body.index];
+    if (!element.movable()) return element.pose;
+    for (size_t i = 0; i < m.object_elements.size(); ++i) {
+        if (m.object_elements[i] == body.index) {
+            const btRigidBody& rigid = *impl_->objects[i];
+            return to_eigen(rigid.getWorldTransform() * impl_->object_com_offsets[i].inverse());
+        }
+    }
+    fail(SCP_ERR_INTERNAL, "movable element without a rigid body");
+}
+
+void World::detect_collisions() { impl_->dynamics->performDiscreteCollisionDetection(); }
+
+std::vector<std::pair<int, int>> World::contacts(double max_distance) const {
+    std::vector<std::pair<int, int>> pairs;
+    btDispatcher* dispatcher = impl_->dynamics->getDispatcher();
+    for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
+        const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(i);
+        bool touching = false;
+        for (int p = 0; p < manifold->getNumContacts(); ++p)
+            touching = touching || manifold->getContactPoint(p).getDistance() < max_distance;
+        if (!touching) continue;
+        int a = manifold->getBody0()->getUserIndex();
+        int b = manifold->getBody1()->getUserIndex();
+        if (a > b) std::swap(a, b);
+        pairs.emplace_back(a, b);
+    }
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    return pairs;
+}
+
+}  // namespace scp

@@ -1,0 +1,67 @@
+// A mutable simulation of one Model: the robot as a Bullet multibody with a velocity motor per movable joint,
+// static furniture, dynamic objects. Bullet types stay behind the Impl so the renderer never sees them.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "model/model.h"
+
+namespace scp {
+
+struct SamplerOptions {
+    bool near_furniture = true;
+    double min_gap = 0.05;
+    double max_gap = 0.45;
+    double yaw_noise_deg = 30.0;
+    double joint_limit_margin_s = 0.5;
+    double settle_s = 0.5;
+    int max_attempts = 500;
+};
+
+class World {
+public:
+    explicit World(std::shared_ptr<const Model> model);
+    ~World();
+    World(const World&) = delete;
+    World& operator=(const World&) = delete;
+
+    const Model& model() const;
+    const std::shared_ptr<const Model>& model_ptr() const;
+
+    void reset();
+    // One action per DOF in [-1, 1], held for steps_per_action physics steps.
+    void step(const double* actions, size_t count);
+
+    size_t state_size() const;
+    // Writes the state, then restores it at once so the live world drops its contact caches too.
+    void get_state(uint8_t* buffer, size_t size);
+    void set_state(const uint8_t* buffer, size_t size);
+
+    void sample_start(uint64_t seed, const SamplerOptions& options);
+
+    void joint_positions(double* out) const;
+    void joint_velocities(double* out) const;
+    // Frame of a body (1-based id): robot link frame as in the URDF, scene element frame as in the scene file.
+    Eigen::Isometry3d body_pose(int body_id) const;
+    // Body-id pairs (a < b) with a contact point closer than max_distance, from the last collision pass.
+    std::vector<std::pair<int, int>> contacts(double max_distance = 1e-3) const;
+    double time() const;
+    // A collision pass without stepping, so contacts() describes the current poses.
+    void detect_collisions();
+
+    struct Impl;
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+// Fills the physics-derived fields of a freshly loaded model (self-collision exclusions, state size).
+void finish_model_physics(Model& model);
+
+}  // namespace scp

@@ -1,0 +1,96 @@
+// Internal layout of a World: the Bullet objects and the bookkeeping shared by world.cpp (building, stepping,
+// queries), world_state.cpp (snapshot/restore) and start_sampler.cpp.
+#pragma once
+
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <memory>
+#include <vector>
+
+#include "physics/world.h"
+
+namespace scp {
+
+inline btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
+inline Eigen::Vector3d to_eigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+btTransform to_bt(const Eigen::Isometry3d& pose);
+Eigen::Isometry3d to_eigen(const btTransform& pose);
+
+// Robot link pairs named by the model never reach the narrow phase; everything else follows group/mask.
+class PairFilter : public btOverlapFilterCallback {
+public:
+    PairFilter(int robot_bodies, const std::vector<std::pair<int, int>>& excluded);
+    bool needBroadphaseCollision(btBroadphaseProxy* a, btBroadphaseProxy* b) const override;
+
+private:
+    int robot_bodies_;
+    std::vector<unsigned char> excluded_;  // (robot_bodies + 1)^2, indexed by body id
+};
+
+struct World::Impl {
+    std::shared_ptr<const Model> model;
+
+    std::unique_ptr<btDefaultCollisionConfiguration> configuration;
+    std::unique_ptr<btCollisionDispatcher> dispatcher;
+    std::unique_ptr<btDbvtBroadphase> broadphase;
+    std::unique_ptr<btMultiBodyConstraintSolver> solver;
+    std::unique_ptr<btMultiBodyDynamicsWorld> dynamics;
+    std::unique_ptr<PairFilter> filter;
+
+    std::vector<std::unique_ptr<btCollisionShape>> shapes;  // every shape, compound children included
+
+    std::unique_ptr<btMultiBody> multibody;
+    std::vector<int> link_to_multibody;     // robot link index -> multibody link index, -1 for the root
+    std::vector<std::unique_ptr<btMultiBodyLinkCollider>> link_colliders;  // per robot link, may be null
+    std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;             // per robot joint, null if fixed
+    std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;   // per robot joint, may be null
+    std::vector<double> motor_targets;      // per robot joint: the velocity target now set (state)
+    double resting_base_height = 0.0;  // root link z that puts the robot's lowest point on the floor
+
+    std::vector<std::unique_ptr<btCollisionObject>> statics;  // per scene element, null if movable
+    std::vector<std::unique_ptr<btRigidBody>> objects;         // per movable object
+    std::vector<btTransform> object_com_offsets;              // element frame -> body (COM) frame
+
+    // Every collision object in the order it is (re-)added to the world: fixes pair and manifold order.
+    struct Registration {
+        btCollisionObject* object;
+        btRigidBody* rigid;  // non-null for dynamic objects
+        int group;
+        int mask;
+    };
+    std::vector<Registration> registrations;
+
+    double time = 0.0;
+    btAlignedObjectArray<btQuaternion> scratch_rotations;
+    btAlignedObjectArray<btVector3> scratch_origins;
+
+    explicit Impl(std::shared_ptr<const Model> model_in);
+    ~Impl();
+
+    void build_robot();
+    void build_scene();
+    btCollisionShape* make_shape(const Shape& shape);
+    btCompoundShape* make_compound(const std::vector<Shape>& parts, const Eigen::Isometry3d& frame_in_body);
+
+    // Puts the robot at a configuration: root link frame in the world, one position per robot joint
+    // (fixed joints ignored), zero velocities and motor targets.
+    void set_robot_configuration(const Eigen::Isometry3d& root_frame, const std::vector<double>& joint_positions);
+    void place_objects_as_in_scene();
+    void refresh_robot_kinematics();
+    // Drops every contact cache and re-adds objects in registration order (see world_state.cpp).
+    void canonicalize_caches();
+    void step_physics(int steps);
+    void set_motor_target(int joint, double velocity);
+
+    Eigen::Isometry3d link_frame(int link) const;
+    btTransform link_com(int link) const;
+    std::vector<double> zero_joint_positions() const;
+};
+
+}  // namespace scp

@@ -1,0 +1,298 @@
+// World state as a flat byte vector, and the restore that makes replays bit-exact.
+//
+// Layout (native little-endian; every value after the header is a double):
+//   header   char magic[4] = "SCPS", uint32 format version, uint64 model fingerprint, uint64 total size
+//   time
+//   base     position[3], world-to-base quaternion[4] (x, y, z, w), angular velocity[3], linear velocity[3]
+//   joints   per non-fixed robot joint in URDF order: position, velocity, motor velocity target
+//   links    per robot link collider in registration order: activation state, deactivation time
+//   objects  per movable object: COM basis[9] (row-major), COM origin[3], interpolation basis[9] and origin[3],
+//            linear velocity[3], angular velocity[3], interpolation linear[3] and angular[3] velocity,
+//            activation state, deactivation time
+//
+// Restoring (strategy "canonical caches" of shared/reference/bullet-determinism.md): after writing every body,
+// all collision objects leave the world, the broadphase is reset, and they come back in a fixed order, so no
+// contact manifold, warm-start impulse, pair order or broadphase tree survives. Taking a state restores it at
+// once, so a live world continues exactly as a restored one would.
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "common/error.h"
+#include "physics/world_impl.h"
+
+namespace scp {
+namespace {
+
+constexpr char kMagic[4] = {'S', 'C', 'P', 'S'};
+constexpr uint32_t kFormatVersion = 1;
+constexpr size_t kHeaderSize = 4 + 4 + 8 + 8;
+constexpr size_t kBaseValues = 1 + 3 + 4 + 3 + 3;
+constexpr size_t kJointValues = 3;
+constexpr size_t kLinkValues = 2;
+constexpr size_t kObjectValues = 9 + 3 + 9 + 3 + 3 + 3 + 3 + 3 + 2;
+
+class Writer {
+public:
+    explicit Writer(double* out) : out_(out) {}
+    void put(double value) { *out_++ = value; }
+    void put(const btVector3& v) {
+        for (int i = 0; i < 3; ++i) put(v[i]);
+    }
+    void put(const btTransform& t) {
+        for (int i = 0; i < 3; ++i) put(t.getBasis()[i]);
+        put(t.getOrigin());
+    }
+
+private:
+    double* out_;
+};
+
+class Reader {
+public:
+    explicit Reader(const double* in) : in_(in) {}
+    double get() { return *in_++; }
+    btVector3 vector() {
+        const double x = get(), y = get(), z = get();
+        return btVector3(x, y, z);
+    }
+    btTransform transform() {
+        btMatrix3x3 basis;
+        for (int i = 0; i < 3; ++i) basis[i] = vector();
+        const btVector3 origin = vector();
+        return btTransform(basis, origin);
+    }
+
+private:
+    const double* in_;
+};
+
+size_t count_moving_joints(const Model& model) {
+    size_t count = 0;
+    for (const RobotJoint& joint : model.robot.joints) count += joint.type != JointType::Fixed;
+    return count;
+}
+
+size_t count_colliders(const Model& model) {
+    size_t count = 0;
+    for (const RobotLink& link : model.robot.links) count += !link.collisions.empty();
+    return count;
+}
+
+size_t payload_values(const Model& model) {
+    return kBaseValues + kJointValues * count_moving_joints(model) + kLinkValues * count_colliders(model) +
+           kObjectValues * model.object_elements.size();
+}
+
+void check_rotation(const btMatrix3x3& basis, const std::string& what) {
+    const btMatrix3x3 product = basis * basis.transpose();
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            if (std::fabs(product[i][j] - (i == j ? 1.0 : 0.0)) > 1e-6)
+                fail(SCP_ERR_STATE, "state: " + what + " is not a rotation (corrupt state)");
+}
+
+int checked_activation(double value, const std::string& what) {
+    const int state = static_cast<int>(value);
+    if (static_cast<double>(state) != value || state < ACTIVE_TAG || state > DISABLE_SIMULATION)
+        fail(SCP_ERR_STATE, "state: " + what + " has an invalid activation state (corrupt state)");
+    return state;
+}
+
+}  // namespace
+
+size_t World::state_size() const { return kHeaderSize + 8 * payload_values(model()); }
+
+void World::get_state(uint8_t* buffer, size_t size) {
+    const Model& m = model();
+    const size_t expected = state_size();
+    if (!buffer || size != expected)
+        fail(SCP_ERR_INVALID_ARGUMENT, "state buffer: expected " + std::to_string(expected) + " bytes, got " +
+                                           std::to_string(size));
+    const uint64_t total = expected;
+    std::memcpy(buffer, kMagic, 4);
+    std::memcpy(buffer + 4, &kFormatVersion, 4);
+    std::memcpy(buffer + 8, &m.fingerprint, 8);
+    std::memcpy(buffer + 16, &total, 8);
+
+    std::vector<double> values(payload_values(m));
+    Writer out(values.data());
+    out.put(impl_->time);
+    const btMultiBody& body = *impl_->multibody;
+    out.put(body.getBasePos());
+    const btQuaternion& rotation = body.getWorldToBaseRot();
+    for (int i = 0; i < 4; ++i) out.put(rotation[i]);
+    out.put(body.getBaseOmega());
+    out.put(body.getBaseVel());
+    for (size_t j = 0; j < m.robot.joints.size(); ++j) {
+        if (m.robot.joints[j].type == JointType::Fixed) continue;
+        const int mb = impl_->link_to_multibody[m.robot.joints[j].child_link];
+        out.put(body.getJointPos(mb));
+        out.put(body.getJointVel(mb));
+        out.put(impl_->motor_targets[j]);
+    }
+    for (const auto& registration : impl_->registrations) {
+        if (registration.rigid) continue;
+        if (registration.object->getUserIndex() > static_cast<int>(m.robot.links.size())) continue;  // static
+        out.put(registration.object->getActivationState());
+        out.put(registration.object->getDeactivationTime());
+    }
+    for (const auto& object : impl_->objects) {
+        out.put(object->getCenterOfMassTransform());
+        out.put(object->getInterpolationWorldTransform());
+        out.put(object->getLinearVelocity());
+        out.put(object->getAngularVelocity());
+        out.put(object->getInterpolationLinearVelocity());
+        out.put(object->getInterpolationAngularVelocity());
+        out.put(object->getActivationState());
+        out.put(object->getDeactivationTime());
+    }
+    std::memcpy(buffer + kHeaderSize, values.data(), values.size() * 8);
+    set_state(buffer, size);
+}
+
+void World::set_state(const uint8_t* buffer, size_t size) {
+    const Model& m = model();
+    const size_t expected = state_size();
+    if (!buffer) fail(SCP_ERR_INVALID_ARGUMENT, "state buffer: NULL pointer");
+    if (size < kHeaderSize || std::memcmp(buffer, kMagic, 4) != 0)
+        fail(SCP_ERR_STATE, "state: not an scpcore world state (" + std::to_string(size) + " bytes, bad magic)");
+    uint32_t version = 0;
+    uint64_t fingerprint = 0, total = 0;
+    std::memcpy(&version, buffer + 4, 4);
+    std::memcpy(&fingerprint, buffer + 8, 8);
+    std::memcpy(&total, buffer + 16, 8);
+    if (version != kFormatVersion)
+        fail(SCP_ERR_STATE, "state: format version " + std::to_string(version) + ", this library reads " +
+                                std::to_string(kFormatVersion));
+    if (fingerprint != m.fingerprint)
+        fail(SCP_ERR_STATE, "state: made by another model (robot, scene or physics options differ)");
+    if (total != size || size != expected)
+        fail(SCP_ERR_STATE, "state: expected " + std::to_string(expected) + " bytes, got " + std::to_string(size) +
+                                (total != size ? " (truncated or padded)" : ""));
+
+    std::vector<double> values(payload_values(m));
+    std::memcpy(values.data(), buffer + kHeaderSize, values.size() * 8);
+    for (size_t i = 0; i < values.size(); ++i)
+        if (!std::isfinite(values[i]))
+            fail(SCP_ERR_STATE, "state: value " + std::to_string(i) + " is not finite (corrupt state)");
+
+    // Decode and check everything before touching the world, so a bad state leaves it as it was.
+    Reader in(values.data());
+    const double time = in.get();
+    const btVector3 base_position = in.vector();
+    double q[4];
+    for (double& component : q) component = in.get();
+    const btQuaternion base_rotation(q[0], q[1], q[2], q[3]);
+    if (std::fabs(base_rotation.length2() - 1.0) > 1e-6)
+        fail(SCP_ERR_STATE, "state: base orientation is not a unit quaternion (corrupt state)");
+    const btVector3 base_omega = in.vector();
+    const btVector3 base_velocity = in.vector();
+    struct JointValues {
+        int joint;
+        double position, velocity, target;
+    };
+    std::vector<JointValues> joints;
+    for (size_t j = 0; j < m.robot.joints.size(); ++j) {
+        if (m.robot.joints[j].type == JointType::Fixed) continue;
+        JointValues v{static_cast<int>(j), in.get(), in.get(), in.get()};
+        joints.push_back(v);
+    }
+    std::vector<std::pair<int, double>> link_activation;
+    for (const auto& registration : impl_->registrations) {
+        if (registration.rigid || registration.object->getUserIndex() > static_cast<int>(m.robot.links.size()))
+            continue;
+        const int state = checked_activation(in.get(), "a robot link");
+        link_activation.emplace_back(state, in.get());
+    }
+    struct ObjectValues {
+        btTransform com, interpolation;
+        btVector3 linear, angular, interpolation_linear, interpolation_angular;
+        int activation;
+        double deactivation_time;
+    };
+    std::vector<ObjectValues> objects;
+    for (size_t i = 0; i < impl_->objects.size(); ++i) {
+        const std::string name = "object '" + m.scene.elements[m.object_elements[i]].name + "'";
+        ObjectValues v;
+        v.com = in.transform();
+        v.interpolation = in.transform();
+        check_rotation(v.com.getBasis(), name + " orientation");
+        check_rotation(v.interpolation.getBasis(), name + " interpolation orientation");
+        v.linear = in.vector();
+        v.angular = in.vector();
+        v.interpolation_linear = in.vector();
+        v.interpolation_angular = in.vector();
+        v.activation = checked_activation(in.get(), name);
+        v.deactivation_time = in.get();
+        objects.push_back(v);
+    }
+
+    btMultiBody& body = *impl_->multibody;
+    body.setBasePos(base_position);
+    body.setWorldToBaseRot(base_rotation);
+    body.setBaseOmega(base_omega);
+    body.setBaseVel(base_velocity);
+    for (const JointValues& v : joints) {
+        const int mb = impl_->link_to_multibody[m.robot.joints[v.joint].child_link];
+        body.setJointPos(mb, v.position);
+        body.setJointVel(mb, v.velocity);
+        impl_->set_motor_target(v.joint, v.target);
+    }
+    impl_->refresh_robot_kinematics();
+    size_t next_link = 0;
+    for (const auto& registration : impl_->registrations) {
+        if (registration.rigid || registration.object->getUserIndex() > static_cast<int>(m.robot.links.size()))
+            continue;
+        registration.object->forceActivationState(link_activation[next_link].first);
+        registration.object->setDeactivationTime(link_activation[next_link].second);
+        ++next_link;
+    }
+    for (size_t i = 0; i < objects.size(); ++i) {
+        btRigidBody& rigid = *impl_->objects[i];
+        const ObjectValues& v = objects[i];
+        rigid.setCenterOfMassTransform(v.com);  // also refreshes the world inverse inertia
+        rigid.setInterpolationWorldTransform(v.interpolation);
+        rigid.setLinearVelocity(v.linear);
+        rigid.setAngularVelocity(v.angular);
+        rigid.setInterpolationLinearVelocity(v.interpolation_linear);
+        rigid.setInterpolationAngularVelocity(v.interpolation_angular);
+        rigid.clearForces();
+        rigid.setPushVelocity(btVector3(0, 0, 0));
+        rigid.setTurnVelocity(btVector3(0, 0, 0));
+        rigid.forceActivationState(v.activation);
+        rigid.setDeactivationTime(v.deactivation_time);
+    }
+    impl_->time = time;
+    impl_->canonicalize_caches();
+}
+
+void World::Impl::canonicalize_caches() {
+    for (auto it = registrations.rbegin(); it != registrations.rend(); ++it) {
+        if (!it->object->getBroadphaseHandle()) continue;
+        if (it->rigid) dynamics->removeRigidBody(it->rigid);
+        else dynamics->removeCollisionObject(it->object);
+    }
+    broadphase->resetPool(dispatcher.get());
+    for (const Registration& registration : registrations) {
+        if (registration.rigid) dynamics->addRigidBody(registration.rigid, registration.group, registration.mask);
+        else dynamics->addCollisionObject(registration.object, registration.group, registration.mask);
+    }
+    solver->reset();
+}
+
+void finish_model_physics(Model& model) {
+    auto probe_model = std::make_shared<Model>(model);
+    probe_model->excluded_link_pairs.clear();
+    World probe(probe_model);
+    probe.detect_collisions();
+    const int robot_bodies = static_cast<int>(model.robot.links.size());
+    // Links that touch in the zero pose (e.g. a finger inside its gripper) would fight forever: exclude them.
+    constexpr double kTouching = 0.005;
+    model.excluded_link_pairs.clear();
+    for (const auto& [a, b] : probe.contacts(kTouching))
+        if (a >= 1 && b <= robot_bodies) model.excluded_link_pairs.emplace_back(a, b);
+    model.state_size = probe.state_size();
+}
+
+}  // namespace scp

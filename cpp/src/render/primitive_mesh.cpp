@@ -1,0 +1,85 @@
+#include "render/primitive_mesh.h"
+
+#include <cmath>
+
+namespace scp {
+namespace {
+
+void add_vertex(PrimitiveMesh& mesh, float x, float y, float z, float nx, float ny, float nz) {
+    mesh.vertices.insert(mesh.vertices.end(), {x, y, z, nx, ny, nz});
+}
+
+uint32_t vertex_count(const PrimitiveMesh& mesh) { return static_cast<uint32_t>(mesh.vertices.size() / 6); }
+
+}  // namespace
+
+PrimitiveMesh make_box_mesh() {
+    PrimitiveMesh mesh;
+    for (int axis = 0; axis < 3; ++axis) {
+        for (int sign = -1; sign <= 1; sign += 2) {
+            const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+            const uint32_t first = vertex_count(mesh);
+            const float corners[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+            for (const auto& corner : corners) {
+                float p[3], n[3] = {0, 0, 0};
+                p[axis] = static_cast<float>(sign);
+                p[u] = corner[0] * sign;  // flipping u keeps the winding counter-clockwise seen from outside
+                p[v] = corner[1];
+                n[axis] = static_cast<float>(sign);
+                add_vertex(mesh, p[0], p[1], p[2], n[0], n[1], n[2]);
+            }
+            mesh.indices.insert(mesh.indices.end(), {first, first + 1, first + 2, first, first + 2, first + 3});
+        }
+    }
+    return mesh;
+}
+
+PrimitiveMesh make_cylinder_mesh(int segments) {
+    PrimitiveMesh mesh;
+    for (int i = 0; i <= segments; ++i) {  // side, smooth normals
+        const float angle = 2.0f * static_cast<float>(M_PI) * i / segments;
+        const float c = std::cos(angle), s = std::sin(angle);
+        add_vertex(mesh, c, s, -1, c, s, 0);
+        add_vertex(mesh, c, s, 1, c, s, 0);
+    }
+    for (int i = 0; i < segments; ++i) {
+        const uint32_t a = 2 * i, b = a + 1, c = a + 2, d = a + 3;
+        mesh.indices.insert(mesh.indices.end(), {a, c, d, a, d, b});
+    }
+    for (int sign = -1; sign <= 1; sign += 2) {  // caps, flat normals
+        const uint32_t centre = vertex_count(mesh);
+        add_vertex(mesh, 0, 0, static_cast<float>(sign), 0, 0, static_cast<float>(sign));
+        for (int i = 0; i <= segments; ++i) {
+            const float angle = 2.0f * static_cast<float>(M_PI) * i / segments;
+            add_vertex(mesh, std::cos(angle), std::sin(angle), static_cast<float>(sign), 0, 0, static_cast<float>(sign));
+        }
+        for (int i = 0; i < segments; ++i) {
+            const uint32_t a = centre + 1 + i, b = a + 1;
+            if (sign > 0) mesh.indices.insert(mesh.indices.end(), {centre, a, b});
+            else mesh.indices.insert(mesh.indices.end(), {centre, b, a});
+        }
+    }
+    return mesh;
+}
+
+PrimitiveMesh make_sphere_mesh(int segments, int rings) {
+    PrimitiveMesh mesh;
+    for (int r = 0; r <= rings; ++r) {
+        const float polar = static_cast<float>(M_PI) * r / rings;
+        for (int i = 0; i <= segments; ++i) {
+            const float azimuth = 2.0f * static_cast<float>(M_PI) * i / segments;
+            const float x = std::sin(polar) * std::cos(azimuth), y = std::sin(polar) * std::sin(azimuth),
+                        z = std::cos(polar);
+            add_vertex(mesh, x, y, z, x, y, z);
+        }
+    }
+    for (int r = 0; r < rings; ++r) {
+        for (int i = 0; i < segments; ++i) {
+            const uint32_t a = r * (segments + 1) + i, b = a + segments + 1;
+            mesh.indices.insert(mesh.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
+        }
+    }
+    return mesh;
+}
+
+}  // namespace scp

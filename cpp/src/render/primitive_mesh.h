@@ -1,0 +1,19 @@
+// Unit meshes for the three primitive shapes, scaled per instance: box [-1, 1]^3, cylinder of radius 1 and
+// z in [-1, 1], sphere of radius 1. Vertices carry position and normal; faces are wound counter-clockwise.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace scp {
+
+struct PrimitiveMesh {
+    std::vector<float> vertices;  // x, y, z, nx, ny, nz per vertex
+    std::vector<uint32_t> indices;
+};
+
+PrimitiveMesh make_box_mesh();
+PrimitiveMesh make_cylinder_mesh(int segments);
+PrimitiveMesh make_sphere_mesh(int segments, int rings);
+
+}  // namespace scp

@@ -1,0 +1,347 @@
+#include "render/renderer.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "common/error.h"
+#include "physics/world.h"
+#include "render/primitive_mesh.h"
+
+namespace scp {
+namespace {
+
+const char* kVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+uniform mat4 u_model;
+uniform mat4 u_view_projection;
+uniform mat3 u_normal_matrix;
+uniform vec3 u_scale;
+out vec3 v_world_normal;
+out vec3 v_local_normal;
+out vec3 v_local_position;
+void main() {
+    v_world_normal = u_normal_matrix * normal;
+    v_local_normal = normal;
+    v_local_position = position * u_scale;
+    gl_Position = u_view_projection * (u_model * vec4(position, 1.0));
+}
+)";
+
+// The checker uses the two local coordinates across the face (dropping the one along its normal), so a face
+// lying exactly on a cell boundary does not flicker.
+const char* kFragmentShader = R"(#version 330 core
+in vec3 v_world_normal;
+in vec3 v_local_normal;
+in vec3 v_local_position;
+uniform vec3 u_colour;
+uniform int u_body_id;
+uniform float u_pattern_size;
+uniform vec3 u_light_direction;
+layout(location = 0) out vec4 out_colour;
+layout(location = 1) out int out_body_id;
+void main() {
+    vec3 n = normalize(v_world_normal);
+    float lambert = max(dot(n, -u_light_direction), 0.0);
+    vec3 a = abs(v_local_normal);
+    vec2 across = a.x >= a.y && a.x >= a.z ? v_local_position.yz
+                : (a.y >= a.z ? v_local_position.xz : v_local_position.xy);
+    vec2 cell = floor(across / u_pattern_size);
+    float checker = mod(cell.x + cell.y, 2.0);
+    vec3 colour = u_colour * (0.5 + 0.5 * lambert) * (0.8 + 0.2 * checker);
+    out_colour = vec4(colour, 1.0);
+    out_body_id = u_body_id;
+}
+)";
+
+constexpr float kBackground[4] = {0.78f, 0.82f, 0.88f, 1.0f};
+
+float pattern_for(SceneCategory category) {
+    switch (category) {
+        case SceneCategory::Floor: return 0.5f;
+        case SceneCategory::Wall: return 0.4f;
+        case SceneCategory::Furniture: return 0.15f;
+        case SceneCategory::Object: return 0.03f;
+    }
+    return 0.1f;
+}
+
+Eigen::Matrix4f look_along(const Eigen::Vector3d& eye, const Eigen::Vector3d& forward_in, const Eigen::Vector3d& up_hint) {
+    const Eigen::Vector3d forward = forward_in.normalized();
+    Eigen::Vector3d up = up_hint;
+    if (std::fabs(forward.dot(up)) > 0.999) up = Eigen::Vector3d::UnitX();  // looking straight up or down
+    const Eigen::Vector3d side = forward.cross(up).normalized();
+    const Eigen::Vector3d true_up = side.cross(forward);
+    Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
+    view.block<1, 3>(0, 0) = side.transpose();
+    view.block<1, 3>(1, 0) = true_up.transpose();
+    view.block<1, 3>(2, 0) = -forward.transpose();
+    view(0, 3) = -side.dot(eye);
+    view(1, 3) = -true_up.dot(eye);
+    view(2, 3) = forward.dot(eye);
+    return view.cast<float>();
+}
+
+Eigen::Matrix4f perspective(double fov_y_deg, double aspect, double near_clip, double far_clip) {
+    const double f = 1.0 / std::tan(0.5 * fov_y_deg * M_PI / 180.0);
+    Eigen::Matrix4d projection = Eigen::Matrix4d::Zero();
+    projection(0, 0) = f / aspect;
+    projection(1, 1) = f;
+    projection(2, 2) = (far_clip + near_clip) / (near_clip - far_clip);
+    projection(2, 3) = 2.0 * far_clip * near_clip / (near_clip - far_clip);
+    projection(3, 2) = -1.0;
+    return projection.cast<float>();
+}
+
+void check_options(const RendererOptions& o) {
+    if (o.width < 1 || o.width > 8192 || o.height < 1 || o.height > 8192)
+        fail(SCP_ERR_INVALID_ARGUMENT, "renderer: width and height must lie in [1, 8192], got " +
+                                           std::to_string(o.width) + " x " + std::to_string(o.height));
+    if (!(o.fov_y_deg > 0.0 && o.fov_y_deg < 180.0))
+        fail(SCP_ERR_INVALID_ARGUMENT, "renderer: fov_y_deg must lie in (0, 180)");
+    if (!(o.near_clip > 0.0 && o.far_clip > o.near_clip && std::isfinite(o.far_clip)))
+        fail(SCP_ERR_INVALID_ARGUMENT, "renderer: need 0 < near_clip < far_clip (finite)");
+}
+
+}  // namespace
+
+Renderer::Renderer(std::shared_ptr<const Model> model, const RendererOptions& options)
+    : model_(std::move(model)), options_(options) {
+    check_options(options_);
+    context_ = create_gl_context(options_.backend);
+    context_->make_current();
+    const std::string name = context_->description();
+    gl_.load(context_->loader(), name);
+    auto text = [this](GLenum what) {
+        const GLubyte* value = gl_.GetString(what);
+        return value ? std::string(reinterpret_cast<const char*>(value)) : std::string("?");
+    };
+    vendor_ = text(GL_VENDOR);
+    renderer_ = text(GL_RENDERER);
+    version_ = text(GL_VERSION);
+    build_instances();
+    try {
+        create_gl_objects();
+    } catch (...) {
+        destroy_gl_objects();
+        throw;
+    }
+    rgb_rows_.resize(static_cast<size_t>(options_.width) * options_.height * 3);
+    id_rows_.resize(static_cast<size_t>(options_.width) * options_.height);
+    body_poses_.resize(model_->bodies.size() + 1, Eigen::Isometry3d::Identity());
+}
+
+Renderer::~Renderer() {
+    try {
+        context_->make_current();
+        destroy_gl_objects();
+        context_->release_current();
+    } catch (...) {
+        // Destructors must not throw; a context that cannot be made current has nothing left to free.
+    }
+}
+
+void Renderer::build_instances() {
+    auto add = [this](int body_id, const Shape& shape, float pattern) {
+        Instance instance;
+        instance.body_id = body_id;
+        instance.in_body = shape.origin;
+        instance.colour = Eigen::Vector3f(shape.colour[0], shape.colour[1], shape.colour[2]);
+        instance.pattern_size = pattern;
+        switch (shape.type) {
+            case ShapeType::Box:
+                instance.mesh = 0;
+                instance.scale = (shape.size * 0.5).cast<float>();
+                break;
+            case ShapeType::Cylinder:
+                instance.mesh = 1;
+                instance.scale = Eigen::Vector3f(shape.radius, shape.radius, 0.5 * shape.length);
+                break;
+            case ShapeType::Sphere:
+                instance.mesh = 2;
+                instance.scale = Eigen::Vector3f::Constant(static_cast<float>(shape.radius));
+                break;
+        }
+        instances_.push_back(instance);
+    };
+    for (size_t link = 0; link < model_->robot.links.size(); ++link)
+        for (const Shape& visual : model_->robot.links[link].visuals)
+            add(model_->robot_body_id(static_cast<int>(link)), visual, 0.05f);
+    for (size_t e = 0; e < model_->scene.elements.size(); ++e) {
+        const SceneElement& element = model_->scene.elements[e];
+        for (const Shape& part : element.parts)
+            add(model_->element_body_id(static_cast<int>(e)), part, pattern_for(element.category));
+    }
+}
+
+unsigned Renderer::compile_program() {
+    auto compile = [this](GLenum type, const char* source) {
+        const GLuint shader = gl_.CreateShader(type);
+        gl_.ShaderSource(shader, 1, &source, nullptr);
+        gl_.CompileShader(shader);
+        GLint ok = 0;
+        gl_.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+        if (!ok) {
+            char log[2048] = {0};
+            gl_.GetShaderInfoLog(shader, sizeof log - 1, nullptr, log);
+            gl_.DeleteShader(shader);
+            fail(SCP_ERR_GL, std::string("renderer: shader compilation failed: ") + log);
+        }
+        return shader;
+    };
+    const GLuint vertex = compile(GL_VERTEX_SHADER, kVertexShader);
+    const GLuint fragment = compile(GL_FRAGMENT_SHADER, kFragmentShader);
+    const GLuint program = gl_.CreateProgram();
+    gl_.AttachShader(program, vertex);
+    gl_.AttachShader(program, fragment);
+    gl_.LinkProgram(program);
+    gl_.DeleteShader(vertex);
+    gl_.DeleteShader(fragment);
+    GLint ok = 0;
+    gl_.GetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        char log[2048] = {0};
+        gl_.GetProgramInfoLog(program, sizeof log - 1, nullptr, log);
+        gl_.DeleteProgram(program);
+        fail(SCP_ERR_GL, std::string("renderer: shader link failed: ") + log);
+    }
+    return program;
+}
+
+void Renderer::create_gl_objects() {
+    program_ = compile_program();
+    uniform_model_ = gl_.GetUniformLocation(program_, "u_model");
+    uniform_view_projection_ = gl_.GetUniformLocation(program_, "u_view_projection");
+    uniform_normal_ = gl_.GetUniformLocation(program_, "u_normal_matrix");
+    uniform_scale_ = gl_.GetUniformLocation(program_, "u_scale");
+    uniform_colour_ = gl_.GetUniformLocation(program_, "u_colour");
+    uniform_body_id_ = gl_.GetUniformLocation(program_, "u_body_id");
+    uniform_pattern_ = gl_.GetUniformLocation(program_, "u_pattern_size");
+    uniform_light_ = gl_.GetUniformLocation(program_, "u_light_direction");
+
+    const PrimitiveMesh sources[3] = {make_box_mesh(), make_cylinder_mesh(24), make_sphere_mesh(24, 12)};
+    for (int m = 0; m < 3; ++m) {
+        Mesh& mesh = meshes_[m];
+        gl_.GenVertexArrays(1, &mesh.vertex_array);
+        gl_.BindVertexArray(mesh.vertex_array);
+        gl_.GenBuffers(1, &mesh.vertex_buffer);
+        gl_.BindBuffer(GL_ARRAY_BUFFER, mesh.vertex_buffer);
+        gl_.BufferData(GL_ARRAY_BUFFER, sources[m].vertices.size() * sizeof(float), sources[m].vertices.data(),
+                       GL_STATIC_DRAW);
+        gl_.GenBuffers(1, &mesh.index_buffer);
+        gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh.index_buffer);
+        gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, sources[m].indices.size() * sizeof(uint32_t),
+                       sources[m].indices.data(), GL_STATIC_DRAW);
+        gl_.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+        gl_.EnableVertexAttribArray(0);
+        gl_.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                                reinterpret_cast<void*>(3 * sizeof(float)));
+        gl_.EnableVertexAttribArray(1);
+        mesh.index_count = static_cast<int>(sources[m].indices.size());
+    }
+    gl_.BindVertexArray(0);
+
+    gl_.GenFramebuffers(1, &framebuffer_);
+    gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    auto attach = [this](unsigned& buffer, GLenum format, GLenum attachment) {
+        gl_.GenRenderbuffers(1, &buffer);
+        gl_.BindRenderbuffer(GL_RENDERBUFFER, buffer);
+        gl_.RenderbufferStorage(GL_RENDERBUFFER, format, options_.width, options_.height);
+        gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, buffer);
+    };
+    attach(colour_buffer_, GL_RGBA8, GL_COLOR_ATTACHMENT0);
+    attach(id_buffer_, GL_R32I, GL_COLOR_ATTACHMENT1);
+    attach(depth_buffer_, GL_DEPTH_COMPONENT24, GL_DEPTH_ATTACHMENT);
+    const GLenum status = gl_.CheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE)
+        fail(SCP_ERR_GL, "renderer: framebuffer incomplete (status 0x" + std::to_string(status) + ")");
+    const GLenum buffers[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    gl_.DrawBuffers(2, buffers);
+    check_gl("creating GL objects");
+}
+
+void Renderer::destroy_gl_objects() {
+    if (!gl_.DeleteBuffers) return;
+    for (Mesh& mesh : meshes_) {
+        if (mesh.vertex_buffer) gl_.DeleteBuffers(1, &mesh.vertex_buffer);
+        if (mesh.index_buffer) gl_.DeleteBuffers(1, &mesh.index_buffer);
+        if (mesh.vertex_array) gl_.DeleteVertexArrays(1, &mesh.vertex_array);
+        mesh = Mesh{};
+    }
+    for (unsigned* buffer : {&colour_buffer_, &id_buffer_, &depth_buffer_})
+        if (*buffer) gl_.DeleteRenderbuffers(1, buffer);
+    if (framebuffer_) gl_.DeleteFramebuffers(1, &framebuffer_);
+    if (program_) gl_.DeleteProgram(program_);
+    colour_buffer_ = id_buffer_ = depth_buffer_ = framebuffer_ = program_ = 0;
+}
+
+void Renderer::check_gl(const char* what) {
+    const GLenum error = gl_.GetError();
+    if (error != GL_NO_ERROR) fail(SCP_ERR_GL, std::string("renderer: GL error 0x") + std::to_string(error) + " while " + what);
+}
+
+void Renderer::render(const World& world, uint8_t* rgb, int32_t* body_ids) {
+    if (world.model_ptr().get() != model_.get() && world.model().fingerprint != model_->fingerprint)
+        fail(SCP_ERR_INVALID_ARGUMENT, "render: the world was built from another model than the renderer");
+    context_->make_current();
+    const int width = options_.width, height = options_.height;
+
+    for (size_t id = 1; id <= model_->bodies.size(); ++id) body_poses_[id] = world.body_pose(static_cast<int>(id));
+    const Eigen::Isometry3d& camera = body_poses_[model_->camera_body_id];
+    const Eigen::Matrix4f view_projection =
+        perspective(options_.fov_y_deg, static_cast<double>(width) / height, options_.near_clip, options_.far_clip) *
+        look_along(camera.translation(), camera.linear().col(0), Eigen::Vector3d::UnitZ());
+
+    gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    gl_.Viewport(0, 0, width, height);
+    gl_.Enable(GL_DEPTH_TEST);
+    gl_.DepthFunc(GL_LESS);
+    gl_.ClearBufferfv(GL_COLOR, 0, kBackground);
+    const GLint no_body[4] = {0, 0, 0, 0};
+    gl_.ClearBufferiv(GL_COLOR, 1, no_body);
+    gl_.Clear(GL_DEPTH_BUFFER_BIT);
+    gl_.UseProgram(program_);
+    gl_.UniformMatrix4fv(uniform_view_projection_, 1, GL_FALSE, view_projection.data());
+    const Eigen::Vector3f light = Eigen::Vector3f(-0.45f, -0.3f, -0.84f).normalized();
+    gl_.Uniform3fv(uniform_light_, 1, light.data());
+
+    int bound_mesh = -1;
+    for (const Instance& instance : instances_) {
+        const Eigen::Isometry3d pose = body_poses_[instance.body_id] * instance.in_body;
+        Eigen::Matrix4f model_matrix = pose.matrix().cast<float>();
+        model_matrix.block<3, 3>(0, 0) = model_matrix.block<3, 3>(0, 0) * instance.scale.asDiagonal();
+        const Eigen::Matrix3f normal_matrix =
+            pose.linear().cast<float>() * instance.scale.cwiseInverse().asDiagonal();
+        if (instance.mesh != bound_mesh) {
+            gl_.BindVertexArray(meshes_[instance.mesh].vertex_array);
+            bound_mesh = instance.mesh;
+        }
+        gl_.UniformMatrix4fv(uniform_model_, 1, GL_FALSE, model_matrix.data());
+        gl_.UniformMatrix3fv(uniform_normal_, 1, GL_FALSE, normal_matrix.data());
+        gl_.Uniform3fv(uniform_scale_, 1, instance.scale.data());
+        gl_.Uniform3fv(uniform_colour_, 1, instance.colour.data());
+        gl_.Uniform1i(uniform_body_id_, instance.body_id);
+        gl_.Uniform1f(uniform_pattern_, instance.pattern_size);
+        gl_.DrawElements(GL_TRIANGLES, meshes_[instance.mesh].index_count, GL_UNSIGNED_INT, nullptr);
+    }
+    gl_.BindVertexArray(0);
+
+    // GL rows run bottom-up; callers get row 0 at the top.
+    gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl_.ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl_.ReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, rgb_rows_.data());
+    const size_t rgb_row = static_cast<size_t>(width) * 3;
+    for (int y = 0; y < height; ++y)
+        std::memcpy(rgb + static_cast<size_t>(y) * rgb_row, rgb_rows_.data() + static_cast<size_t>(height - 1 - y) * rgb_row,
+                    rgb_row);
+    if (body_ids) {
+        gl_.ReadBuffer(GL_COLOR_ATTACHMENT1);
+        gl_.ReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_INT, id_rows_.data());
+        for (int y = 0; y < height; ++y)
+            std::memcpy(body_ids + static_cast<size_t>(y) * width, id_rows_.data() + static_cast<size_t>(height - 1 - y) * width,
+                        static_cast<size_t>(width) * sizeof(int32_t));
+    }
+    check_gl("rendering");
+}
+
+}  // namespace scp

@@ -1,0 +1,82 @@
+// Draws a World from the robot's camera into RGB and body-id images. Shading is deliberately simple and
+// deterministic: ambient + one directional Lambert light, each body's colour modulated by a metric checker
+// pattern in its own frame, so a feature extractor sees when something moved or turned.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "model/model.h"
+#include "render/gl_api.h"
+#include "render/gl_context.h"
+
+namespace scp {
+
+class World;
+
+struct RendererOptions {
+    int width = 128;
+    int height = 128;
+    double fov_y_deg = 90.0;
+    double near_clip = 0.02;
+    double far_clip = 50.0;
+    scp_gl_backend backend = SCP_GL_AUTO;
+};
+
+class Renderer {
+public:
+    Renderer(std::shared_ptr<const Model> model, const RendererOptions& options);
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    const RendererOptions& options() const { return options_; }
+    scp_gl_backend backend() const { return context_->backend(); }
+    const std::string& gl_vendor() const { return vendor_; }
+    const std::string& gl_renderer() const { return renderer_; }
+    const std::string& gl_version() const { return version_; }
+    const Model& model() const { return *model_; }
+
+    // rgb: height * width * 3 bytes, row 0 at the top; body_ids: height * width or null.
+    void render(const World& world, uint8_t* rgb, int32_t* body_ids);
+
+private:
+    struct Mesh {
+        unsigned vertex_array = 0, vertex_buffer = 0, index_buffer = 0;
+        int index_count = 0;
+    };
+    struct Instance {
+        int body_id;
+        int mesh;                      // 0 box, 1 cylinder, 2 sphere
+        Eigen::Isometry3d in_body;     // part origin in the body frame
+        Eigen::Vector3f scale;         // unit mesh -> metric
+        Eigen::Vector3f colour;
+        float pattern_size;            // checker cell edge, m
+    };
+
+    void build_instances();
+    void create_gl_objects();
+    void destroy_gl_objects();
+    unsigned compile_program();
+    void check_gl(const char* what);
+
+    std::shared_ptr<const Model> model_;
+    RendererOptions options_;
+    std::unique_ptr<GlContext> context_;
+    GlApi gl_;
+    std::string vendor_, renderer_, version_;
+    std::vector<Instance> instances_;
+    Mesh meshes_[3];
+    unsigned program_ = 0, framebuffer_ = 0, colour_buffer_ = 0, id_buffer_ = 0, depth_buffer_ = 0;
+    int uniform_model_ = -1, uniform_view_projection_ = -1, uniform_normal_ = -1, uniform_scale_ = -1,
+        uniform_colour_ = -1, uniform_body_id_ = -1, uniform_pattern_ = -1, uniform_light_ = -1;
+    std::vector<uint8_t> rgb_rows_;
+    std::vector<int32_t> id_rows_;
+    std::vector<Eigen::Isometry3d> body_poses_;
+};
+
+}  // namespace scp

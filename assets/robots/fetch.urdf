@@ -52,7 +52,7 @@
   </link>
   <joint name="front_caster_joint" type="fixed">
     <parent link="base_link"/><child link="front_caster_link"/>
-    <origin xyz="0.2 0 0.024" rpy="0 0 0"/>
+    <origin xyz="0.2 0 0.027" rpy="0 0 0"/>
   </joint>
   <link name="rear_caster_link">
     <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.2"/><inertia ixx="7.2e-05" ixy="0" ixz="0" iyy="7.2e-05" iyz="0" izz="7.2e-05"/></inertial>
@@ -62,7 +62,7 @@
   </link>
   <joint name="rear_caster_joint" type="fixed">
     <parent link="base_link"/><child link="rear_caster_link"/>
-    <origin xyz="-0.2 0 0.024" rpy="0 0 0"/>
+    <origin xyz="-0.2 0 0.027" rpy="0 0 0"/>
   </joint>
   <link name="torso_fixed_link">
     <inertial><origin xyz="0 0 0.2" rpy="0 0 0"/><mass value="13.2775"/><inertia ixx="0.276615" ixy="0" ixz="0" iyy="0.230586" iyz="0" izz="0.153134"/></inertial>

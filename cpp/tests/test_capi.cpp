@@ -1,2 +1,97 @@
-#include <gtest/gtest.h>
-TEST(Placeholder, Builds) { SUCCEED(); }
+// The C boundary: statuses, thread-local messages, NULL handling, nothing thrown across.
+#include <thread>
+
+#include "scpcore/scpcore.h"
+#include "test_support.h"
+
+using scp::testing::asset;
+
+namespace {
+
+scp_model* fetch_model() {
+    scp_model_options options;
+    scp_model_options_default(&options);
+    const std::string urdf = asset("robots/fetch.urdf");
+    options.urdf_path = urdf.c_str();
+    scp_model* model = nullptr;
+    EXPECT_EQ(scp_model_create(&options, &model), SCP_OK) << scp_last_error();
+    return model;
+}
+
+}  // namespace
+
+TEST(CApi, FreeingNullIsANoOp) {
+    scp_model_free(nullptr);
+    scp_world_free(nullptr);
+    scp_renderer_free(nullptr);
+}
+
+TEST(CApi, MissingFilesGiveIoErrorsNamingThePath) {
+    scp_model_options options;
+    scp_model_options_default(&options);
+    options.urdf_path = "/nonexistent/robot.urdf";
+    scp_model* model = reinterpret_cast<scp_model*>(0x1);
+    EXPECT_EQ(scp_model_create(&options, &model), SCP_ERR_IO);
+    EXPECT_EQ(model, nullptr);
+    EXPECT_NE(std::string(scp_last_error()).find("/nonexistent/robot.urdf"), std::string::npos);
+}
+
+TEST(CApi, NullArgumentsAreInvalidArguments) {
+    EXPECT_EQ(scp_model_create(nullptr, nullptr), SCP_ERR_INVALID_ARGUMENT);
+    scp_model* model = fetch_model();
+    EXPECT_EQ(scp_model_get_info(model, nullptr), SCP_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(scp_world_create(nullptr, nullptr), SCP_ERR_INVALID_ARGUMENT);
+    scp_world* world = nullptr;
+    ASSERT_EQ(scp_world_create(model, &world), SCP_OK);
+    EXPECT_EQ(scp_world_step(world, nullptr, 10), SCP_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(scp_model_dof_name(model, 99), nullptr);
+    EXPECT_NE(std::string(scp_last_error()).find("dof index 99"), std::string::npos);
+    scp_world_free(world);
+    scp_model_free(model);
+}
+
+TEST(CApi, WorldOutlivesItsFreedModel) {
+    scp_model* model = fetch_model();
+    scp_world* world = nullptr;
+    ASSERT_EQ(scp_world_create(model, &world), SCP_OK);
+    scp_model_free(model);
+    std::vector<double> actions(10, 0.5);
+    EXPECT_EQ(scp_world_step(world, actions.data(), actions.size()), SCP_OK);
+    scp_world_free(world);
+}
+
+TEST(CApi, ErrorMessagesAreThreadLocal) {
+    scp_model* model = fetch_model();
+    EXPECT_EQ(scp_model_dof_name(model, -1), nullptr);
+    const std::string here = scp_last_error();
+    std::string there;
+    std::thread([&] {
+        int32_t index = 0;
+        EXPECT_EQ(scp_model_find_dof(model, "no_joint", &index), SCP_ERR_INVALID_ARGUMENT);
+        there = scp_last_error();
+    }).join();
+    EXPECT_EQ(std::string(scp_last_error()), here);
+    EXPECT_NE(there.find("no_joint"), std::string::npos);
+    scp_model_free(model);
+}
+
+TEST(CApi, RenderChecksBufferSizes) {
+    scp_model* model = fetch_model();
+    scp_world* world = nullptr;
+    ASSERT_EQ(scp_world_create(model, &world), SCP_OK);
+    scp_renderer_options options;
+    scp_renderer_options_default(&options);
+    scp_renderer* renderer = nullptr;
+    ASSERT_EQ(scp_renderer_create(model, &options, &renderer), SCP_OK) << scp_last_error();
+    std::vector<uint8_t> rgb(128 * 128 * 3);
+    EXPECT_EQ(scp_render(renderer, world, rgb.data(), rgb.size() - 1, nullptr, 0), SCP_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(scp_render(renderer, world, rgb.data(), rgb.size(), nullptr, 0), SCP_OK);
+    scp_renderer_free(renderer);
+    scp_world_free(world);
+    scp_model_free(model);
+}
+
+TEST(CApi, StatusNamesAreTheConstantNames) {
+    EXPECT_STREQ(scp_status_name(SCP_ERR_PARSE), "SCP_ERR_PARSE");
+    EXPECT_STREQ(scp_version(), "0.1.0");
+}

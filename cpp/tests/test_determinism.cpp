@@ -1,2 +1,132 @@
-#include <gtest/gtest.h>
-TEST(Placeholder, Builds) { SUCCEED(); }
+// Bit-exact determinism: the same state and actions give the same state bytes, whatever ran before and in
+// whichever world of the same model. Scenarios include contacts (arm pushing a box, base bumping a table).
+#include "common/random.h"
+#include "test_support.h"
+
+using namespace scp;
+using namespace scp::testing;
+
+namespace {
+
+std::vector<uint8_t> play_sequence(World& world, int dof_index, const std::vector<double>& values) {
+    for (double value : values) play(world, dof_index, value, 1);
+    return state_of(world);
+}
+
+std::vector<double> random_sequence(uint64_t seed, int length) {
+    Random random(seed);
+    std::vector<double> values;
+    for (int i = 0; i < length; ++i) values.push_back(random.uniform(-1.0, 1.0));
+    return values;
+}
+
+void scramble(World& world, uint64_t seed, int actions) {
+    Random random(seed);
+    std::vector<double> a(world.model().dof_joints.size());
+    for (int i = 0; i < actions; ++i) {
+        for (double& value : a) value = random.uniform(-1.0, 1.0);
+        world.step(a.data(), a.size());
+    }
+}
+
+}  // namespace
+
+TEST(Determinism, RestoreThenReplayIsBitIdenticalWhileTheArmPushesABox) {
+    TempFile scene(".json", table_scene_json());
+    auto model = make_model(asset("robots/fetch.urdf"), scene.path());
+    World world(model);
+    const std::vector<uint8_t> start = state_of(world);
+    const int pan = dof(*model, "shoulder_pan_joint");
+    const std::vector<double> sweep = {1.0, 1.0, 0.8, 1.0, -0.3, 1.0, 1.0, 0.5};
+    const std::vector<uint8_t> first = play_sequence(world, pan, sweep);
+    const int box = body(*model, "box");
+    ASSERT_GT((world.body_pose(box).translation() - Eigen::Vector3d(0.85, 0.35, 0.75)).norm(), 0.02)
+        << "the sweep must push the box for this test to mean anything";
+    scramble(world, 11, 40);
+    world.set_state(start.data(), start.size());
+    EXPECT_EQ(play_sequence(world, pan, sweep), first);
+}
+
+TEST(Determinism, BaseBumpingFurnitureReplaysIdenticallyInASecondWorld) {
+    TempFile scene(".json", table_scene_json());
+    auto model = make_model(asset("robots/fetch.urdf"), scene.path());
+    World world(model);
+    std::vector<double> drive(model->dof_joints.size(), 0.0);
+    drive[dof(*model, "r_wheel_joint")] = 1.0;
+    drive[dof(*model, "l_wheel_joint")] = 0.9;
+    const std::vector<uint8_t> start = state_of(world);
+    bool bumped = false;
+    auto run = [&](World& w) {
+        for (int i = 0; i < 12; ++i) {
+            w.step(drive.data(), drive.size());
+            for (const auto& [a, b] : w.contacts())
+                bumped = bumped || (a <= static_cast<int>(model->robot.links.size()) && b == body(*model, "table"));
+        }
+        return state_of(w);
+    };
+    const std::vector<uint8_t> first = run(world);
+    EXPECT_TRUE(bumped) << "the robot must hit the table for this test to mean anything";
+
+    World second(model);
+    scramble(second, 5, 10);
+    second.set_state(start.data(), start.size());
+    EXPECT_EQ(run(second), first);
+}
+
+TEST(Determinism, ContinuingAfterGetStateEqualsRestoringThatState) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    World live(model);
+    live.sample_start(21, SamplerOptions());
+    scramble(live, 2, 15);
+    const std::vector<uint8_t> middle = state_of(live);
+    const std::vector<double> sequence = random_sequence(4, 10);
+    const std::vector<uint8_t> continued = play_sequence(live, 4, sequence);
+
+    World restored(model);
+    restored.set_state(middle.data(), middle.size());
+    EXPECT_EQ(play_sequence(restored, 4, sequence), continued);
+}
+
+TEST(Determinism, LongHistoriesAndSleepingObjectsDoNotLeakIntoReplays) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    World world(model);
+    SamplerOptions options;
+    options.settle_s = 3.0;  // long enough for resting objects to fall asleep before the snapshot
+    world.sample_start(8, options);
+    const std::vector<uint8_t> start = state_of(world);
+    const std::vector<double> sequence = random_sequence(9, 10);
+    const std::vector<uint8_t> first = play_sequence(world, 0, sequence);
+    scramble(world, 3, 200);  // 20 s of random motion: contacts, sleeping and waking objects
+    world.set_state(start.data(), start.size());
+    EXPECT_EQ(play_sequence(world, 0, sequence), first);
+}
+
+TEST(Determinism, TheSameSeedGivesTheSameStartState) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    World a(model), b(model);
+    scramble(b, 1, 5);
+    a.sample_start(42, SamplerOptions());
+    b.sample_start(42, SamplerOptions());
+    EXPECT_EQ(state_of(a), state_of(b));
+    b.sample_start(43, SamplerOptions());
+    EXPECT_NE(state_of(a), state_of(b));
+}
+
+TEST(Determinism, BadStatesAreRefusedAndLeaveTheWorldAsItWas) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    auto other = make_model(asset("robots/fetch.urdf"), "");
+    World world(model), elsewhere(other);
+    const std::vector<uint8_t> good = state_of(world);
+    std::vector<uint8_t> truncated(good.begin(), good.end() - 8);
+    EXPECT_NE(error_message([&] { world.set_state(truncated.data(), truncated.size()); }).find("expected"),
+              std::string::npos);
+    const std::vector<uint8_t> foreign = state_of(elsewhere);
+    EXPECT_NE(error_message([&] { world.set_state(foreign.data(), foreign.size()); }).find("another model"),
+              std::string::npos);
+    std::vector<uint8_t> corrupt = good;
+    const double nan = std::nan("");
+    std::memcpy(corrupt.data() + 24 + 8, &nan, 8);
+    EXPECT_NE(error_message([&] { world.set_state(corrupt.data(), corrupt.size()); }).find("not finite"),
+              std::string::npos);
+    EXPECT_EQ(state_of(world), good);
+}

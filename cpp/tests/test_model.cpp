@@ -1,2 +1,120 @@
-#include <gtest/gtest.h>
-TEST(Placeholder, Builds) { SUCCEED(); }
+// Model loading: URDF and scene parsing, DOF selection, and the messages bad files get.
+#include <functional>
+
+#include "test_support.h"
+
+using namespace scp;
+using namespace scp::testing;
+
+TEST(Model, FetchHasTheTenActuatedDofsInPaperOrder) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    const std::vector<std::string> expected = {"r_wheel_joint",      "l_wheel_joint",       "torso_lift_joint",
+                                               "shoulder_pan_joint", "shoulder_lift_joint", "upperarm_roll_joint",
+                                               "elbow_flex_joint",   "forearm_roll_joint",  "wrist_flex_joint",
+                                               "wrist_roll_joint"};
+    ASSERT_EQ(model->dof_joints.size(), expected.size());
+    for (size_t d = 0; d < expected.size(); ++d) EXPECT_EQ(model->robot.joints[model->dof_joints[d]].name, expected[d]);
+    const RobotJoint& torso = model->robot.joints[model->dof_joints[2]];
+    EXPECT_EQ(torso.type, JointType::Prismatic);
+    EXPECT_DOUBLE_EQ(torso.upper, 0.38615);
+    EXPECT_DOUBLE_EQ(torso.max_velocity, 0.1);
+}
+
+TEST(Model, EveryUrdfLinkIsABodyWithItsName) {
+    auto model = make_model(asset("robots/fetch.urdf"), "");
+    std::vector<std::string> names;
+    for (const RobotLink& link : model->robot.links) names.push_back(link.name);
+    for (const char* name : {"base_link", "torso_lift_link", "head_tilt_link", "eyes", "gripper_link",
+                             "l_gripper_finger_link", "front_caster_link"})
+        EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
+    EXPECT_EQ(model->bodies[model->camera_body_id - 1].name, "eyes");
+    EXPECT_EQ(model->robot.root_link, 0);
+    EXPECT_FALSE(model->robot.fixed_base);
+}
+
+TEST(Model, ApartmentHasRoomsFurnitureAndMovableObjects) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    int furniture = 0, walls = 0;
+    for (const SceneElement& element : model->scene.elements) {
+        furniture += element.category == SceneCategory::Furniture;
+        walls += element.category == SceneCategory::Wall;
+        if (element.movable()) EXPECT_GT(element.mass, 0.0) << element.name;
+    }
+    EXPECT_GE(model->scene.rooms.size(), 3u);
+    EXPECT_GE(furniture, 10);
+    EXPECT_GE(walls, 4);
+    EXPECT_GE(model->object_elements.size(), 20u);
+}
+
+TEST(Model, MalformedUrdfNamesFileAndLine) {
+    TempFile urdf(".urdf", "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n");
+    const std::string message = error_message([&] { make_model(urdf.path(), ""); });
+    EXPECT_NE(message.find(urdf.path() + ":"), std::string::npos) << message;
+    EXPECT_NE(message.find("malformed XML"), std::string::npos) << message;
+}
+
+TEST(Model, UrdfSemanticErrorPointsAtTheJointLine) {
+    TempFile urdf(".urdf", "<robot name=\"r\">\n"
+                           "  <link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\n"
+                           "  <link name=\"b\"/>\n"
+                           "  <joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"missing\"/></joint>\n"
+                           "</robot>\n");
+    const std::string message = error_message([&] { make_model(urdf.path(), ""); });
+    EXPECT_NE(message.find(urdf.path() + ":4"), std::string::npos) << message;
+}
+
+TEST(Model, UnknownDofListsTheValidNames) {
+    ModelOptions options;
+    options.dof_names = {"elbow_flex_joint", "no_such_joint"};
+    const std::string message = error_message([&] { make_model(asset("robots/fetch.urdf"), "", options); });
+    EXPECT_NE(message.find("unknown DOF 'no_such_joint'"), std::string::npos) << message;
+    EXPECT_NE(message.find("shoulder_pan_joint"), std::string::npos) << message;
+}
+
+TEST(Model, DofSubsetKeepsTheGivenOrder) {
+    ModelOptions options;
+    options.dof_names = {"wrist_roll_joint", "r_wheel_joint"};
+    auto model = make_model(asset("robots/fetch.urdf"), "", options);
+    ASSERT_EQ(model->dof_joints.size(), 2u);
+    EXPECT_EQ(model->robot.joints[model->dof_joints[0]].name, "wrist_roll_joint");
+}
+
+TEST(Model, MissingCameraLinkIsAnError) {
+    ModelOptions options;
+    options.camera_link = "periscope";
+    const std::string message = error_message([&] { make_model(asset("robots/fetch.urdf"), "", options); });
+    EXPECT_NE(message.find("camera link 'periscope'"), std::string::npos) << message;
+}
+
+TEST(Model, SceneMalformedJsonGivesLineAndColumn) {
+    TempFile scene(".json", "{\"schema\": \"scpcore-scene/1\",\n \"elements\": [\n  {\"name\": \"a\",, }\n]}\n");
+    const std::string message = error_message([&] { make_model(asset("robots/fetch.urdf"), scene.path()); });
+    EXPECT_NE(message.find(scene.path() + ":3:"), std::string::npos) << message;
+}
+
+TEST(Model, SceneUnknownFieldIsNamedWithItsPath) {
+    TempFile scene(".json", R"({"schema": "scpcore-scene/1", "elements": [
+      {"name": "floor", "category": "floor", "pos": [0, 0, 0], "parts": [{"shape": "box", "size": [1, 1, 0.1]}]},
+      {"name": "cup", "category": "object", "mass": 0.2, "postion": [0, 0, 1], "pos": [0, 0, 1],
+       "parts": [{"shape": "sphere", "radius": 0.1}]}]})");
+    const std::string message = error_message([&] { make_model(asset("robots/fetch.urdf"), scene.path()); });
+    EXPECT_NE(message.find("elements[1]: unknown field 'postion'"), std::string::npos) << message;
+}
+
+TEST(Model, SceneObjectWithoutMassIsRejected) {
+    TempFile scene(".json", R"({"schema": "scpcore-scene/1", "elements": [
+      {"name": "cup", "category": "object", "pos": [0, 0, 1], "parts": [{"shape": "box", "size": [0.1, 0.1, -1]}]}]})");
+    const std::string message = error_message([&] { make_model(asset("robots/fetch.urdf"), scene.path()); });
+    EXPECT_NE(message.find("elements[0]"), std::string::npos) << message;
+    EXPECT_NE(message.find("mass"), std::string::npos) << message;
+}
+
+TEST(Model, SameFilesGiveTheSameFingerprintAndOptionsChangeIt) {
+    auto a = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    auto b = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    ModelOptions options;
+    options.solver_iterations = 20;
+    auto c = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"), options);
+    EXPECT_EQ(a->fingerprint, b->fingerprint);
+    EXPECT_NE(a->fingerprint, c->fingerprint);
+}

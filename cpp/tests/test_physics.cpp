@@ -1,2 +1,182 @@
-#include <gtest/gtest.h>
-TEST(Placeholder, Builds) { SUCCEED(); }
+// Physics sanity: kinematics agree with the URDF, actions move what their signs say, the world rests.
+#include <cmath>
+
+#include "test_support.h"
+
+using namespace scp;
+using namespace scp::testing;
+
+namespace {
+
+double yaw_of(const Eigen::Isometry3d& pose) { return std::atan2(pose.linear()(1, 0), pose.linear()(0, 0)); }
+
+std::shared_ptr<const Model> fetch_on_floor() { return make_model(asset("robots/fetch.urdf"), ""); }
+
+}  // namespace
+
+TEST(Physics, LinkPosesFollowTheUrdfJointChain) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    World world(model);
+    world.sample_start(7, SamplerOptions());
+    std::vector<double> q(model->dof_joints.size());
+    world.joint_positions(q.data());
+    std::vector<double> joint_position(model->robot.joints.size(), 0.0);
+    for (size_t d = 0; d < q.size(); ++d) joint_position[model->dof_joints[d]] = q[d];
+
+    const RobotDesc& robot = model->robot;
+    std::vector<Eigen::Isometry3d> frames(robot.links.size());
+    frames[robot.root_link] = world.body_pose(model->robot_body_id(robot.root_link));
+    for (size_t k = 1; k < robot.topological_links.size(); ++k) {
+        const int link = robot.topological_links[k];
+        const RobotJoint& joint = robot.joints[robot.links[link].parent_joint];
+        Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+        const double value = joint_position[robot.links[link].parent_joint];
+        if (joint.type == JointType::Prismatic) motion.translation() = value * joint.axis;
+        if (joint.type == JointType::Revolute || joint.type == JointType::Continuous)
+            motion.linear() = Eigen::AngleAxisd(value, joint.axis).toRotationMatrix();
+        frames[link] = frames[joint.parent_link] * joint.origin * motion;
+        const Eigen::Isometry3d simulated = world.body_pose(model->robot_body_id(link));
+        EXPECT_LT((simulated.translation() - frames[link].translation()).norm(), 1e-6) << robot.links[link].name;
+        EXPECT_LT((simulated.linear() - frames[link].linear()).norm(), 1e-6) << robot.links[link].name;
+    }
+}
+
+TEST(Physics, CameraSitsWhereTheReferenceFetchHasItsEyes) {
+    auto model = fetch_on_floor();
+    World world(model);
+    const Eigen::Isometry3d base = world.body_pose(1);
+    const Eigen::Isometry3d eyes = base.inverse() * world.body_pose(model->camera_body_id);
+    // shared/reference/robots.md: eyes at (0.1677, 0, 1.0459) in the base frame, looking 15 degrees down.
+    EXPECT_NEAR(eyes.translation().x(), 0.1677, 0.005);
+    EXPECT_NEAR(eyes.translation().y(), 0.0, 1e-9);
+    EXPECT_NEAR(eyes.translation().z(), 1.0459, 0.005);
+    const Eigen::Vector3d view = eyes.linear().col(0);
+    EXPECT_NEAR(std::asin(-view.z()) * 180.0 / M_PI, 15.0, 0.1);
+}
+
+TEST(Physics, BothWheelsForwardDriveTheBaseForward) {
+    auto model = fetch_on_floor();
+    World world(model);
+    std::vector<double> actions(model->dof_joints.size(), 0.0);
+    actions[dof(*model, "r_wheel_joint")] = 1.0;
+    actions[dof(*model, "l_wheel_joint")] = 1.0;
+    const Eigen::Isometry3d start = world.body_pose(1);
+    for (int i = 0; i < 10; ++i) world.step(actions.data(), actions.size());
+    const Eigen::Isometry3d end = world.body_pose(1);
+    const Eigen::Vector3d moved = start.inverse() * end.translation();
+    EXPECT_GT(moved.x(), 0.3);
+    EXPECT_LT(std::fabs(moved.y()), 0.05);
+    EXPECT_LT(std::fabs(yaw_of(end) - yaw_of(start)), 0.05);
+}
+
+TEST(Physics, OppositeWheelsTurnTheBaseInPlace) {
+    auto model = fetch_on_floor();
+    World world(model);
+    std::vector<double> actions(model->dof_joints.size(), 0.0);
+    actions[dof(*model, "r_wheel_joint")] = 1.0;  // right forward, left back: turn left (counter-clockwise)
+    actions[dof(*model, "l_wheel_joint")] = -1.0;
+    const Eigen::Isometry3d start = world.body_pose(1);
+    for (int i = 0; i < 5; ++i) world.step(actions.data(), actions.size());
+    const Eigen::Isometry3d end = world.body_pose(1);
+    EXPECT_GT(yaw_of(end) - yaw_of(start), 0.3);
+    EXPECT_LT((end.translation() - start.translation()).head<2>().norm(), 0.05);
+}
+
+TEST(Physics, LeftWheelAloneTurnsTheBaseClockwise) {
+    auto model = fetch_on_floor();
+    World world(model);
+    const Eigen::Isometry3d start = world.body_pose(1);
+    play(world, dof(*model, "l_wheel_joint"), 1.0, 5);
+    const Eigen::Isometry3d end = world.body_pose(1);
+    EXPECT_LT(yaw_of(end) - yaw_of(start), -0.2);
+    EXPECT_GT((start.inverse() * end.translation()).x(), 0.05);
+}
+
+TEST(Physics, TorsoRaisesTheCameraAndStopsAtItsLimit) {
+    auto model = fetch_on_floor();
+    World world(model);
+    const int torso = dof(*model, "torso_lift_joint");
+    const double camera_start = world.body_pose(model->camera_body_id).translation().z();
+    play(world, torso, 1.0, 10);  // 1 s at 0.1 m/s
+    const double camera_mid = world.body_pose(model->camera_body_id).translation().z();
+    EXPECT_NEAR(camera_mid - camera_start, 0.1, 0.01);
+    play(world, torso, 1.0, 50);  // well past the upper limit
+    std::vector<double> q(model->dof_joints.size());
+    world.joint_positions(q.data());
+    EXPECT_NEAR(q[torso], 0.38615, 0.005);
+    EXPECT_LE(q[torso], 0.38615 + 0.005);
+}
+
+TEST(Physics, ArmSweepPushesTheObjectOnTheTable) {
+    TempFile scene(".json", table_scene_json());
+    auto model = make_model(asset("robots/fetch.urdf"), scene.path());
+    World world(model);
+    const int box = body(*model, "box");
+    const Eigen::Vector3d before = world.body_pose(box).translation();
+    play(world, dof(*model, "shoulder_pan_joint"), 1.0, 6);
+    const Eigen::Vector3d after = world.body_pose(box).translation();
+    EXPECT_GT((after - before).norm(), 0.03);
+    const int cup = body(*model, "cup");  // on the other side: untouched
+    EXPECT_LT((world.body_pose(cup).translation() - Eigen::Vector3d(1.05, -0.4, 0.7)).norm(), 2e-3);
+}
+
+TEST(Physics, IdleApartmentStaysStillForTenSeconds) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    World world(model);
+    world.sample_start(3, SamplerOptions());
+    std::vector<Eigen::Isometry3d> before;
+    for (size_t id = 1; id <= model->bodies.size(); ++id) before.push_back(world.body_pose(static_cast<int>(id)));
+    std::vector<double> q_before(model->dof_joints.size()), q_after(model->dof_joints.size());
+    world.joint_positions(q_before.data());
+    play(world, 0, 0.0, 100);  // 100 actions of 0.1 s, every motor holding still
+    world.joint_positions(q_after.data());
+    for (size_t d = 0; d < q_after.size(); ++d) EXPECT_NEAR(q_after[d], q_before[d], 1e-3) << d;
+    for (size_t id = 1; id <= model->bodies.size(); ++id) {
+        const Body& body_info = model->bodies[id - 1];
+        const Eigen::Isometry3d after = world.body_pose(static_cast<int>(id));
+        const double moved = (after.translation() - before[id - 1].translation()).norm();
+        const double turned = Eigen::AngleAxisd(after.linear() * before[id - 1].linear().transpose()).angle();
+        if (body_info.kind != SCP_BODY_ROBOT_LINK) {
+            EXPECT_LT(moved, 1e-3) << body_info.name;
+            EXPECT_LT(turned, 1e-2) << body_info.name;
+        } else if (body_info.index == model->robot.root_link) {
+            // The held base creeps on its wheels: friction at 50 solver iterations does not fully converge
+            // (measured 0.7-1.8 mm and 0.01-0.024 rad of yaw over 10 s; at 200 iterations it vanishes).
+            EXPECT_LT(moved, 5e-3);
+            EXPECT_LT(turned, 3e-2);
+        }
+    }
+}
+
+TEST(Physics, ActionsOutsideTheRangeOrNotFiniteAreRejected) {
+    auto model = fetch_on_floor();
+    World world(model);
+    std::vector<double> actions(model->dof_joints.size(), 0.0);
+    actions[3] = std::nan("");
+    EXPECT_NE(error_message([&] { world.step(actions.data(), actions.size()); }).find("not finite"), std::string::npos);
+    actions[3] = 1.5;
+    EXPECT_NE(error_message([&] { world.step(actions.data(), actions.size()); }).find("outside [-1, 1]"),
+              std::string::npos);
+    EXPECT_NE(error_message([&] { world.step(actions.data(), 3); }).find("expected 10 values"), std::string::npos);
+}
+
+TEST(Physics, SampledStartsAreCollisionFreeAndKeepJointsAwayFromLimits) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    World world(model);
+    SamplerOptions options;
+    for (uint64_t seed = 0; seed < 8; ++seed) {
+        world.sample_start(seed, options);
+        std::vector<double> q(model->dof_joints.size());
+        world.joint_positions(q.data());
+        for (size_t d = 0; d < q.size(); ++d) {
+            const RobotJoint& joint = model->robot.joints[model->dof_joints[d]];
+            if (!joint.has_limits) continue;
+            const double margin = std::min(options.joint_limit_margin_s * joint.max_velocity,
+                                           0.5 * (joint.upper - joint.lower));
+            EXPECT_GE(q[d], joint.lower + margin - 0.02) << joint.name;
+            EXPECT_LE(q[d], joint.upper - margin + 0.02) << joint.name;
+        }
+        const Eigen::Isometry3d base = world.body_pose(1);
+        EXPECT_NEAR(base.linear()(2, 2), 1.0, 1e-3);  // upright
+    }
+}

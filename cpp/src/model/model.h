@@ -39,7 +39,10 @@ struct RobotLink {
     Eigen::Vector3d principal_inertia = Eigen::Vector3d::Zero();
     std::vector<Shape> visuals;
     std::vector<Shape> collisions;
-    double friction = 0.8;        // from <contact><lateral_friction value=".."/></contact> if given
+    // Bullet's URDF extension <contact> with <lateral_friction>, <rolling_friction>, <spinning_friction>.
+    double friction = 0.8;
+    double rolling_friction = 0.0;
+    double spinning_friction = 0.0;
     int parent_joint = -1;        // index into RobotDesc::joints, -1 for the root
 };
 

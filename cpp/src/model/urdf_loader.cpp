@@ -111,14 +111,14 @@ Shape to_shape(const urdf::GeometrySharedPtr& geometry, const urdf::Pose& origin
     return shape;
 }
 
-// Optional Bullet-style <contact><lateral_friction value=".."/></contact> inside a <link>.
-double read_friction(const TiXmlElement* link_element, double fallback) {
+// Optional Bullet-style <contact><lateral_friction value=".."/>...</contact> inside a <link>.
+double read_contact_value(const TiXmlElement* link_element, const char* tag, double fallback) {
     if (!link_element) return fallback;
     const TiXmlElement* contact = link_element->FirstChildElement("contact");
     if (!contact) return fallback;
-    const TiXmlElement* friction = contact->FirstChildElement("lateral_friction");
+    const TiXmlElement* element = contact->FirstChildElement(tag);
     double value = fallback;
-    if (friction && friction->QueryDoubleAttribute("value", &value) == TIXML_SUCCESS && value >= 0.0) return value;
+    if (element && element->QueryDoubleAttribute("value", &value) == TIXML_SUCCESS && value >= 0.0) return value;
     return fallback;
 }
 
@@ -211,7 +211,10 @@ RobotDesc load_urdf(const std::string& path) {
         for (const auto& collision : source->collision_array) {
             link.collisions.push_back(to_shape(collision->geometry, collision->origin, path, line, name));
         }
-        link.friction = read_friction(lines.link_elements[name], link.friction);
+        const TiXmlElement* element = lines.link_elements[name];
+        link.friction = read_contact_value(element, "lateral_friction", link.friction);
+        link.rolling_friction = read_contact_value(element, "rolling_friction", link.rolling_friction);
+        link.spinning_friction = read_contact_value(element, "spinning_friction", link.spinning_friction);
         link_index[name] = static_cast<int>(robot.links.size());
         robot.links.push_back(std::move(link));
     }

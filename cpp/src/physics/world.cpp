@@ -15,6 +15,11 @@ constexpr double kShapeMargin = 0.002;
 // Objects fall asleep only when nearly still, so slow sliding or rolling is simulated to the end.
 constexpr double kSleepLinear = 0.02;
 constexpr double kSleepAngular = 0.05;
+// Motors track the integral of their velocity target (so a joint told to hold still does not creep under
+// gravity): velocity goal = target + kTrackingGain * (tracked - q) / dt. The tracked position stays within
+// max_velocity * kTrackingWindow of q so a blocked joint does not wind up and lunge when released.
+constexpr double kTrackingGain = 0.2;
+constexpr double kTrackingWindow = 0.05;
 
 double part_volume(const Shape& shape) {
     switch (shape.type) {
@@ -185,6 +190,8 @@ void World::Impl::build_robot() {
         auto collider = std::make_unique<btMultiBodyLinkCollider>(multibody.get(), mb);
         collider->setCollisionShape(make_compound(link.collisions, link.inertial_frame.inverse()));
         collider->setFriction(link.friction);
+        collider->setRollingFriction(link.rolling_friction);
+        collider->setSpinningFriction(link.spinning_friction);
         collider->setUserIndex(model->robot_body_id(link_index));
         const bool welded = robot.fixed_base && mb == -1;
         const int group = welded ? btBroadphaseProxy::StaticFilter : btBroadphaseProxy::DefaultFilter;
@@ -200,6 +207,7 @@ void World::Impl::build_robot() {
     motors.resize(robot.joints.size());
     limits.resize(robot.joints.size());
     motor_targets.assign(robot.joints.size(), 0.0);
+    tracked_positions.assign(robot.joints.size(), 0.0);
     for (size_t j = 0; j < robot.joints.size(); ++j) {
         const RobotJoint& joint = robot.joints[j];
         if (joint.type == JointType::Fixed) continue;
@@ -312,14 +320,12 @@ void World::Impl::set_robot_configuration(const Eigen::Isometry3d& root_frame,
         multibody->setJointPos(mb, joint_positions[j]);
         multibody->setJointVel(mb, 0.0);
         set_motor_target(static_cast<int>(j), 0.0);
+        tracked_positions[j] = joint_positions[j];
     }
     refresh_robot_kinematics();
 }
 
-void World::Impl::set_motor_target(int joint, double velocity) {
-    motors[joint]->setVelocityTarget(velocity);
-    motor_targets[joint] = velocity;
-}
+void World::Impl::set_motor_target(int joint, double velocity) { motor_targets[joint] = velocity; }
 
 void World::Impl::refresh_robot_kinematics() {
     multibody->clearForcesAndTorques();
@@ -328,9 +334,26 @@ void World::Impl::refresh_robot_kinematics() {
     multibody->updateCollisionObjectWorldTransforms(scratch_rotations, scratch_origins);
 }
 
+void World::Impl::advance_motor_tracking() {
+    const RobotDesc& robot = model->robot;
+    const double dt = model->options.physics_dt;
+    for (size_t j = 0; j < robot.joints.size(); ++j) {
+        if (!motors[j]) continue;
+        const RobotJoint& joint = robot.joints[j];
+        const double q = multibody->getJointPos(link_to_multibody[joint.child_link]);
+        const double window = joint.max_velocity * kTrackingWindow;
+        double tracked = std::clamp(tracked_positions[j] + motor_targets[j] * dt, q - window, q + window);
+        if (joint.has_limits) tracked = std::clamp(tracked, joint.lower, joint.upper);
+        tracked_positions[j] = tracked;
+        motors[j]->setPositionTarget(tracked, kTrackingGain);
+        motors[j]->setVelocityTarget(motor_targets[j], 1.0);
+    }
+}
+
 void World::Impl::step_physics(int steps) {
     const double dt = model->options.physics_dt;
     for (int s = 0; s < steps; ++s) {
+        advance_motor_tracking();
         dynamics->stepSimulation(dt, 0, dt);  // maxSubSteps = 0: exactly one fixed step, no accumulator
         time += dt;
     }

@@ -51,6 +51,7 @@ struct World::Impl {
     std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;             // per robot joint, null if fixed
     std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;   // per robot joint, may be null
     std::vector<double> motor_targets;      // per robot joint: the velocity target now set (state)
+    std::vector<double> tracked_positions;  // per robot joint: the target velocity integrated over time (state)
     double resting_base_height = 0.0;  // root link z that puts the robot's lowest point on the floor
 
     std::vector<std::unique_ptr<btCollisionObject>> statics;  // per scene element, null if movable
@@ -87,6 +88,8 @@ struct World::Impl {
     void canonicalize_caches();
     void step_physics(int steps);
     void set_motor_target(int joint, double velocity);
+    // Advances each motor's tracked position by one step of its velocity target and hands both to the motor.
+    void advance_motor_tracking();
 
     Eigen::Isometry3d link_frame(int link) const;
     btTransform link_com(int link) const;

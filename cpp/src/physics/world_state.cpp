@@ -4,7 +4,7 @@
 //   header   char magic[4] = "SCPS", uint32 format version, uint64 model fingerprint, uint64 total size
 //   time
 //   base     position[3], world-to-base quaternion[4] (x, y, z, w), angular velocity[3], linear velocity[3]
-//   joints   per non-fixed robot joint in URDF order: position, velocity, motor velocity target
+//   joints   per non-fixed robot joint in URDF order: position, velocity, motor velocity target, tracked position
 //   links    per robot link collider in registration order: activation state, deactivation time
 //   objects  per movable object: COM basis[9] (row-major), COM origin[3], interpolation basis[9] and origin[3],
 //            linear velocity[3], angular velocity[3], interpolation linear[3] and angular[3] velocity,
@@ -28,7 +28,7 @@ constexpr char kMagic[4] = {'S', 'C', 'P', 'S'};
 constexpr uint32_t kFormatVersion = 1;
 constexpr size_t kHeaderSize = 4 + 4 + 8 + 8;
 constexpr size_t kBaseValues = 1 + 3 + 4 + 3 + 3;
-constexpr size_t kJointValues = 3;
+constexpr size_t kJointValues = 4;
 constexpr size_t kLinkValues = 2;
 constexpr size_t kObjectValues = 9 + 3 + 9 + 3 + 3 + 3 + 3 + 3 + 2;
 
@@ -130,6 +130,7 @@ void World::get_state(uint8_t* buffer, size_t size) {
         out.put(body.getJointPos(mb));
         out.put(body.getJointVel(mb));
         out.put(impl_->motor_targets[j]);
+        out.put(impl_->tracked_positions[j]);
     }
     for (const auto& registration : impl_->registrations) {
         if (registration.rigid) continue;
@@ -190,12 +191,16 @@ void World::set_state(const uint8_t* buffer, size_t size) {
     const btVector3 base_velocity = in.vector();
     struct JointValues {
         int joint;
-        double position, velocity, target;
+        double position, velocity, target, tracked;
     };
     std::vector<JointValues> joints;
     for (size_t j = 0; j < m.robot.joints.size(); ++j) {
         if (m.robot.joints[j].type == JointType::Fixed) continue;
-        JointValues v{static_cast<int>(j), in.get(), in.get(), in.get()};
+        JointValues v{static_cast<int>(j), 0.0, 0.0, 0.0, 0.0};
+        v.position = in.get();
+        v.velocity = in.get();
+        v.target = in.get();
+        v.tracked = in.get();
         joints.push_back(v);
     }
     std::vector<std::pair<int, double>> link_activation;
@@ -238,6 +243,7 @@ void World::set_state(const uint8_t* buffer, size_t size) {
         body.setJointPos(mb, v.position);
         body.setJointVel(mb, v.velocity);
         impl_->set_motor_target(v.joint, v.target);
+        impl_->tracked_positions[v.joint] = v.tracked;
     }
     impl_->refresh_robot_kinematics();
     size_t next_link = 0;

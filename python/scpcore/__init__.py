@@ -1,0 +1,45 @@
+"""scpcore: Sensory Commutativity Probability of a robot's degrees of freedom, on a deterministic Bullet +
+OpenGL engine driven through a C ABI."""
+
+from __future__ import annotations
+
+__version__ = "0.1.0"
+
+from ._ffi import ffi as _ffi_module_ffi, lib as _lib, library_path
+from .core import DofInfo, Model, Renderer, SamplerOptions, World
+from .errors import (
+    GLError,
+    InternalError,
+    InvalidArgumentError,
+    LibraryNotFoundError,
+    OutOfMemoryError,
+    ParseError,
+    ScpError,
+    ScpIOError,
+    StateError,
+)
+
+_library_version = _ffi_module_ffi.string(_lib.scp_version()).decode()
+if _library_version != __version__:
+    raise ImportError(
+        f"scpcore {__version__} found libscpcore {_library_version} at {library_path}; reinstall the package"
+    )
+
+__all__ = [
+    "Model",
+    "World",
+    "Renderer",
+    "DofInfo",
+    "SamplerOptions",
+    "ScpError",
+    "InvalidArgumentError",
+    "ScpIOError",
+    "ParseError",
+    "GLError",
+    "StateError",
+    "OutOfMemoryError",
+    "InternalError",
+    "LibraryNotFoundError",
+    "library_path",
+    "__version__",
+]

@@ -1,0 +1,226 @@
+"""The cffi ABI-mode binding: the C declarations (kept equal to cpp/include/scpcore/scpcore.h by a test) and
+the one place that finds and opens libscpcore.
+
+Lookup order, fixed and logged on the "scpcore" logger at DEBUG level:
+  1. the file named by the SCPCORE_LIBRARY environment variable, if set (and nothing else then);
+  2. libscpcore.so inside this package (where pip installs it);
+  3. build/libscpcore.so of a source checkout two folders up (a developer's CMake build).
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+from pathlib import Path
+
+import cffi
+
+from .errors import STATUS_ERRORS, InternalError, LibraryNotFoundError
+
+__all__ = ["ffi", "lib", "library_path", "check"]
+
+_log = logging.getLogger("scpcore")
+
+CDEF = """
+typedef enum scp_status {
+    SCP_OK = 0,
+    SCP_ERR_INVALID_ARGUMENT = 1,
+    SCP_ERR_IO = 2,
+    SCP_ERR_PARSE = 3,
+    SCP_ERR_GL = 4,
+    SCP_ERR_STATE = 5,
+    SCP_ERR_OUT_OF_MEMORY = 6,
+    SCP_ERR_INTERNAL = 7
+} scp_status;
+
+const char* scp_version(void);
+
+const char* scp_last_error(void);
+
+const char* scp_status_name(scp_status status);
+
+typedef struct scp_model scp_model;
+
+typedef struct scp_model_options {
+    const char* urdf_path;
+    const char* scene_path;
+    const char* camera_link;
+    const char* dofs;
+    double physics_dt;
+    int32_t steps_per_action;
+    int32_t solver_iterations;
+    double solver_residual;
+    double gravity;
+    double motor_effort_scale;
+    int32_t self_collision;
+} scp_model_options;
+
+typedef enum scp_joint_type {
+    SCP_JOINT_REVOLUTE = 0,
+    SCP_JOINT_CONTINUOUS = 1,
+    SCP_JOINT_PRISMATIC = 2
+} scp_joint_type;
+
+typedef struct scp_dof_info {
+    scp_joint_type type;
+    int32_t has_limits;
+    double lower;
+    double upper;
+    double max_velocity;
+    double max_effort;
+    int32_t body_id;
+} scp_dof_info;
+
+typedef enum scp_body_kind {
+    SCP_BODY_ROBOT_LINK = 0,
+    SCP_BODY_STATIC = 1,
+    SCP_BODY_MOVABLE = 2
+} scp_body_kind;
+
+typedef struct scp_model_info {
+    int32_t dof_count;
+    int32_t body_count;
+    int32_t robot_link_count;
+    int32_t object_count;
+    int32_t static_count;
+    int32_t fixed_base;
+    int32_t camera_body_id;
+    size_t state_size;
+} scp_model_info;
+
+void scp_model_options_default(scp_model_options* options);
+scp_status scp_model_create(const scp_model_options* options, scp_model** out_model);
+void scp_model_free(scp_model* model);
+scp_status scp_model_get_info(const scp_model* model, scp_model_info* out_info);
+
+const char* scp_model_dof_name(const scp_model* model, int32_t dof_index);
+const char* scp_model_body_name(const scp_model* model, int32_t body_id);
+scp_status scp_model_get_dof_info(const scp_model* model, int32_t dof_index, scp_dof_info* out_info);
+scp_status scp_model_get_body_kind(const scp_model* model, int32_t body_id, scp_body_kind* out_kind);
+
+scp_status scp_model_object_body_id(const scp_model* model, int32_t object_index, int32_t* out_body_id);
+scp_status scp_model_find_dof(const scp_model* model, const char* joint_name, int32_t* out_dof_index);
+scp_status scp_model_find_body(const scp_model* model, const char* name, int32_t* out_body_id);
+
+typedef struct scp_world scp_world;
+
+scp_status scp_world_create(const scp_model* model, scp_world** out_world);
+void scp_world_free(scp_world* world);
+
+scp_status scp_world_reset(scp_world* world);
+
+scp_status scp_world_step(scp_world* world, const double* actions, size_t action_count);
+
+size_t scp_world_state_size(const scp_world* world);
+scp_status scp_world_get_state(scp_world* world, uint8_t* buffer, size_t buffer_size);
+scp_status scp_world_set_state(scp_world* world, const uint8_t* buffer, size_t buffer_size);
+
+typedef struct scp_sampler_options {
+    int32_t near_furniture;
+    double min_gap;
+    double max_gap;
+    double yaw_noise_deg;
+    double joint_limit_margin_s;
+    double settle_s;
+    int32_t max_attempts;
+} scp_sampler_options;
+
+void scp_sampler_options_default(scp_sampler_options* options);
+
+scp_status scp_world_sample_start(scp_world* world, uint64_t seed, const scp_sampler_options* options);
+
+scp_status scp_world_get_joint_positions(const scp_world* world, double* out, size_t count);
+scp_status scp_world_get_joint_velocities(const scp_world* world, double* out, size_t count);
+
+scp_status scp_world_get_body_pose(const scp_world* world, int32_t body_id, double* out, size_t count);
+
+scp_status scp_world_get_object_poses(const scp_world* world, double* out, size_t count);
+
+scp_status scp_world_get_contacts(const scp_world* world, int32_t* out_pairs, size_t max_pairs,
+                                  size_t* out_pair_count);
+double scp_world_time(const scp_world* world);
+
+typedef struct scp_renderer scp_renderer;
+
+typedef enum scp_gl_backend {
+    SCP_GL_AUTO = 0,
+    SCP_GL_EGL = 1,
+    SCP_GL_OSMESA = 2
+} scp_gl_backend;
+
+typedef struct scp_renderer_options {
+    int32_t width;
+    int32_t height;
+    double fov_y_deg;
+    double near_clip;
+    double far_clip;
+    scp_gl_backend backend;
+} scp_renderer_options;
+
+typedef struct scp_renderer_info {
+    scp_gl_backend backend;
+    int32_t width;
+    int32_t height;
+    char gl_vendor[128];
+    char gl_renderer[128];
+    char gl_version[128];
+} scp_renderer_info;
+
+void scp_renderer_options_default(scp_renderer_options* options);
+scp_status scp_renderer_create(const scp_model* model, const scp_renderer_options* options,
+                               scp_renderer** out_renderer);
+void scp_renderer_free(scp_renderer* renderer);
+scp_status scp_renderer_get_info(const scp_renderer* renderer, scp_renderer_info* out_info);
+
+scp_status scp_render(scp_renderer* renderer, const scp_world* world, uint8_t* rgb, size_t rgb_size,
+                      int32_t* body_ids, size_t body_ids_size);
+"""
+
+ffi = cffi.FFI()
+ffi.cdef(CDEF)
+
+_LIBRARY_NAME = "libscpcore.so"
+
+
+def _candidates() -> list[Path]:
+    explicit = os.environ.get("SCPCORE_LIBRARY")
+    if explicit:
+        return [Path(explicit)]
+    here = Path(__file__).resolve().parent
+    return [here / _LIBRARY_NAME, here.parent.parent / "build" / _LIBRARY_NAME]
+
+
+def _open() -> tuple[object, Path]:
+    tried: list[str] = []
+    for candidate in _candidates():
+        if not candidate.is_file():
+            _log.debug("scpcore library: %s does not exist", candidate)
+            tried.append(f"{candidate} (not found)")
+            continue
+        try:
+            handle = ffi.dlopen(str(candidate))
+        except OSError as error:
+            _log.debug("scpcore library: %s failed to load: %s", candidate, error)
+            tried.append(f"{candidate} ({error})")
+            continue
+        _log.debug("scpcore library: loaded %s", candidate)
+        return handle, candidate
+    raise LibraryNotFoundError(
+        "cannot load libscpcore.so; tried, in order: " + "; ".join(tried)
+        + ". Install the package with 'pip install .' or set SCPCORE_LIBRARY to the library file."
+    )
+
+
+lib, library_path = _open()
+
+
+def last_error() -> str:
+    return ffi.string(lib.scp_last_error()).decode("utf-8", "replace")
+
+
+def check(status: int) -> None:
+    """Raise the typed exception for a non-zero scp_status, with the C library's message."""
+    if status == 0:
+        return
+    error_type = STATUS_ERRORS.get(int(status), InternalError)
+    raise error_type(last_error())

@@ -1,0 +1,390 @@
+"""Model (immutable robot + scene + physics options), World (mutable simulation) and Renderer (off-screen
+camera), thin objects over the C handles. Arrays cross the boundary without copies, after dtype and shape
+checks; every failure raises a typed scpcore error carrying the engine's message."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from . import assets
+from ._ffi import check, ffi, lib
+from .errors import InvalidArgumentError
+
+__all__ = ["Model", "World", "Renderer", "DofInfo", "SamplerOptions", "BODY_KINDS", "JOINT_TYPES", "GL_BACKENDS"]
+
+BODY_KINDS = {0: "robot_link", 1: "static", 2: "movable"}
+JOINT_TYPES = {0: "revolute", 1: "continuous", 2: "prismatic"}
+GL_BACKENDS = {"auto": 0, "egl": 1, "osmesa": 2}
+
+
+@dataclass(frozen=True)
+class DofInfo:
+    name: str
+    type: str
+    has_limits: bool
+    lower: float
+    upper: float
+    max_velocity: float
+    max_effort: float
+    body_id: int
+
+
+@dataclass(frozen=True)
+class SamplerOptions:
+    """Start-state distribution (see README, "Start states"). Defaults equal the C defaults."""
+
+    near_furniture: bool = True
+    min_gap: float = 0.05
+    max_gap: float = 0.45
+    yaw_noise_deg: float = 30.0
+    joint_limit_margin_s: float = 0.5
+    settle_s: float = 0.5
+    max_attempts: int = 500
+
+
+def _checked_array(value: Any, dtype: np.dtype, shape: tuple[int, ...], name: str) -> np.ndarray:
+    """An output array the C side may write into: exact dtype, shape, C order, writeable."""
+    if not isinstance(value, np.ndarray):
+        raise InvalidArgumentError(f"{name}: expected a numpy array, got {type(value).__name__}")
+    if value.dtype != dtype:
+        raise InvalidArgumentError(f"{name}: expected dtype {np.dtype(dtype).name}, got {value.dtype.name}")
+    if value.shape != shape:
+        raise InvalidArgumentError(f"{name}: expected shape {shape}, got {value.shape}")
+    if not value.flags.c_contiguous or not value.flags.writeable:
+        raise InvalidArgumentError(f"{name}: must be C-contiguous and writeable")
+    return value
+
+
+def _pointer(array: np.ndarray, ctype: str) -> Any:
+    return ffi.cast(ctype, ffi.from_buffer(array, require_writable=array.flags.writeable))
+
+
+class Model:
+    """An immutable robot + scene + physics options; shareable by many worlds and renderers.
+
+    robot and scene are bundled names ("fetch", "apartment") or file paths; scene=None gives a bare floor.
+    """
+
+    def __init__(
+        self,
+        robot: str | Path = "fetch",
+        scene: str | Path | None = "apartment",
+        *,
+        camera_link: str = "eyes",
+        dofs: Sequence[str] | None = None,
+        physics_dt: float | None = None,
+        steps_per_action: int | None = None,
+        solver_iterations: int | None = None,
+        solver_residual: float | None = None,
+        gravity: float | None = None,
+        motor_effort_scale: float | None = None,
+        self_collision: bool | None = None,
+    ) -> None:
+        self._handle = ffi.NULL
+        self.robot_path = assets.robot_path(robot)
+        self.scene_path = assets.scene_path(scene) if scene is not None else None
+        options = ffi.new("scp_model_options*")
+        lib.scp_model_options_default(options)
+        keep = [ffi.new("char[]", str(self.robot_path).encode()), ffi.new("char[]", camera_link.encode())]
+        options.urdf_path = keep[0]
+        options.camera_link = keep[1]
+        if self.scene_path is not None:
+            keep.append(ffi.new("char[]", str(self.scene_path).encode()))
+            options.scene_path = keep[-1]
+        if dofs is not None:
+            if isinstance(dofs, str):
+                raise InvalidArgumentError("dofs: expected a sequence of joint names, got one string")
+            keep.append(ffi.new("char[]", ",".join(dofs).encode()))
+            options.dofs = keep[-1]
+        for field, value in (
+            ("physics_dt", physics_dt),
+            ("steps_per_action", steps_per_action),
+            ("solver_iterations", solver_iterations),
+            ("solver_residual", solver_residual),
+            ("gravity", gravity),
+            ("motor_effort_scale", motor_effort_scale),
+        ):
+            if value is not None:
+                setattr(options, field, value)
+        if self_collision is not None:
+            options.self_collision = 1 if self_collision else 0
+        out = ffi.new("scp_model**")
+        check(lib.scp_model_create(options, out))
+        self._handle = out[0]
+        info = ffi.new("scp_model_info*")
+        check(lib.scp_model_get_info(self._handle, info))
+        self.dof_count = int(info.dof_count)
+        self.body_count = int(info.body_count)
+        self.robot_link_count = int(info.robot_link_count)
+        self.object_count = int(info.object_count)
+        self.static_count = int(info.static_count)
+        self.fixed_base = bool(info.fixed_base)
+        self.camera_body_id = int(info.camera_body_id)
+        self.state_size = int(info.state_size)
+        self.dof_names = [ffi.string(lib.scp_model_dof_name(self._handle, d)).decode() for d in range(self.dof_count)]
+        self.body_names = [""] + [
+            ffi.string(lib.scp_model_body_name(self._handle, b)).decode() for b in range(1, self.body_count + 1)
+        ]
+        kind = ffi.new("scp_body_kind*")
+        self.body_kinds = [""]
+        for b in range(1, self.body_count + 1):
+            check(lib.scp_model_get_body_kind(self._handle, b, kind))
+            self.body_kinds.append(BODY_KINDS[int(kind[0])])
+        body_id = ffi.new("int32_t*")
+        self.object_body_ids = []
+        for i in range(self.object_count):
+            check(lib.scp_model_object_body_id(self._handle, i, body_id))
+            self.object_body_ids.append(int(body_id[0]))
+        self.dofs = [self._dof_info(d) for d in range(self.dof_count)]
+
+    def _dof_info(self, index: int) -> DofInfo:
+        info = ffi.new("scp_dof_info*")
+        check(lib.scp_model_get_dof_info(self._handle, index, info))
+        return DofInfo(
+            name=self.dof_names[index],
+            type=JOINT_TYPES[int(info.type)],
+            has_limits=bool(info.has_limits),
+            lower=float(info.lower),
+            upper=float(info.upper),
+            max_velocity=float(info.max_velocity),
+            max_effort=float(info.max_effort),
+            body_id=int(info.body_id),
+        )
+
+    @property
+    def handle(self) -> Any:
+        if self._handle == ffi.NULL:
+            raise InvalidArgumentError("model: used after close()")
+        return self._handle
+
+    @property
+    def object_names(self) -> list[str]:
+        return [self.body_names[b] for b in self.object_body_ids]
+
+    def dof_index(self, name: str) -> int:
+        out = ffi.new("int32_t*")
+        check(lib.scp_model_find_dof(self.handle, name.encode(), out))
+        return int(out[0])
+
+    def body_id(self, name: str) -> int:
+        out = ffi.new("int32_t*")
+        check(lib.scp_model_find_body(self.handle, name.encode(), out))
+        return int(out[0])
+
+    def close(self) -> None:
+        """Release the C model (worlds and renderers built from it keep their own reference). Idempotent."""
+        if self._handle != ffi.NULL:
+            lib.scp_model_free(self._handle)
+            self._handle = ffi.NULL
+
+    def __enter__(self) -> "Model":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        self.close()
+
+
+class World:
+    """A mutable simulation of a Model. One thread at a time."""
+
+    def __init__(self, model: Model) -> None:
+        self._handle = ffi.NULL
+        self.model = model
+        out = ffi.new("scp_world**")
+        check(lib.scp_world_create(model.handle, out))
+        self._handle = out[0]
+        self._state = np.empty(model.state_size, dtype=np.uint8)
+
+    @property
+    def handle(self) -> Any:
+        if self._handle == ffi.NULL:
+            raise InvalidArgumentError("world: used after close()")
+        return self._handle
+
+    def reset(self) -> None:
+        check(lib.scp_world_reset(self.handle))
+
+    def step(self, actions: Sequence[float] | np.ndarray) -> None:
+        """One action per DOF in [-1, 1], each held for steps_per_action physics steps."""
+        try:
+            values = np.ascontiguousarray(actions, dtype=np.float64)
+        except (TypeError, ValueError) as error:
+            raise InvalidArgumentError(f"actions: expected {self.model.dof_count} numbers ({error})") from None
+        if values.shape != (self.model.dof_count,):
+            raise InvalidArgumentError(
+                f"actions: expected shape ({self.model.dof_count},) (one value per DOF), got {values.shape}"
+            )
+        check(lib.scp_world_step(self.handle, ffi.cast("const double*", ffi.from_buffer(values)), values.size))
+
+    def get_state(self) -> bytes:
+        """The flat, self-contained state. Also drops contact caches, so the world continues exactly as a
+        world restored from these bytes would."""
+        check(lib.scp_world_get_state(self.handle, _pointer(self._state, "uint8_t*"), self._state.size))
+        return self._state.tobytes()
+
+    def set_state(self, state: bytes | bytearray | memoryview | np.ndarray) -> None:
+        if isinstance(state, np.ndarray):
+            if state.dtype != np.uint8 or state.ndim != 1:
+                raise InvalidArgumentError(f"state: expected a 1-D uint8 array, got {state.dtype} {state.shape}")
+            state = np.ascontiguousarray(state)
+        elif not isinstance(state, (bytes, bytearray, memoryview)):
+            raise InvalidArgumentError(f"state: expected bytes, got {type(state).__name__}")
+        buffer = ffi.from_buffer(state)
+        check(lib.scp_world_set_state(self.handle, ffi.cast("const uint8_t*", buffer), len(buffer)))
+
+    def sample_start(self, seed: int, options: SamplerOptions | None = None) -> bytes:
+        """Put the world into the start state drawn from seed; returns that state."""
+        if not isinstance(seed, (int, np.integer)) or not 0 <= int(seed) < 2**64:
+            raise InvalidArgumentError(f"seed: expected an integer in [0, 2**64), got {seed!r}")
+        o = options or SamplerOptions()
+        c_options = ffi.new("scp_sampler_options*")
+        lib.scp_sampler_options_default(c_options)
+        c_options.near_furniture = 1 if o.near_furniture else 0
+        c_options.min_gap = o.min_gap
+        c_options.max_gap = o.max_gap
+        c_options.yaw_noise_deg = o.yaw_noise_deg
+        c_options.joint_limit_margin_s = o.joint_limit_margin_s
+        c_options.settle_s = o.settle_s
+        c_options.max_attempts = o.max_attempts
+        check(lib.scp_world_sample_start(self.handle, int(seed), c_options))
+        return self.get_state()
+
+    def joint_positions(self) -> np.ndarray:
+        out = np.empty(self.model.dof_count, dtype=np.float64)
+        check(lib.scp_world_get_joint_positions(self.handle, _pointer(out, "double*"), out.size))
+        return out
+
+    def joint_velocities(self) -> np.ndarray:
+        out = np.empty(self.model.dof_count, dtype=np.float64)
+        check(lib.scp_world_get_joint_velocities(self.handle, _pointer(out, "double*"), out.size))
+        return out
+
+    def body_pose(self, body: int | str) -> np.ndarray:
+        """[x, y, z, qx, qy, qz, qw] of a body's frame, by id or name."""
+        body_id = self.model.body_id(body) if isinstance(body, str) else int(body)
+        out = np.empty(7, dtype=np.float64)
+        check(lib.scp_world_get_body_pose(self.handle, body_id, _pointer(out, "double*"), 7))
+        return out
+
+    def object_poses(self) -> np.ndarray:
+        """(object_count, 7) poses of the movable objects, in Model.object_body_ids order."""
+        out = np.empty((self.model.object_count, 7), dtype=np.float64)
+        check(lib.scp_world_get_object_poses(self.handle, _pointer(out, "double*"), out.size))
+        return out
+
+    def contacts(self) -> list[tuple[int, int]]:
+        """Body-id pairs (a < b) touching after the last physics step."""
+        count = ffi.new("size_t*")
+        check(lib.scp_world_get_contacts(self.handle, ffi.NULL, 0, count))
+        pairs = np.empty((int(count[0]), 2), dtype=np.int32)
+        if pairs.size:
+            check(lib.scp_world_get_contacts(self.handle, _pointer(pairs, "int32_t*"), len(pairs), count))
+        return [(int(a), int(b)) for a, b in pairs[: int(count[0])]]
+
+    @property
+    def time(self) -> float:
+        return float(lib.scp_world_time(self.handle))
+
+    def close(self) -> None:
+        if self._handle != ffi.NULL:
+            lib.scp_world_free(self._handle)
+            self._handle = ffi.NULL
+
+    def __enter__(self) -> "World":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        self.close()
+
+
+class Renderer:
+    """The robot camera's off-screen view. backend: "auto" (SCP_GL or EGL, then OSMesa), "egl" or "osmesa"."""
+
+    def __init__(
+        self,
+        model: Model,
+        *,
+        width: int = 128,
+        height: int = 128,
+        fov_y_deg: float = 90.0,
+        near_clip: float = 0.02,
+        far_clip: float = 50.0,
+        backend: str = "auto",
+    ) -> None:
+        self._handle = ffi.NULL
+        if backend not in GL_BACKENDS:
+            raise InvalidArgumentError(f"backend: expected one of {sorted(GL_BACKENDS)}, got {backend!r}")
+        self.model = model
+        options = ffi.new("scp_renderer_options*")
+        lib.scp_renderer_options_default(options)
+        options.width, options.height = int(width), int(height)
+        options.fov_y_deg, options.near_clip, options.far_clip = fov_y_deg, near_clip, far_clip
+        options.backend = GL_BACKENDS[backend]
+        out = ffi.new("scp_renderer**")
+        check(lib.scp_renderer_create(model.handle, options, out))
+        self._handle = out[0]
+        info = ffi.new("scp_renderer_info*")
+        check(lib.scp_renderer_get_info(self._handle, info))
+        self.width, self.height = int(info.width), int(info.height)
+        self.backend = {v: k for k, v in GL_BACKENDS.items()}[int(info.backend)]
+        self.gl_vendor = ffi.string(info.gl_vendor).decode()
+        self.gl_renderer = ffi.string(info.gl_renderer).decode()
+        self.gl_version = ffi.string(info.gl_version).decode()
+
+    @property
+    def handle(self) -> Any:
+        if self._handle == ffi.NULL:
+            raise InvalidArgumentError("renderer: used after close()")
+        return self._handle
+
+    def render(
+        self, world: World, out: np.ndarray | None = None, body_ids: np.ndarray | bool = False
+    ) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+        """RGB image (height, width, 3) uint8, row 0 at the top; with body_ids=True (or an (height, width)
+        int32 array to fill) also the per-pixel body id (0 = nothing)."""
+        shape = (self.height, self.width)
+        rgb = np.empty(shape + (3,), np.uint8) if out is None else _checked_array(out, np.uint8, shape + (3,), "out")
+        ids: np.ndarray | None = None
+        if body_ids is True:
+            ids = np.empty(shape, np.int32)
+        elif isinstance(body_ids, np.ndarray):
+            ids = _checked_array(body_ids, np.int32, shape, "body_ids")
+        elif body_ids is not False:
+            raise InvalidArgumentError("body_ids: expected True, False or an int32 array")
+        if world.model.state_size != self.model.state_size or world.model.body_names != self.model.body_names:
+            raise InvalidArgumentError("render: the world was built from another model than the renderer")
+        check(
+            lib.scp_render(
+                self.handle,
+                world.handle,
+                _pointer(rgb, "uint8_t*"),
+                rgb.size,
+                _pointer(ids, "int32_t*") if ids is not None else ffi.NULL,
+                ids.size if ids is not None else 0,
+            )
+        )
+        return (rgb, ids) if ids is not None else rgb
+
+    def close(self) -> None:
+        if self._handle != ffi.NULL:
+            lib.scp_renderer_free(self._handle)
+            self._handle = ffi.NULL
+
+    def __enter__(self) -> "Renderer":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        self.close()

@@ -86,6 +86,7 @@ typedef struct scp_model_info {
     int32_t fixed_base;
     int32_t camera_body_id;
     size_t state_size;
+    int32_t room_count;
 } scp_model_info;
 
 void scp_model_options_default(scp_model_options* options);
@@ -95,6 +96,8 @@ scp_status scp_model_get_info(const scp_model* model, scp_model_info* out_info);
 
 const char* scp_model_dof_name(const scp_model* model, int32_t dof_index);
 const char* scp_model_body_name(const scp_model* model, int32_t body_id);
+
+const char* scp_model_body_category(const scp_model* model, int32_t body_id);
 scp_status scp_model_get_dof_info(const scp_model* model, int32_t dof_index, scp_dof_info* out_info);
 scp_status scp_model_get_body_kind(const scp_model* model, int32_t body_id, scp_body_kind* out_kind);
 

@@ -125,9 +125,13 @@ class Model:
         self.fixed_base = bool(info.fixed_base)
         self.camera_body_id = int(info.camera_body_id)
         self.state_size = int(info.state_size)
+        self.room_count = int(info.room_count)
         self.dof_names = [ffi.string(lib.scp_model_dof_name(self._handle, d)).decode() for d in range(self.dof_count)]
         self.body_names = [""] + [
             ffi.string(lib.scp_model_body_name(self._handle, b)).decode() for b in range(1, self.body_count + 1)
+        ]
+        self.body_categories = [""] + [
+            ffi.string(lib.scp_model_body_category(self._handle, b)).decode() for b in range(1, self.body_count + 1)
         ]
         kind = ffi.new("scp_body_kind*")
         self.body_kinds = [""]

@@ -93,6 +93,7 @@ typedef struct scp_model_info {
     int32_t fixed_base;           /* 1 if the robot's root link is welded to the world */
     int32_t camera_body_id;
     size_t state_size;            /* bytes of a world state of this model */
+    int32_t room_count;           /* rooms declared by the scene (the sampler keeps the base inside them) */
 } scp_model_info;
 
 void scp_model_options_default(scp_model_options* options);
@@ -103,6 +104,8 @@ scp_status scp_model_get_info(const scp_model* model, scp_model_info* out_info);
 /* Names live as long as the model. NULL (and an error message) for an index out of range. */
 const char* scp_model_dof_name(const scp_model* model, int32_t dof_index);
 const char* scp_model_body_name(const scp_model* model, int32_t body_id);
+/* "robot_link", "floor", "wall", "furniture" or "object". */
+const char* scp_model_body_category(const scp_model* model, int32_t body_id);
 scp_status scp_model_get_dof_info(const scp_model* model, int32_t dof_index, scp_dof_info* out_info);
 scp_status scp_model_get_body_kind(const scp_model* model, int32_t body_id, scp_body_kind* out_kind);
 /* Body id of movable object i (0 <= i < object_count). */

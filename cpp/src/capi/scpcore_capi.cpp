@@ -181,6 +181,7 @@ scp_status scp_model_get_info(const scp_model* model, scp_model_info* out_info) 
         out_info->fixed_base = m.robot.fixed_base ? 1 : 0;
         out_info->camera_body_id = m.camera_body_id;
         out_info->state_size = m.state_size;
+        out_info->room_count = static_cast<int32_t>(m.scene.rooms.size());
     });
 }
 
@@ -206,6 +207,28 @@ const char* scp_model_body_name(const scp_model* model, int32_t body_id) {
         name = m.bodies[body_id - 1].name.c_str();
     });
     return name;
+}
+
+const char* scp_model_body_category(const scp_model* model, int32_t body_id) {
+    const char* category = nullptr;
+    guarded([&] {
+        const scp::Model& m = model_of(model);
+        if (body_id < 1 || body_id > static_cast<int32_t>(m.bodies.size()))
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "body id " + std::to_string(body_id) + " is outside [1, " +
+                                                    std::to_string(m.bodies.size()) + "]");
+        const scp::Body& body = m.bodies[body_id - 1];
+        if (body.kind == SCP_BODY_ROBOT_LINK) {
+            category = "robot_link";
+            return;
+        }
+        switch (m.scene.elements[body.index].category) {
+            case scp::SceneCategory::Floor: category = "floor"; break;
+            case scp::SceneCategory::Wall: category = "wall"; break;
+            case scp::SceneCategory::Furniture: category = "furniture"; break;
+            case scp::SceneCategory::Object: category = "object"; break;
+        }
+    });
+    return category;
 }
 
 scp_status scp_model_get_dof_info(const scp_model* model, int32_t dof_index, scp_dof_info* out_info) {

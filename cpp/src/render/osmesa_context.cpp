@@ -52,13 +52,16 @@ void* osmesa_proc(const char* name) { return reinterpret_cast<void*>(osmesa_libr
 class OsmesaContext : public GlContext {
 public:
     explicit OsmesaContext(OSMesaContext context) : context_(context), pixel_{0, 0, 0, 0} {}
-    ~OsmesaContext() override { osmesa_library().DestroyContext(context_); }
+    ~OsmesaContext() override {
+        release_current();
+        osmesa_library().DestroyContext(context_);
+    }
     void make_current() override {
         // The default framebuffer is a 1x1 dummy; drawing goes to the renderer's framebuffer object.
         if (!osmesa_library().MakeCurrent(context_, pixel_, GL_UNSIGNED_BYTE, 1, 1))
             fail(SCP_ERR_GL, "OSMesa: OSMesaMakeCurrent failed");
     }
-    void release_current() override {}
+    void release_current() override { osmesa_library().MakeCurrent(nullptr, nullptr, 0, 0, 0); }
     scp_gl_backend backend() const override { return SCP_GL_OSMESA; }
     GlProcLoader loader() const override { return &osmesa_proc; }
     std::string description() const override { return "OSMesa"; }

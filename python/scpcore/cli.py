@@ -1,0 +1,102 @@
+"""scp-bench: the command line. Subcommands: view (render what the robot's camera sees in a sampled start
+state and report what the engine loaded)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from . import __version__, library_path
+from .core import Model, Renderer, SamplerOptions, World
+from .errors import ScpError
+
+
+def _save_png(image: np.ndarray, path: Path, scale: int) -> None:
+    from PIL import Image
+
+    picture = Image.fromarray(image)
+    if scale > 1:
+        picture = picture.resize((image.shape[1] * scale, image.shape[0] * scale), Image.NEAREST)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    picture.save(path)
+
+
+def _yaw_deg(quaternion: np.ndarray) -> float:
+    x, y, z, w = quaternion
+    return float(np.degrees(np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))))
+
+
+def _format_range(dof) -> str:
+    unit = "m" if dof.type == "prismatic" else "rad"
+    return f"[{dof.lower:+.3f}, {dof.upper:+.3f}] {unit}" if dof.has_limits else "unlimited"
+
+
+def command_view(args: argparse.Namespace) -> int:
+    started = time.perf_counter()
+    model = Model(args.robot, args.scene)
+    world = World(model)
+    state = world.sample_start(args.seed, SamplerOptions())
+    renderer = Renderer(model, width=args.width, height=args.height, fov_y_deg=args.fov, backend=args.backend)
+    rgb, ids = renderer.render(world, body_ids=True)
+
+    print(f"scpcore {__version__} (library {library_path})")
+    print(f"robot  {model.robot_path.name}: {model.robot_link_count} links, {model.dof_count} DOFs"
+          f"{', fixed base' if model.fixed_base else ', mobile base'}, camera link "
+          f"'{model.body_names[model.camera_body_id]}'")
+    print(f"  {'#':>2}  {'DOF':<22} {'type':<11} {'range':<26} {'max vel':>8} {'max effort':>10}")
+    for index, dof in enumerate(model.dofs):
+        print(f"  {index:>2}  {dof.name:<22} {dof.type:<11} {_format_range(dof):<26} "
+              f"{dof.max_velocity:>8.3f} {dof.max_effort:>10.2f}")
+    counts = Counter(model.body_categories[1:])
+    scene_name = model.scene_path.name if model.scene_path else "bare floor"
+    print(f"scene  {scene_name}: {model.room_count} rooms, {counts['floor']} floor, {counts['wall']} walls, "
+          f"{counts['furniture']} furniture, {counts['object']} movable objects")
+    print(f"GL     {renderer.backend}: {renderer.gl_renderer}; OpenGL {renderer.gl_version}")
+    base = world.body_pose(1)
+    print(f"start  seed {args.seed}: base at ({base[0]:.2f}, {base[1]:.2f}) m, heading {_yaw_deg(base[3:]):.0f} deg; "
+          f"state {len(state)} bytes")
+    seen = Counter(int(i) for i in ids.ravel() if i)
+    listed = ", ".join(f"{model.body_names[b]} {100.0 * n / ids.size:.0f}%" for b, n in seen.most_common(8))
+    print(f"view   {renderer.width}x{renderer.height}, {args.fov:g} deg vertical; most of the image: {listed}")
+    out = Path(args.out)
+    _save_png(rgb, out, args.scale)
+    print(f"wrote  {out} ({time.perf_counter() - started:.1f} s)")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="scp-bench", description=__doc__)
+    parser.add_argument("--version", action="version", version=f"scpcore {__version__}")
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    view = commands.add_parser("view", help="render the robot camera's view of a sampled start state to a PNG")
+    view.add_argument("--robot", default="fetch", help="bundled robot name or URDF path (default: fetch)")
+    view.add_argument("--scene", default="apartment", help="bundled scene name or JSON path (default: apartment)")
+    view.add_argument("--seed", type=int, default=0, help="start-state seed (default: 0)")
+    view.add_argument("--out", default="fetch_view.png", help="PNG to write (default: fetch_view.png)")
+    view.add_argument("--width", type=int, default=128)
+    view.add_argument("--height", type=int, default=128)
+    view.add_argument("--fov", type=float, default=90.0, help="vertical field of view in degrees (default: 90)")
+    view.add_argument("--backend", choices=["auto", "egl", "osmesa"], default="auto")
+    view.add_argument("--scale", type=int, default=1, help="enlarge the PNG by this factor (nearest neighbour)")
+    view.set_defaults(handler=command_view)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.handler(args))
+    except ScpError as error:
+        print(f"scp-bench: error: {error}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

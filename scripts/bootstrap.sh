@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs what scpcore needs on a fresh Debian 12 machine, then the Python package (with its tests' extras).
+# Used by README.md's two commands and by .ci/run. Idempotent.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libbullet-dev          # physics (double-precision build, pkg-config bullet-float64)
+  liburdfdom-dev         # URDF parsing (brings TinyXML and console_bridge)
+  libeigen3-dev          # geometry and inertia maths
+  nlohmann-json3-dev     # scene JSON
+  libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri   # EGL headers and Mesa's surfaceless EGL driver
+  libosmesa6 libosmesa6-dev                            # OSMesa off-screen backend
+  libgtest-dev           # C++ unit tests
+)
+missing=()
+for package in "${packages[@]}"; do
+  dpkg -s "$package" >/dev/null 2>&1 || missing+=("$package")
+done
+if ((${#missing[@]})); then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+python3 -m pip install --quiet --upgrade pip
+python3 -m pip install --quiet ".[test]"

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The test command: installs everything (scripts/bootstrap.sh), builds and runs the C++ unit tests (ctest),
+# then runs the Python test suite against the installed package.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/bootstrap.sh
+cmake -S . -B build/ctest -G Ninja -DSCPCORE_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build/ctest
+ctest --test-dir build/ctest --output-on-failure
+# Run from the tests folder so the installed package (not the source tree) is imported.
+cd tests && python3 -m pytest -q -p no:cacheprovider .

@@ -1,5 +1,6 @@
-"""scp-bench: the command line. Subcommands: view (render what the robot's camera sees in a sampled start
-state and report what the engine loaded)."""
+"""scp-bench: the command line. Subcommands: run (the SCP of every DOF of a robot in a scene, with a threshold
+sweep, plots and raw data) and view (render what the robot's camera sees in a sampled start state and report
+what the engine loaded)."""
 
 from __future__ import annotations
 
@@ -70,10 +71,71 @@ def command_view(args: argparse.Namespace) -> int:
     return 0
 
 
+def _float_list(text: str) -> list[float]:
+    try:
+        return [float(item) for item in text.split(",") if item.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got '{text}'") from None
+
+
+def command_run(args: argparse.Namespace) -> int:
+    from .report import format_table
+    from .scp import RunParameters, ScpRun
+
+    started = time.perf_counter()
+    if args.resume:
+        run = ScpRun(args.out, resume=True)
+        print(f"resuming the run in {args.out} with its stored parameters", file=sys.stderr)
+    else:
+        parameters = RunParameters(
+            robot=args.robot, scene=args.scene, trials=args.trials, length=args.length, seed=args.seed,
+            features=args.features, vgg_weights=args.vgg_weights, layer=args.layer, device=args.device,
+            precision=args.precision, threshold=args.threshold, sweep=args.sweep,
+            dofs=args.dofs.split(",") if args.dofs else None, backend=args.backend)
+        run = ScpRun(args.out, parameters)
+    result = run.run()
+    summary = result.summary
+    weights = summary["weights"]
+    described = {"imagenet": f"ImageNet weights {weights.get('path')}", "file": f"weights file {weights.get('path')}",
+                 "random": "fixed-seed random VGG16 (torchvision init; no ImageNet checkpoint found)",
+                 "none": "no network"}[weights["kind"]]
+    print(f"{summary['parameters']['robot']} in {summary['parameters']['scene']}: "
+          f"{summary['parameters']['trials']} trials x {len(result.estimates)} DOFs, sequences of "
+          f"{summary['parameters']['length']} actions, {summary['distance']['features']} distance ({described})")
+    print(format_table(result.estimates, result.threshold))
+    sweep_text = ", ".join(f"{t:.3g}" for t in result.sweep)
+    print(f"sweep over t = {sweep_text} (calibration scale {summary['calibration']['scale']:.4g}); see sweep.png")
+    print(f"wrote {result.directory}/scp.json, scp.csv, scp.png, sweep.png in {time.perf_counter() - started:.0f} s")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="scp-bench", description=__doc__)
     parser.add_argument("--version", action="version", version=f"scpcore {__version__}")
     commands = parser.add_subparsers(dest="command", required=True)
+
+    run = commands.add_parser("run", help="estimate the SCP of every DOF (the main job)")
+    run.add_argument("--robot", default="fetch", help="bundled robot name or URDF path (default: fetch)")
+    run.add_argument("--scene", default="apartment", help="bundled scene name or JSON path (default: apartment)")
+    run.add_argument("--trials", type=int, default=30, help="start states = experiments per DOF (default: 30)")
+    run.add_argument("--length", type=int, default=10, help="actions per sequence (default: 10)")
+    run.add_argument("--seed", type=int, default=0, help="run seed (default: 0)")
+    run.add_argument("--threshold", type=float, default=None,
+                     help="commuting threshold on the distance (default: 0.05 x the calibration scale)")
+    run.add_argument("--sweep", type=_float_list, default=None,
+                     help="comma-separated thresholds for the sweep (default: 7 from 0.025 to 0.125 x the scale)")
+    run.add_argument("--features", choices=["vgg16", "pixel"], default="vgg16")
+    run.add_argument("--vgg-weights", default=None,
+                     help="torchvision-layout VGG16 state dict (default: torch hub cache vgg16-397923af.pth, "
+                          "else a fixed-seed network)")
+    run.add_argument("--layer", default="pool5", help="VGG16 layer whose output is compared (default: pool5)")
+    run.add_argument("--device", choices=["auto", "cpu", "cuda"], default="auto")
+    run.add_argument("--precision", choices=["auto", "fp32", "bf16"], default="auto")
+    run.add_argument("--dofs", default=None, help="comma-separated joint names (default: every DOF)")
+    run.add_argument("--backend", choices=["auto", "egl", "osmesa"], default="auto")
+    run.add_argument("--out", default="scp_runs/fetch_apartment", help="run directory (default: %(default)s)")
+    run.add_argument("--resume", action="store_true", help="continue the interrupted run in --out")
+    run.set_defaults(handler=command_run)
 
     view = commands.add_parser("view", help="render the robot camera's view of a sampled start state to a PNG")
     view.add_argument("--robot", default="fetch", help="bundled robot name or URDF path (default: fetch)")

@@ -53,6 +53,12 @@ class InternalError(ScpError, RuntimeError):
     status_name = "SCP_ERR_INTERNAL"
 
 
+class WeightsError(ScpIOError):
+    """A VGG16 weights file that is missing, unreadable or not in torchvision's layout; names the path."""
+
+    status_name = "SCP_ERR_IO"
+
+
 class LibraryNotFoundError(ImportError):
     """libscpcore.so could not be located or loaded; the message lists every place tried."""
 

@@ -1,0 +1,81 @@
+"""SCP estimation: commuting counts per DOF, 95 % Wilson intervals, the threshold sweep and its calibration."""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from dataclasses import dataclass
+from typing import Iterable, Sequence
+
+import numpy as np
+
+from .errors import InvalidArgumentError
+from .experiment import ExperimentRecord
+
+Z_95 = 1.959963984540054  # two-sided 95 % normal quantile
+
+# Thresholds are fractions of the calibration scale (median distance between views of unrelated start states):
+# a geometric grid spanning 5x, as the paper's 20 to 100 does, and a default in its middle.
+SWEEP_FRACTIONS = tuple(float(f) for f in np.geomspace(0.025, 0.125, 7))
+DEFAULT_FRACTION = 0.05
+
+
+def wilson_interval(successes: int, trials: int, z: float = Z_95) -> tuple[float, float]:
+    """Wilson score interval for a binomial proportion (0, 1) when there are no trials."""
+    if trials < 0 or not 0 <= successes <= trials:
+        raise InvalidArgumentError(f"wilson_interval: need 0 <= successes <= trials, got {successes}/{trials}")
+    if trials == 0:
+        return 0.0, 1.0
+    p = successes / trials
+    z2 = z * z
+    centre = (p + z2 / (2 * trials)) / (1 + z2 / trials)
+    half = z / (1 + z2 / trials) * math.sqrt(p * (1 - p) / trials + z2 / (4 * trials * trials))
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+@dataclass(frozen=True)
+class DofEstimate:
+    name: str
+    trials: int
+    commuting: int
+    scp: float
+    interval: tuple[float, float]
+    state_scp: float
+    causes: dict[str, int]  # simulator causes among the experiments that did not sensory-commute
+    sweep: list[float]  # SCP at each sweep threshold
+
+    @property
+    def main_cause(self) -> str:
+        return max(self.causes.items(), key=lambda item: (item[1], item[0]))[0] if self.causes else "-"
+
+
+def estimate(records: Iterable[ExperimentRecord], dof_names: Sequence[str], threshold: float,
+             sweep: Sequence[float]) -> list[DofEstimate]:
+    """SCP per DOF: the fraction of its experiments with distance <= threshold."""
+    by_dof: dict[int, list[ExperimentRecord]] = {d: [] for d in range(len(dof_names))}
+    for record in records:
+        by_dof[record.dof].append(record)
+    estimates = []
+    for dof, name in enumerate(dof_names):
+        group = by_dof[dof]
+        distances = np.array([r.distance for r in group], dtype=np.float64)
+        if np.isnan(distances).any():
+            raise InvalidArgumentError(f"DOF {name}: an experiment has no distance yet")
+        n = len(group)
+        commuting = int((distances <= threshold).sum())
+        causes = Counter(r.cause() for r, d in zip(group, distances) if d > threshold)
+        estimates.append(DofEstimate(
+            name=name, trials=n, commuting=commuting, scp=commuting / n if n else float("nan"),
+            interval=wilson_interval(commuting, n),
+            state_scp=sum(r.state_commutes for r in group) / n if n else float("nan"),
+            causes=dict(sorted(causes.items())),
+            sweep=[float((distances <= t).mean()) if n else float("nan") for t in sweep],
+        ))
+    return estimates
+
+
+def calibrated_thresholds(scale: float) -> tuple[float, list[float]]:
+    """(default threshold, sweep) from the calibration scale."""
+    if not (scale > 0 and math.isfinite(scale)):
+        raise InvalidArgumentError(f"calibration scale must be positive, got {scale}")
+    return DEFAULT_FRACTION * scale, [f * scale for f in SWEEP_FRACTIONS]

@@ -1,0 +1,170 @@
+"""SC-experiments: from one start state, play an action sequence on one DOF and a permutation of it, and keep
+both final camera images and what the simulator knows about the two outcomes.
+
+Randomness is derived from (run seed, trial, DOF) alone, so any experiment can be recomputed on its own: that is
+what makes interrupted runs resumable with identical results."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+from .core import Model, Renderer, SamplerOptions, World
+from .errors import InvalidArgumentError
+
+# Tolerances of the state-space reference (the simulator's view of "did anything end differently").
+POSITION_TOLERANCE_M = 1e-3
+ANGLE_TOLERANCE_RAD = np.radians(1.0)
+JOINT_TOLERANCE = 1e-3  # rad or m
+LIMIT_TOLERANCE = 1e-3  # a joint this close to a limit after an action "sits at" it
+
+
+def start_seed(run_seed: int, trial: int) -> int:
+    """The engine sampler's seed for a trial's start state."""
+    return int(np.random.SeedSequence([run_seed, trial]).generate_state(1, np.uint64)[0])
+
+
+def sample_sequence(run_seed: int, trial: int, dof: int, length: int) -> tuple[np.ndarray, np.ndarray]:
+    """Action values uniform in [-1, 1] and a permutation of their order other than the identity."""
+    if length < 2:
+        raise InvalidArgumentError(f"length: a sequence needs at least 2 actions to have a permutation, got {length}")
+    rng = np.random.default_rng([run_seed, trial, dof, 1])
+    values = rng.uniform(-1.0, 1.0, length)
+    permutation = rng.permutation(length)
+    while np.array_equal(permutation, np.arange(length)):
+        permutation = rng.permutation(length)
+    return values, permutation
+
+
+def _angle_between(q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
+    dot = np.abs(np.sum(q1 * q2, axis=-1)).clip(0.0, 1.0)
+    return 2.0 * np.arccos(dot)
+
+
+@dataclass
+class Outcome:
+    """One branch's end: camera image and the simulator's state summary."""
+
+    image: np.ndarray
+    object_poses: np.ndarray
+    base_pose: np.ndarray
+    joints: np.ndarray
+    reached_limit: bool
+
+
+@dataclass
+class ExperimentRecord:
+    trial: int
+    dof: int
+    dof_name: str
+    sequence: list[float]
+    permutation: list[int]
+    identical_images: bool
+    moved_objects: list[str]  # objects whose end pose differs between the branches
+    base_moved: bool
+    robot_differs: bool  # some joint ends more than JOINT_TOLERANCE apart
+    reached_limit: bool  # the acting joint sat at a limit after some action, in either branch
+    distance: float = float("nan")
+
+    @property
+    def state_commutes(self) -> bool:
+        return not (self.moved_objects or self.base_moved or self.robot_differs)
+
+    def cause(self) -> str:
+        """The simulator's main reason the two branches differ ("none" when they do not)."""
+        if self.moved_objects:
+            return "object moved"
+        if self.base_moved:
+            return "base moved"
+        if self.reached_limit:
+            return "joint limit"
+        if self.robot_differs:
+            return "robot pose"
+        return "none"
+
+    def to_json(self) -> dict[str, Any]:
+        data = asdict(self)
+        data["state_commutes"] = self.state_commutes
+        data["cause"] = self.cause()
+        return data
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> "ExperimentRecord":
+        fields = {k: data[k] for k in cls.__dataclass_fields__}
+        return cls(**fields)
+
+
+class ExperimentRunner:
+    """Runs SC-experiments on one world and renderer (one thread)."""
+
+    def __init__(self, model: Model, *, length: int = 10, sampler: SamplerOptions | None = None,
+                 width: int = 128, height: int = 128, fov_y_deg: float = 90.0, backend: str = "auto") -> None:
+        if length < 2:
+            raise InvalidArgumentError(f"length: a sequence needs at least 2 actions, got {length}")
+        self.model = model
+        self.length = length
+        self.sampler = sampler or SamplerOptions()
+        self.world = World(model)
+        self.renderer = Renderer(model, width=width, height=height, fov_y_deg=fov_y_deg, backend=backend)
+        self._actions = np.zeros(model.dof_count)
+        self._limits = [(d.lower, d.upper) if d.has_limits else None for d in model.dofs]
+
+    def start(self, run_seed: int, trial: int) -> bytes:
+        return self.world.sample_start(start_seed(run_seed, trial), self.sampler)
+
+    def start_image(self, run_seed: int, trial: int) -> np.ndarray:
+        self.start(run_seed, trial)
+        return self.renderer.render(self.world)
+
+    def _play(self, start: bytes, dof: int, values: np.ndarray) -> Outcome:
+        world = self.world
+        world.set_state(start)
+        limits = self._limits[dof]
+        reached = False
+        for value in values:
+            self._actions[:] = 0.0
+            self._actions[dof] = value
+            world.step(self._actions)
+            if limits is not None:
+                q = world.joint_positions()[dof]
+                reached = reached or bool(q <= limits[0] + LIMIT_TOLERANCE or q >= limits[1] - LIMIT_TOLERANCE)
+        return Outcome(self.renderer.render(world), world.object_poses(), world.body_pose(1), world.joint_positions(),
+                       reached)
+
+    def run(self, start: bytes, run_seed: int, trial: int, dof: int) -> tuple[ExperimentRecord, np.ndarray, np.ndarray]:
+        """One SC-experiment: returns its record (distance not yet set) and the two final images."""
+        values, permutation = sample_sequence(run_seed, trial, dof, self.length)
+        first = self._play(start, dof, values)
+        second = self._play(start, dof, values[permutation])
+        objects_a, objects_b = first.object_poses, second.object_poses
+        moved = (np.linalg.norm(objects_a[:, :3] - objects_b[:, :3], axis=1) > POSITION_TOLERANCE_M) | \
+                (_angle_between(objects_a[:, 3:], objects_b[:, 3:]) > ANGLE_TOLERANCE_RAD)
+        base_moved = bool(np.linalg.norm(first.base_pose[:3] - second.base_pose[:3]) > POSITION_TOLERANCE_M
+                          or _angle_between(first.base_pose[3:], second.base_pose[3:]) > ANGLE_TOLERANCE_RAD)
+        record = ExperimentRecord(
+            trial=trial, dof=dof, dof_name=self.model.dof_names[dof],
+            sequence=[float(v) for v in values], permutation=[int(p) for p in permutation],
+            identical_images=first.image.tobytes() == second.image.tobytes(),
+            moved_objects=[self.model.object_names[i] for i in np.flatnonzero(moved)],
+            base_moved=base_moved,
+            robot_differs=bool(np.abs(first.joints - second.joints).max() > JOINT_TOLERANCE),
+            reached_limit=first.reached_limit or second.reached_limit,
+        )
+        return record, first.image, second.image
+
+    def run_trial(self, run_seed: int, trial: int) -> tuple[list[ExperimentRecord], np.ndarray, np.ndarray]:
+        """All DOFs from one start state (the paired design): records and (n_dofs, H, W, 3) image pairs."""
+        start = self.start(run_seed, trial)
+        records, firsts, seconds = [], [], []
+        for dof in range(self.model.dof_count):
+            record, a, b = self.run(start, run_seed, trial, dof)
+            records.append(record)
+            firsts.append(a)
+            seconds.append(b)
+        return records, np.stack(firsts), np.stack(seconds)
+
+    def close(self) -> None:
+        self.renderer.close()
+        self.world.close()

@@ -1,0 +1,88 @@
+"""Run outputs: scp.json, scp.csv, the bar chart (scp.png) and the threshold sweep (sweep.png), and the
+plain-text table printed at the end of a run."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+from pathlib import Path
+from typing import Any, Sequence
+
+from .estimate import DofEstimate
+
+
+def short_name(dof: str) -> str:
+    return dof[:-6] if dof.endswith("_joint") else dof
+
+
+def format_table(estimates: Sequence[DofEstimate], threshold: float) -> str:
+    lines = [f"SCP at threshold t = {threshold:.4g} (95 % Wilson interval); state SCP: no object, base or joint "
+             "ended differently in the simulator",
+             f"{'DOF':<16} {'SCP':>6} {'95% interval':>15} {'state SCP':>10}  {'n':>4}  main cause"]
+    for e in estimates:
+        low, high = e.interval
+        lines.append(f"{short_name(e.name):<16} {e.scp:>6.3f} {f'[{low:.3f}, {high:.3f}]':>15} {e.state_scp:>10.3f}  "
+                     f"{e.trials:>4}  {e.main_cause}")
+    return "\n".join(lines)
+
+
+def _write_csv(path: Path, estimates: Sequence[DofEstimate], sweep: Sequence[float]) -> None:
+    causes = sorted({cause for e in estimates for cause in e.causes})
+    with open(path, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["dof", "trials", "commuting", "scp", "ci95_low", "ci95_high", "state_scp", "main_cause"]
+                        + [f"causes_{c.replace(' ', '_')}" for c in causes] + [f"scp_t={t:.6g}" for t in sweep])
+        for e in estimates:
+            writer.writerow([e.name, e.trials, e.commuting, f"{e.scp:.6f}", f"{e.interval[0]:.6f}",
+                             f"{e.interval[1]:.6f}", f"{e.state_scp:.6f}", e.main_cause]
+                            + [e.causes.get(c, 0) for c in causes] + [f"{s:.6f}" for s in e.sweep])
+
+
+def _plots(directory: Path, summary: dict[str, Any], estimates: Sequence[DofEstimate], threshold: float,
+           sweep: Sequence[float]) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = [short_name(e.name) for e in estimates]
+    weights = summary["weights"]["kind"]
+    robot = Path(summary["parameters"]["robot"]).stem
+    scene = Path(summary["parameters"]["scene"]).stem
+    subtitle = f"{robot} in {scene}, n = {estimates[0].trials} per DOF, {summary['distance']['features']}" + \
+               (f" ({weights} weights)" if summary["distance"]["features"] == "vgg16" else "")
+
+    figure, axes = plt.subplots(figsize=(max(6.0, 0.7 * len(names) + 2), 4.2))
+    values = [e.scp for e in estimates]
+    errors = [[e.scp - e.interval[0] for e in estimates], [e.interval[1] - e.scp for e in estimates]]
+    axes.bar(range(len(names)), values, yerr=errors, capsize=3, color="#4a78b5")
+    axes.set_xticks(range(len(names)), names, rotation=45, ha="right")
+    axes.set_ylim(0, 1.05)
+    axes.set_ylabel("SCP")
+    axes.set_title(f"Sensory commutativity probability per DOF (t = {threshold:.3g})\n{subtitle}", fontsize=10)
+    figure.tight_layout()
+    figure.savefig(directory / "scp.png", dpi=120)
+    plt.close(figure)
+
+    figure, axes = plt.subplots(figsize=(7, 4.5))
+    for e, name in zip(estimates, names):
+        axes.plot(sweep, e.sweep, marker="o", markersize=3, label=name)
+    axes.set_xscale("log")
+    axes.set_xlabel("threshold t")
+    axes.set_ylabel("SCP")
+    axes.set_ylim(-0.02, 1.02)
+    axes.set_title(f"SCP against threshold\n{subtitle}", fontsize=10)
+    axes.legend(fontsize=7, ncol=2, loc="lower right")
+    figure.tight_layout()
+    figure.savefig(directory / "sweep.png", dpi=120)
+    plt.close(figure)
+
+
+def write_reports(directory: Path, summary: dict[str, Any], estimates: Sequence[DofEstimate], threshold: float,
+                  sweep: Sequence[float]) -> None:
+    temporary = directory / "scp.json.tmp"
+    temporary.write_text(json.dumps(summary, indent=1))
+    os.replace(temporary, directory / "scp.json")
+    _write_csv(directory / "scp.csv", estimates, sweep)
+    _plots(directory, summary, estimates, threshold, sweep)

@@ -1,0 +1,221 @@
+"""An SCP run: n trials (one sampled start state each, one SC-experiment per DOF from it), distances, and the
+per-DOF estimates. Results are written as they are computed; a run can be resumed after an interruption and
+gives the numbers an uninterrupted run would.
+
+Run directory:
+  run.json           parameters (a resumed run takes them from here)
+  calibration.json   distance scale from views of unrelated start states (sets the default thresholds)
+  experiments.jsonl  one line per finished trial, with every experiment's record and distance
+  scp.json, scp.csv, scp.png, sweep.png   written when all trials are done
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from . import __version__
+from .core import Model
+from .errors import InvalidArgumentError, ScpIOError
+from .estimate import DEFAULT_FRACTION, SWEEP_FRACTIONS, DofEstimate, calibrated_thresholds, estimate
+from .experiment import ExperimentRecord, ExperimentRunner
+from .features import make_distance
+from .progress import Progress
+
+CALIBRATION_PAIRS = 16
+
+
+@dataclass
+class RunParameters:
+    robot: str = "fetch"
+    scene: str = "apartment"
+    trials: int = 30
+    length: int = 10
+    seed: int = 0
+    features: str = "vgg16"
+    vgg_weights: str | None = None
+    layer: str = "pool5"
+    device: str = "auto"
+    precision: str = "auto"
+    threshold: float | None = None  # absolute; None: DEFAULT_FRACTION x calibration scale
+    sweep: list[float] | None = None  # absolute; None: SWEEP_FRACTIONS x calibration scale
+    dofs: list[str] | None = None
+    backend: str = "auto"
+
+    def validate(self) -> None:
+        if self.trials < 1:
+            raise InvalidArgumentError(f"trials must be >= 1, got {self.trials}")
+        if self.length < 2:
+            raise InvalidArgumentError(f"length must be >= 2 (a permutation needs two actions), got {self.length}")
+        if not 0 <= self.seed < 2**63:
+            raise InvalidArgumentError(f"seed must lie in [0, 2**63), got {self.seed}")
+        if self.features not in ("vgg16", "pixel"):
+            raise InvalidArgumentError(f"features: expected vgg16 or pixel, got '{self.features}'")
+        if self.threshold is not None and not self.threshold >= 0:
+            raise InvalidArgumentError(f"threshold must be >= 0, got {self.threshold}")
+        if self.sweep is not None and (len(self.sweep) < 2 or any(not t >= 0 for t in self.sweep)):
+            raise InvalidArgumentError("sweep: give at least two thresholds >= 0")
+
+
+@dataclass
+class RunResult:
+    directory: Path
+    estimates: list[DofEstimate]
+    threshold: float
+    sweep: list[float]
+    summary: dict[str, Any] = field(default_factory=dict)
+
+
+def _write_json(path: Path, data: Any) -> None:
+    temporary = path.with_suffix(path.suffix + ".tmp")
+    temporary.write_text(json.dumps(data, indent=1))
+    os.replace(temporary, path)
+
+
+def _prepare_directory(directory: Path) -> None:
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        probe = directory / ".write_test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as error:
+        raise ScpIOError(f"cannot write to output directory '{directory}': {error.strerror or error}") from None
+
+
+def _read_finished_trials(path: Path) -> dict[int, list[ExperimentRecord]]:
+    """Finished trials from experiments.jsonl; a line cut short by a kill is dropped (and the file trimmed)."""
+    finished: dict[int, list[ExperimentRecord]] = {}
+    if not path.exists():
+        return finished
+    raw = path.read_bytes()
+    keep = raw.rfind(b"\n") + 1
+    if keep != len(raw):
+        with open(path, "r+b") as handle:
+            handle.truncate(keep)
+    for number, line in enumerate(raw[:keep].splitlines(), 1):
+        try:
+            data = json.loads(line)
+            finished[int(data["trial"])] = [ExperimentRecord.from_json(r) for r in data["records"]]
+        except (ValueError, KeyError, TypeError) as error:
+            raise ScpIOError(f"{path}:{number}: unreadable experiment record ({error})") from None
+    return finished
+
+
+def software_versions(extra: dict[str, str] | None = None) -> dict[str, str]:
+    versions = {"scpcore": __version__, "numpy": np.__version__, "python": platform.python_version(),
+                "platform": platform.platform()}
+    try:
+        import torch
+
+        versions["torch"] = torch.__version__
+    except ImportError:
+        pass
+    versions.update(extra or {})
+    return versions
+
+
+class ScpRun:
+    def __init__(self, directory: str | Path, parameters: RunParameters | None = None, *, resume: bool = False,
+                 on_trial: Callable[[int], None] | None = None, progress: bool = True) -> None:
+        self.directory = Path(directory)
+        self.on_trial = on_trial
+        self.progress = progress
+        run_file = self.directory / "run.json"
+        if resume:
+            if not run_file.is_file():
+                raise InvalidArgumentError(f"--resume: '{self.directory}' holds no run (no run.json)")
+            stored = json.loads(run_file.read_text())
+            self.parameters = RunParameters(**stored["parameters"])
+        else:
+            if parameters is None:
+                raise InvalidArgumentError("parameters are required for a new run")
+            self.parameters = parameters
+            if (self.directory / "experiments.jsonl").exists() or run_file.exists():
+                raise InvalidArgumentError(f"'{self.directory}' already holds a run: use --resume to continue it, "
+                                           "or choose another --out")
+        self.parameters.validate()
+        _prepare_directory(self.directory)
+        if not resume:
+            _write_json(run_file, {"parameters": asdict(self.parameters), "software": software_versions()})
+
+    def run(self) -> RunResult:
+        p = self.parameters
+        model = Model(p.robot, p.scene, dofs=p.dofs)
+        distance = make_distance(p.features, weights=p.vgg_weights, device=p.device, precision=p.precision,
+                                 layer=p.layer)
+        runner = ExperimentRunner(model, length=p.length, backend=p.backend)
+        try:
+            scale, calibration = self._calibration(runner, distance)
+            finished = _read_finished_trials(self.directory / "experiments.jsonl")
+            todo = [t for t in range(p.trials) if t not in finished]
+            bar = Progress(p.trials, "trials", done=p.trials - len(todo)) if self.progress and todo else None
+            with open(self.directory / "experiments.jsonl", "a") as log:
+                for trial in todo:
+                    records, first, second = runner.run_trial(p.seed, trial)
+                    for record, d in zip(records, distance.distances(first, second)):
+                        record.distance = float(d)
+                    log.write(json.dumps({"trial": trial, "records": [r.to_json() for r in records]}) + "\n")
+                    log.flush()
+                    os.fsync(log.fileno())
+                    finished[trial] = records
+                    if bar:
+                        bar.advance()
+                    if self.on_trial:
+                        self.on_trial(trial)
+            if bar:
+                bar.close()
+            renderer_info = {"gl_backend": runner.renderer.backend, "gl_renderer": runner.renderer.gl_renderer}
+        finally:
+            runner.close()
+
+        default_threshold, default_sweep = calibrated_thresholds(scale)
+        threshold = p.threshold if p.threshold is not None else default_threshold
+        sweep = sorted(p.sweep) if p.sweep is not None else default_sweep
+        records = [r for t in sorted(finished) for r in finished[t]]
+        estimates = estimate(records, model.dof_names, threshold, sweep)
+        summary = {
+            "parameters": asdict(p),
+            "software": software_versions(renderer_info),
+            "distance": distance.describe(),
+            "weights": distance.describe()["weights"],
+            "calibration": {**calibration, "default_fraction": DEFAULT_FRACTION,
+                            "sweep_fractions": list(SWEEP_FRACTIONS)},
+            "threshold": threshold,
+            "sweep": sweep,
+            "seeds": {"run": p.seed, "start_state": "numpy SeedSequence([seed, trial]) -> engine sampler",
+                      "sequence": "numpy default_rng([seed, trial, dof, 1])"},
+            "dofs": [
+                {"name": e.name, "trials": e.trials, "commuting": e.commuting, "scp": e.scp,
+                 "ci95": list(e.interval), "state_scp": e.state_scp, "causes": e.causes, "main_cause": e.main_cause,
+                 "sweep_scp": e.sweep,
+                 "distances": [r.distance for r in records if r.dof == d]}
+                for d, e in enumerate(estimates)
+            ],
+            "experiments": [r.to_json() for r in records],
+        }
+        from .report import write_reports
+
+        write_reports(self.directory, summary, estimates, threshold, sweep)
+        return RunResult(self.directory, estimates, threshold, sweep, summary)
+
+    def _calibration(self, runner: ExperimentRunner, distance: Any) -> tuple[float, dict[str, Any]]:
+        """Median distance between camera views of unrelated start states (seeds apart from the trials')."""
+        path = self.directory / "calibration.json"
+        if path.is_file():
+            data = json.loads(path.read_text())
+            return float(data["scale"]), data
+        calibration_seed = int(np.random.SeedSequence([self.parameters.seed, 2**32]).generate_state(1)[0])
+        first = np.stack([runner.start_image(calibration_seed, i) for i in range(CALIBRATION_PAIRS)])
+        second = np.stack([runner.start_image(calibration_seed, CALIBRATION_PAIRS + i) for i in range(CALIBRATION_PAIRS)])
+        distances = distance.distances(first, second)
+        scale = float(np.median(distances))
+        data = {"scale": scale, "pairs": CALIBRATION_PAIRS, "seed": calibration_seed, "distances": distances.tolist(),
+                "definition": "median distance between camera views of two independently sampled start states"}
+        _write_json(path, data)
+        return scale, data

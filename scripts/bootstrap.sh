@@ -25,4 +25,7 @@ if ((${#missing[@]})); then
 fi
 
 python3 -m pip install --quiet --upgrade pip
+# torch first and pinned: 2.13.0 has a CPU wheel on this machine class's local disk; an unpinned torch would
+# pull a multi-GB CUDA build.
+python3 -m pip install --quiet "torch==2.13.0"
 python3 -m pip install --quiet ".[test]"

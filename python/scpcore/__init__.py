@@ -17,6 +17,7 @@ from .errors import (
     ScpError,
     ScpIOError,
     StateError,
+    WeightsError,
 )
 
 _library_version = _ffi_module_ffi.string(_lib.scp_version()).decode()
@@ -40,6 +41,7 @@ __all__ = [
     "OutOfMemoryError",
     "InternalError",
     "LibraryNotFoundError",
+    "WeightsError",
     "library_path",
     "__version__",
 ]

@@ -134,8 +134,18 @@ class ExperimentRunner:
                        reached)
 
     def run(self, start: bytes, run_seed: int, trial: int, dof: int) -> tuple[ExperimentRecord, np.ndarray, np.ndarray]:
-        """One SC-experiment: returns its record (distance not yet set) and the two final images."""
+        """One SC-experiment with the trial's sampled sequence: its record (distance not yet set) and the two
+        final images."""
         values, permutation = sample_sequence(run_seed, trial, dof, self.length)
+        return self.compare(start, dof, values, permutation, trial=trial)
+
+    def compare(self, start: bytes, dof: int, values: np.ndarray, permutation: np.ndarray, *,
+                trial: int = -1) -> tuple[ExperimentRecord, np.ndarray, np.ndarray]:
+        """Plays values and values[permutation] on one DOF from the same start state."""
+        values = np.asarray(values, dtype=np.float64)
+        permutation = np.asarray(permutation)
+        if sorted(permutation.tolist()) != list(range(len(values))):
+            raise InvalidArgumentError(f"permutation: expected a permutation of 0..{len(values) - 1}")
         first = self._play(start, dof, values)
         second = self._play(start, dof, values[permutation])
         objects_a, objects_b = first.object_poses, second.object_poses

@@ -213,7 +213,7 @@ class Vgg16Distance:
             self.weights_info = {"kind": "random", "seed": FALLBACK_SEED,
                                  "note": f"no {IMAGENET_CHECKPOINT} in {default_weights_path().parent} and no "
                                          "--vgg-weights given: fixed-seed network with torchvision's init"}
-        self.network.eval().to(self.device)
+        self.network.eval().requires_grad_(False).to(self.device)
         if self.precision == "bf16":
             self.network = self.network.to(memory_format=torch.channels_last)
         self._mean = torch.tensor(IMAGENET_MEAN, device=self.device).view(1, 3, 1, 1)

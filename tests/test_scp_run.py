@@ -1,0 +1,122 @@
+"""SCP runs: the identity permutation, results written as they come, resume after a kill, outputs, errors."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import scpcore
+from scpcore.experiment import ExperimentRunner, sample_sequence
+from scpcore.features import PixelDistance, Vgg16Distance
+from scpcore.scp import RunParameters, ScpRun
+
+FAST = dict(features="pixel", trials=5, length=4, dofs=["shoulder_pan_joint", "wrist_flex_joint"], seed=3)
+
+
+def test_the_identity_permutation_commutes_with_distance_exactly_zero(apartment: scpcore.Model) -> None:
+    runner = ExperimentRunner(apartment)
+    start = runner.start(0, 0)
+    for dof in (0, 4, 9):
+        values, _ = sample_sequence(0, 0, dof, 10)
+        record, a, b = runner.compare(start, dof, values, np.arange(10))
+        assert record.identical_images and record.state_commutes
+        assert Vgg16Distance(precision="fp32").distances(a[None], b[None])[0] == 0.0
+        assert PixelDistance().distances(a[None], b[None])[0] == 0.0
+
+
+def test_sampled_permutations_are_never_the_identity() -> None:
+    for trial in range(50):
+        values, permutation = sample_sequence(1, trial, 0, 2)
+        assert permutation.tolist() == [1, 0]
+        assert np.all(np.abs(values) <= 1.0)
+
+
+def summary_numbers(directory: Path) -> tuple[list, list]:
+    summary = json.loads((directory / "scp.json").read_text())
+    return summary["dofs"], summary["experiments"]
+
+
+def test_a_run_writes_its_outputs_and_every_distance(tmp_path: Path) -> None:
+    result = ScpRun(tmp_path / "run", RunParameters(**FAST), progress=False).run()
+    for name in ("scp.json", "scp.csv", "scp.png", "sweep.png", "experiments.jsonl", "calibration.json"):
+        assert (tmp_path / "run" / name).is_file(), name
+    dofs, experiments = summary_numbers(tmp_path / "run")
+    assert [d["name"] for d in dofs] == FAST["dofs"]
+    assert all(len(d["distances"]) == FAST["trials"] for d in dofs)
+    assert len(experiments) == FAST["trials"] * 2
+    summary = result.summary
+    assert summary["weights"] == {"kind": "none"} and summary["software"]["scpcore"] == scpcore.__version__
+    assert len(summary["sweep"]) == 7 and summary["sweep"][-1] / summary["sweep"][0] == pytest.approx(5.0)
+    csv_lines = (tmp_path / "run" / "scp.csv").read_text().splitlines()
+    assert csv_lines[0].startswith("dof,trials,commuting,scp,ci95_low,ci95_high,state_scp")
+    assert len(csv_lines) == 3
+
+
+def test_resume_after_a_kill_gives_the_uninterrupted_result(tmp_path: Path) -> None:
+    reference = tmp_path / "reference"
+    ScpRun(reference, RunParameters(**FAST), progress=False).run()
+
+    interrupted = tmp_path / "interrupted"
+    command = [sys.executable, "-m", "scpcore.cli", "run", "--features", "pixel", "--trials", "5", "--length", "4",
+               "--dofs", "shoulder_pan_joint,wrist_flex_joint", "--seed", "3", "--out", str(interrupted)]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    log = interrupted / "experiments.jsonl"
+    deadline = time.monotonic() + 240
+    while time.monotonic() < deadline and (not log.exists() or log.read_text().count("\n") < 2):
+        time.sleep(0.05)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    finished = log.read_text().count("\n")
+    assert 2 <= finished < 5, "the kill must land mid-run for this test to mean anything"
+    assert not (interrupted / "scp.json").exists()
+
+    resumed = subprocess.run(command[:-2] + ["--out", str(interrupted), "--resume"], capture_output=True, text=True,
+                             timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    assert summary_numbers(interrupted) == summary_numbers(reference)
+    assert log.read_text().count("\n") == 5  # nothing repeated, nothing lost
+
+
+def test_a_run_refuses_to_overwrite_and_resume_needs_a_run(tmp_path: Path) -> None:
+    ScpRun(tmp_path / "run", RunParameters(**{**FAST, "trials": 1}), progress=False).run()
+    with pytest.raises(scpcore.InvalidArgumentError, match="already holds a run"):
+        ScpRun(tmp_path / "run", RunParameters(**FAST))
+    with pytest.raises(scpcore.InvalidArgumentError, match="holds no run"):
+        ScpRun(tmp_path / "empty", resume=True)
+
+
+def test_an_unwritable_output_directory_is_a_clear_error(tmp_path: Path) -> None:
+    blocked = tmp_path / "file"
+    blocked.write_text("not a directory")
+    with pytest.raises(scpcore.ScpIOError, match="cannot write to output directory"):
+        ScpRun(blocked / "run", RunParameters(**FAST))
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"trials": 0}, "trials"), ({"length": 1}, "length"), ({"features": "sift"}, "features"),
+    ({"sweep": [1.0]}, "sweep"),
+])
+def test_bad_run_parameters_are_named(tmp_path: Path, change: dict, message: str) -> None:
+    with pytest.raises(scpcore.InvalidArgumentError, match=message):
+        ScpRun(tmp_path / "run", RunParameters(**{**FAST, **change}))
+
+
+def test_the_command_line_run_prints_the_table(tmp_path: Path) -> None:
+    from scpcore import cli
+
+    out = tmp_path / "cli"
+    result = subprocess.run([sys.executable, "-m", "scpcore.cli", "run", "--features", "pixel", "--trials", "2",
+                             "--length", "3", "--dofs", "torso_lift_joint,r_wheel_joint", "--out", str(out)],
+                            capture_output=True, text=True, timeout=300, env={**os.environ})
+    assert result.returncode == 0, result.stderr
+    assert "DOF" in result.stdout and "torso_lift" in result.stdout and "main cause" in result.stdout
+    assert "trials/s" in result.stderr  # the progress bar
+    assert cli.main(["run", "--out", str(out), "--trials", "2"]) == 2  # refuses to overwrite, as an error message

@@ -13,6 +13,7 @@ option(SCPCORE_BUILD_TESTS "Build the C++ unit tests (ctest)" OFF)
 option(SCPCORE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
 # Double-precision Bullet: contact-rich scenes stay stable and states keep full precision.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
@@ -43,12 +44,13 @@ add_library(scpcore_engine STATIC
   cpp/src/render/osmesa_context.cpp
   cpp/src/render/primitive_mesh.cpp
   cpp/src/render/renderer.cpp
+  cpp/src/batch/pool.cpp
 )
 target_include_directories(scpcore_engine PUBLIC cpp/include cpp/src)
 target_include_directories(scpcore_engine SYSTEM PRIVATE ${EGL_INCLUDE_DIRS} ${OSMESA_INCLUDE_DIRS})
 target_compile_options(scpcore_engine PRIVATE ${SCPCORE_WARNINGS})
 target_link_libraries(scpcore_engine PUBLIC PkgConfig::BULLET PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::EIGEN
-  nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+  nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
 
 add_library(scpcore SHARED cpp/src/capi/scpcore_capi.cpp)
 target_compile_options(scpcore PRIVATE ${SCPCORE_WARNINGS})
@@ -66,7 +68,7 @@ endif()
 if(SCPCORE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
-  foreach(test_name test_model test_physics test_determinism test_render test_capi)
+  foreach(test_name test_model test_physics test_determinism test_render test_capi test_pool)
     add_executable(${test_name} cpp/tests/${test_name}.cpp)
     target_compile_options(${test_name} PRIVATE ${SCPCORE_WARNINGS})
     target_compile_definitions(${test_name} PRIVATE SCPCORE_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/assets")

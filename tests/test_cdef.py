@@ -11,8 +11,9 @@ from pycparser import c_ast, c_generator
 from scpcore import _ffi
 
 HEADER = Path(__file__).resolve().parent.parent / "cpp" / "include" / "scpcore" / "scpcore.h"
-TYPEDEFS = "typedef unsigned long size_t; typedef int int32_t; typedef unsigned char uint8_t; " \
-           "typedef unsigned long uint64_t;\n"
+HELPER_TYPES = {"size_t": "unsigned long", "int32_t": "int", "uint8_t": "unsigned char", "uint64_t": "unsigned long",
+                "int64_t": "long"}
+TYPEDEFS = "".join(f"typedef {c_type} {name};\n" for name, c_type in HELPER_TYPES.items())
 
 
 def header_declarations() -> str:
@@ -26,7 +27,9 @@ def canonical(declarations: str) -> dict[str, str]:
     tree = pycparser.CParser().parse(TYPEDEFS + declarations)
     generator = c_generator.CGenerator()
     result: dict[str, str] = {}
-    for node in tree.ext[4:]:  # skip the four helper typedefs
+    for node in tree.ext:
+        if node.name in HELPER_TYPES:
+            continue
         name = node.name if node.name else generator.visit(node.type)
         result[name] = generator.visit(node)
     return result

@@ -56,3 +56,11 @@ def test_thresholds_scale_with_the_calibration_and_span_five_times() -> None:
     assert sweep == pytest.approx([10.0 * f for f in SWEEP_FRACTIONS])
     assert sweep[-1] / sweep[0] == pytest.approx(5.0)
     assert sweep[0] < default < sweep[-1]
+
+
+def test_the_interval_always_contains_the_estimate_and_reaches_the_ends_exactly() -> None:
+    for trials in range(1, 120):
+        assert wilson_interval(trials, trials)[1] == 1.0 and wilson_interval(0, trials)[0] == 0.0
+        for successes in range(trials + 1):
+            low, high = wilson_interval(successes, trials)
+            assert low <= successes / trials <= high

@@ -38,7 +38,9 @@ TEST(Model, ApartmentHasRoomsFurnitureAndMovableObjects) {
     for (const SceneElement& element : model->scene.elements) {
         furniture += element.category == SceneCategory::Furniture;
         walls += element.category == SceneCategory::Wall;
-        if (element.movable()) EXPECT_GT(element.mass, 0.0) << element.name;
+        if (element.movable()) {
+            EXPECT_GT(element.mass, 0.0) << element.name;
+        }
     }
     EXPECT_GE(model->scene.rooms.size(), 3u);
     EXPECT_GE(furniture, 10);

@@ -82,7 +82,7 @@ TEST_P(RenderBackends, BodyIdsNameTheArmLinksAndTheObjectInView) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, RenderBackends, ::testing::Values(SCP_GL_EGL, SCP_GL_OSMESA),
-                         [](const auto& info) { return info.param == SCP_GL_EGL ? "egl" : "osmesa"; });
+                         [](const auto& param_info) { return param_info.param == SCP_GL_EGL ? "egl" : "osmesa"; });
 
 TEST(Render, BadSizesAreRejected) {
     auto model = make_model(asset("robots/fetch.urdf"), "");

@@ -177,6 +177,56 @@ scp_status scp_renderer_get_info(const scp_renderer* renderer, scp_renderer_info
 
 scp_status scp_render(scp_renderer* renderer, const scp_world* world, uint8_t* rgb, size_t rgb_size,
                       int32_t* body_ids, size_t body_ids_size);
+
+typedef struct scp_pool scp_pool;
+
+typedef struct scp_pool_options {
+    int32_t num_threads;
+    scp_renderer_options renderer;
+} scp_pool_options;
+
+typedef struct scp_batch {
+    size_t experiment_count;
+    const uint8_t* start_states;
+    size_t start_count;
+    size_t state_size;
+    const int32_t* start_index;
+    const int32_t* dofs;
+    int32_t length;
+    const double* values;
+    const int32_t* permutations;
+    uint8_t* images;
+    size_t images_size;
+    uint8_t* final_states;
+    size_t final_states_size;
+    double* base_poses;
+    size_t base_poses_size;
+    double* object_poses;
+    size_t object_poses_size;
+    double* joint_positions;
+    size_t joint_positions_size;
+    uint8_t* reached_limit;
+    size_t reached_limit_size;
+} scp_batch;
+
+typedef struct scp_stage_times {
+    double restore_s;
+    double physics_s;
+    double render_s;
+    double readout_s;
+    int64_t experiments;
+} scp_stage_times;
+
+void scp_pool_options_default(scp_pool_options* options);
+scp_status scp_pool_create(const scp_model* model, const scp_pool_options* options, scp_pool** out_pool);
+void scp_pool_free(scp_pool* pool);
+int32_t scp_pool_thread_count(const scp_pool* pool);
+scp_status scp_pool_run(scp_pool* pool, const scp_batch* batch);
+
+scp_status scp_pool_sample_starts(scp_pool* pool, const uint64_t* seeds, size_t count,
+                                  const scp_sampler_options* options, uint8_t* out_states, size_t out_size);
+scp_status scp_pool_get_stage_times(const scp_pool* pool, scp_stage_times* out_times);
+void scp_pool_reset_stage_times(scp_pool* pool);
 """
 
 ffi = cffi.FFI()

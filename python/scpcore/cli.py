@@ -91,7 +91,7 @@ def command_run(args: argparse.Namespace) -> int:
             robot=args.robot, scene=args.scene, trials=args.trials, length=args.length, seed=args.seed,
             features=args.features, vgg_weights=args.vgg_weights, layer=args.layer, device=args.device,
             precision=args.precision, threshold=args.threshold, sweep=args.sweep,
-            dofs=args.dofs.split(",") if args.dofs else None, backend=args.backend)
+            dofs=args.dofs.split(",") if args.dofs else None, backend=args.backend, threads=args.threads)
         run = ScpRun(args.out, parameters)
     result = run.run()
     summary = result.summary
@@ -133,6 +133,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--precision", choices=["auto", "fp32", "bf16"], default="auto")
     run.add_argument("--dofs", default=None, help="comma-separated joint names (default: every DOF)")
     run.add_argument("--backend", choices=["auto", "egl", "osmesa"], default="auto")
+    run.add_argument("--threads", type=int, default=0,
+                     help="engine worker threads (default: 0, one per core; results do not depend on it)")
     run.add_argument("--out", default="scp_runs/fetch_apartment", help="run directory (default: %(default)s)")
     run.add_argument("--resume", action="store_true", help="continue the interrupted run in --out")
     run.set_defaults(handler=command_run)

@@ -7,10 +7,11 @@ what makes interrupted runs resumable with identical results."""
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 
+from .batch import Pool
 from .core import Model, Renderer, SamplerOptions, World
 from .errors import InvalidArgumentError
 
@@ -96,11 +97,32 @@ class ExperimentRecord:
         return cls(**fields)
 
 
+def make_record(model: Model, trial: int, dof: int, values: np.ndarray, permutation: np.ndarray,
+                first: Outcome, second: Outcome) -> ExperimentRecord:
+    """Compares the two branches of an experiment: images and the simulator's state."""
+    objects_a, objects_b = first.object_poses, second.object_poses
+    moved = (np.linalg.norm(objects_a[:, :3] - objects_b[:, :3], axis=1) > POSITION_TOLERANCE_M) | \
+            (_angle_between(objects_a[:, 3:], objects_b[:, 3:]) > ANGLE_TOLERANCE_RAD)
+    base_moved = bool(np.linalg.norm(first.base_pose[:3] - second.base_pose[:3]) > POSITION_TOLERANCE_M
+                      or _angle_between(first.base_pose[3:], second.base_pose[3:]) > ANGLE_TOLERANCE_RAD)
+    return ExperimentRecord(
+        trial=trial, dof=dof, dof_name=model.dof_names[dof],
+        sequence=[float(v) for v in values], permutation=[int(p) for p in permutation],
+        identical_images=first.image.tobytes() == second.image.tobytes(),
+        moved_objects=[model.object_names[i] for i in np.flatnonzero(moved)],
+        base_moved=base_moved,
+        robot_differs=bool(np.abs(first.joints - second.joints).max() > JOINT_TOLERANCE),
+        reached_limit=bool(first.reached_limit or second.reached_limit),
+    )
+
+
 class ExperimentRunner:
-    """Runs SC-experiments on one world and renderer (one thread)."""
+    """Runs SC-experiments: whole trials as one batch on the engine's worker threads (num_threads, 0 = all
+    cores), single experiments on one world and renderer."""
 
     def __init__(self, model: Model, *, length: int = 10, sampler: SamplerOptions | None = None,
-                 width: int = 128, height: int = 128, fov_y_deg: float = 90.0, backend: str = "auto") -> None:
+                 width: int = 128, height: int = 128, fov_y_deg: float = 90.0, backend: str = "auto",
+                 num_threads: int = 0) -> None:
         if length < 2:
             raise InvalidArgumentError(f"length: a sequence needs at least 2 actions, got {length}")
         self.model = model
@@ -108,6 +130,8 @@ class ExperimentRunner:
         self.sampler = sampler or SamplerOptions()
         self.world = World(model)
         self.renderer = Renderer(model, width=width, height=height, fov_y_deg=fov_y_deg, backend=backend)
+        self.pool = Pool(model, num_threads=num_threads, width=width, height=height, fov_y_deg=fov_y_deg,
+                         backend=backend)
         self._actions = np.zeros(model.dof_count)
         self._limits = [(d.lower, d.upper) if d.has_limits else None for d in model.dofs]
 
@@ -148,33 +172,34 @@ class ExperimentRunner:
             raise InvalidArgumentError(f"permutation: expected a permutation of 0..{len(values) - 1}")
         first = self._play(start, dof, values)
         second = self._play(start, dof, values[permutation])
-        objects_a, objects_b = first.object_poses, second.object_poses
-        moved = (np.linalg.norm(objects_a[:, :3] - objects_b[:, :3], axis=1) > POSITION_TOLERANCE_M) | \
-                (_angle_between(objects_a[:, 3:], objects_b[:, 3:]) > ANGLE_TOLERANCE_RAD)
-        base_moved = bool(np.linalg.norm(first.base_pose[:3] - second.base_pose[:3]) > POSITION_TOLERANCE_M
-                          or _angle_between(first.base_pose[3:], second.base_pose[3:]) > ANGLE_TOLERANCE_RAD)
-        record = ExperimentRecord(
-            trial=trial, dof=dof, dof_name=self.model.dof_names[dof],
-            sequence=[float(v) for v in values], permutation=[int(p) for p in permutation],
-            identical_images=first.image.tobytes() == second.image.tobytes(),
-            moved_objects=[self.model.object_names[i] for i in np.flatnonzero(moved)],
-            base_moved=base_moved,
-            robot_differs=bool(np.abs(first.joints - second.joints).max() > JOINT_TOLERANCE),
-            reached_limit=first.reached_limit or second.reached_limit,
-        )
-        return record, first.image, second.image
+        return make_record(self.model, trial, dof, values, permutation, first, second), first.image, second.image
+
+    def run_trials(self, run_seed: int, trials: Sequence[int]) -> list[tuple[list[ExperimentRecord], np.ndarray,
+                                                                             np.ndarray]]:
+        """Every DOF from each trial's start state (the paired design), as one batch on the worker threads:
+        per trial, its records and the (n_dofs, H, W, 3) image pairs."""
+        dofs = self.model.dof_count
+        starts = self.pool.sample_starts([start_seed(run_seed, t) for t in trials], self.sampler)
+        plans = [sample_sequence(run_seed, t, d, self.length) for t in trials for d in range(dofs)]
+        values = np.stack([v for v, _ in plans])
+        permutations = np.stack([p for _, p in plans])
+        result = self.pool.run(starts, np.repeat(np.arange(len(trials)), dofs), np.tile(np.arange(dofs), len(trials)),
+                               values, permutations)
+        output = []
+        for i, trial in enumerate(trials):
+            records = []
+            for d in range(dofs):
+                e = i * dofs + d
+                branches = [Outcome(result.images[e, b], result.object_poses[e, b], result.base_poses[e, b],
+                                    result.joint_positions[e, b], bool(result.reached_limit[e, b])) for b in (0, 1)]
+                records.append(make_record(self.model, trial, d, values[e], permutations[e], *branches))
+            output.append((records, result.images[i * dofs:(i + 1) * dofs, 0], result.images[i * dofs:(i + 1) * dofs, 1]))
+        return output
 
     def run_trial(self, run_seed: int, trial: int) -> tuple[list[ExperimentRecord], np.ndarray, np.ndarray]:
-        """All DOFs from one start state (the paired design): records and (n_dofs, H, W, 3) image pairs."""
-        start = self.start(run_seed, trial)
-        records, firsts, seconds = [], [], []
-        for dof in range(self.model.dof_count):
-            record, a, b = self.run(start, run_seed, trial, dof)
-            records.append(record)
-            firsts.append(a)
-            seconds.append(b)
-        return records, np.stack(firsts), np.stack(seconds)
+        return self.run_trials(run_seed, [trial])[0]
 
     def close(self) -> None:
+        self.pool.close()
         self.renderer.close()
         self.world.close()

@@ -55,7 +55,7 @@ def _plots(directory: Path, summary: dict[str, Any], estimates: Sequence[DofEsti
 
     figure, axes = plt.subplots(figsize=(max(6.0, 0.7 * len(names) + 2), 4.2))
     values = [e.scp for e in estimates]
-    errors = [[e.scp - e.interval[0] for e in estimates], [e.interval[1] - e.scp for e in estimates]]
+    errors = [[max(0.0, e.scp - e.interval[0]) for e in estimates], [max(0.0, e.interval[1] - e.scp) for e in estimates]]
     axes.bar(range(len(names)), values, yerr=errors, capsize=3, color="#4a78b5")
     axes.set_xticks(range(len(names)), names, rotation=45, ha="right")
     axes.set_ylim(0, 1.05)

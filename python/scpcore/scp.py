@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 import os
 import platform
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Callable
@@ -47,6 +48,7 @@ class RunParameters:
     sweep: list[float] | None = None  # absolute; None: SWEEP_FRACTIONS x calibration scale
     dofs: list[str] | None = None
     backend: str = "auto"
+    threads: int = 0  # engine worker threads (0: one per core); results do not depend on it
 
     def validate(self) -> None:
         if self.trials < 1:
@@ -149,15 +151,19 @@ class ScpRun:
         model = Model(p.robot, p.scene, dofs=p.dofs)
         distance = make_distance(p.features, weights=p.vgg_weights, device=p.device, precision=p.precision,
                                  layer=p.layer)
-        runner = ExperimentRunner(model, length=p.length, backend=p.backend)
+        runner = ExperimentRunner(model, length=p.length, backend=p.backend, num_threads=p.threads)
         try:
             scale, calibration = self._calibration(runner, distance)
             finished = _read_finished_trials(self.directory / "experiments.jsonl")
             todo = [t for t in range(p.trials) if t not in finished]
             bar = Progress(p.trials, "trials", done=p.trials - len(todo)) if self.progress and todo else None
-            with open(self.directory / "experiments.jsonl", "a") as log:
-                for trial in todo:
-                    records, first, second = runner.run_trial(p.seed, trial)
+            # Simulation of the next trial (worker threads, GIL released) overlaps features of this one.
+            with open(self.directory / "experiments.jsonl", "a") as log, ThreadPoolExecutor(1) as simulator:
+                pending = simulator.submit(runner.run_trial, p.seed, todo[0]) if todo else None
+                for position, trial in enumerate(todo):
+                    records, first, second = pending.result()
+                    if position + 1 < len(todo):
+                        pending = simulator.submit(runner.run_trial, p.seed, todo[position + 1])
                     for record, d in zip(records, distance.distances(first, second)):
                         record.distance = float(d)
                     log.write(json.dumps({"trial": trial, "records": [r.to_json() for r in records]}) + "\n")

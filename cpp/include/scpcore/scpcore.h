@@ -205,6 +205,66 @@ scp_status scp_renderer_get_info(const scp_renderer* renderer, scp_renderer_info
 scp_status scp_render(scp_renderer* renderer, const scp_world* world, uint8_t* rgb, size_t rgb_size,
                       int32_t* body_ids, size_t body_ids_size);
 
+/* ---------------------------------------------------------------- pool (batches of SC-experiments) */
+
+/* Worker threads, each with its own world and renderer, running many SC-experiments in one call. The GIL
+ * of a Python caller is released for the call (cffi does so). Results are bit-identical whatever the thread
+ * count: each experiment depends only on its start state and actions. */
+typedef struct scp_pool scp_pool;
+
+typedef struct scp_pool_options {
+    int32_t num_threads;              /* 0: one per hardware thread; default 0 */
+    scp_renderer_options renderer;    /* every worker's camera; defaults as scp_renderer_options_default */
+} scp_pool_options;
+
+/* Experiment i restores start_states[start_index[i]], plays values[i][0..length) on DOF dofs[i] and renders
+ * (branch 0); restores again, plays values[i][permutations[i][k]] for k = 0..length and renders (branch 1).
+ * Sizes are element counts; optional outputs are NULL with size 0. */
+typedef struct scp_batch {
+    size_t experiment_count;
+    const uint8_t* start_states;      /* [start_count * state_size] */
+    size_t start_count;
+    size_t state_size;
+    const int32_t* start_index;       /* [experiment_count] */
+    const int32_t* dofs;              /* [experiment_count] */
+    int32_t length;                   /* actions per sequence */
+    const double* values;             /* [experiment_count * length], each in [-1, 1] */
+    const int32_t* permutations;      /* [experiment_count * length], each row a permutation of 0..length-1 */
+    uint8_t* images;                  /* [experiment_count * 2 * height * width * 3], required */
+    size_t images_size;
+    uint8_t* final_states;            /* [experiment_count * 2 * state_size] or NULL */
+    size_t final_states_size;
+    double* base_poses;               /* [experiment_count * 2 * 7] (x, y, z, qx, qy, qz, qw) or NULL */
+    size_t base_poses_size;
+    double* object_poses;             /* [experiment_count * 2 * object_count * 7] or NULL */
+    size_t object_poses_size;
+    double* joint_positions;          /* [experiment_count * 2 * dof_count] or NULL */
+    size_t joint_positions_size;
+    uint8_t* reached_limit;           /* [experiment_count * 2]: 1 if the acting joint came within 1e-3 of a
+                                         limit after some action, or NULL */
+    size_t reached_limit_size;
+} scp_batch;
+
+/* Seconds summed over the worker threads since creation or the last reset. */
+typedef struct scp_stage_times {
+    double restore_s;
+    double physics_s;
+    double render_s;
+    double readout_s;
+    int64_t experiments;
+} scp_stage_times;
+
+void scp_pool_options_default(scp_pool_options* options);
+scp_status scp_pool_create(const scp_model* model, const scp_pool_options* options, scp_pool** out_pool);
+void scp_pool_free(scp_pool* pool);
+int32_t scp_pool_thread_count(const scp_pool* pool);
+scp_status scp_pool_run(scp_pool* pool, const scp_batch* batch);
+/* out_states[count * state_size]: the start state drawn from each seed, as scp_world_sample_start. */
+scp_status scp_pool_sample_starts(scp_pool* pool, const uint64_t* seeds, size_t count,
+                                  const scp_sampler_options* options, uint8_t* out_states, size_t out_size);
+scp_status scp_pool_get_stage_times(const scp_pool* pool, scp_stage_times* out_times);
+void scp_pool_reset_stage_times(scp_pool* pool);
+
 #ifdef __cplusplus
 }
 #endif

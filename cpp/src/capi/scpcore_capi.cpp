@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "batch/pool.h"
 #include "common/error.h"
 #include "model/model.h"
 #include "physics/world.h"
@@ -22,6 +23,9 @@ struct scp_world {
 };
 struct scp_renderer {
     std::unique_ptr<scp::Renderer> renderer;
+};
+struct scp_pool {
+    std::unique_ptr<scp::Pool> pool;
 };
 
 namespace {
@@ -349,6 +353,33 @@ scp_status scp_world_set_state(scp_world* world, const uint8_t* buffer, size_t b
     });
 }
 
+scp::SamplerOptions parse_sampler_options(const scp_sampler_options* options) {
+    require(options, "options");
+    if (options->near_furniture != 0 && options->near_furniture != 1)
+        scp::fail(SCP_ERR_INVALID_ARGUMENT, "sampler options.near_furniture: expected 0 or 1");
+    scp::SamplerOptions parsed;
+    parsed.near_furniture = options->near_furniture == 1;
+    parsed.min_gap = options->min_gap;
+    parsed.max_gap = options->max_gap;
+    parsed.yaw_noise_deg = options->yaw_noise_deg;
+    parsed.joint_limit_margin_s = options->joint_limit_margin_s;
+    parsed.settle_s = options->settle_s;
+    parsed.max_attempts = options->max_attempts;
+    return parsed;
+}
+
+scp::RendererOptions parse_renderer_options(const scp_renderer_options* options) {
+    require(options, "options");
+    scp::RendererOptions parsed;
+    parsed.width = options->width;
+    parsed.height = options->height;
+    parsed.fov_y_deg = options->fov_y_deg;
+    parsed.near_clip = options->near_clip;
+    parsed.far_clip = options->far_clip;
+    parsed.backend = options->backend;
+    return parsed;
+}
+
 void scp_sampler_options_default(scp_sampler_options* options) {
     if (!options) return;
     const scp::SamplerOptions defaults;
@@ -364,18 +395,7 @@ void scp_sampler_options_default(scp_sampler_options* options) {
 scp_status scp_world_sample_start(scp_world* world, uint64_t seed, const scp_sampler_options* options) {
     return guarded([&] {
         scp::World& w = world_of(world);
-        require(options, "options");
-        if (options->near_furniture != 0 && options->near_furniture != 1)
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "sampler options.near_furniture: expected 0 or 1");
-        scp::SamplerOptions parsed;
-        parsed.near_furniture = options->near_furniture == 1;
-        parsed.min_gap = options->min_gap;
-        parsed.max_gap = options->max_gap;
-        parsed.yaw_noise_deg = options->yaw_noise_deg;
-        parsed.joint_limit_margin_s = options->joint_limit_margin_s;
-        parsed.settle_s = options->settle_s;
-        parsed.max_attempts = options->max_attempts;
-        w.sample_start(seed, parsed);
+        w.sample_start(seed, parse_sampler_options(options));
     });
 }
 
@@ -453,14 +473,7 @@ scp_status scp_renderer_create(const scp_model* model, const scp_renderer_option
         model_of(model);
         require(options, "options");
         require(out_renderer, "out_renderer");
-        scp::RendererOptions parsed;
-        parsed.width = options->width;
-        parsed.height = options->height;
-        parsed.fov_y_deg = options->fov_y_deg;
-        parsed.near_clip = options->near_clip;
-        parsed.far_clip = options->far_clip;
-        parsed.backend = options->backend;
-        *out_renderer = new scp_renderer{std::make_unique<scp::Renderer>(model->model, parsed)};
+        *out_renderer = new scp_renderer{std::make_unique<scp::Renderer>(model->model, parse_renderer_options(options))};
     });
 }
 
@@ -492,6 +505,88 @@ scp_status scp_render(scp_renderer* renderer, const scp_world* world, uint8_t* r
         if (body_ids) require_count(body_ids_size, pixels, "body_ids (height * width)");
         r.render(w, rgb, body_ids);
     });
+}
+
+// ------------------------------------------------------------------------------------------------ pool
+
+void scp_pool_options_default(scp_pool_options* options) {
+    if (!options) return;
+    options->num_threads = 0;
+    scp_renderer_options_default(&options->renderer);
+}
+
+scp_status scp_pool_create(const scp_model* model, const scp_pool_options* options, scp_pool** out_pool) {
+    if (out_pool) *out_pool = nullptr;
+    return guarded([&] {
+        model_of(model);
+        require(options, "options");
+        require(out_pool, "out_pool");
+        scp::PoolOptions parsed;
+        parsed.num_threads = options->num_threads;
+        parsed.renderer = parse_renderer_options(&options->renderer);
+        *out_pool = new scp_pool{std::make_unique<scp::Pool>(model->model, parsed)};
+    });
+}
+
+void scp_pool_free(scp_pool* pool) { delete pool; }
+
+int32_t scp_pool_thread_count(const scp_pool* pool) { return pool ? pool->pool->thread_count() : 0; }
+
+scp_status scp_pool_run(scp_pool* pool, const scp_batch* batch) {
+    return guarded([&] {
+        require(pool, "pool");
+        require(batch, "batch");
+        scp::BatchSpec spec;
+        spec.count = batch->experiment_count;
+        spec.start_states = batch->start_states;
+        spec.start_count = batch->start_count;
+        spec.state_size = batch->state_size;
+        spec.start_index = batch->start_index;
+        spec.dofs = batch->dofs;
+        spec.length = batch->length;
+        spec.values = batch->values;
+        spec.permutations = batch->permutations;
+        spec.images = batch->images;
+        spec.images_size = batch->images_size;
+        spec.final_states = batch->final_states;
+        spec.final_states_size = batch->final_states_size;
+        spec.base_poses = batch->base_poses;
+        spec.base_poses_size = batch->base_poses_size;
+        spec.object_poses = batch->object_poses;
+        spec.object_poses_size = batch->object_poses_size;
+        spec.joint_positions = batch->joint_positions;
+        spec.joint_positions_size = batch->joint_positions_size;
+        spec.reached_limit = batch->reached_limit;
+        spec.reached_limit_size = batch->reached_limit_size;
+        pool->pool->run(spec);
+    });
+}
+
+scp_status scp_pool_sample_starts(scp_pool* pool, const uint64_t* seeds, size_t count,
+                                  const scp_sampler_options* options, uint8_t* out_states, size_t out_size) {
+    return guarded([&] {
+        require(pool, "pool");
+        require(seeds, "seeds");
+        require(out_states, "out_states");
+        pool->pool->sample_starts(seeds, count, parse_sampler_options(options), out_states, out_size);
+    });
+}
+
+scp_status scp_pool_get_stage_times(const scp_pool* pool, scp_stage_times* out_times) {
+    return guarded([&] {
+        require(pool, "pool");
+        require(out_times, "out_times");
+        const scp::StageTimes times = pool->pool->stage_times();
+        out_times->restore_s = times.restore;
+        out_times->physics_s = times.physics;
+        out_times->render_s = times.render;
+        out_times->readout_s = times.readout;
+        out_times->experiments = times.experiments;
+    });
+}
+
+void scp_pool_reset_stage_times(scp_pool* pool) {
+    if (pool) pool->pool->reset_stage_times();
 }
 
 }  // extern "C"

@@ -42,6 +42,8 @@ public:
     // Writes the state, then restores it at once so the live world drops its contact caches too.
     void get_state(uint8_t* buffer, size_t size);
     void set_state(const uint8_t* buffer, size_t size);
+    // Throws exactly what set_state would for a bad buffer, without changing the world.
+    void check_state(const uint8_t* buffer, size_t size) const;
 
     void sample_start(uint64_t seed, const SamplerOptions& options);
 

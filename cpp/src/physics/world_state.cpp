@@ -99,6 +99,10 @@ int checked_activation(double value, const std::string& what) {
     return state;
 }
 
+bool is_robot_collider(const World::Impl::Registration& registration, const Model& model) {
+    return !registration.rigid && registration.object->getUserIndex() <= static_cast<int>(model.robot.links.size());
+}
+
 }  // namespace
 
 size_t World::state_size() const { return kHeaderSize + 8 * payload_values(model()); }
@@ -133,8 +137,7 @@ void World::get_state(uint8_t* buffer, size_t size) {
         out.put(impl_->tracked_positions[j]);
     }
     for (const auto& registration : impl_->registrations) {
-        if (registration.rigid) continue;
-        if (registration.object->getUserIndex() > static_cast<int>(m.robot.links.size())) continue;  // static
+        if (!is_robot_collider(registration, m)) continue;
         out.put(registration.object->getActivationState());
         out.put(registration.object->getDeactivationTime());
     }
@@ -152,9 +155,32 @@ void World::get_state(uint8_t* buffer, size_t size) {
     set_state(buffer, size);
 }
 
-void World::set_state(const uint8_t* buffer, size_t size) {
-    const Model& m = model();
-    const size_t expected = state_size();
+namespace {
+
+struct JointValues {
+    int joint;
+    double position, velocity, target, tracked;
+};
+
+struct ObjectValues {
+    btTransform com, interpolation;
+    btVector3 linear, angular, interpolation_linear, interpolation_angular;
+    int activation;
+    double deactivation_time;
+};
+
+struct DecodedState {
+    double time = 0.0;
+    btVector3 base_position, base_omega, base_velocity;
+    btQuaternion base_rotation;
+    std::vector<JointValues> joints;
+    std::vector<std::pair<int, double>> link_activation;
+    std::vector<ObjectValues> objects;
+};
+
+// Checks everything about a state buffer and decodes it, without touching the world.
+DecodedState decode_state(const World::Impl& impl, const uint8_t* buffer, size_t size, size_t expected) {
+    const Model& m = *impl.model;
     if (!buffer) fail(SCP_ERR_INVALID_ARGUMENT, "state buffer: NULL pointer");
     if (size < kHeaderSize || std::memcmp(buffer, kMagic, 4) != 0)
         fail(SCP_ERR_STATE, "state: not an scpcore world state (" + std::to_string(size) + " bytes, bad magic)");
@@ -178,22 +204,17 @@ void World::set_state(const uint8_t* buffer, size_t size) {
         if (!std::isfinite(values[i]))
             fail(SCP_ERR_STATE, "state: value " + std::to_string(i) + " is not finite (corrupt state)");
 
-    // Decode and check everything before touching the world, so a bad state leaves it as it was.
+    DecodedState state;
     Reader in(values.data());
-    const double time = in.get();
-    const btVector3 base_position = in.vector();
+    state.time = in.get();
+    state.base_position = in.vector();
     double q[4];
     for (double& component : q) component = in.get();
-    const btQuaternion base_rotation(q[0], q[1], q[2], q[3]);
-    if (std::fabs(base_rotation.length2() - 1.0) > 1e-6)
+    state.base_rotation = btQuaternion(q[0], q[1], q[2], q[3]);
+    if (std::fabs(state.base_rotation.length2() - 1.0) > 1e-6)
         fail(SCP_ERR_STATE, "state: base orientation is not a unit quaternion (corrupt state)");
-    const btVector3 base_omega = in.vector();
-    const btVector3 base_velocity = in.vector();
-    struct JointValues {
-        int joint;
-        double position, velocity, target, tracked;
-    };
-    std::vector<JointValues> joints;
+    state.base_omega = in.vector();
+    state.base_velocity = in.vector();
     for (size_t j = 0; j < m.robot.joints.size(); ++j) {
         if (m.robot.joints[j].type == JointType::Fixed) continue;
         JointValues v{static_cast<int>(j), 0.0, 0.0, 0.0, 0.0};
@@ -201,23 +222,14 @@ void World::set_state(const uint8_t* buffer, size_t size) {
         v.velocity = in.get();
         v.target = in.get();
         v.tracked = in.get();
-        joints.push_back(v);
+        state.joints.push_back(v);
     }
-    std::vector<std::pair<int, double>> link_activation;
-    for (const auto& registration : impl_->registrations) {
-        if (registration.rigid || registration.object->getUserIndex() > static_cast<int>(m.robot.links.size()))
-            continue;
-        const int state = checked_activation(in.get(), "a robot link");
-        link_activation.emplace_back(state, in.get());
+    for (const auto& registration : impl.registrations) {
+        if (!is_robot_collider(registration, m)) continue;
+        const int activation = checked_activation(in.get(), "a robot link");
+        state.link_activation.emplace_back(activation, in.get());
     }
-    struct ObjectValues {
-        btTransform com, interpolation;
-        btVector3 linear, angular, interpolation_linear, interpolation_angular;
-        int activation;
-        double deactivation_time;
-    };
-    std::vector<ObjectValues> objects;
-    for (size_t i = 0; i < impl_->objects.size(); ++i) {
+    for (size_t i = 0; i < impl.objects.size(); ++i) {
         const std::string name = "object '" + m.scene.elements[m.object_elements[i]].name + "'";
         ObjectValues v;
         v.com = in.transform();
@@ -230,15 +242,27 @@ void World::set_state(const uint8_t* buffer, size_t size) {
         v.interpolation_angular = in.vector();
         v.activation = checked_activation(in.get(), name);
         v.deactivation_time = in.get();
-        objects.push_back(v);
+        state.objects.push_back(v);
     }
+    return state;
+}
 
+}  // namespace
+
+void World::check_state(const uint8_t* buffer, size_t size) const {
+    decode_state(*impl_, buffer, size, state_size());
+}
+
+void World::set_state(const uint8_t* buffer, size_t size) {
+    const Model& m = model();
+    // Decode and check everything before touching the world, so a bad state leaves it as it was.
+    const DecodedState state = decode_state(*impl_, buffer, size, state_size());
     btMultiBody& body = *impl_->multibody;
-    body.setBasePos(base_position);
-    body.setWorldToBaseRot(base_rotation);
-    body.setBaseOmega(base_omega);
-    body.setBaseVel(base_velocity);
-    for (const JointValues& v : joints) {
+    body.setBasePos(state.base_position);
+    body.setWorldToBaseRot(state.base_rotation);
+    body.setBaseOmega(state.base_omega);
+    body.setBaseVel(state.base_velocity);
+    for (const JointValues& v : state.joints) {
         const int mb = impl_->link_to_multibody[m.robot.joints[v.joint].child_link];
         body.setJointPos(mb, v.position);
         body.setJointVel(mb, v.velocity);
@@ -248,15 +272,14 @@ void World::set_state(const uint8_t* buffer, size_t size) {
     impl_->refresh_robot_kinematics();
     size_t next_link = 0;
     for (const auto& registration : impl_->registrations) {
-        if (registration.rigid || registration.object->getUserIndex() > static_cast<int>(m.robot.links.size()))
-            continue;
-        registration.object->forceActivationState(link_activation[next_link].first);
-        registration.object->setDeactivationTime(link_activation[next_link].second);
+        if (!is_robot_collider(registration, m)) continue;
+        registration.object->forceActivationState(state.link_activation[next_link].first);
+        registration.object->setDeactivationTime(state.link_activation[next_link].second);
         ++next_link;
     }
-    for (size_t i = 0; i < objects.size(); ++i) {
+    for (size_t i = 0; i < state.objects.size(); ++i) {
         btRigidBody& rigid = *impl_->objects[i];
-        const ObjectValues& v = objects[i];
+        const ObjectValues& v = state.objects[i];
         rigid.setCenterOfMassTransform(v.com);  // also refreshes the world inverse inertia
         rigid.setInterpolationWorldTransform(v.interpolation);
         rigid.setLinearVelocity(v.linear);
@@ -269,7 +292,7 @@ void World::set_state(const uint8_t* buffer, size_t size) {
         rigid.forceActivationState(v.activation);
         rigid.setDeactivationTime(v.deactivation_time);
     }
-    impl_->time = time;
+    impl_->time = state.time;
     impl_->canonicalize_caches();
 }
 

@@ -1,0 +1,159 @@
+// Batches on threads: bit-identical to one-by-one World runs at any thread count; bad batches are refused.
+#include "batch/pool.h"
+#include "common/random.h"
+#include "test_support.h"
+
+using namespace scp;
+using namespace scp::testing;
+
+namespace {
+
+struct Experiments {
+    std::vector<uint8_t> starts;
+    size_t start_count = 0;
+    std::vector<int32_t> start_index, dofs, permutations;
+    std::vector<double> values;
+    int32_t length = 5;
+
+    BatchSpec spec(size_t state_size) const {
+        BatchSpec b;
+        b.count = dofs.size();
+        b.start_states = starts.data();
+        b.start_count = start_count;
+        b.state_size = state_size;
+        b.start_index = start_index.data();
+        b.dofs = dofs.data();
+        b.length = length;
+        b.values = values.data();
+        b.permutations = permutations.data();
+        return b;
+    }
+};
+
+Experiments make_experiments(const std::shared_ptr<const Model>& model, size_t starts, size_t count) {
+    Experiments e;
+    World world(model);
+    for (size_t s = 0; s < starts; ++s) {
+        world.sample_start(100 + s, SamplerOptions());
+        const std::vector<uint8_t> state = state_of(world);
+        e.starts.insert(e.starts.end(), state.begin(), state.end());
+    }
+    e.start_count = starts;
+    Random random(9);
+    for (size_t i = 0; i < count; ++i) {
+        e.start_index.push_back(static_cast<int32_t>(i % starts));
+        e.dofs.push_back(static_cast<int32_t>(random.below(model->dof_joints.size())));
+        std::vector<int32_t> order(e.length);
+        for (int k = 0; k < e.length; ++k) {
+            e.values.push_back(random.uniform(-1.0, 1.0));
+            order[k] = k;
+        }
+        for (int k = e.length - 1; k > 0; --k) std::swap(order[k], order[random.below(k + 1)]);
+        e.permutations.insert(e.permutations.end(), order.begin(), order.end());
+    }
+    return e;
+}
+
+// The same experiments through the single-world API.
+std::vector<uint8_t> one_by_one(const std::shared_ptr<const Model>& model, const Experiments& e,
+                                std::vector<uint8_t>* images) {
+    World world(model);
+    Renderer renderer(model, RendererOptions());
+    const size_t pixels = 128 * 128 * 3;
+    std::vector<uint8_t> states;
+    std::vector<double> actions(model->dof_joints.size());
+    for (size_t i = 0; i < e.dofs.size(); ++i) {
+        for (int branch = 0; branch < 2; ++branch) {
+            world.set_state(e.starts.data() + e.start_index[i] * model->state_size, model->state_size);
+            for (int k = 0; k < e.length; ++k) {
+                std::fill(actions.begin(), actions.end(), 0.0);
+                const int position = branch == 0 ? k : e.permutations[i * e.length + k];
+                actions[e.dofs[i]] = e.values[i * e.length + position];
+                world.step(actions.data(), actions.size());
+            }
+            const std::vector<uint8_t> state = state_of(world);
+            states.insert(states.end(), state.begin(), state.end());
+            std::vector<uint8_t> image(pixels);
+            renderer.render(world, image.data(), nullptr);
+            images->insert(images->end(), image.begin(), image.end());
+        }
+    }
+    return states;
+}
+
+}  // namespace
+
+TEST(Pool, BatchesAreBitIdenticalToOneByOneRunsAtOneTwoAndFourThreads) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    const Experiments e = make_experiments(model, 3, 9);
+    std::vector<uint8_t> expected_images;
+    const std::vector<uint8_t> expected_states = one_by_one(model, e, &expected_images);
+    for (int threads : {1, 2, 4}) {
+        PoolOptions options;
+        options.num_threads = threads;
+        Pool pool(model, options);
+        ASSERT_EQ(pool.thread_count(), threads);
+        BatchSpec batch = e.spec(model->state_size);
+        std::vector<uint8_t> images(expected_images.size()), states(expected_states.size());
+        std::vector<uint8_t> limits(2 * e.dofs.size());
+        batch.images = images.data();
+        batch.images_size = images.size();
+        batch.final_states = states.data();
+        batch.final_states_size = states.size();
+        batch.reached_limit = limits.data();
+        batch.reached_limit_size = limits.size();
+        pool.run(batch);
+        EXPECT_EQ(states, expected_states) << threads << " threads";
+        EXPECT_EQ(images, expected_images) << threads << " threads";
+        EXPECT_EQ(pool.stage_times().experiments, static_cast<int64_t>(e.dofs.size()));
+    }
+}
+
+TEST(Pool, SampledStartsEqualTheWorldSampler) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    PoolOptions options;
+    options.num_threads = 2;
+    Pool pool(model, options);
+    const std::vector<uint64_t> seeds = {5, 6, 7};
+    std::vector<uint8_t> states(seeds.size() * model->state_size);
+    pool.sample_starts(seeds.data(), seeds.size(), SamplerOptions(), states.data(), states.size());
+    World world(model);
+    for (size_t i = 0; i < seeds.size(); ++i) {
+        world.sample_start(seeds[i], SamplerOptions());
+        const std::vector<uint8_t> state = state_of(world);
+        EXPECT_TRUE(std::equal(state.begin(), state.end(), states.begin() + i * model->state_size)) << i;
+    }
+}
+
+TEST(Pool, BadBatchesAreRefusedWithTheirReason) {
+    auto model = make_model(asset("robots/fetch.urdf"), "");
+    PoolOptions options;
+    options.num_threads = 2;
+    Pool pool(model, options);
+    Experiments e = make_experiments(model, 1, 2);
+    std::vector<uint8_t> images(2 * 2 * 128 * 128 * 3);
+    auto run = [&](Experiments changed, size_t image_size) {
+        BatchSpec batch = changed.spec(model->state_size);
+        batch.images = images.data();
+        batch.images_size = image_size;
+        return error_message([&] { pool.run(batch); });
+    };
+    EXPECT_NE(run(e, images.size() - 1).find("batch.images"), std::string::npos);
+    Experiments bad_dof = e;
+    bad_dof.dofs[1] = 10;
+    EXPECT_NE(run(bad_dof, images.size()).find("DOF 10 is outside [0, 10)"), std::string::npos);
+    Experiments bad_permutation = e;
+    bad_permutation.permutations[0] = bad_permutation.permutations[1];
+    EXPECT_NE(run(bad_permutation, images.size()).find("not a permutation"), std::string::npos);
+    Experiments bad_value = e;
+    bad_value.values[3] = std::nan("");
+    EXPECT_NE(run(bad_value, images.size()).find("value 3"), std::string::npos);
+    Experiments bad_state = e;
+    bad_state.starts[0] = 'X';
+    EXPECT_NE(run(bad_state, images.size()).find("batch start state 0"), std::string::npos);
+    Experiments bad_index = e;
+    bad_index.start_index[0] = 3;
+    EXPECT_NE(run(bad_index, images.size()).find("start index 3"), std::string::npos);
+    // The pool still works after refusing.
+    EXPECT_EQ(run(e, images.size()), "");
+}

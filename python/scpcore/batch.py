@@ -1,0 +1,156 @@
+"""Batches of SC-experiments on the engine's worker threads (one world and GL context each), written into
+numpy buffers by one C call that releases the GIL."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+import numpy as np
+
+from ._ffi import check, ffi, lib
+from .core import GL_BACKENDS, Model, SamplerOptions, _pointer
+from .errors import InvalidArgumentError
+
+__all__ = ["Pool", "BatchResult", "StageTimes"]
+
+
+@dataclass
+class BatchResult:
+    """Per experiment and branch (0: the sequence, 1: its permutation)."""
+
+    images: np.ndarray           # (n, 2, H, W, 3) uint8
+    base_poses: np.ndarray       # (n, 2, 7)
+    object_poses: np.ndarray     # (n, 2, objects, 7)
+    joint_positions: np.ndarray  # (n, 2, dofs)
+    reached_limit: np.ndarray    # (n, 2) bool
+    final_states: np.ndarray | None  # (n, 2, state_size) uint8 when requested
+
+
+@dataclass
+class StageTimes:
+    restore_s: float
+    physics_s: float
+    render_s: float
+    readout_s: float
+    experiments: int
+
+
+def _int_array(values: Any, shape: tuple[int, ...], name: str) -> np.ndarray:
+    array = np.ascontiguousarray(values, dtype=np.int32)
+    if array.shape != shape:
+        raise InvalidArgumentError(f"{name}: expected shape {shape}, got {array.shape}")
+    return array
+
+
+class Pool:
+    """num_threads worker threads (0: one per core), each with its own world and renderer."""
+
+    def __init__(self, model: Model, *, num_threads: int = 0, width: int = 128, height: int = 128,
+                 fov_y_deg: float = 90.0, backend: str = "auto") -> None:
+        self._handle = ffi.NULL
+        if backend not in GL_BACKENDS:
+            raise InvalidArgumentError(f"backend: expected one of {sorted(GL_BACKENDS)}, got {backend!r}")
+        self.model = model
+        options = ffi.new("scp_pool_options*")
+        lib.scp_pool_options_default(options)
+        options.num_threads = int(num_threads)
+        options.renderer.width, options.renderer.height = int(width), int(height)
+        options.renderer.fov_y_deg = fov_y_deg
+        options.renderer.backend = GL_BACKENDS[backend]
+        out = ffi.new("scp_pool**")
+        check(lib.scp_pool_create(model.handle, options, out))
+        self._handle = out[0]
+        self.width, self.height = int(width), int(height)
+        self.num_threads = int(lib.scp_pool_thread_count(self._handle))
+
+    @property
+    def handle(self) -> Any:
+        if self._handle == ffi.NULL:
+            raise InvalidArgumentError("pool: used after close()")
+        return self._handle
+
+    def sample_starts(self, seeds: Sequence[int], options: SamplerOptions | None = None) -> np.ndarray:
+        """(len(seeds), state_size) uint8: the start state of each seed, drawn on the worker threads."""
+        seed_array = np.ascontiguousarray(seeds, dtype=np.uint64)
+        if seed_array.ndim != 1 or seed_array.size == 0:
+            raise InvalidArgumentError("seeds: expected a non-empty 1-D sequence of integers")
+        o = options or SamplerOptions()
+        c_options = ffi.new("scp_sampler_options*")
+        lib.scp_sampler_options_default(c_options)
+        for field in ("min_gap", "max_gap", "yaw_noise_deg", "joint_limit_margin_s", "settle_s", "max_attempts"):
+            setattr(c_options, field, getattr(o, field))
+        c_options.near_furniture = 1 if o.near_furniture else 0
+        out = np.empty((seed_array.size, self.model.state_size), dtype=np.uint8)
+        check(lib.scp_pool_sample_starts(self.handle, ffi.cast("const uint64_t*", ffi.from_buffer(seed_array)),
+                                         seed_array.size, c_options, _pointer(out, "uint8_t*"), out.size))
+        return out
+
+    def run(self, starts: np.ndarray, start_index: Sequence[int], dofs: Sequence[int], values: np.ndarray,
+            permutations: np.ndarray, *, final_states: bool = False) -> BatchResult:
+        """Runs experiment i from starts[start_index[i]] on DOF dofs[i] with values[i] and values[i][perm[i]]."""
+        model = self.model
+        starts = np.ascontiguousarray(starts, dtype=np.uint8)
+        if starts.ndim != 2 or starts.shape[1] != model.state_size:
+            raise InvalidArgumentError(f"starts: expected shape (count, {model.state_size}) uint8, got {starts.shape}")
+        values = np.ascontiguousarray(values, dtype=np.float64)
+        if values.ndim != 2:
+            raise InvalidArgumentError(f"values: expected shape (experiments, length), got {values.shape}")
+        count, length = values.shape
+        start_index = _int_array(start_index, (count,), "start_index")
+        dof_array = _int_array(dofs, (count,), "dofs")
+        permutation_array = _int_array(permutations, (count, length), "permutations")
+        result = BatchResult(
+            images=np.empty((count, 2, self.height, self.width, 3), np.uint8),
+            base_poses=np.empty((count, 2, 7)),
+            object_poses=np.empty((count, 2, model.object_count, 7)),
+            joint_positions=np.empty((count, 2, model.dof_count)),
+            reached_limit=np.empty((count, 2), np.uint8),
+            final_states=np.empty((count, 2, model.state_size), np.uint8) if final_states else None,
+        )
+        batch = ffi.new("scp_batch*")
+        batch.experiment_count = count
+        batch.start_states = ffi.cast("const uint8_t*", ffi.from_buffer(starts))
+        batch.start_count, batch.state_size = starts.shape
+        batch.start_index = ffi.cast("const int32_t*", ffi.from_buffer(start_index))
+        batch.dofs = ffi.cast("const int32_t*", ffi.from_buffer(dof_array))
+        batch.length = length
+        batch.values = ffi.cast("const double*", ffi.from_buffer(values))
+        batch.permutations = ffi.cast("const int32_t*", ffi.from_buffer(permutation_array))
+        batch.images, batch.images_size = _pointer(result.images, "uint8_t*"), result.images.size
+        batch.base_poses, batch.base_poses_size = _pointer(result.base_poses, "double*"), result.base_poses.size
+        if model.object_count:
+            batch.object_poses = _pointer(result.object_poses, "double*")
+            batch.object_poses_size = result.object_poses.size
+        batch.joint_positions = _pointer(result.joint_positions, "double*")
+        batch.joint_positions_size = result.joint_positions.size
+        batch.reached_limit = _pointer(result.reached_limit, "uint8_t*")
+        batch.reached_limit_size = result.reached_limit.size
+        if result.final_states is not None:
+            batch.final_states = _pointer(result.final_states, "uint8_t*")
+            batch.final_states_size = result.final_states.size
+        check(lib.scp_pool_run(self.handle, batch))
+        result.reached_limit = result.reached_limit.astype(bool)
+        return result
+
+    def stage_times(self) -> StageTimes:
+        out = ffi.new("scp_stage_times*")
+        check(lib.scp_pool_get_stage_times(self.handle, out))
+        return StageTimes(out.restore_s, out.physics_s, out.render_s, out.readout_s, int(out.experiments))
+
+    def reset_stage_times(self) -> None:
+        lib.scp_pool_reset_stage_times(self.handle)
+
+    def close(self) -> None:
+        if self._handle != ffi.NULL:
+            lib.scp_pool_free(self._handle)
+            self._handle = ffi.NULL
+
+    def __enter__(self) -> "Pool":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        self.close()

@@ -1,0 +1,97 @@
+"""Batches on the engine's threads: identical bytes to one-by-one World runs at 1, 2 and 4 threads, identical
+records to the single-world runner, and clear errors for bad batches."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import scpcore
+from scpcore.batch import Pool
+from scpcore.experiment import ExperimentRunner, sample_sequence, start_seed
+
+
+def plan(model: scpcore.Model, count: int, length: int = 6) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(4)
+    dofs = rng.integers(0, model.dof_count, count)
+    values = rng.uniform(-1.0, 1.0, (count, length))
+    permutations = np.stack([rng.permutation(length) for _ in range(count)])
+    start_index = np.arange(count) % 2
+    return start_index, dofs, values, permutations
+
+
+def one_by_one(model: scpcore.Model, starts: np.ndarray, start_index, dofs, values, permutations):
+    world, renderer = scpcore.World(model), scpcore.Renderer(model)
+    states, images = [], []
+    for i in range(len(dofs)):
+        for order in (np.arange(values.shape[1]), permutations[i]):
+            world.set_state(starts[start_index[i]].tobytes())
+            for value in values[i][order]:
+                actions = np.zeros(model.dof_count)
+                actions[dofs[i]] = value
+                world.step(actions)
+            states.append(np.frombuffer(world.get_state(), np.uint8))
+            images.append(renderer.render(world))
+    return np.stack(states).reshape(len(dofs), 2, -1), np.stack(images).reshape(len(dofs), 2, 128, 128, 3)
+
+
+def test_batches_match_one_by_one_runs_byte_for_byte_at_one_two_and_four_threads(apartment: scpcore.Model) -> None:
+    world = scpcore.World(apartment)
+    starts = np.stack([np.frombuffer(world.sample_start(s), np.uint8) for s in (31, 32)])
+    start_index, dofs, values, permutations = plan(apartment, 8)
+    expected_states, expected_images = one_by_one(apartment, starts, start_index, dofs, values, permutations)
+    for threads in (1, 2, 4):
+        with Pool(apartment, num_threads=threads) as pool:
+            assert pool.num_threads == threads
+            result = pool.run(starts, start_index, dofs, values, permutations, final_states=True)
+        assert np.array_equal(result.final_states, expected_states), threads
+        assert np.array_equal(result.images, expected_images), threads
+
+
+def test_pool_start_states_equal_the_world_sampler(apartment: scpcore.Model) -> None:
+    world = scpcore.World(apartment)
+    with Pool(apartment, num_threads=2) as pool:
+        states = pool.sample_starts([3, 4, 5])
+    for row, seed in zip(states, (3, 4, 5)):
+        assert row.tobytes() == world.sample_start(seed)
+
+
+def test_the_pool_runner_gives_the_single_world_records_and_images(apartment: scpcore.Model) -> None:
+    runner = ExperimentRunner(apartment, num_threads=2)
+    records, firsts, seconds = runner.run_trial(7, 1)
+    start = runner.world.sample_start(start_seed(7, 1), runner.sampler)
+    for dof, record in enumerate(records):
+        values, permutation = sample_sequence(7, 1, dof, 10)
+        single, a, b = runner.compare(start, dof, values, permutation, trial=1)
+        assert single == record
+        assert np.array_equal(a, firsts[dof]) and np.array_equal(b, seconds[dof])
+
+
+def test_bad_batches_are_refused_with_a_clear_error(apartment: scpcore.Model) -> None:
+    world = scpcore.World(apartment)
+    starts = np.frombuffer(world.sample_start(1), np.uint8)[None]
+    start_index, dofs, values, permutations = plan(apartment, 2)
+    start_index[:] = 0
+    with Pool(apartment, num_threads=2) as pool:
+        with pytest.raises(scpcore.InvalidArgumentError, match=r"DOF 12 is outside \[0, 10\)"):
+            pool.run(starts, start_index, [3, 12], values, permutations)
+        with pytest.raises(scpcore.InvalidArgumentError, match="permutations: expected shape"):
+            pool.run(starts, start_index, dofs, values, permutations[:, :3])
+        broken = permutations.copy()
+        broken[0, 0] = broken[0, 1]
+        with pytest.raises(scpcore.InvalidArgumentError, match="not a permutation"):
+            pool.run(starts, start_index, dofs, values, broken)
+        with pytest.raises(scpcore.InvalidArgumentError, match="finite number"):
+            pool.run(starts, start_index, dofs, np.where(values > 0, np.inf, values), permutations)
+        corrupt = starts.copy()
+        corrupt[0, :4] = 0
+        with pytest.raises(scpcore.StateError, match="batch start state 0"):
+            pool.run(corrupt, start_index, dofs, values, permutations)
+        foreign = np.frombuffer(scpcore.World(scpcore.Model("fetch", None)).get_state(), np.uint8)[None]
+        with pytest.raises(scpcore.InvalidArgumentError, match="starts: expected shape"):
+            pool.run(foreign, start_index, dofs, values, permutations)
+        with pytest.raises(scpcore.InvalidArgumentError, match="start index 1"):
+            pool.run(starts, [0, 1], dofs, values, permutations)
+        assert pool.run(starts, start_index, dofs, values, permutations).images.any()  # still works
+    with pytest.raises(scpcore.InvalidArgumentError, match="num_threads"):
+        Pool(apartment, num_threads=-1)

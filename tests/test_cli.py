@@ -29,3 +29,15 @@ def test_view_reports_bad_input_as_an_error_message(tmp_path: Path, capsys) -> N
 def test_the_console_script_is_installed() -> None:
     result = subprocess.run([sys.executable, "-m", "scpcore.cli", "--help"], capture_output=True, text=True)
     assert result.returncode == 0 and "view" in result.stdout
+
+
+def test_bench_runs_the_engine_side_and_writes_its_figures(tmp_path: Path, capsys) -> None:
+    out = tmp_path / "bench.json"
+    assert cli.main(["bench", "--systems", "scpcore", "--experiments", "2", "--rounds", "1", "--json", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "scpcore 1 thread" in printed and "experiments/s" in printed
+    import json
+
+    figures = json.loads(out.read_text())
+    assert figures["experiments"] == 2 and figures["experiments_per_s"]["scpcore 1 thread"] > 0
+    assert set(figures["scpcore_stage_ms"]) >= {"restore", "physics", "render"}

@@ -109,6 +109,22 @@ def command_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _benchmarks_dir() -> Path:
+    here = Path(__file__).resolve().parent
+    for candidate in (here / "benchmarks", here.parent.parent / "benchmarks"):
+        if (candidate / "throughput.py").is_file():
+            return candidate
+    raise ScpError(f"benchmark code not found beside {here} (reinstall the package)")
+
+
+def command_bench(bench_args: list[str]) -> int:
+    """Runs benchmarks/throughput.py (installed inside the package) with the remaining arguments."""
+    sys.path.insert(0, str(_benchmarks_dir()))  # throughput.py imports peers.py from beside it
+    import throughput
+
+    return int(throughput.main(bench_args))
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="scp-bench", description=__doc__)
     parser.add_argument("--version", action="version", version=f"scpcore {__version__}")
@@ -139,6 +155,11 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--resume", action="store_true", help="continue the interrupted run in --out")
     run.set_defaults(handler=command_run)
 
+    bench = commands.add_parser("bench", add_help=False,
+                                help="throughput against pybullet and MuJoCo (needs pip install .[bench]); "
+                                     "'scp-bench bench --help' lists its options")
+    bench.add_argument("bench_args", nargs=argparse.REMAINDER)
+
     view = commands.add_parser("view", help="render the robot camera's view of a sampled start state to a PNG")
     view.add_argument("--robot", default="fetch", help="bundled robot name or URDF path (default: fetch)")
     view.add_argument("--scene", default="apartment", help="bundled scene name or JSON path (default: apartment)")
@@ -154,7 +175,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    arguments = list(sys.argv[1:] if argv is None else argv)
+    if arguments[:1] == ["bench"]:  # its options belong to benchmarks/throughput.py
+        try:
+            return command_bench(arguments[1:])
+        except ScpError as error:
+            print(f"scp-bench: error: {error}", file=sys.stderr)
+            return 2
+    args = build_parser().parse_args(arguments)
     try:
         return int(args.handler(args))
     except ScpError as error:

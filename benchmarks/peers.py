@@ -1,0 +1,292 @@
+"""The benchmark's peers on scpcore's protocol: the same robot URDF and scene, 1/240 s steps, 24 steps per
+action, 10 actions per branch, 128x128 camera images from the robot's `eyes` link.
+
+pybullet: saveState/restoreState, stepSimulation, getCameraImage with its CPU TinyRenderer (no shadows).
+MuJoCo: mj_getState/mj_setState (mjSTATE_INTEGRATION, the bit-exact set), mj_step, its off-screen renderer
+(no shadows, to match scpcore's shading).
+Both get the start states sampled by scpcore (base pose, joint positions, object poses), so every system runs
+the same experiments from the same situations.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import scpcore
+
+# MuJoCo's renderer needs its GL platform chosen before mujoco is imported: headless EGL, as scpcore's default.
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+DT = 1.0 / 240.0
+STEPS_PER_ACTION = 24
+SIZE = 128
+FOV_Y = 90.0
+
+
+@dataclass
+class StartPose:
+    base: np.ndarray     # x y z qx qy qz qw
+    joints: np.ndarray   # per DOF
+    objects: np.ndarray  # (objects, 7), element frames
+
+
+def start_poses(model: scpcore.Model, states: np.ndarray) -> list[StartPose]:
+    world = scpcore.World(model)
+    poses = []
+    for state in states:
+        world.set_state(state.tobytes())
+        poses.append(StartPose(world.body_pose(1), world.joint_positions(), world.object_poses()))
+    return poses
+
+
+def _quat_rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    x, y, z, w = q
+    u = np.array([x, y, z])
+    return v + 2.0 * np.cross(u, np.cross(u, v) + w * v)
+
+
+def _rpy_to_quat(roll: float, pitch: float, yaw: float) -> list[float]:
+    cr, sr, cp, sp, cy, sy = (math.cos(roll / 2), math.sin(roll / 2), math.cos(pitch / 2), math.sin(pitch / 2),
+                              math.cos(yaw / 2), math.sin(yaw / 2))
+    return [sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy,
+            cr * cp * cy + sr * sp * sy]
+
+
+def _scene(scene_path: Path) -> list[dict[str, Any]]:
+    return json.loads(scene_path.read_text())["elements"]
+
+
+class PybulletPeer:
+    name = "pybullet"
+
+    def __init__(self, model: scpcore.Model) -> None:
+        import pybullet as p
+
+        self.p = p
+        self.client = p.connect(p.DIRECT)
+        c = self.client
+        p.setTimeStep(DT, physicsClientId=c)
+        p.setGravity(0, 0, -9.81, physicsClientId=c)
+        p.setPhysicsEngineParameter(numSolverIterations=50, physicsClientId=c)
+        self.robot = p.loadURDF(str(model.robot_path), useFixedBase=False,
+                                flags=p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT,
+                                physicsClientId=c)
+        names = {p.getJointInfo(self.robot, j, physicsClientId=c)[1].decode(): j
+                 for j in range(p.getNumJoints(self.robot, physicsClientId=c))}
+        self.joints = [names[d] for d in model.dof_names]
+        self.eyes = next(j for j in range(p.getNumJoints(self.robot, physicsClientId=c))
+                         if p.getJointInfo(self.robot, j, physicsClientId=c)[12].decode() == "eyes")
+        self.velocities = np.array([d.max_velocity for d in model.dofs])
+        self.efforts = [d.max_effort for d in model.dofs]
+        # pybullet's default motors would hold every joint: switch them off, as its own examples do.
+        p.setJointMotorControlArray(self.robot, list(range(p.getNumJoints(self.robot, physicsClientId=c))),
+                                    p.VELOCITY_CONTROL, forces=[0.0] * p.getNumJoints(self.robot, physicsClientId=c),
+                                    physicsClientId=c)
+        self.objects: list[int] = []
+        for element in _scene(model.scene_path):
+            body = self._element(element)
+            if element["category"] == "object":
+                self.objects.append(body)
+        self.projection = p.computeProjectionMatrixFOV(FOV_Y, 1.0, 0.02, 50.0, physicsClientId=c)
+        self.saved: list[int] = []
+
+    def _element(self, element: dict[str, Any]) -> int:
+        """One scene element as a pybullet body with compound collision and visual shapes."""
+        p, c = self.p, self.client
+        types, half_extents, radii, lengths, positions, orientations, colours = [], [], [], [], [], [], []
+        for part in element["parts"]:
+            shape = part["shape"]
+            types.append({"box": p.GEOM_BOX, "cylinder": p.GEOM_CYLINDER, "sphere": p.GEOM_SPHERE}[shape])
+            half_extents.append([s / 2 for s in part["size"]] if shape == "box" else [0, 0, 0])
+            radii.append(part.get("radius", 0.0))
+            lengths.append(part.get("length", 0.0))
+            positions.append(part.get("offset", [0, 0, 0]))
+            orientations.append(_rpy_to_quat(*np.radians(part.get("rpy_deg", [0, 0, 0]))))
+            colours.append(part.get("colour", element.get("colour", [0.7, 0.7, 0.7])) + [1.0])
+        collision = p.createCollisionShapeArray(types, halfExtents=half_extents, radii=radii, lengths=lengths,
+                                                collisionFramePositions=positions,
+                                                collisionFrameOrientations=orientations, physicsClientId=c)
+        visual = p.createVisualShapeArray(types, halfExtents=half_extents, radii=radii, lengths=lengths,
+                                          rgbaColors=colours, visualFramePositions=positions,
+                                          visualFrameOrientations=orientations, physicsClientId=c)
+        mass = element.get("mass", 0.0) if element["category"] == "object" else 0.0
+        yaw = math.radians(element.get("yaw_deg", 0.0))
+        body = p.createMultiBody(baseMass=mass, baseCollisionShapeIndex=collision, baseVisualShapeIndex=visual,
+                                 basePosition=element["pos"], baseOrientation=_rpy_to_quat(0, 0, yaw),
+                                 physicsClientId=c)
+        p.changeDynamics(body, -1, lateralFriction=element.get("friction", 0.8), physicsClientId=c)
+        return body
+
+    def prepare(self, starts: list[StartPose]) -> None:
+        p, c = self.p, self.client
+        self.saved = []
+        # pybullet places a base by its inertial frame; scpcore reports the URDF link frame.
+        inertial_position, inertial_orientation = p.getDynamicsInfo(self.robot, -1, physicsClientId=c)[3:5]
+        for start in starts:
+            position, orientation = p.multiplyTransforms(start.base[:3], start.base[3:], inertial_position,
+                                                         inertial_orientation, physicsClientId=c)
+            p.resetBasePositionAndOrientation(self.robot, position, orientation, physicsClientId=c)
+            p.resetBaseVelocity(self.robot, [0, 0, 0], [0, 0, 0], physicsClientId=c)
+            for joint, q in zip(self.joints, start.joints):
+                p.resetJointState(self.robot, joint, q, 0.0, physicsClientId=c)
+            for body, pose in zip(self.objects, start.objects):
+                p.resetBasePositionAndOrientation(body, pose[:3], pose[3:], physicsClientId=c)
+                p.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=c)
+            self.saved.append(p.saveState(physicsClientId=c))
+
+    def branch(self, start: int, dof: int, values: np.ndarray) -> np.ndarray:
+        p, c = self.p, self.client
+        p.restoreState(self.saved[start], physicsClientId=c)
+        targets = np.zeros(len(self.joints))
+        for value in values:
+            targets[:] = 0.0
+            targets[dof] = value * self.velocities[dof]
+            p.setJointMotorControlArray(self.robot, self.joints, p.VELOCITY_CONTROL, targetVelocities=targets.tolist(),
+                                        forces=self.efforts, physicsClientId=c)
+            for _ in range(STEPS_PER_ACTION):
+                p.stepSimulation(physicsClientId=c)
+        return self.render() if self.rendering else np.empty(0)
+
+    rendering = True
+
+    def render(self) -> np.ndarray:
+        p, c = self.p, self.client
+        state = p.getLinkState(self.robot, self.eyes, computeForwardKinematics=True, physicsClientId=c)
+        eye, orientation = np.array(state[4]), np.array(state[5])
+        forward = _quat_rotate(orientation, np.array([1.0, 0.0, 0.0]))
+        view = p.computeViewMatrix(eye.tolist(), (eye + forward).tolist(), [0, 0, 1], physicsClientId=c)
+        _, _, rgba, _, _ = p.getCameraImage(SIZE, SIZE, view, self.projection, renderer=p.ER_TINY_RENDERER,
+                                            physicsClientId=c)
+        return np.asarray(rgba, dtype=np.uint8).reshape(SIZE, SIZE, 4)[..., :3]
+
+    def close(self) -> None:
+        self.p.disconnect(physicsClientId=self.client)
+
+
+class MujocoPeer:
+    name = "mujoco"
+
+    def __init__(self, model: scpcore.Model) -> None:
+        import mujoco
+
+        self.mj = mujoco
+        spec = self._spec(model)
+        self.model = spec.compile()
+        self.data = mujoco.MjData(self.model)
+        self.renderer = mujoco.Renderer(self.model, SIZE, SIZE)
+        self.renderer.disable_segmentation_rendering()
+        self.scene_option = mujoco.MjvOption()
+        self.actuators = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"motor_{d}")
+                          for d in model.dof_names]
+        self.qpos_address = [self.model.jnt_qposadr[mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, d)]
+                             for d in model.dof_names]
+        self.velocities = np.array([d.max_velocity for d in model.dofs])
+        self.object_joints = [self.model.jnt_qposadr[mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT,
+                                                                        f"{n}_free")] for n in model.object_names]
+        self.state_spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        self.saved: list[np.ndarray] = []
+
+    def _spec(self, model: scpcore.Model) -> Any:
+        mujoco = self.mj
+        # The URDF as MuJoCo imports it, keeping fixed links (the camera link) as bodies.
+        text = model.robot_path.read_text().replace(
+            '<robot name="fetch">',
+            '<robot name="fetch"><mujoco><compiler fusestatic="false" discardvisual="false" '
+            'balanceinertia="true"/></mujoco>', 1)
+        spec = mujoco.MjSpec.from_string(text)
+        spec.option.timestep = DT
+        spec.option.gravity = [0, 0, -9.81]
+        spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+        spec.visual.quality.shadowsize = 0
+        base = spec.body("base_link")
+        base.add_freejoint(name="base_free")
+        for dof in model.dofs:
+            actuator = spec.add_actuator(name=f"motor_{dof.name}", target=dof.name,
+                                         trntype=mujoco.mjtTrn.mjTRN_JOINT)
+            actuator.set_to_velocity(kv=200.0)
+            actuator.forcelimited = True
+            actuator.forcerange = [-dof.max_effort, dof.max_effort]
+        eyes = spec.body("eyes")
+        # MuJoCo cameras look along -z with +y up; the eyes frame looks along +x with +z up.
+        eyes.add_camera(name="eyes_camera", fovy=FOV_Y, quat=[0.5, 0.5, -0.5, -0.5])
+        world = spec.worldbody
+        for element in _scene(model.scene_path):
+            yaw = math.radians(element.get("yaw_deg", 0.0))
+            quat = [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
+            if element["category"] == "object":
+                body = world.add_body(name=element["name"], pos=element["pos"], quat=quat)
+                body.add_freejoint(name=f"{element['name']}_free")
+                parent = body
+            else:
+                parent = world.add_body(name=element["name"], pos=element["pos"], quat=quat)
+            volumes = [self._volume(part) for part in element["parts"]]
+            for part, volume in zip(element["parts"], volumes):
+                rpy = np.radians(part.get("rpy_deg", [0, 0, 0]))
+                x, y, z, w = _rpy_to_quat(*rpy)
+                colour = part.get("colour", element.get("colour", [0.7, 0.7, 0.7])) + [1.0]
+                geom = parent.add_geom(pos=part.get("offset", [0, 0, 0]), quat=[w, x, y, z], rgba=colour,
+                                       friction=[element.get("friction", 0.8), 0.005, 0.0001])
+                if part["shape"] == "box":
+                    geom.type = mujoco.mjtGeom.mjGEOM_BOX
+                    geom.size = [s / 2 for s in part["size"]]
+                elif part["shape"] == "cylinder":
+                    geom.type = mujoco.mjtGeom.mjGEOM_CYLINDER
+                    geom.size = [part["radius"], part["length"] / 2, 0]
+                else:
+                    geom.type = mujoco.mjtGeom.mjGEOM_SPHERE
+                    geom.size = [part["radius"], 0, 0]
+                if element["category"] == "object":
+                    geom.mass = element["mass"] * volume / sum(volumes)
+        return spec
+
+    @staticmethod
+    def _volume(part: dict[str, Any]) -> float:
+        if part["shape"] == "box":
+            return float(np.prod(part["size"]))
+        if part["shape"] == "cylinder":
+            return math.pi * part["radius"] ** 2 * part["length"]
+        return 4.0 / 3.0 * math.pi * part["radius"] ** 3
+
+    def prepare(self, starts: list[StartPose]) -> None:
+        mj, m, d = self.mj, self.model, self.data
+        base = m.jnt_qposadr[mj.mj_name2id(m, mj.mjtObj.mjOBJ_JOINT, "base_free")]
+        self.saved = []
+        for start in starts:
+            mj.mj_resetData(m, d)
+            x, y, z, qx, qy, qz, qw = start.base
+            d.qpos[base:base + 7] = [x, y, z, qw, qx, qy, qz]
+            for address, q in zip(self.qpos_address, start.joints):
+                d.qpos[address] = q
+            for address, pose in zip(self.object_joints, start.objects):
+                x, y, z, qx, qy, qz, qw = pose
+                d.qpos[address:address + 7] = [x, y, z, qw, qx, qy, qz]
+            mj.mj_forward(m, d)
+            state = np.empty(mj.mj_stateSize(m, self.state_spec))
+            mj.mj_getState(m, d, state, self.state_spec)
+            self.saved.append(state)
+
+    rendering = True
+
+    def branch(self, start: int, dof: int, values: np.ndarray) -> np.ndarray:
+        mj, m, d = self.mj, self.model, self.data
+        mj.mj_setState(m, d, self.saved[start], self.state_spec)
+        for value in values:
+            d.ctrl[:] = 0.0
+            d.ctrl[self.actuators[dof]] = value * self.velocities[dof]
+            for _ in range(STEPS_PER_ACTION):
+                mj.mj_step(m, d)
+        if not self.rendering:
+            return np.empty(0)
+        mj.mj_forward(m, d)
+        self.renderer.update_scene(d, camera="eyes_camera", scene_option=self.scene_option)
+        return self.renderer.render()
+
+    def close(self) -> None:
+        self.renderer.close()

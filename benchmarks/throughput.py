@@ -1,0 +1,190 @@
+"""`scp-bench bench`: SC-experiment throughput of scpcore against pybullet and MuJoCo on the same protocol, run
+side by side in alternating rounds, plus the full pipeline with VGG16 features against a plain pybullet +
+torch loop. Prints experiments/s, ratios, scpcore's time per stage and memory, and writes them to JSON.
+
+Protocol (every system): Fetch in the apartment, the same start states (sampled by scpcore) and the same
+experiments (DOF, 10 values uniform in [-1, 1], a permutation); 1/240 s physics steps, 24 per action; restore,
+10 actions, render 128x128, restore, 10 permuted actions, render. Solver: 50 iterations everywhere (pybullet's
+default; scpcore's default; MuJoCo uses its Newton solver, which has no such setting). No shadows anywhere.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import resource
+import statistics
+import time
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+import scpcore
+from scpcore.batch import Pool
+from scpcore.experiment import sample_sequence, start_seed
+from scpcore.features import Vgg16Distance
+
+
+def rss_mb() -> float:
+    with open("/proc/self/status") as handle:
+        for line in handle:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024.0
+    return float("nan")
+
+
+def make_plan(model: scpcore.Model, experiments: int, seed: int) -> dict[str, np.ndarray]:
+    trials = (experiments + model.dof_count - 1) // model.dof_count
+    plans = [sample_sequence(seed, t, d, 10) for t in range(trials) for d in range(model.dof_count)][:experiments]
+    return {"start_index": np.arange(experiments) // model.dof_count,
+            "dofs": np.arange(experiments) % model.dof_count,
+            "values": np.stack([v for v, _ in plans]),
+            "permutations": np.stack([p for _, p in plans]),
+            "seeds": np.array([start_seed(seed, t) for t in range(trials)], dtype=np.uint64)}
+
+
+def time_peer(peer: Any, plan: dict[str, np.ndarray], features: Vgg16Distance | None = None) -> float:
+    started = time.perf_counter()
+    for i in range(len(plan["dofs"])):
+        start, dof = int(plan["start_index"][i]), int(plan["dofs"][i])
+        first = peer.branch(start, dof, plan["values"][i])
+        second = peer.branch(start, dof, plan["values"][i][plan["permutations"][i]])
+        if features is not None:  # the plain loop: one pair at a time, no shortcut
+            f = features.features(np.stack([first, second]))
+            float(((f[0] - f[1]) ** 2).sum())
+    return time.perf_counter() - started
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="scp-bench bench", description=__doc__.splitlines()[0])
+    parser.add_argument("--experiments", type=int, default=20, help="SC-experiments per system per round")
+    parser.add_argument("--rounds", type=int, default=3, help="alternating rounds (medians are reported)")
+    parser.add_argument("--threads", type=int, default=0, help="scpcore's 'all threads' count (0: one per core)")
+    parser.add_argument("--systems", default="scpcore,pybullet,mujoco,pipeline",
+                        help="comma-separated subset of scpcore, pybullet, mujoco, pipeline")
+    parser.add_argument("--json", default="bench.json", help="where to write the figures (default: bench.json)")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args(argv)
+    systems = set(args.systems.split(","))
+
+    from peers import MujocoPeer, PybulletPeer, start_poses
+
+    model = scpcore.Model("fetch", "apartment")
+    plan = make_plan(model, args.experiments, args.seed)
+    baseline_rss = rss_mb()
+    pools = {1: Pool(model, num_threads=1)}
+    rss_one = rss_mb()
+    all_threads = args.threads or os.cpu_count() or 1
+    if all_threads > 1:
+        pools[all_threads] = Pool(model, num_threads=all_threads)
+    rss_all = rss_mb()
+    starts = pools[1].sample_starts(plan["seeds"])
+    poses = start_poses(model, starts)
+
+    runs: dict[str, Callable[[], float]] = {}
+    for threads, pool in pools.items():
+        def run_pool(pool=pool) -> float:
+            started = time.perf_counter()
+            pool.run(starts, plan["start_index"], plan["dofs"], plan["values"], plan["permutations"])
+            return time.perf_counter() - started
+        if "scpcore" in systems:
+            runs[f"scpcore {threads} thread{'s' if threads > 1 else ''}"] = run_pool
+    peers: dict[str, Any] = {}
+    if "pybullet" in systems or "pipeline" in systems:
+        peers["pybullet"] = PybulletPeer(model)
+        peers["pybullet"].prepare(poses)
+    if "pybullet" in systems:
+        runs["pybullet"] = lambda: time_peer(peers["pybullet"], plan)
+    if "mujoco" in systems:
+        peers["mujoco"] = MujocoPeer(model)
+        peers["mujoco"].prepare(poses)
+        runs["mujoco"] = lambda: time_peer(peers["mujoco"], plan)
+    features = None
+    if "pipeline" in systems:
+        features = Vgg16Distance(precision="fp32", device="cpu")
+
+        def scpcore_pipeline() -> float:
+            from concurrent.futures import ThreadPoolExecutor
+
+            started = time.perf_counter()
+            pool = pools[max(pools)]
+            per_trial = model.dof_count
+            chunks = [slice(i, i + per_trial) for i in range(0, len(plan["dofs"]), per_trial)]
+
+            def simulate(chunk: slice) -> Any:
+                return pool.run(starts, plan["start_index"][chunk], plan["dofs"][chunk], plan["values"][chunk],
+                                plan["permutations"][chunk])
+            with ThreadPoolExecutor(1) as simulator:  # simulation of the next chunk overlaps features
+                pending = simulator.submit(simulate, chunks[0])
+                for position in range(len(chunks)):
+                    result = pending.result()
+                    if position + 1 < len(chunks):
+                        pending = simulator.submit(simulate, chunks[position + 1])
+                    features.distances(result.images[:, 0], result.images[:, 1])
+            return time.perf_counter() - started
+
+        runs["scpcore pipeline (VGG16)"] = scpcore_pipeline
+        runs["pybullet + torch loop (VGG16)"] = lambda: time_peer(peers["pybullet"], plan, features)
+
+    times: dict[str, list[float]] = {name: [] for name in runs}
+    stage_rounds: list[dict[str, float]] = []
+    rss_after: list[float] = []
+    for round_index in range(args.rounds):
+        order = list(runs) if round_index % 2 == 0 else list(reversed(runs))  # alternate the order
+        for name in order:
+            pools[1].reset_stage_times()
+            times[name].append(runs[name]())
+            if name == "scpcore 1 thread":
+                t = pools[1].stage_times()
+                stage_rounds.append({"restore": t.restore_s, "physics": t.physics_s, "render": t.render_s,
+                                     "readout": t.readout_s})
+        rss_after.append(rss_mb())
+
+    n = len(plan["dofs"])
+    rates = {name: n / statistics.median(values) for name, values in times.items()}
+    print(f"scpcore {scpcore.__version__} on {platform.machine()}, {os.cpu_count()} cores; {n} SC-experiments per "
+          f"system, median of {args.rounds} alternating rounds (Fetch in the apartment, 128x128, l = 10)")
+    print(f"  {'system':<32} {'experiments/s':>14}")
+    for name, rate in rates.items():
+        print(f"  {name:<32} {rate:>14.2f}")
+    ratios: dict[str, float] = {}
+    pairs = [(f"scpcore {max(pools)} threads", "pybullet"), ("scpcore 1 thread", "pybullet"),
+             (f"scpcore {max(pools)} threads", "mujoco"), ("scpcore 1 thread", "mujoco"),
+             ("scpcore pipeline (VGG16)", "pybullet + torch loop (VGG16)")]
+    for ours, theirs in pairs:
+        if ours in rates and theirs in rates:
+            ratios[f"{ours} / {theirs}"] = rates[ours] / rates[theirs]
+            print(f"  ratio {ours} / {theirs}: {rates[ours] / rates[theirs]:.2f}x")
+    stages = {}
+    if stage_rounds:
+        stages = {k: statistics.median(r[k] for r in stage_rounds) / n * 1000.0 for k in stage_rounds[0]}
+        print("  scpcore per experiment (1 thread, ms): " + ", ".join(f"{k} {v:.1f}" for k, v in stages.items()))
+    if features is not None:
+        pair = np.stack([np.zeros((128, 128, 3), np.uint8), np.full((128, 128, 3), 90, np.uint8)])
+        started = time.perf_counter()
+        for _ in range(3):
+            features.features(pair)
+        stages["features_per_pair_ms"] = (time.perf_counter() - started) / 3 * 1000.0
+        print(f"  VGG16 features per image pair (fp32, CPU): {stages['features_per_pair_ms']:.0f} ms")
+    memory = {"baseline_mb": baseline_rss, "one_worker_mb": rss_one - baseline_rss,
+              "per_extra_worker_mb": (rss_all - rss_one) / max(1, all_threads - 1) if all_threads > 1 else None,
+              "rss_after_each_round_mb": rss_after, "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+    print(f"  memory: first worker {memory['one_worker_mb']:.0f} MB, each further worker "
+          f"{memory['per_extra_worker_mb'] or 0:.0f} MB; RSS after each round "
+          + ", ".join(f"{v:.0f}" for v in rss_after) + " MB")
+    Path(args.json).write_text(json.dumps({"experiments": n, "rounds": args.rounds, "seconds": times,
+                                           "experiments_per_s": rates, "ratios": ratios, "scpcore_stage_ms": stages,
+                                           "memory": memory, "machine": platform.platform()}, indent=1))
+    print(f"  wrote {args.json}")
+    for peer in peers.values():
+        peer.close()
+    for pool in pools.values():
+        pool.close()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

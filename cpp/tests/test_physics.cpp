@@ -1,5 +1,6 @@
 // Physics sanity: kinematics agree with the URDF, actions move what their signs say, the world rests.
 #include <cmath>
+#include <cstring>
 
 #include "test_support.h"
 
@@ -179,4 +180,40 @@ TEST(Physics, SampledStartsAreCollisionFreeAndKeepJointsAwayFromLimits) {
         const Eigen::Isometry3d base = world.body_pose(1);
         EXPECT_NEAR(base.linear()(2, 2), 1.0, 1e-3);  // upright
     }
+}
+
+TEST(Physics, ObjectsSleepAfterSamplingAndWakeWhenTheRobotPushesThem) {
+    // A ring of boxes around a one-place room: whatever heading the sampler draws, driving forward hits one.
+    std::string elements = R"({"name": "floor", "category": "floor", "pos": [0, 0, 0],
+        "parts": [{"shape": "box", "size": [6, 6, 0.1], "offset": [0, 0, -0.05]}]})";
+    for (int k = 0; k < 8; ++k) {
+        const double angle = k * M_PI / 4.0;
+        elements += ", {\"name\": \"box" + std::to_string(k) + "\", \"category\": \"object\", \"mass\": 1.0, \"pos\": [" +
+                    std::to_string(0.5 * std::cos(angle)) + ", " + std::to_string(0.5 * std::sin(angle)) +
+                    ", 0.15], \"yaw_deg\": " + std::to_string(k * 45.0) +
+                    ", \"parts\": [{\"shape\": \"box\", \"size\": [0.2, 0.3, 0.3]}]}";
+    }
+    TempFile scene(".json", R"({"schema": "scpcore-scene/1", "rooms": [{"name": "spot", "min": [-0.3, -0.3],
+        "max": [0.3, 0.3]}], "elements": [)" + elements + "]}");
+    auto model = make_model(asset("robots/fetch.urdf"), scene.path());
+    World world(model);
+    SamplerOptions options;
+    options.near_furniture = false;
+    world.sample_start(4, options);
+    const std::vector<uint8_t> start = state_of(world);
+    const size_t objects = model->object_elements.size();
+    for (size_t i = 0; i < objects; ++i) {  // activation state: value 36 of each object's 38 (world_state.cpp)
+        double activation = 0.0;
+        std::memcpy(&activation, start.data() + start.size() - 8 * 38 * (objects - i) + 8 * 36, 8);
+        EXPECT_EQ(activation, 2.0) << i;  // ISLAND_SLEEPING
+    }
+    std::vector<Eigen::Vector3d> before;
+    for (int id : model->object_body_ids) before.push_back(world.body_pose(id).translation());
+    std::vector<double> forward(model->dof_joints.size(), 0.0);
+    forward[dof(*model, "r_wheel_joint")] = forward[dof(*model, "l_wheel_joint")] = 0.8;
+    for (int i = 0; i < 10; ++i) world.step(forward.data(), forward.size());
+    double pushed = 0.0;
+    for (size_t i = 0; i < objects; ++i)
+        pushed = std::max(pushed, (world.body_pose(model->object_body_ids[i]).translation() - before[i]).norm());
+    EXPECT_GT(pushed, 0.05);
 }

@@ -12,7 +12,8 @@
 //    order of actions matter whatever the environment does. Non-DOF movable joints sit at 0 (clamped).
 //  - a placement is accepted when no robot link penetrates another link, furniture, walls, objects, or the floor
 //    (links that touch the floor in the zero pose, wheels and casters, may); then all motors hold still for
-//    settle_s simulated seconds so objects come to rest, and the state is taken with time reset to 0.
+//    settle_s simulated seconds so objects come to rest, and the state is taken with time reset to 0; objects at
+//    rest by then (below their sleeping thresholds) are put to sleep, to be woken by the first contact.
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -179,6 +180,19 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
         if (robot_collides()) continue;
 
         w.step_physics(static_cast<int>(std::lround(options.settle_s / m.options.physics_dt)));
+        // Objects that have come to rest go to sleep now, as Bullet would put them after gDeactivationTime of
+        // rest: they then cost nothing until something touches them. (Waiting for the timer instead is not
+        // enough: a restore drops the contact caches, and the first steps without warm starting jostle resting
+        // objects just above their thresholds, which resets the timer.)
+        for (auto& object : w.objects) {
+            if (object->getLinearVelocity().length() < object->getLinearSleepingThreshold() &&
+                object->getAngularVelocity().length() < object->getAngularSleepingThreshold()) {
+                object->setLinearVelocity(btVector3(0, 0, 0));
+                object->setAngularVelocity(btVector3(0, 0, 0));
+                object->forceActivationState(ISLAND_SLEEPING);
+                object->setDeactivationTime(gDeactivationTime);
+            }
+        }
         w.time = 0.0;
         w.canonicalize_caches();
         return;

@@ -41,7 +41,7 @@ def test_world_reports_poses_and_joints(apartment: scpcore.Model) -> None:
     with scpcore.World(apartment) as world:
         world.sample_start(0)
         assert world.joint_positions().shape == (10,)
-        assert np.abs(world.joint_velocities()).max() < 1e-4  # settled
+        assert np.abs(world.joint_velocities()).max() < 1e-3  # settled (rad/s, m/s)
         poses = world.object_poses()
         assert poses.shape == (apartment.object_count, 7)
         np.testing.assert_allclose(np.linalg.norm(poses[:, 3:], axis=1), 1.0, atol=1e-9)

@@ -80,13 +80,12 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
     double footprint = 0.0;
     std::set<int> ground_links;
     for (size_t link = 0; link < robot.links.size(); ++link) {
-        const auto& collider = w.link_colliders[link];
-        if (!collider) continue;
-        btVector3 low, high;
-        collider->getCollisionShape()->getAabb(collider->getWorldTransform(), low, high);
+        if (robot.links[link].collisions.empty()) continue;
+        const Eigen::AlignedBox3d bounds = w.link_collision_bounds(static_cast<int>(link));
         if (static_cast<int>(link) == robot.root_link)
-            footprint = std::max({std::fabs(low.x()), std::fabs(low.y()), std::fabs(high.x()), std::fabs(high.y())});
-        if (low.z() < 0.01) ground_links.insert(m.robot_body_id(static_cast<int>(link)));
+            footprint = std::max({std::fabs(bounds.min().x()), std::fabs(bounds.min().y()), std::fabs(bounds.max().x()),
+                                  std::fabs(bounds.max().y())});
+        if (bounds.min().z() < 0.01) ground_links.insert(m.robot_body_id(static_cast<int>(link)));
     }
     const int robot_bodies = static_cast<int>(robot.links.size());
 

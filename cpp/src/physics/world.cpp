@@ -1,4 +1,6 @@
 // Building a Bullet world from a Model, stepping it with actions, and reading it back.
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -31,6 +33,35 @@ double part_volume(const Shape& shape) {
 }
 
 }  // namespace
+
+Eigen::AlignedBox3d shape_bounds(const Eigen::Isometry3d& frame, const Shape& shape) {
+    const Eigen::Isometry3d pose = frame * shape.origin;
+    const Eigen::Vector3d centre = pose.translation();
+    Eigen::Vector3d half = Eigen::Vector3d::Zero();
+    switch (shape.type) {
+        case ShapeType::Box:
+            half = pose.linear().cwiseAbs() * (0.5 * shape.size);
+            break;
+        case ShapeType::Cylinder: {
+            const Eigen::Vector3d axis = pose.linear().col(2);
+            for (int i = 0; i < 3; ++i)
+                half[i] = 0.5 * shape.length * std::fabs(axis[i]) +
+                          shape.radius * std::sqrt(std::max(0.0, 1.0 - axis[i] * axis[i]));
+            break;
+        }
+        case ShapeType::Sphere:
+            half = Eigen::Vector3d::Constant(shape.radius);
+            break;
+    }
+    return Eigen::AlignedBox3d(centre - half, centre + half);
+}
+
+Eigen::AlignedBox3d World::Impl::link_collision_bounds(int link) const {
+    Eigen::AlignedBox3d bounds;
+    const Eigen::Isometry3d frame = link_frame(link);
+    for (const Shape& shape : model->robot.links[link].collisions) bounds.extend(shape_bounds(frame, shape));
+    return bounds;
+}
 
 btTransform to_bt(const Eigen::Isometry3d& pose) {
     const Eigen::Matrix3d& r = pose.linear();
@@ -136,22 +167,74 @@ std::vector<double> World::Impl::zero_joint_positions() const {
     return positions;
 }
 
+void World::Impl::combine_carried_links() {
+    const RobotDesc& robot = model->robot;
+    carrier.assign(robot.links.size(), -1);
+    frame_in_carrier.assign(robot.links.size(), Eigen::Isometry3d::Identity());
+    for (int link : robot.topological_links) {  // parents first
+        const int joint = robot.links[link].parent_joint;
+        if (joint >= 0 && robot.joints[joint].type == JointType::Fixed) {
+            const int parent = robot.joints[joint].parent_link;
+            carrier[link] = carrier[parent];
+            frame_in_carrier[link] = frame_in_carrier[parent] * robot.joints[joint].origin;
+        } else {
+            carrier[link] = link;
+        }
+    }
+    // Mass, centre of mass and inertia of everything a carrier carries, in the carrier's link frame.
+    carrier_inertial.assign(robot.links.size(), Eigen::Isometry3d::Identity());
+    combined_mass.assign(robot.links.size(), 0.0);
+    combined_inertia.assign(robot.links.size(), Eigen::Vector3d::Zero());
+    for (size_t c = 0; c < robot.links.size(); ++c) {
+        if (carrier[c] != static_cast<int>(c)) continue;
+        double mass = 0.0;
+        Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+        for (size_t l = 0; l < robot.links.size(); ++l) {
+            if (carrier[l] != static_cast<int>(c)) continue;
+            mass += robot.links[l].mass;
+            moment += robot.links[l].mass * (frame_in_carrier[l] * robot.links[l].inertial_frame).translation();
+        }
+        const Eigen::Vector3d centre = mass > 0.0 ? Eigen::Vector3d(moment / mass) : Eigen::Vector3d::Zero();
+        Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+        for (size_t l = 0; l < robot.links.size(); ++l) {
+            if (carrier[l] != static_cast<int>(c)) continue;
+            const Eigen::Isometry3d inertial = frame_in_carrier[l] * robot.links[l].inertial_frame;
+            const Eigen::Matrix3d& axes = inertial.linear();
+            const Eigen::Vector3d d = inertial.translation() - centre;
+            inertia += axes * robot.links[l].principal_inertia.asDiagonal() * axes.transpose() +
+                       robot.links[l].mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+        }
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(inertia);
+        Eigen::Matrix3d axes = principal.eigenvectors();
+        if (axes.determinant() < 0.0) axes.col(2) = -axes.col(2);
+        carrier_inertial[c].linear() = axes;
+        carrier_inertial[c].translation() = centre;
+        combined_mass[c] = mass;
+        combined_inertia[c] = principal.eigenvalues().cwiseMax(0.0);
+    }
+}
+
 void World::Impl::build_robot() {
     const RobotDesc& robot = model->robot;
-    const std::vector<int>& order = robot.topological_links;
+    combine_carried_links();
+    std::vector<int> moving;  // carriers other than the root, parents first
+    for (size_t k = 1; k < robot.topological_links.size(); ++k)
+        if (carrier[robot.topological_links[k]] == robot.topological_links[k]) moving.push_back(robot.topological_links[k]);
+    std::vector<int> carrier_index(robot.links.size(), -1);
+    for (size_t k = 0; k < moving.size(); ++k) carrier_index[moving[k]] = static_cast<int>(k);
     link_to_multibody.assign(robot.links.size(), -1);
-    for (size_t k = 1; k < order.size(); ++k) link_to_multibody[order[k]] = static_cast<int>(k) - 1;
+    for (size_t l = 0; l < robot.links.size(); ++l) link_to_multibody[l] = carrier_index[carrier[l]];
 
-    const RobotLink& root = robot.links[robot.root_link];
-    multibody = std::make_unique<btMultiBody>(static_cast<int>(order.size()) - 1, root.mass, to_bt(root.principal_inertia),
-                                              robot.fixed_base, false);
-    for (size_t k = 1; k < order.size(); ++k) {
-        const RobotLink& link = robot.links[order[k]];
-        const RobotJoint& joint = robot.joints[link.parent_joint];
-        const RobotLink& parent = robot.links[joint.parent_link];
+    const int root = robot.root_link;
+    multibody = std::make_unique<btMultiBody>(static_cast<int>(moving.size()), combined_mass[root],
+                                              to_bt(combined_inertia[root]), robot.fixed_base, false);
+    for (int link : moving) {
+        const RobotJoint& joint = robot.joints[robot.links[link].parent_joint];
+        const int parent = carrier[joint.parent_link];
         // Multibody links live in their centre-of-mass frames: express the joint in the parent's and child's.
-        const Eigen::Isometry3d joint_in_parent_com = parent.inertial_frame.inverse() * joint.origin;
-        const Eigen::Isometry3d link_in_child_com = link.inertial_frame.inverse();
+        const Eigen::Isometry3d joint_in_parent_com =
+            carrier_inertial[parent].inverse() * frame_in_carrier[joint.parent_link] * joint.origin;
+        const Eigen::Isometry3d link_in_child_com = carrier_inertial[link].inverse();
         const Eigen::Quaterniond rotation_parent_to_this(link_in_child_com.linear() *
                                                          joint_in_parent_com.linear().transpose());
         const btQuaternion rotation(rotation_parent_to_this.x(), rotation_parent_to_this.y(),
@@ -159,22 +242,15 @@ void World::Impl::build_robot() {
         const btVector3 axis = to_bt(Eigen::Vector3d(link_in_child_com.linear() * joint.axis));
         const btVector3 parent_com_to_pivot = to_bt(Eigen::Vector3d(joint_in_parent_com.translation()));
         const btVector3 pivot_to_com = -to_bt(Eigen::Vector3d(link_in_child_com.translation()));
-        const int mb = link_to_multibody[order[k]];
-        const int mb_parent = link_to_multibody[joint.parent_link];
-        const btVector3 inertia = to_bt(link.principal_inertia);
-        switch (joint.type) {
-            case JointType::Fixed:
-                multibody->setupFixed(mb, link.mass, inertia, mb_parent, rotation, parent_com_to_pivot, pivot_to_com);
-                break;
-            case JointType::Revolute:
-            case JointType::Continuous:
-                multibody->setupRevolute(mb, link.mass, inertia, mb_parent, rotation, axis, parent_com_to_pivot,
-                                         pivot_to_com, true);
-                break;
-            case JointType::Prismatic:
-                multibody->setupPrismatic(mb, link.mass, inertia, mb_parent, rotation, axis, parent_com_to_pivot,
-                                          pivot_to_com, true);
-                break;
+        const int mb = link_to_multibody[link];
+        const int mb_parent = link_to_multibody[parent];
+        const btVector3 inertia = to_bt(combined_inertia[link]);
+        if (joint.type == JointType::Prismatic) {
+            multibody->setupPrismatic(mb, combined_mass[link], inertia, mb_parent, rotation, axis, parent_com_to_pivot,
+                                      pivot_to_com, true);
+        } else {
+            multibody->setupRevolute(mb, combined_mass[link], inertia, mb_parent, rotation, axis, parent_com_to_pivot,
+                                     pivot_to_com, true);
         }
     }
     multibody->finalizeMultiDof();
@@ -182,13 +258,17 @@ void World::Impl::build_robot() {
     multibody->setCanSleep(false);
     dynamics->addMultiBody(multibody.get());
 
+    // One collider per URDF link (its own friction and body id), on its carrier's multibody link. Bullet moves
+    // one collider per multibody link; the others (riders) copy its transform after every step.
     link_colliders.resize(robot.links.size());
-    for (int link_index : order) {
+    for (int link_index : robot.topological_links) {
         const RobotLink& link = robot.links[link_index];
         if (link.collisions.empty()) continue;
         const int mb = link_to_multibody[link_index];
+        const int holder = carrier[link_index];
         auto collider = std::make_unique<btMultiBodyLinkCollider>(multibody.get(), mb);
-        collider->setCollisionShape(make_compound(link.collisions, link.inertial_frame.inverse()));
+        collider->setCollisionShape(
+            make_compound(link.collisions, carrier_inertial[holder].inverse() * frame_in_carrier[link_index]));
         collider->setFriction(link.friction);
         collider->setRollingFriction(link.rolling_friction);
         collider->setSpinningFriction(link.spinning_friction);
@@ -197,8 +277,13 @@ void World::Impl::build_robot() {
         const int group = welded ? btBroadphaseProxy::StaticFilter : btBroadphaseProxy::DefaultFilter;
         const int mask = welded ? btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter
                                 : btBroadphaseProxy::AllFilter;
-        if (mb == -1) multibody->setBaseCollider(collider.get());
-        else multibody->getLink(mb).m_collider = collider.get();
+        btMultiBodyLinkCollider* slot = mb == -1 ? multibody->getBaseCollider() : multibody->getLink(mb).m_collider;
+        if (!slot) {
+            if (mb == -1) multibody->setBaseCollider(collider.get());
+            else multibody->getLink(mb).m_collider = collider.get();
+        } else {
+            riders.emplace_back(collider.get(), slot);
+        }
         registrations.push_back({collider.get(), nullptr, group, mask});
         link_colliders[link_index] = std::move(collider);
     }
@@ -271,21 +356,21 @@ void World::Impl::build_scene() {
         set_robot_configuration(Eigen::Isometry3d::Identity(), zero_joint_positions());
         double lowest = 0.0;
         bool any = false;
-        for (const auto& collider : link_colliders) {
-            if (!collider) continue;
-            btVector3 low, high;
-            collider->getCollisionShape()->getAabb(collider->getWorldTransform(), low, high);
-            lowest = any ? std::min(lowest, static_cast<double>(low.z())) : low.z();
+        for (size_t link = 0; link < model->robot.links.size(); ++link) {
+            if (model->robot.links[link].collisions.empty()) continue;
+            const double low = link_collision_bounds(static_cast<int>(link)).min().z();
+            lowest = any ? std::min(lowest, low) : low;
             any = true;
         }
         double floor_top = 0.0;
         bool any_floor = false;
         for (size_t e = 0; e < scene.elements.size(); ++e) {
             if (scene.elements[e].category != SceneCategory::Floor) continue;
-            btVector3 low, high;
-            statics[e]->getCollisionShape()->getAabb(statics[e]->getWorldTransform(), low, high);
-            floor_top = any_floor ? std::max(floor_top, static_cast<double>(high.z())) : high.z();
-            any_floor = true;
+            for (const Shape& part : scene.elements[e].parts) {
+                const double top = shape_bounds(scene.elements[e].pose, part).max().z();
+                floor_top = any_floor ? std::max(floor_top, top) : top;
+                any_floor = true;
+            }
         }
         resting_base_height = floor_top - lowest;
     }
@@ -311,7 +396,7 @@ void World::Impl::set_robot_configuration(const Eigen::Isometry3d& root_frame,
                                           const std::vector<double>& joint_positions) {
     const RobotDesc& robot = model->robot;
     const Eigen::Isometry3d placed = robot.fixed_base ? robot.fixed_base_origin : root_frame;
-    multibody->setBaseWorldTransform(to_bt(placed * robot.links[robot.root_link].inertial_frame));
+    multibody->setBaseWorldTransform(to_bt(placed * carrier_inertial[robot.root_link]));
     multibody->setBaseVel(btVector3(0, 0, 0));
     multibody->setBaseOmega(btVector3(0, 0, 0));
     for (size_t j = 0; j < robot.joints.size(); ++j) {
@@ -332,6 +417,14 @@ void World::Impl::refresh_robot_kinematics() {
     multibody->clearConstraintForces();
     multibody->forwardKinematics(scratch_rotations, scratch_origins);
     multibody->updateCollisionObjectWorldTransforms(scratch_rotations, scratch_origins);
+    move_riders();
+}
+
+void World::Impl::move_riders() {
+    for (const auto& [rider, slot] : riders) {
+        rider->setWorldTransform(slot->getWorldTransform());
+        rider->setInterpolationWorldTransform(slot->getInterpolationWorldTransform());
+    }
 }
 
 void World::Impl::advance_motor_tracking() {
@@ -355,6 +448,7 @@ void World::Impl::step_physics(int steps) {
     for (int s = 0; s < steps; ++s) {
         advance_motor_tracking();
         dynamics->stepSimulation(dt, 0, dt);  // maxSubSteps = 0: exactly one fixed step, no accumulator
+        move_riders();
         time += dt;
     }
 }
@@ -368,7 +462,7 @@ btTransform World::Impl::link_com(int link) const {
 }
 
 Eigen::Isometry3d World::Impl::link_frame(int link) const {
-    return to_eigen(link_com(link)) * model->robot.links[link].inertial_frame.inverse();
+    return to_eigen(link_com(link)) * carrier_inertial[carrier[link]].inverse() * frame_in_carrier[link];
 }
 
 // ------------------------------------------------------------------------------------------------ World

@@ -20,6 +20,8 @@ namespace scp {
 inline btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 inline Eigen::Vector3d to_eigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 btTransform to_bt(const Eigen::Isometry3d& pose);
+// Exact axis-aligned bounds of a primitive placed at frame (Bullet's AABBs of rotated compounds are loose).
+Eigen::AlignedBox3d shape_bounds(const Eigen::Isometry3d& frame, const Shape& shape);
 Eigen::Isometry3d to_eigen(const btTransform& pose);
 
 // Robot link pairs named by the model never reach the narrow phase; everything else follows group/mask.
@@ -45,8 +47,16 @@ struct World::Impl {
 
     std::vector<std::unique_ptr<btCollisionShape>> shapes;  // every shape, compound children included
 
+    // Links attached by fixed joints ride on the nearest ancestor with a moving joint (their carrier), so the
+    // multibody has one link per moving joint: Featherstone's cost grows with links, fixed ones included.
     std::unique_ptr<btMultiBody> multibody;
-    std::vector<int> link_to_multibody;     // robot link index -> multibody link index, -1 for the root
+    std::vector<int> carrier;                       // robot link -> the link whose multibody link carries it
+    std::vector<Eigen::Isometry3d> frame_in_carrier;  // robot link frame in its carrier's link frame
+    std::vector<Eigen::Isometry3d> carrier_inertial;  // carrier link -> combined principal inertial frame in it
+    std::vector<double> combined_mass;                // carrier link -> mass of all it carries
+    std::vector<Eigen::Vector3d> combined_inertia;    // carrier link -> principal moments of all it carries
+    std::vector<int> link_to_multibody;     // robot link -> multibody link of its carrier, -1 for the root
+    std::vector<std::pair<btMultiBodyLinkCollider*, btMultiBodyLinkCollider*>> riders;  // (rider, carrier's slot)
     std::vector<std::unique_ptr<btMultiBodyLinkCollider>> link_colliders;  // per robot link, may be null
     std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;             // per robot joint, null if fixed
     std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;   // per robot joint, may be null
@@ -75,6 +85,8 @@ struct World::Impl {
     ~Impl();
 
     void build_robot();
+    void combine_carried_links();
+    void move_riders();
     void build_scene();
     btCollisionShape* make_shape(const Shape& shape);
     btCompoundShape* make_compound(const std::vector<Shape>& parts, const Eigen::Isometry3d& frame_in_body);
@@ -92,6 +104,7 @@ struct World::Impl {
     void advance_motor_tracking();
 
     Eigen::Isometry3d link_frame(int link) const;
+    Eigen::AlignedBox3d link_collision_bounds(int link) const;  // world bounds of a link's collision shapes
     btTransform link_com(int link) const;
     std::vector<double> zero_joint_positions() const;
 };

@@ -171,7 +171,8 @@ class Vgg16Distance:
     weights: a torchvision-layout state-dict file; None looks in torch's hub cache for vgg16-397923af.pth and
     falls back to a fixed-seed network with torchvision's init. `weights_info` says which was used.
     precision: "fp32", "bf16" (autocast + channels_last) or "auto" (bf16 on a CPU with native bf16 support,
-    fp32 otherwise). device: "auto" (CUDA when present), "cpu" or "cuda".
+    fp32 otherwise); on the CPU the network runs channels-last. device: "auto" (CUDA when present), "cpu" or
+    "cuda".
     """
 
     name = "vgg16"
@@ -214,7 +215,10 @@ class Vgg16Distance:
                                  "note": f"no {IMAGENET_CHECKPOINT} in {default_weights_path().parent} and no "
                                          "--vgg-weights given: fixed-seed network with torchvision's init"}
         self.network.eval().requires_grad_(False).to(self.device)
-        if self.precision == "bf16":
+        # channels-last lets oneDNN pick faster convolutions on the CPU (measured +17 % in fp32 here, results
+        # equal to 3e-6 relative); bf16 autocast needs it anyway.
+        self.channels_last = self.device.type == "cpu" or self.precision == "bf16"
+        if self.channels_last:
             self.network = self.network.to(memory_format=torch.channels_last)
         self._mean = torch.tensor(IMAGENET_MEAN, device=self.device).view(1, 3, 1, 1)
         self._std = torch.tensor(IMAGENET_STD, device=self.device).view(1, 3, 1, 1)
@@ -233,8 +237,9 @@ class Vgg16Distance:
                 batch = torch.from_numpy(np.ascontiguousarray(images[start:start + self.batch_size]))
                 x = batch.to(self.device).permute(0, 3, 1, 2).float().div_(255.0)
                 x = (x - self._mean) / self._std
-                if self.precision == "bf16":
+                if self.channels_last:
                     x = x.contiguous(memory_format=torch.channels_last)
+                if self.precision == "bf16":
                     with torch.autocast(device_type=self.device.type, dtype=torch.bfloat16):
                         y = self.network(x)
                 else:

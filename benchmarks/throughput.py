@@ -169,12 +169,20 @@ def main(argv: list[str] | None = None) -> int:
             features.features(pair)
         stages["features_per_pair_ms"] = (time.perf_counter() - started) / 3 * 1000.0
         print(f"  VGG16 features per image pair (fp32, CPU): {stages['features_per_pair_ms']:.0f} ms")
-    memory = {"baseline_mb": baseline_rss, "one_worker_mb": rss_one - baseline_rss,
+    # Growth check: the same pool runs 1x, 2x and 4x the experiments; resident memory should not follow.
+    growth = []
+    for repeat in (1, 2, 4):
+        for _ in range(repeat):
+            pools[1].run(starts, plan["start_index"], plan["dofs"], plan["values"], plan["permutations"])
+        growth.append({"experiments_run": repeat * n, "rss_mb": rss_mb()})
+    memory = {"baseline_mb": baseline_rss, "one_worker_mb": rss_one - baseline_rss, "growth": growth,
               "per_extra_worker_mb": (rss_all - rss_one) / max(1, all_threads - 1) if all_threads > 1 else None,
               "rss_after_each_round_mb": rss_after, "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
     print(f"  memory: first worker {memory['one_worker_mb']:.0f} MB, each further worker "
           f"{memory['per_extra_worker_mb'] or 0:.0f} MB; RSS after each round "
-          + ", ".join(f"{v:.0f}" for v in rss_after) + " MB")
+          + ", ".join(f"{v:.0f}" for v in rss_after) + " MB; after a 1-thread pool ran "
+          + ", ".join(f"{g['experiments_run']}" for g in growth) + " more experiments: "
+          + ", ".join(f"{g['rss_mb']:.0f}" for g in growth) + " MB")
     Path(args.json).write_text(json.dumps({"experiments": n, "rounds": args.rounds, "seconds": times,
                                            "experiments_per_s": rates, "ratios": ratios, "scpcore_stage_ms": stages,
                                            "memory": memory, "machine": platform.platform()}, indent=1))

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "common/error.h"
+#include "common/pose_array.h"
 
 namespace scp {
 namespace {
@@ -18,16 +19,6 @@ double seconds_since(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-void write_pose(const Eigen::Isometry3d& pose, double* out) {
-    const Eigen::Quaterniond rotation(pose.linear());
-    out[0] = pose.translation().x();
-    out[1] = pose.translation().y();
-    out[2] = pose.translation().z();
-    out[3] = rotation.x();
-    out[4] = rotation.y();
-    out[5] = rotation.z();
-    out[6] = rotation.w();
-}
 
 void check_output(const void* pointer, size_t given, size_t expected, const char* name) {
     if (!pointer) {

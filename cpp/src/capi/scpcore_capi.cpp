@@ -10,6 +10,7 @@
 
 #include "batch/pool.h"
 #include "common/error.h"
+#include "common/pose_array.h"
 #include "model/model.h"
 #include "physics/world.h"
 #include "render/renderer.h"
@@ -64,6 +65,18 @@ void require_count(size_t given, size_t expected, const char* name) {
                                                 " elements, got " + std::to_string(given));
 }
 
+void require_dof_index(const scp::Model& m, int32_t dof_index) {
+    if (dof_index < 0 || dof_index >= static_cast<int32_t>(m.dof_joints.size()))
+        scp::fail(SCP_ERR_INVALID_ARGUMENT, "dof index " + std::to_string(dof_index) + " is outside [0, " +
+                                                std::to_string(m.dof_joints.size()) + ")");
+}
+
+void require_body_id(const scp::Model& m, int32_t body_id) {
+    if (body_id < 1 || body_id > static_cast<int32_t>(m.bodies.size()))
+        scp::fail(SCP_ERR_INVALID_ARGUMENT, "body id " + std::to_string(body_id) + " is outside [1, " +
+                                                std::to_string(m.bodies.size()) + "]");
+}
+
 const scp::Model& model_of(const scp_model* model) {
     require(model, "model");
     return *model->model;
@@ -93,16 +106,6 @@ void copy_text(char* out, size_t size, const std::string& text) {
     out[size - 1] = '\0';
 }
 
-void write_pose(const Eigen::Isometry3d& pose, double* out) {
-    const Eigen::Quaterniond rotation(pose.linear());
-    out[0] = pose.translation().x();
-    out[1] = pose.translation().y();
-    out[2] = pose.translation().z();
-    out[3] = rotation.x();
-    out[4] = rotation.y();
-    out[5] = rotation.z();
-    out[6] = rotation.w();
-}
 
 }  // namespace
 
@@ -193,9 +196,7 @@ const char* scp_model_dof_name(const scp_model* model, int32_t dof_index) {
     const char* name = nullptr;
     guarded([&] {
         const scp::Model& m = model_of(model);
-        if (dof_index < 0 || dof_index >= static_cast<int32_t>(m.dof_joints.size()))
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "dof index " + std::to_string(dof_index) + " is outside [0, " +
-                                                    std::to_string(m.dof_joints.size()) + ")");
+        require_dof_index(m, dof_index);
         name = m.robot.joints[m.dof_joints[dof_index]].name.c_str();
     });
     return name;
@@ -205,9 +206,7 @@ const char* scp_model_body_name(const scp_model* model, int32_t body_id) {
     const char* name = nullptr;
     guarded([&] {
         const scp::Model& m = model_of(model);
-        if (body_id < 1 || body_id > static_cast<int32_t>(m.bodies.size()))
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "body id " + std::to_string(body_id) + " is outside [1, " +
-                                                    std::to_string(m.bodies.size()) + "]");
+        require_body_id(m, body_id);
         name = m.bodies[body_id - 1].name.c_str();
     });
     return name;
@@ -217,9 +216,7 @@ const char* scp_model_body_category(const scp_model* model, int32_t body_id) {
     const char* category = nullptr;
     guarded([&] {
         const scp::Model& m = model_of(model);
-        if (body_id < 1 || body_id > static_cast<int32_t>(m.bodies.size()))
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "body id " + std::to_string(body_id) + " is outside [1, " +
-                                                    std::to_string(m.bodies.size()) + "]");
+        require_body_id(m, body_id);
         const scp::Body& body = m.bodies[body_id - 1];
         if (body.kind == SCP_BODY_ROBOT_LINK) {
             category = "robot_link";
@@ -239,9 +236,7 @@ scp_status scp_model_get_dof_info(const scp_model* model, int32_t dof_index, scp
     return guarded([&] {
         const scp::Model& m = model_of(model);
         require(out_info, "out_info");
-        if (dof_index < 0 || dof_index >= static_cast<int32_t>(m.dof_joints.size()))
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "dof index " + std::to_string(dof_index) + " is outside [0, " +
-                                                    std::to_string(m.dof_joints.size()) + ")");
+        require_dof_index(m, dof_index);
         const scp::RobotJoint& joint = m.robot.joints[m.dof_joints[dof_index]];
         out_info->type = joint.type == scp::JointType::Prismatic   ? SCP_JOINT_PRISMATIC
                          : joint.type == scp::JointType::Continuous ? SCP_JOINT_CONTINUOUS
@@ -259,9 +254,7 @@ scp_status scp_model_get_body_kind(const scp_model* model, int32_t body_id, scp_
     return guarded([&] {
         const scp::Model& m = model_of(model);
         require(out_kind, "out_kind");
-        if (body_id < 1 || body_id > static_cast<int32_t>(m.bodies.size()))
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "body id " + std::to_string(body_id) + " is outside [1, " +
-                                                    std::to_string(m.bodies.size()) + "]");
+        require_body_id(m, body_id);
         *out_kind = m.bodies[body_id - 1].kind;
     });
 }
@@ -422,7 +415,7 @@ scp_status scp_world_get_body_pose(const scp_world* world, int32_t body_id, doub
         const scp::World& w = world_of(world);
         require(out, "out");
         require_count(count, 7, "body pose");
-        write_pose(w.body_pose(body_id), out);
+        scp::write_pose(w.body_pose(body_id), out);
     });
 }
 
@@ -432,7 +425,7 @@ scp_status scp_world_get_object_poses(const scp_world* world, double* out, size_
         require(out, "out");
         const auto& ids = w.model().object_body_ids;
         require_count(count, ids.size() * 7, "object poses");
-        for (size_t i = 0; i < ids.size(); ++i) write_pose(w.body_pose(ids[i]), out + 7 * i);
+        for (size_t i = 0; i < ids.size(); ++i) scp::write_pose(w.body_pose(ids[i]), out + 7 * i);
     });
 }
 

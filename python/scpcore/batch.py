@@ -9,7 +9,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ._ffi import check, ffi, lib
-from .core import GL_BACKENDS, Model, SamplerOptions, _pointer
+from .core import GL_BACKENDS, Model, SamplerOptions, _pointer, sampler_options_struct
 from .errors import InvalidArgumentError
 
 __all__ = ["Pool", "BatchResult", "StageTimes"]
@@ -75,12 +75,7 @@ class Pool:
         seed_array = np.ascontiguousarray(seeds, dtype=np.uint64)
         if seed_array.ndim != 1 or seed_array.size == 0:
             raise InvalidArgumentError("seeds: expected a non-empty 1-D sequence of integers")
-        o = options or SamplerOptions()
-        c_options = ffi.new("scp_sampler_options*")
-        lib.scp_sampler_options_default(c_options)
-        for field in ("min_gap", "max_gap", "yaw_noise_deg", "joint_limit_margin_s", "settle_s", "max_attempts"):
-            setattr(c_options, field, getattr(o, field))
-        c_options.near_furniture = 1 if o.near_furniture else 0
+        c_options = sampler_options_struct(options or SamplerOptions())
         out = np.empty((seed_array.size, self.model.state_size), dtype=np.uint8)
         check(lib.scp_pool_sample_starts(self.handle, ffi.cast("const uint64_t*", ffi.from_buffer(seed_array)),
                                          seed_array.size, c_options, _pointer(out, "uint8_t*"), out.size))

@@ -46,6 +46,20 @@ class SamplerOptions:
     max_attempts: int = 500
 
 
+def sampler_options_struct(options: SamplerOptions) -> Any:
+    """The C scp_sampler_options for these options."""
+    c_options = ffi.new("scp_sampler_options*")
+    lib.scp_sampler_options_default(c_options)
+    c_options.near_furniture = 1 if options.near_furniture else 0
+    c_options.min_gap = options.min_gap
+    c_options.max_gap = options.max_gap
+    c_options.yaw_noise_deg = options.yaw_noise_deg
+    c_options.joint_limit_margin_s = options.joint_limit_margin_s
+    c_options.settle_s = options.settle_s
+    c_options.max_attempts = options.max_attempts
+    return c_options
+
+
 def _checked_array(value: Any, dtype: np.dtype, shape: tuple[int, ...], name: str) -> np.ndarray:
     """An output array the C side may write into: exact dtype, shape, C order, writeable."""
     if not isinstance(value, np.ndarray):
@@ -247,16 +261,7 @@ class World:
         """Put the world into the start state drawn from seed; returns that state."""
         if not isinstance(seed, (int, np.integer)) or not 0 <= int(seed) < 2**64:
             raise InvalidArgumentError(f"seed: expected an integer in [0, 2**64), got {seed!r}")
-        o = options or SamplerOptions()
-        c_options = ffi.new("scp_sampler_options*")
-        lib.scp_sampler_options_default(c_options)
-        c_options.near_furniture = 1 if o.near_furniture else 0
-        c_options.min_gap = o.min_gap
-        c_options.max_gap = o.max_gap
-        c_options.yaw_noise_deg = o.yaw_noise_deg
-        c_options.joint_limit_margin_s = o.joint_limit_margin_s
-        c_options.settle_s = o.settle_s
-        c_options.max_attempts = o.max_attempts
+        c_options = sampler_options_struct(options or SamplerOptions())
         check(lib.scp_world_sample_start(self.handle, int(seed), c_options))
         return self.get_state()
 

@@ -28,6 +28,7 @@ from .estimate import DEFAULT_FRACTION, SWEEP_FRACTIONS, DofEstimate, calibrated
 from .experiment import ExperimentRecord, ExperimentRunner
 from .features import make_distance
 from .progress import Progress
+from .report import write_reports
 
 CALIBRATION_PAIRS = 16
 
@@ -205,8 +206,6 @@ class ScpRun:
             ],
             "experiments": [r.to_json() for r in records],
         }
-        from .report import write_reports
-
         write_reports(self.directory, summary, estimates, threshold, sweep)
         return RunResult(self.directory, estimates, threshold, sweep, summary)
 

@@ -205,12 +205,25 @@ void World::Impl::combine_carried_links() {
                        robot.links[l].mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
         }
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(inertia);
-        Eigen::Matrix3d axes = principal.eigenvectors();
+        // Order and orient the principal axes as close to the link's own axes as possible: a nearly unrotated
+        // centre-of-mass frame keeps Bullet's bounding boxes of the link's colliders tight.
+        const Eigen::Matrix3d vectors = principal.eigenvectors();
+        Eigen::Matrix3d axes = Eigen::Matrix3d::Zero();
+        Eigen::Vector3d moments = Eigen::Vector3d::Zero();
+        bool used[3] = {false, false, false};
+        for (int axis = 0; axis < 3; ++axis) {
+            int best = -1;
+            for (int k = 0; k < 3; ++k)
+                if (!used[k] && (best < 0 || std::fabs(vectors(axis, k)) > std::fabs(vectors(axis, best)))) best = k;
+            used[best] = true;
+            axes.col(axis) = vectors(axis, best) < 0.0 ? Eigen::Vector3d(-vectors.col(best)) : Eigen::Vector3d(vectors.col(best));
+            moments[axis] = principal.eigenvalues()[best];
+        }
         if (axes.determinant() < 0.0) axes.col(2) = -axes.col(2);
         carrier_inertial[c].linear() = axes;
         carrier_inertial[c].translation() = centre;
         combined_mass[c] = mass;
-        combined_inertia[c] = principal.eigenvalues().cwiseMax(0.0);
+        combined_inertia[c] = moments.cwiseMax(0.0);
     }
 }
 

@@ -80,10 +80,12 @@ Eigen::Isometry3d to_eigen(const btTransform& pose) {
 
 PairFilter::PairFilter(int robot_bodies, const std::vector<std::pair<int, int>>& excluded)
     : robot_bodies_(robot_bodies), excluded_((robot_bodies + 1) * (robot_bodies + 1), 0) {
-    for (const auto& [a, b] : excluded) {
-        excluded_[a * (robot_bodies_ + 1) + b] = 1;
-        excluded_[b * (robot_bodies_ + 1) + a] = 1;
-    }
+    for (const auto& [a, b] : excluded) exclude(a, b);
+}
+
+void PairFilter::exclude(int body_a, int body_b) {
+    excluded_[body_a * (robot_bodies_ + 1) + body_b] = 1;
+    excluded_[body_b * (robot_bodies_ + 1) + body_a] = 1;
 }
 
 bool PairFilter::needBroadphaseCollision(btBroadphaseProxy* a, btBroadphaseProxy* b) const {
@@ -230,6 +232,11 @@ void World::Impl::combine_carried_links() {
 void World::Impl::build_robot() {
     const RobotDesc& robot = model->robot;
     combine_carried_links();
+    // Links on one carrier form one rigid body: contacts between them would only cost solver work.
+    for (size_t a = 0; a < robot.links.size(); ++a)
+        for (size_t b = a + 1; b < robot.links.size(); ++b)
+            if (carrier[a] == carrier[b])
+                filter->exclude(model->robot_body_id(static_cast<int>(a)), model->robot_body_id(static_cast<int>(b)));
     std::vector<int> moving;  // carriers other than the root, parents first
     for (size_t k = 1; k < robot.topological_links.size(); ++k)
         if (carrier[robot.topological_links[k]] == robot.topological_links[k]) moving.push_back(robot.topological_links[k]);

@@ -28,6 +28,7 @@ Eigen::Isometry3d to_eigen(const btTransform& pose);
 class PairFilter : public btOverlapFilterCallback {
 public:
     PairFilter(int robot_bodies, const std::vector<std::pair<int, int>>& excluded);
+    void exclude(int body_a, int body_b);
     bool needBroadphaseCollision(btBroadphaseProxy* a, btBroadphaseProxy* b) const override;
 
 private:

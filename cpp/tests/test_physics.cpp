@@ -142,7 +142,7 @@ TEST(Physics, IdleApartmentStaysStillForTenSeconds) {
             EXPECT_LT(turned, 1e-2) << body_info.name;
         } else if (body_info.index == model->robot.root_link) {
             // The held base creeps on its wheels: friction at 50 solver iterations does not fully converge
-            // (measured 0.7-1.8 mm and 0.01-0.024 rad of yaw over 10 s; at 200 iterations it vanishes).
+            // (measured 0.8-1.7 mm and 0.005-0.015 rad of yaw over 10 s; at 200 iterations it vanishes).
             EXPECT_LT(moved, 5e-3);
             EXPECT_LT(turned, 3e-2);
         }

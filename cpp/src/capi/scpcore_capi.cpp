@@ -107,6 +107,33 @@ void copy_text(char* out, size_t size, const std::string& text) {
 }
 
 
+scp::SamplerOptions parse_sampler_options(const scp_sampler_options* options) {
+    require(options, "options");
+    if (options->near_furniture != 0 && options->near_furniture != 1)
+        scp::fail(SCP_ERR_INVALID_ARGUMENT, "sampler options.near_furniture: expected 0 or 1");
+    scp::SamplerOptions parsed;
+    parsed.near_furniture = options->near_furniture == 1;
+    parsed.min_gap = options->min_gap;
+    parsed.max_gap = options->max_gap;
+    parsed.yaw_noise_deg = options->yaw_noise_deg;
+    parsed.joint_limit_margin_s = options->joint_limit_margin_s;
+    parsed.settle_s = options->settle_s;
+    parsed.max_attempts = options->max_attempts;
+    return parsed;
+}
+
+scp::RendererOptions parse_renderer_options(const scp_renderer_options* options) {
+    require(options, "options");
+    scp::RendererOptions parsed;
+    parsed.width = options->width;
+    parsed.height = options->height;
+    parsed.fov_y_deg = options->fov_y_deg;
+    parsed.near_clip = options->near_clip;
+    parsed.far_clip = options->far_clip;
+    parsed.backend = options->backend;
+    return parsed;
+}
+
 }  // namespace
 
 extern "C" {
@@ -344,33 +371,6 @@ scp_status scp_world_set_state(scp_world* world, const uint8_t* buffer, size_t b
         require(buffer, "buffer");
         w.set_state(buffer, buffer_size);
     });
-}
-
-scp::SamplerOptions parse_sampler_options(const scp_sampler_options* options) {
-    require(options, "options");
-    if (options->near_furniture != 0 && options->near_furniture != 1)
-        scp::fail(SCP_ERR_INVALID_ARGUMENT, "sampler options.near_furniture: expected 0 or 1");
-    scp::SamplerOptions parsed;
-    parsed.near_furniture = options->near_furniture == 1;
-    parsed.min_gap = options->min_gap;
-    parsed.max_gap = options->max_gap;
-    parsed.yaw_noise_deg = options->yaw_noise_deg;
-    parsed.joint_limit_margin_s = options->joint_limit_margin_s;
-    parsed.settle_s = options->settle_s;
-    parsed.max_attempts = options->max_attempts;
-    return parsed;
-}
-
-scp::RendererOptions parse_renderer_options(const scp_renderer_options* options) {
-    require(options, "options");
-    scp::RendererOptions parsed;
-    parsed.width = options->width;
-    parsed.height = options->height;
-    parsed.fov_y_deg = options->fov_y_deg;
-    parsed.near_clip = options->near_clip;
-    parsed.far_clip = options->far_clip;
-    parsed.backend = options->backend;
-    return parsed;
 }
 
 void scp_sampler_options_default(scp_sampler_options* options) {

@@ -363,6 +363,10 @@ void World::Impl::build_scene() {
             object->setWorldTransform(to_bt(element.pose));
             object->setFriction(element.friction);
             object->setCollisionFlags(object->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+            // As Bullet does for static rigid bodies: a static object counts as asleep, so pairs of it and a
+            // sleeping object skip the narrow phase (38 of the 44 manifolds per step in the apartment were
+            // resting objects against furniture and floor).
+            object->setActivationState(ISLAND_SLEEPING);
             object->setUserIndex(body_id);
             registrations.push_back({object.get(), nullptr, btBroadphaseProxy::StaticFilter,
                                      btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter});

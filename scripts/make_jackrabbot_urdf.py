@@ -16,7 +16,7 @@ def box_inertia(m, x, y, z):
 def sph_inertia(m, r):
     i = 2*m*r*r/5; return i, i, i
 def fmt(values):
-    return " ".join(f"{x:.6g}" if abs(x) > 1e-12 else "0" for x in v)
+    return " ".join(f"{x:.6g}" if abs(x) > 1e-12 else "0" for x in values)
 
 def axis_rpy(v):
     """rpy that turns local z onto direction v."""

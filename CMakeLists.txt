@@ -19,6 +19,7 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 pkg_check_modules(EIGEN REQUIRED IMPORTED_TARGET eigen3)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 # Headers only: libEGL and libOSMesa are opened with dlopen at run time (render/*_context.cpp).
 pkg_check_modules(EGL REQUIRED egl)
 pkg_check_modules(OSMESA REQUIRED osmesa)
@@ -33,6 +34,7 @@ endif()
 add_library(scpcore_engine STATIC
   cpp/src/model/file_text.cpp
   cpp/src/model/urdf_loader.cpp
+  cpp/src/model/mesh_loader.cpp
   cpp/src/model/scene_loader.cpp
   cpp/src/model/model.cpp
   cpp/src/physics/world.cpp
@@ -49,7 +51,7 @@ add_library(scpcore_engine STATIC
 target_include_directories(scpcore_engine PUBLIC cpp/include cpp/src)
 target_include_directories(scpcore_engine SYSTEM PRIVATE ${EGL_INCLUDE_DIRS} ${OSMESA_INCLUDE_DIRS})
 target_compile_options(scpcore_engine PRIVATE ${SCPCORE_WARNINGS})
-target_link_libraries(scpcore_engine PUBLIC PkgConfig::BULLET PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::EIGEN
+target_link_libraries(scpcore_engine PUBLIC PkgConfig::BULLET PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::EIGEN PkgConfig::ASSIMP
   nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
 
 add_library(scpcore SHARED cpp/src/capi/scpcore_capi.cpp)

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,9 +17,17 @@ namespace scp {
 
 using Colour = std::array<float, 3>;
 
-enum class ShapeType { Box, Cylinder, Sphere };
+enum class ShapeType { Box, Cylinder, Sphere, Mesh };
 
-// A primitive in its owner's frame. Box: full extents in size; cylinder: axis along local z.
+// Triangles read from a mesh file, in the frame of the shape that uses it (URDF scale applied).
+struct TriangleMesh {
+    std::string path;
+    std::vector<Eigen::Vector3d> vertices;
+    std::vector<std::array<uint32_t, 3>> triangles;
+};
+
+// A shape in its owner's frame. Box: full extents in size; cylinder: axis along local z; mesh: its triangles
+// (collisions use their convex hull, as pybullet does for moving bodies).
 struct Shape {
     ShapeType type = ShapeType::Box;
     Eigen::Vector3d size = Eigen::Vector3d::Zero();
@@ -26,6 +35,7 @@ struct Shape {
     double length = 0.0;
     Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
     Colour colour{0.7f, 0.7f, 0.7f};
+    std::shared_ptr<const TriangleMesh> mesh;  // ShapeType::Mesh only
 };
 
 enum class JointType { Fixed, Revolute, Continuous, Prismatic };

@@ -16,6 +16,7 @@
 
 #include "common/error.h"
 #include "model/file_text.h"
+#include "model/mesh_loader.h"
 
 namespace scp {
 namespace {
@@ -104,9 +105,20 @@ Shape to_shape(const urdf::GeometrySharedPtr& geometry, const urdf::Pose& origin
                 fail(SCP_ERR_PARSE, where(path, line) + ": link '" + link_name + "': sphere radius must be positive");
             break;
         }
-        case urdf::Geometry::MESH:
-            fail(SCP_ERR_PARSE, where(path, line) + ": link '" + link_name +
-                                    "' uses a mesh; this version supports box, cylinder and sphere geometry");
+        case urdf::Geometry::MESH: {
+            const auto& mesh = static_cast<const urdf::Mesh&>(*geometry);
+            shape.type = ShapeType::Mesh;
+            const Eigen::Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+            if (!(scale.minCoeff() > 0.0))
+                fail(SCP_ERR_PARSE, where(path, line) + ": link '" + link_name + "': mesh scale must be positive");
+            try {
+                shape.mesh = load_mesh(resolve_mesh_path(mesh.filename, path), scale);
+            } catch (const Error& error) {
+                fail(error.status(), where(path, line) + ": link '" + link_name + "': mesh '" + mesh.filename +
+                                         "': " + error.what());
+            }
+            break;
+        }
     }
     return shape;
 }

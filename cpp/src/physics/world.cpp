@@ -28,6 +28,17 @@ double part_volume(const Shape& shape) {
         case ShapeType::Box: return shape.size.prod();
         case ShapeType::Cylinder: return M_PI * shape.radius * shape.radius * shape.length;
         case ShapeType::Sphere: return 4.0 / 3.0 * M_PI * std::pow(shape.radius, 3);
+        case ShapeType::Mesh: {
+            // Divergence theorem over the triangles; an open or inside-out mesh falls back to its bounding box.
+            double volume = 0.0;
+            for (const auto& t : shape.mesh->triangles)
+                volume += shape.mesh->vertices[t[0]].dot(shape.mesh->vertices[t[1]].cross(shape.mesh->vertices[t[2]]));
+            volume /= 6.0;
+            if (volume > 0.0) return volume;
+            Eigen::AlignedBox3d box;
+            for (const Eigen::Vector3d& v : shape.mesh->vertices) box.extend(v);
+            return box.volume();
+        }
     }
     return 0.0;
 }
@@ -52,6 +63,11 @@ Eigen::AlignedBox3d shape_bounds(const Eigen::Isometry3d& frame, const Shape& sh
         case ShapeType::Sphere:
             half = Eigen::Vector3d::Constant(shape.radius);
             break;
+        case ShapeType::Mesh: {
+            Eigen::AlignedBox3d bounds;
+            for (const Eigen::Vector3d& v : shape.mesh->vertices) bounds.extend(pose * v);
+            return bounds;
+        }
     }
     return Eigen::AlignedBox3d(centre - half, centre + half);
 }
@@ -147,6 +163,19 @@ btCollisionShape* World::Impl::make_shape(const Shape& shape) {
             break;
         case ShapeType::Sphere:
             return shapes.emplace_back(std::make_unique<btSphereShape>(shape.radius)).get();
+        case ShapeType::Mesh: {
+            auto hull = std::make_unique<btConvexHullShape>();
+            Eigen::AlignedBox3d box;
+            for (const Eigen::Vector3d& v : shape.mesh->vertices) {
+                hull->addPoint(to_bt(v), false);
+                box.extend(v);
+            }
+            hull->optimizeConvexHull();  // keeps only the hull's vertices: support queries scan them all
+            hull->recalcLocalAabb();
+            smallest = 0.5 * box.sizes().minCoeff();
+            result = std::move(hull);
+            break;
+        }
     }
     result->setMargin(std::min(kShapeMargin, 0.25 * smallest));
     return shapes.emplace_back(std::move(result)).get();

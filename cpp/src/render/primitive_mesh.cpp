@@ -82,4 +82,23 @@ PrimitiveMesh make_sphere_mesh(int segments, int rings) {
     return mesh;
 }
 
+PrimitiveMesh make_flat_mesh(const TriangleMesh& source) {
+    PrimitiveMesh mesh;
+    mesh.vertices.reserve(source.triangles.size() * 18);
+    for (const auto& triangle : source.triangles) {
+        const Eigen::Vector3d& a = source.vertices[triangle[0]];
+        const Eigen::Vector3d& b = source.vertices[triangle[1]];
+        const Eigen::Vector3d& c = source.vertices[triangle[2]];
+        const Eigen::Vector3d cross = (b - a).cross(c - a);
+        if (!(cross.norm() > 0.0)) continue;  // degenerate: no area, no normal
+        const Eigen::Vector3f n = cross.normalized().cast<float>();
+        const uint32_t first = vertex_count(mesh);
+        for (const Eigen::Vector3d* p : {&a, &b, &c})
+            add_vertex(mesh, static_cast<float>(p->x()), static_cast<float>(p->y()), static_cast<float>(p->z()), n.x(),
+                       n.y(), n.z());
+        mesh.indices.insert(mesh.indices.end(), {first, first + 1, first + 2});
+    }
+    return mesh;
+}
+
 }  // namespace scp

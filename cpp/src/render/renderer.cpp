@@ -142,6 +142,7 @@ Renderer::~Renderer() {
 }
 
 void Renderer::build_instances() {
+    mesh_sources_ = {make_box_mesh(), make_cylinder_mesh(24), make_sphere_mesh(24, 12)};
     auto add = [this](int body_id, const Shape& shape, float pattern) {
         Instance instance;
         instance.body_id = body_id;
@@ -160,6 +161,11 @@ void Renderer::build_instances() {
             case ShapeType::Sphere:
                 instance.mesh = 2;
                 instance.scale = Eigen::Vector3f::Constant(static_cast<float>(shape.radius));
+                break;
+            case ShapeType::Mesh:
+                instance.mesh = static_cast<int>(mesh_sources_.size());
+                mesh_sources_.push_back(make_flat_mesh(*shape.mesh));
+                instance.scale = Eigen::Vector3f::Ones();
                 break;
         }
         instances_.push_back(instance);
@@ -219,8 +225,9 @@ void Renderer::create_gl_objects() {
     uniform_pattern_ = gl_.GetUniformLocation(program_, "u_pattern_size");
     uniform_light_ = gl_.GetUniformLocation(program_, "u_light_direction");
 
-    const PrimitiveMesh sources[3] = {make_box_mesh(), make_cylinder_mesh(24), make_sphere_mesh(24, 12)};
-    for (int m = 0; m < 3; ++m) {
+    const std::vector<PrimitiveMesh>& sources = mesh_sources_;
+    meshes_.assign(sources.size(), Mesh{});
+    for (size_t m = 0; m < sources.size(); ++m) {
         Mesh& mesh = meshes_[m];
         gl_.GenVertexArrays(1, &mesh.vertex_array);
         gl_.BindVertexArray(mesh.vertex_array);
@@ -239,6 +246,7 @@ void Renderer::create_gl_objects() {
         gl_.EnableVertexAttribArray(1);
         mesh.index_count = static_cast<int>(sources[m].indices.size());
     }
+    mesh_sources_ = {};  // uploaded: the GPU holds them now
     gl_.BindVertexArray(0);
 
     gl_.GenFramebuffers(1, &framebuffer_);

@@ -13,6 +13,7 @@
 #include "model/model.h"
 #include "render/gl_api.h"
 #include "render/gl_context.h"
+#include "render/primitive_mesh.h"
 
 namespace scp {
 
@@ -51,7 +52,7 @@ private:
     };
     struct Instance {
         int body_id;
-        int mesh;                      // 0 box, 1 cylinder, 2 sphere
+        int mesh;                      // index into meshes_: 0 box, 1 cylinder, 2 sphere, then mesh files
         Eigen::Isometry3d in_body;     // part origin in the body frame
         Eigen::Vector3f scale;         // unit mesh -> metric
         Eigen::Vector3f colour;
@@ -70,7 +71,8 @@ private:
     GlApi gl_;
     std::string vendor_, renderer_, version_;
     std::vector<Instance> instances_;
-    Mesh meshes_[3];
+    std::vector<PrimitiveMesh> mesh_sources_;  // per mesh, until uploaded
+    std::vector<Mesh> meshes_;
     unsigned program_ = 0, framebuffer_ = 0, colour_buffer_ = 0, id_buffer_ = 0, depth_buffer_ = 0;
     int uniform_model_ = -1, uniform_view_projection_ = -1, uniform_normal_ = -1, uniform_scale_ = -1,
         uniform_colour_ = -1, uniform_body_id_ = -1, uniform_pattern_ = -1, uniform_light_ = -1;

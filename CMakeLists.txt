@@ -35,6 +35,8 @@ add_library(scpcore_engine STATIC
   cpp/src/model/file_text.cpp
   cpp/src/model/urdf_loader.cpp
   cpp/src/model/mesh_loader.cpp
+  cpp/src/model/shape_geometry.cpp
+  cpp/src/model/scene_randomizer.cpp
   cpp/src/model/scene_loader.cpp
   cpp/src/model/model.cpp
   cpp/src/physics/world.cpp

@@ -8,6 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libbullet-dev          # physics (double-precision build, pkg-config bullet-float64)
   liburdfdom-dev         # URDF parsing (brings TinyXML and console_bridge)
+  libassimp-dev          # mesh files referenced by URDFs (OBJ, STL, COLLADA)
   libeigen3-dev          # geometry and inertia maths
   nlohmann-json3-dev     # scene JSON
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri   # EGL headers and Mesa's surfaceless EGL driver

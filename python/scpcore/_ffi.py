@@ -53,6 +53,7 @@ typedef struct scp_model_options {
     double gravity;
     double motor_effort_scale;
     int32_t self_collision;
+    uint64_t scene_seed;
 } scp_model_options;
 
 typedef enum scp_joint_type {

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import __version__, library_path
 from .core import Model, Renderer, SamplerOptions, World
-from .errors import ScpError
+from .errors import InvalidArgumentError, ScpError
 
 
 def _save_png(image: np.ndarray, path: Path, scale: int) -> None:
@@ -40,7 +40,7 @@ def _format_range(dof) -> str:
 
 def command_view(args: argparse.Namespace) -> int:
     started = time.perf_counter()
-    model = Model(args.robot, args.scene)
+    model = Model(args.robot, args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed)
     world = World(model)
     state = world.sample_start(args.seed, SamplerOptions())
     renderer = Renderer(model, width=args.width, height=args.height, fov_y_deg=args.fov, backend=args.backend)
@@ -80,26 +80,31 @@ def _float_list(text: str) -> list[float]:
 
 def command_run(args: argparse.Namespace) -> int:
     from .report import format_table
-    from .scp import RunParameters, ScpRun
+    from .scp import RunParameters, ScpRun, default_run_directory
 
     started = time.perf_counter()
     if args.resume:
+        if not args.out:
+            raise InvalidArgumentError("--resume needs --out: the directory of the run to continue")
         run = ScpRun(args.out, resume=True)
         print(f"resuming the run in {args.out} with its stored parameters", file=sys.stderr)
     else:
         parameters = RunParameters(
-            robot=args.robot, scene=args.scene, trials=args.trials, length=args.length, seed=args.seed,
+            robot=args.robot, scene=args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed,
+            trials=args.trials, length=args.length, seed=args.seed,
             features=args.features, vgg_weights=args.vgg_weights, layer=args.layer, device=args.device,
             precision=args.precision, threshold=args.threshold, sweep=args.sweep,
             dofs=args.dofs.split(",") if args.dofs else None, backend=args.backend, threads=args.threads)
-        run = ScpRun(args.out, parameters)
+        run = ScpRun(args.out or default_run_directory(parameters), parameters)
     result = run.run()
     summary = result.summary
     weights = summary["weights"]
     described = {"imagenet": f"ImageNet weights {weights.get('path')}", "file": f"weights file {weights.get('path')}",
                  "random": "fixed-seed random VGG16 (torchvision init; no ImageNet checkpoint found)",
                  "none": "no network"}[weights["kind"]]
-    print(f"{summary['parameters']['robot']} in {summary['parameters']['scene']}: "
+    moved = summary["parameters"].get("scene_seed", 0)
+    print(f"{summary['parameters']['robot']} in {summary['parameters']['scene']}"
+          f"{f' (objects moved, scene seed {moved})' if moved else ''}: "
           f"{summary['parameters']['trials']} trials x {len(result.estimates)} DOFs, sequences of "
           f"{summary['parameters']['length']} actions, {summary['distance']['features']} distance ({described})")
     print(format_table(result.estimates, result.threshold))
@@ -125,14 +130,24 @@ def command_bench(bench_args: list[str]) -> int:
     return int(throughput.main(bench_args))
 
 
+def _add_robot_and_scene(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--robot", default="fetch",
+                        help="bundled robot (fetch, jackrabbot) or a URDF path (default: fetch)")
+    parser.add_argument("--camera-link", default="eyes",
+                        help="link whose +x axis the camera looks along (default: eyes)")
+    parser.add_argument("--scene", default="apartment",
+                        help="bundled scene (apartment, office) or a scene JSON path (default: apartment)")
+    parser.add_argument("--scene-seed", type=int, default=0,
+                        help="0: objects where the scene puts them; else moved at random on their surfaces")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="scp-bench", description=__doc__)
     parser.add_argument("--version", action="version", version=f"scpcore {__version__}")
     commands = parser.add_subparsers(dest="command", required=True)
 
     run = commands.add_parser("run", help="estimate the SCP of every DOF (the main job)")
-    run.add_argument("--robot", default="fetch", help="bundled robot name or URDF path (default: fetch)")
-    run.add_argument("--scene", default="apartment", help="bundled scene name or JSON path (default: apartment)")
+    _add_robot_and_scene(run)
     run.add_argument("--trials", type=int, default=30, help="start states = experiments per DOF (default: 30)")
     run.add_argument("--length", type=int, default=10, help="actions per sequence (default: 10)")
     run.add_argument("--seed", type=int, default=0, help="run seed (default: 0)")
@@ -151,7 +166,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--backend", choices=["auto", "egl", "osmesa"], default="auto")
     run.add_argument("--threads", type=int, default=0,
                      help="engine worker threads (default: 0, one per core; results do not depend on it)")
-    run.add_argument("--out", default="scp_runs/fetch_apartment", help="run directory (default: %(default)s)")
+    run.add_argument("--out", default=None,
+                     help="run directory (default: scp_runs/ROBOT_SCENE, e.g. scp_runs/fetch_apartment)")
     run.add_argument("--resume", action="store_true", help="continue the interrupted run in --out")
     run.set_defaults(handler=command_run)
 
@@ -161,8 +177,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("bench_args", nargs=argparse.REMAINDER)
 
     view = commands.add_parser("view", help="render the robot camera's view of a sampled start state to a PNG")
-    view.add_argument("--robot", default="fetch", help="bundled robot name or URDF path (default: fetch)")
-    view.add_argument("--scene", default="apartment", help="bundled scene name or JSON path (default: apartment)")
+    _add_robot_and_scene(view)
     view.add_argument("--seed", type=int, default=0, help="start-state seed (default: 0)")
     view.add_argument("--out", default="fetch_view.png", help="PNG to write (default: fetch_view.png)")
     view.add_argument("--width", type=int, default=128)

@@ -97,6 +97,7 @@ class Model:
         gravity: float | None = None,
         motor_effort_scale: float | None = None,
         self_collision: bool | None = None,
+        scene_seed: int = 0,
     ) -> None:
         self._handle = ffi.NULL
         self.robot_path = assets.robot_path(robot)
@@ -126,6 +127,10 @@ class Model:
                 setattr(options, field, value)
         if self_collision is not None:
             options.self_collision = 1 if self_collision else 0
+        if not isinstance(scene_seed, int) or not 0 <= scene_seed < 2**64:
+            raise InvalidArgumentError(f"scene_seed: expected an integer in [0, 2**64), got {scene_seed!r}")
+        options.scene_seed = scene_seed
+        self.scene_seed = scene_seed
         out = ffi.new("scp_model**")
         check(lib.scp_model_create(options, out))
         self._handle = out[0]

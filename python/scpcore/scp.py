@@ -37,6 +37,8 @@ CALIBRATION_PAIRS = 16
 class RunParameters:
     robot: str = "fetch"
     scene: str = "apartment"
+    camera_link: str = "eyes"
+    scene_seed: int = 0  # 0: objects as in the scene file; else moved at random on their surfaces
     trials: int = 30
     length: int = 10
     seed: int = 0
@@ -58,12 +60,21 @@ class RunParameters:
             raise InvalidArgumentError(f"length must be >= 2 (a permutation needs two actions), got {self.length}")
         if not 0 <= self.seed < 2**63:
             raise InvalidArgumentError(f"seed must lie in [0, 2**63), got {self.seed}")
+        if not 0 <= self.scene_seed < 2**64:
+            raise InvalidArgumentError(f"scene_seed must lie in [0, 2**64), got {self.scene_seed}")
         if self.features not in ("vgg16", "pixel"):
             raise InvalidArgumentError(f"features: expected vgg16 or pixel, got '{self.features}'")
         if self.threshold is not None and not self.threshold >= 0:
             raise InvalidArgumentError(f"threshold must be >= 0, got {self.threshold}")
         if self.sweep is not None and (len(self.sweep) < 2 or any(not t >= 0 for t in self.sweep)):
             raise InvalidArgumentError("sweep: give at least two thresholds >= 0")
+
+
+def default_run_directory(parameters: RunParameters) -> Path:
+    """scp_runs/ROBOT_SCENE (file stems for paths), with _sceneN when the objects are moved."""
+    robot, scene = Path(parameters.robot).stem, Path(parameters.scene).stem
+    suffix = f"_scene{parameters.scene_seed}" if parameters.scene_seed else ""
+    return Path("scp_runs") / f"{robot}_{scene}{suffix}"
 
 
 @dataclass
@@ -149,7 +160,7 @@ class ScpRun:
 
     def run(self) -> RunResult:
         p = self.parameters
-        model = Model(p.robot, p.scene, dofs=p.dofs)
+        model = Model(p.robot, p.scene, camera_link=p.camera_link, dofs=p.dofs, scene_seed=p.scene_seed)
         distance = make_distance(p.features, weights=p.vgg_weights, device=p.device, precision=p.precision,
                                  layer=p.layer)
         runner = ExperimentRunner(model, length=p.length, backend=p.backend, num_threads=p.threads)

@@ -60,6 +60,8 @@ typedef struct scp_model_options {
     double motor_effort_scale;    /* multiplies each URDF effort limit used as motor force; default 1 */
     int32_t self_collision;       /* 1: robot links collide with each other (adjacent and initially touching
                                      pairs excluded); default 1 */
+    uint64_t scene_seed;          /* 0: movable objects where the scene file puts them (default); otherwise each
+                                     is moved to a random clear place and yaw on the surface it rests on */
 } scp_model_options;
 
 typedef enum scp_joint_type {

@@ -172,6 +172,7 @@ void scp_model_options_default(scp_model_options* options) {
     options->gravity = defaults.gravity;
     options->motor_effort_scale = defaults.motor_effort_scale;
     options->self_collision = defaults.self_collision ? 1 : 0;
+    options->scene_seed = defaults.scene_seed;
 }
 
 scp_status scp_model_create(const scp_model_options* options, scp_model** out_model) {
@@ -195,6 +196,7 @@ scp_status scp_model_create(const scp_model_options* options, scp_model** out_mo
         if (options->self_collision != 0 && options->self_collision != 1)
             scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.self_collision: expected 0 or 1");
         parsed.self_collision = options->self_collision == 1;
+        parsed.scene_seed = options->scene_seed;
         auto model = std::make_shared<scp::Model>(scp::load_model(parsed));
         scp::finish_model_physics(*model);
         *out_model = new scp_model{std::move(model)};

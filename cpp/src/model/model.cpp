@@ -7,6 +7,7 @@
 #include "model/file_text.h"
 #include "model/model.h"
 #include "model/scene_loader.h"
+#include "model/scene_randomizer.h"
 #include "model/urdf_loader.h"
 
 namespace scp {
@@ -63,6 +64,7 @@ Model load_model(const ModelOptions& options) {
     model.robot = load_urdf(options.urdf_path);
     if (!options.scene_path.empty()) {
         model.scene = load_scene(options.scene_path);
+        if (options.scene_seed != 0) randomize_objects(model.scene, options.scene_seed);
     } else {
         model.scene = bare_floor_scene();
     }
@@ -138,6 +140,12 @@ Model load_model(const ModelOptions& options) {
     hash.add_value(options.gravity);
     hash.add_value(options.motor_effort_scale);
     hash.add_value(options.self_collision);
+    hash.add_value(options.scene_seed);
+    for (const RobotLink& link : robot.links)  // mesh files are not in the URDF text
+        for (const auto* shapes : {&link.visuals, &link.collisions})
+            for (const Shape& shape : *shapes)
+                if (shape.mesh)
+                    for (const Eigen::Vector3d& vertex : shape.mesh->vertices) hash.add_value(vertex);
     model.fingerprint = hash.value();
     return model;
 }

@@ -119,6 +119,7 @@ struct ModelOptions {
     double gravity = 9.81;
     double motor_effort_scale = 1.0;
     bool self_collision = true;
+    uint64_t scene_seed = 0;  // 0: objects where the scene file puts them; else moved (scene_randomizer.h)
 };
 
 struct Body {

@@ -13,6 +13,7 @@
 #include <memory>
 #include <vector>
 
+#include "model/shape_geometry.h"
 #include "physics/world.h"
 
 namespace scp {
@@ -20,8 +21,6 @@ namespace scp {
 inline btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 inline Eigen::Vector3d to_eigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 btTransform to_bt(const Eigen::Isometry3d& pose);
-// Exact axis-aligned bounds of a primitive placed at frame (Bullet's AABBs of rotated compounds are loose).
-Eigen::AlignedBox3d shape_bounds(const Eigen::Isometry3d& frame, const Shape& shape);
 Eigen::Isometry3d to_eigen(const btTransform& pose);
 
 // Robot link pairs named by the model never reach the narrow phase; everything else follows group/mask.

@@ -1,6 +1,7 @@
 """scp-bench: the command line. Subcommands: run (the SCP of every DOF of a robot in a scene, with a threshold
-sweep, plots and raw data) and view (render what the robot's camera sees in a sampled start state and report
-what the engine loaded)."""
+sweep, plots and raw data), compare (several robot / scene runs and the rank agreement of their SCPs), view
+(render what the robot's camera sees in a sampled start state and report what the engine loaded) and bench
+(the throughput benchmark against pybullet and MuJoCo)."""
 
 from __future__ import annotations
 
@@ -114,6 +115,25 @@ def command_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def command_compare(args: argparse.Namespace) -> int:
+    from .compare import DEFAULT_COMBINATIONS, Combination, compare
+    from .compare_report import format_comparison, write_comparison
+    from .scp import RunParameters
+
+    started = time.perf_counter()
+    combinations = [Combination.parse(text) for text in args.runs] if args.runs else list(DEFAULT_COMBINATIONS)
+    base = RunParameters(trials=args.trials, length=args.length, seed=args.seed, features=args.features,
+                         vgg_weights=args.vgg_weights, device=args.device, precision=args.precision,
+                         backend=args.backend, threads=args.threads)
+    out = Path(args.out)
+    comparison = compare(out, combinations, base, progress=True)
+    write_comparison(out, comparison)
+    print(format_comparison(comparison))
+    print(f"wrote {out}/compare.json, compare.csv, compare.png (runs in {out}/<run>/) in "
+          f"{time.perf_counter() - started:.0f} s")
+    return 0
+
+
 def _benchmarks_dir() -> Path:
     here = Path(__file__).resolve().parent
     for candidate in (here / "benchmarks", here.parent.parent / "benchmarks"):
@@ -128,6 +148,20 @@ def command_bench(bench_args: list[str]) -> int:
     import throughput
 
     return int(throughput.main(bench_args))
+
+
+def _add_run_settings(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--trials", type=int, default=30, help="start states = experiments per DOF (default: 30)")
+    parser.add_argument("--length", type=int, default=10, help="actions per sequence (default: 10)")
+    parser.add_argument("--seed", type=int, default=0, help="run seed (default: 0)")
+    parser.add_argument("--features", choices=["vgg16", "pixel"], default="vgg16")
+    parser.add_argument("--vgg-weights", default=None,
+                        help="VGG16 state-dict file (default: torch hub cache, else a fixed-seed random network)")
+    parser.add_argument("--device", choices=["auto", "cpu", "cuda"], default="auto")
+    parser.add_argument("--precision", choices=["auto", "fp32", "bf16"], default="auto")
+    parser.add_argument("--backend", choices=["auto", "egl", "osmesa"], default="auto")
+    parser.add_argument("--threads", type=int, default=0,
+                        help="engine worker threads (default: one per core); results do not depend on it")
 
 
 def _add_robot_and_scene(parser: argparse.ArgumentParser) -> None:
@@ -148,28 +182,25 @@ def build_parser() -> argparse.ArgumentParser:
 
     run = commands.add_parser("run", help="estimate the SCP of every DOF (the main job)")
     _add_robot_and_scene(run)
-    run.add_argument("--trials", type=int, default=30, help="start states = experiments per DOF (default: 30)")
-    run.add_argument("--length", type=int, default=10, help="actions per sequence (default: 10)")
-    run.add_argument("--seed", type=int, default=0, help="run seed (default: 0)")
+    _add_run_settings(run)
     run.add_argument("--threshold", type=float, default=None,
                      help="commuting threshold on the distance (default: 0.05 x the calibration scale)")
     run.add_argument("--sweep", type=_float_list, default=None,
                      help="comma-separated thresholds for the sweep (default: 7 from 0.025 to 0.125 x the scale)")
-    run.add_argument("--features", choices=["vgg16", "pixel"], default="vgg16")
-    run.add_argument("--vgg-weights", default=None,
-                     help="torchvision-layout VGG16 state dict (default: torch hub cache vgg16-397923af.pth, "
-                          "else a fixed-seed network)")
     run.add_argument("--layer", default="pool5", help="VGG16 layer whose output is compared (default: pool5)")
-    run.add_argument("--device", choices=["auto", "cpu", "cuda"], default="auto")
-    run.add_argument("--precision", choices=["auto", "fp32", "bf16"], default="auto")
     run.add_argument("--dofs", default=None, help="comma-separated joint names (default: every DOF)")
-    run.add_argument("--backend", choices=["auto", "egl", "osmesa"], default="auto")
-    run.add_argument("--threads", type=int, default=0,
-                     help="engine worker threads (default: 0, one per core; results do not depend on it)")
     run.add_argument("--out", default=None,
                      help="run directory (default: scp_runs/ROBOT_SCENE, e.g. scp_runs/fetch_apartment)")
     run.add_argument("--resume", action="store_true", help="continue the interrupted run in --out")
     run.set_defaults(handler=command_run)
+
+    compare = commands.add_parser("compare", help="runs over several robots / scenes and their rank agreement")
+    compare.add_argument("--runs", nargs="+", default=None, metavar="ROBOT:SCENE[:SCENE_SEED]",
+                         help="the runs (default: fetch and jackrabbot in the apartment and the office)")
+    _add_run_settings(compare)
+    compare.add_argument("--out", default="scp_runs/compare", help="directory for the runs and the summary "
+                                                                   "(default: %(default)s); finished runs are reused")
+    compare.set_defaults(handler=command_compare)
 
     bench = commands.add_parser("bench", add_help=False,
                                 help="throughput against pybullet and MuJoCo (needs pip install .[bench]); "

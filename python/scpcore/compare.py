@@ -1,0 +1,156 @@
+"""scp-bench compare: SCP runs over several robot / scene / scene-seed combinations, and how far their
+conclusions agree: the per-DOF SCP of every run, and Kendall's tau-b between the SCP rankings of every two runs
+that share DOFs (the same robot in two scenes, or with the objects moved)."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+from typing import Sequence
+
+from .errors import InvalidArgumentError
+from .scp import RunParameters, ScpRun
+
+MIN_SHARED_DOFS = 3  # fewer shared DOFs make a rank correlation meaningless
+
+
+@dataclass(frozen=True)
+class Combination:
+    robot: str
+    scene: str
+    scene_seed: int = 0
+
+    @classmethod
+    def parse(cls, text: str) -> Combination:
+        """'robot:scene' or 'robot:scene:scene_seed'; robot and scene are bundled names or file paths."""
+        parts = text.split(":")
+        if len(parts) not in (2, 3) or not all(parts[:2]):
+            raise InvalidArgumentError(f"run '{text}': expected ROBOT:SCENE or ROBOT:SCENE:SCENE_SEED")
+        seed = 0
+        if len(parts) == 3:
+            try:
+                seed = int(parts[2])
+            except ValueError:
+                raise InvalidArgumentError(f"run '{text}': scene seed '{parts[2]}' is not an integer") from None
+        return cls(parts[0], parts[1], seed)
+
+    @property
+    def label(self) -> str:
+        name = f"{Path(self.robot).stem}/{Path(self.scene).stem}"
+        return f"{name}#{self.scene_seed}" if self.scene_seed else name
+
+    @property
+    def directory_name(self) -> str:
+        return self.label.replace("/", "_").replace("#", "_scene")
+
+
+DEFAULT_COMBINATIONS = (Combination("fetch", "apartment"), Combination("fetch", "office"),
+                        Combination("jackrabbot", "apartment"), Combination("jackrabbot", "office"))
+
+
+def kendall_tau(first: Sequence[float], second: Sequence[float]) -> float:
+    """Kendall's tau-b (ties in either ranking handled); nan when one ranking is all ties."""
+    if len(first) != len(second):
+        raise InvalidArgumentError(f"kendall_tau: rankings differ in length ({len(first)} vs {len(second)})")
+    concordant = discordant = tied_first_only = tied_second_only = 0
+    for i in range(len(first)):
+        for j in range(i + 1, len(first)):
+            a = (first[i] > first[j]) - (first[i] < first[j])
+            b = (second[i] > second[j]) - (second[i] < second[j])
+            if a == 0 and b == 0:
+                continue
+            if a == 0:
+                tied_first_only += 1
+            elif b == 0:
+                tied_second_only += 1
+            elif a == b:
+                concordant += 1
+            else:
+                discordant += 1
+    untied = concordant + discordant
+    denominator = math.sqrt((untied + tied_first_only) * (untied + tied_second_only))
+    return (concordant - discordant) / denominator if denominator > 0 else math.nan
+
+
+@dataclass
+class RunScp:
+    label: str
+    directory: str
+    dofs: list[str]
+    scp: list[float]          # at the run's threshold
+    threshold: float
+    weights: str              # which VGG16 weights (or none) the distances used
+
+
+@dataclass
+class RankAgreement:
+    first: str
+    second: str
+    shared_dofs: list[str]
+    tau: float | None         # None: fewer than MIN_SHARED_DOFS shared DOFs
+
+
+@dataclass
+class Comparison:
+    runs: list[RunScp]
+    agreements: list[RankAgreement]
+
+    def to_json(self) -> dict:
+        return {"runs": [asdict(r) for r in self.runs], "agreements": [asdict(a) for a in self.agreements]}
+
+
+def rank_agreements(runs: Sequence[RunScp]) -> list[RankAgreement]:
+    agreements = []
+    for i, first in enumerate(runs):
+        for second in runs[i + 1:]:
+            shared = [d for d in first.dofs if d in second.dofs]
+            tau = None
+            if len(shared) >= MIN_SHARED_DOFS:
+                a = [first.scp[first.dofs.index(d)] for d in shared]
+                b = [second.scp[second.dofs.index(d)] for d in shared]
+                value = kendall_tau(a, b)
+                tau = None if math.isnan(value) else value
+            agreements.append(RankAgreement(first.label, second.label, shared, tau))
+    return agreements
+
+
+def _run_one(directory: Path, parameters: RunParameters, progress: bool) -> RunScp:
+    """Runs (or resumes, or reuses when finished) the run in directory; refuses one with other parameters."""
+    run_file = directory / "run.json"
+    if run_file.exists():
+        stored = json.loads(run_file.read_text())["parameters"]
+        wanted = asdict(parameters)
+        differing = sorted(k for k in wanted if stored.get(k, wanted[k]) != wanted[k])
+        if differing:
+            raise InvalidArgumentError(f"'{directory}' holds a run with other parameters ({', '.join(differing)}); "
+                                       "choose another --out")
+        if not (directory / "scp.json").exists():
+            ScpRun(directory, resume=True, progress=progress).run()
+    else:
+        ScpRun(directory, parameters, progress=progress).run()
+    summary = json.loads((directory / "scp.json").read_text())
+    return RunScp(label="", directory=str(directory), dofs=[d["name"] for d in summary["dofs"]],
+                  scp=[d["scp"] for d in summary["dofs"]], threshold=summary["threshold"],
+                  weights=summary["weights"]["kind"])
+
+
+def compare(directory: str | Path, combinations: Sequence[Combination], base: RunParameters,
+            progress: bool = True) -> Comparison:
+    """One run per combination in directory/<robot>_<scene>[_sceneN], each with base's other parameters."""
+    if len(combinations) < 2:
+        raise InvalidArgumentError("compare needs at least two runs")
+    labels = [c.label for c in combinations]
+    if len(set(labels)) != len(labels):
+        raise InvalidArgumentError(f"a run is listed twice: {labels}")
+    directory = Path(directory)
+    runs = []
+    for combination in combinations:
+        parameters = replace(base, robot=combination.robot, scene=combination.scene,
+                             scene_seed=combination.scene_seed)
+        parameters.validate()
+        run = _run_one(directory / combination.directory_name, parameters, progress)
+        run.label = combination.label
+        runs.append(run)
+    return Comparison(runs, rank_agreements(runs))

@@ -443,11 +443,16 @@ void World::Impl::advance_motor_tracking() {
         const RobotJoint& joint = robot.joints[j];
         const double q = multibody->getJointPos(link_to_multibody[joint.child_link]);
         const double window = joint.max_velocity * kTrackingWindow;
-        double tracked = std::clamp(tracked_positions[j] + motor_targets[j] * dt, q - window, q + window);
+        // The motor compares q at the start of the step with the tracked position at the start of the step:
+        // comparing with the end-of-step position would make q lead the integral by velocity * dt, and the
+        // final pose of a sequence would then depend on its last action.
+        double tracked = std::clamp(tracked_positions[j], q - window, q + window);
         if (joint.has_limits) tracked = std::clamp(tracked, joint.lower, joint.upper);
-        tracked_positions[j] = tracked;
         motors[j]->setPositionTarget(tracked, kTrackingGain);
         motors[j]->setVelocityTarget(motor_targets[j], 1.0);
+        tracked += motor_targets[j] * dt;
+        if (joint.has_limits) tracked = std::clamp(tracked, joint.lower, joint.upper);
+        tracked_positions[j] = tracked;
     }
 }
 

@@ -1,0 +1,101 @@
+"""Robot descriptions and mesh files that tests write themselves: binary STL and OBJ cubes, a fixed-base arm."""
+
+from __future__ import annotations
+
+import struct
+from pathlib import Path
+
+import numpy as np
+
+
+def cube_triangles(half: float) -> tuple[np.ndarray, list[tuple[int, int, int]]]:
+    """Vertices and outward-wound triangles of a cube of edge 2 * half centred on the origin."""
+    vertices = np.array([[x, y, z] for x in (-half, half) for y in (-half, half) for z in (-half, half)])
+    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    triangles = []
+    for a, b, c, d in quads:
+        triangles += [(a, b, c), (a, c, d)]
+    return vertices, triangles
+
+
+def write_binary_stl(path: Path, half: float) -> Path:
+    vertices, triangles = cube_triangles(half)
+    with open(path, "wb") as handle:
+        handle.write(b"scpcore test cube".ljust(80, b"\0"))
+        handle.write(struct.pack("<I", len(triangles)))
+        for triangle in triangles:
+            handle.write(struct.pack("<3f", 0.0, 0.0, 0.0))
+            for index in triangle:
+                handle.write(struct.pack("<3f", *vertices[index]))
+            handle.write(b"\0\0")
+    return path
+
+
+def write_obj(path: Path, half: float) -> Path:
+    vertices, triangles = cube_triangles(half)
+    lines = [f"v {x} {y} {z}" for x, y, z in vertices] + [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in triangles]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+INERTIA = '<inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/>'
+
+# A fixed-base arm beside the conftest table (top at z 0.65, red box at (0.85, 0.35) up to z 0.85): `reach`
+# swings a 1.05 m arm horizontally at z 0.75, through the box; `turn` swings a 0.2 m arm at z 1.0, which reaches
+# nothing. Both are continuous, so joint limits play no part; the camera looks down at the table from behind.
+TWO_JOINT_ARM = f"""<?xml version="1.0"?>
+<robot name="two_joint_arm">
+  <link name="world"/>
+  <joint name="mount" type="fixed"><parent link="world"/><child link="column"/><origin xyz="0 0 0"/></joint>
+  <link name="column">
+    <inertial><mass value="5"/>{INERTIA}</inertial>
+    <visual><origin xyz="0 0 0.35"/><geometry><box size="0.1 0.1 0.7"/></geometry></visual>
+    <collision><origin xyz="0 0 0.35"/><geometry><box size="0.1 0.1 0.7"/></geometry></collision>
+  </link>
+  <joint name="reach" type="continuous">
+    <parent link="column"/><child link="long_arm"/><origin xyz="0 0 0.75"/><axis xyz="0 0 1"/>
+    <limit effort="200" velocity="4.0"/>
+  </joint>
+  <link name="long_arm">
+    <inertial><origin xyz="0.5 0 0"/><mass value="1"/>{INERTIA}</inertial>
+    <visual><origin xyz="0.55 0 0"/><geometry><box size="1.0 0.04 0.04"/></geometry></visual>
+    <collision><origin xyz="0.55 0 0"/><geometry><box size="1.0 0.04 0.04"/></geometry></collision>
+  </link>
+  <joint name="turn" type="continuous">
+    <parent link="column"/><child link="short_arm"/><origin xyz="0 0 1.0"/><axis xyz="0 0 1"/>
+    <limit effort="200" velocity="4.0"/>
+  </joint>
+  <link name="short_arm">
+    <inertial><origin xyz="0.1 0 0"/><mass value="0.5"/>{INERTIA}</inertial>
+    <visual><origin xyz="0.12 0 0"/><geometry><box size="0.16 0.04 0.04"/></geometry></visual>
+    <collision><origin xyz="0.12 0 0"/><geometry><box size="0.16 0.04 0.04"/></geometry></collision>
+  </link>
+  <joint name="camera_mount" type="fixed">
+    <parent link="column"/><child link="eye"/><origin xyz="-0.5 0 1.6" rpy="0 0.75 0"/>
+  </joint>
+  <link name="eye"/>
+</robot>
+"""
+
+
+def mesh_robot(collision: str, visual: str) -> str:
+    """A mobile robot whose only body is one mesh (collision and visual given as <mesh .../> elements)."""
+    return f"""<robot name="mesh_bot">
+  <link name="body">
+    <inertial><mass value="2"/>{INERTIA}</inertial>
+    <visual><geometry>{visual}</geometry></visual>
+    <collision><geometry>{collision}</geometry></collision>
+  </link>
+  <joint name="spin" type="continuous">
+    <parent link="body"/><child link="flag"/><origin xyz="0 0 0.2"/><axis xyz="0 0 1"/>
+    <limit effort="5" velocity="1"/>
+  </joint>
+  <link name="flag">
+    <inertial><mass value="0.1"/>{INERTIA}</inertial>
+    <visual><origin xyz="0.05 0 0"/><geometry><box size="0.1 0.01 0.05"/></geometry></visual>
+  </link>
+  <joint name="camera_mount" type="fixed"><parent link="body"/><child link="eye"/>
+    <origin xyz="-1.0 0 0.3" rpy="0 0.2 0"/></joint>
+  <link name="eye"/>
+</robot>
+"""

@@ -115,10 +115,20 @@ def test_an_unknown_gl_backend_name_is_rejected(apartment: scpcore.Model) -> Non
 
 
 SURVIVAL_SCRIPT = """
-import numpy as np, scpcore
+import pathlib, tempfile, numpy as np, scpcore
+folder = pathlib.Path(tempfile.mkdtemp())
+(folder / "junk.stl").write_text("not a mesh")
+fetch = scpcore.assets.robot_path("fetch").read_text()
+(folder / "mesh.urdf").write_text(fetch.replace('<sphere radius="0.03"/>', '<mesh filename="junk.stl"/>', 1))
+(folder / "gone.urdf").write_text(fetch.replace('<sphere radius="0.03"/>', '<mesh filename="gone.obj"/>', 1))
+(folder / "scene.json").write_text('{"schema": "scpcore-scene/1", "elements": [{"name": 3}]}')
 model = scpcore.Model("fetch", None)
 world = scpcore.World(model)
 attempts = [
+    lambda: scpcore.Model(folder / "mesh.urdf", None),
+    lambda: scpcore.Model(folder / "gone.urdf", None),
+    lambda: scpcore.Model("fetch", folder / "scene.json"),
+    lambda: scpcore.Model("fetch", None, camera_link="nose"),
     lambda: scpcore.Model("/nonexistent.urdf", None),
     lambda: scpcore.Model("fetch", None, dofs=["nope"]),
     lambda: world.step(np.full(10, np.nan)),
@@ -144,4 +154,4 @@ print("survived", len(attempts))
 def test_the_process_survives_every_bad_input() -> None:
     result = subprocess.run([sys.executable, "-c", SURVIVAL_SCRIPT], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
-    assert result.stdout.strip() == "survived 9"
+    assert result.stdout.strip() == "survived 13"

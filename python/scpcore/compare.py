@@ -116,7 +116,7 @@ def rank_agreements(runs: Sequence[RunScp]) -> list[RankAgreement]:
     return agreements
 
 
-def _run_one(directory: Path, parameters: RunParameters, progress: bool) -> RunScp:
+def _run_one(label: str, directory: Path, parameters: RunParameters, progress: bool) -> RunScp:
     """Runs (or resumes, or reuses when finished) the run in directory; refuses one with other parameters."""
     run_file = directory / "run.json"
     if run_file.exists():
@@ -131,7 +131,7 @@ def _run_one(directory: Path, parameters: RunParameters, progress: bool) -> RunS
     else:
         ScpRun(directory, parameters, progress=progress).run()
     summary = json.loads((directory / "scp.json").read_text())
-    return RunScp(label="", directory=str(directory), dofs=[d["name"] for d in summary["dofs"]],
+    return RunScp(label=label, directory=str(directory), dofs=[d["name"] for d in summary["dofs"]],
                   scp=[d["scp"] for d in summary["dofs"]], threshold=summary["threshold"],
                   weights=summary["weights"]["kind"])
 
@@ -150,7 +150,5 @@ def compare(directory: str | Path, combinations: Sequence[Combination], base: Ru
         parameters = replace(base, robot=combination.robot, scene=combination.scene,
                              scene_seed=combination.scene_seed)
         parameters.validate()
-        run = _run_one(directory / combination.directory_name, parameters, progress)
-        run.label = combination.label
-        runs.append(run)
+        runs.append(_run_one(combination.label, directory / combination.directory_name, parameters, progress))
     return Comparison(runs, rank_agreements(runs))

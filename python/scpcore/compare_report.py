@@ -74,7 +74,7 @@ def _plot(path: Path, comparison: Comparison) -> None:
         ax.set_xticks(range(len(dofs)), [short_name(d) for d in dofs], rotation=45, ha="right", fontsize=8)
         ax.set_ylim(0, 1.05)
         ax.set_ylabel("SCP")
-        ax.legend(fontsize=7, loc="lower right")
+        ax.legend(fontsize=7, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=len(members), frameon=False)
     labels = [run.label for run in comparison.runs]
     matrix = np.full((len(labels), len(labels)), np.nan)
     for agreement in comparison.agreements:

@@ -95,3 +95,29 @@ TEST(CApi, StatusNamesAreTheConstantNames) {
     EXPECT_STREQ(scp_status_name(SCP_ERR_PARSE), "SCP_ERR_PARSE");
     EXPECT_STREQ(scp_version(), "0.1.0");
 }
+
+TEST(CApi, TheSceneSeedDefaultsToTheFilePlacementAndMovesObjectsWhenSet) {
+    const std::string urdf = asset("robots/fetch.urdf"), scene = asset("scenes/office.json");
+    auto object_poses = [&](uint64_t seed) {
+        scp_model_options options;
+        scp_model_options_default(&options);
+        EXPECT_EQ(options.scene_seed, 0u);
+        options.urdf_path = urdf.c_str();
+        options.scene_path = scene.c_str();
+        options.scene_seed = seed;
+        scp_model* model = nullptr;
+        EXPECT_EQ(scp_model_create(&options, &model), SCP_OK) << scp_last_error();
+        scp_world* world = nullptr;
+        EXPECT_EQ(scp_world_create(model, &world), SCP_OK);
+        scp_model_info info;
+        EXPECT_EQ(scp_model_get_info(model, &info), SCP_OK);
+        std::vector<double> poses(static_cast<size_t>(info.object_count) * 7);
+        EXPECT_EQ(scp_world_get_object_poses(world, poses.data(), poses.size()), SCP_OK);
+        scp_world_free(world);
+        scp_model_free(model);
+        return poses;
+    };
+    const std::vector<double> file = object_poses(0), moved = object_poses(9), again = object_poses(9);
+    EXPECT_EQ(moved, again);
+    EXPECT_NE(moved, file);
+}

@@ -66,7 +66,7 @@ def command_view(args: argparse.Namespace) -> int:
     seen = Counter(int(i) for i in ids.ravel() if i)
     listed = ", ".join(f"{model.body_names[b]} {100.0 * n / ids.size:.0f}%" for b, n in seen.most_common(8))
     print(f"view   {renderer.width}x{renderer.height}, {args.fov:g} deg vertical; most of the image: {listed}")
-    out = Path(args.out)
+    out = Path(args.out or f"{Path(args.robot).stem}_view.png")
     _save_png(rgb, out, args.scale)
     print(f"wrote  {out} ({time.perf_counter() - started:.1f} s)")
     return 0
@@ -210,7 +210,7 @@ def build_parser() -> argparse.ArgumentParser:
     view = commands.add_parser("view", help="render the robot camera's view of a sampled start state to a PNG")
     _add_robot_and_scene(view)
     view.add_argument("--seed", type=int, default=0, help="start-state seed (default: 0)")
-    view.add_argument("--out", default="fetch_view.png", help="PNG to write (default: fetch_view.png)")
+    view.add_argument("--out", default=None, help="PNG to write (default: ROBOT_view.png, e.g. fetch_view.png)")
     view.add_argument("--width", type=int, default=128)
     view.add_argument("--height", type=int, default=128)
     view.add_argument("--fov", type=float, default=90.0, help="vertical field of view in degrees (default: 90)")

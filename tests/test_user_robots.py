@@ -109,3 +109,18 @@ def test_the_arm_joint_that_reaches_the_box_commutes_less(tmp_path: Path, table_
     assert scp["reach"].scp < 0.9, scp["reach"]
     # Without the box both joints commute exactly (velocity motors integrate): the box makes the difference.
     assert scp["reach"].causes and set(scp["reach"].causes) == {"object moved"}, scp["reach"].causes
+
+
+def test_the_command_line_runs_a_user_urdf_with_its_camera_link_and_dofs(tmp_path: Path, table_scene_path: Path,
+                                                                         capsys) -> None:
+    from scpcore.cli import main
+
+    urdf = tmp_path / "arm.urdf"
+    urdf.write_text(TWO_JOINT_ARM)
+    out = tmp_path / "run"
+    assert main(["run", "--robot", str(urdf), "--camera-link", "eye", "--scene", str(table_scene_path),
+                 "--dofs", "turn", "--trials", "2", "--features", "pixel", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "arm in table: 2 trials x 1 DOFs" in printed and "turn" in printed
+    assert main(["run", "--robot", str(urdf), "--camera-link", "lens", "--out", str(tmp_path / "bad")]) == 2
+    assert "camera link 'lens' is not a link" in capsys.readouterr().err

@@ -104,7 +104,7 @@ def command_run(args: argparse.Namespace) -> int:
                  "random": "fixed-seed random VGG16 (torchvision init; no ImageNet checkpoint found)",
                  "none": "no network"}[weights["kind"]]
     moved = summary["parameters"].get("scene_seed", 0)
-    print(f"{summary['parameters']['robot']} in {summary['parameters']['scene']}"
+    print(f"{Path(summary['parameters']['robot']).stem} in {Path(summary['parameters']['scene']).stem}"
           f"{f' (objects moved, scene seed {moved})' if moved else ''}: "
           f"{summary['parameters']['trials']} trials x {len(result.estimates)} DOFs, sequences of "
           f"{summary['parameters']['length']} actions, {summary['distance']['features']} distance ({described})")

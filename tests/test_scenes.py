@@ -12,7 +12,7 @@ import scpcore
 
 
 def settled_poses(model: scpcore.Model, seconds: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
-    """Object poses in the robot-free start of the world (robot far from objects) and after `seconds`."""
+    """Object poses in a sampled start state (the robot touches nothing) and `seconds` of holding still later."""
     world = scpcore.World(model)
     world.sample_start(0)
     before = world.object_poses().copy()

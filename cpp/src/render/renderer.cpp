@@ -119,9 +119,9 @@ Renderer::Renderer(std::shared_ptr<const Model> model, const RendererOptions& op
     vendor_ = text(GL_VENDOR);
     renderer_ = text(GL_RENDERER);
     version_ = text(GL_VERSION);
-    build_instances();
+    const std::vector<PrimitiveMesh> meshes = build_instances();
     try {
-        create_gl_objects();
+        create_gl_objects(meshes);
     } catch (...) {
         destroy_gl_objects();
         throw;
@@ -141,9 +141,9 @@ Renderer::~Renderer() {
     }
 }
 
-void Renderer::build_instances() {
-    mesh_sources_ = {make_box_mesh(), make_cylinder_mesh(24), make_sphere_mesh(24, 12)};
-    auto add = [this](int body_id, const Shape& shape, float pattern) {
+std::vector<PrimitiveMesh> Renderer::build_instances() {
+    std::vector<PrimitiveMesh> meshes = {make_box_mesh(), make_cylinder_mesh(24), make_sphere_mesh(24, 12)};
+    auto add = [this, &meshes](int body_id, const Shape& shape, float pattern) {
         Instance instance;
         instance.body_id = body_id;
         instance.in_body = shape.origin;
@@ -163,8 +163,8 @@ void Renderer::build_instances() {
                 instance.scale = Eigen::Vector3f::Constant(static_cast<float>(shape.radius));
                 break;
             case ShapeType::Mesh:
-                instance.mesh = static_cast<int>(mesh_sources_.size());
-                mesh_sources_.push_back(make_flat_mesh(*shape.mesh));
+                instance.mesh = static_cast<int>(meshes.size());
+                meshes.push_back(make_flat_mesh(*shape.mesh));
                 instance.scale = Eigen::Vector3f::Ones();
                 break;
         }
@@ -178,6 +178,7 @@ void Renderer::build_instances() {
         for (const Shape& part : element.parts)
             add(model_->element_body_id(static_cast<int>(e)), part, pattern_for(element.category));
     }
+    return meshes;
 }
 
 unsigned Renderer::compile_program() {
@@ -214,7 +215,7 @@ unsigned Renderer::compile_program() {
     return program;
 }
 
-void Renderer::create_gl_objects() {
+void Renderer::create_gl_objects(const std::vector<PrimitiveMesh>& sources) {
     program_ = compile_program();
     uniform_model_ = gl_.GetUniformLocation(program_, "u_model");
     uniform_view_projection_ = gl_.GetUniformLocation(program_, "u_view_projection");
@@ -225,7 +226,6 @@ void Renderer::create_gl_objects() {
     uniform_pattern_ = gl_.GetUniformLocation(program_, "u_pattern_size");
     uniform_light_ = gl_.GetUniformLocation(program_, "u_light_direction");
 
-    const std::vector<PrimitiveMesh>& sources = mesh_sources_;
     meshes_.assign(sources.size(), Mesh{});
     for (size_t m = 0; m < sources.size(); ++m) {
         Mesh& mesh = meshes_[m];
@@ -246,7 +246,6 @@ void Renderer::create_gl_objects() {
         gl_.EnableVertexAttribArray(1);
         mesh.index_count = static_cast<int>(sources[m].indices.size());
     }
-    mesh_sources_ = {};  // uploaded: the GPU holds them now
     gl_.BindVertexArray(0);
 
     gl_.GenFramebuffers(1, &framebuffer_);

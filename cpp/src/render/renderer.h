@@ -59,8 +59,9 @@ private:
         float pattern_size;            // checker cell edge, m
     };
 
-    void build_instances();
-    void create_gl_objects();
+    // Fills instances_ and returns the meshes they index (primitives first), to be uploaded once.
+    std::vector<PrimitiveMesh> build_instances();
+    void create_gl_objects(const std::vector<PrimitiveMesh>& sources);
     void destroy_gl_objects();
     unsigned compile_program();
     void check_gl(const char* what);
@@ -71,7 +72,6 @@ private:
     GlApi gl_;
     std::string vendor_, renderer_, version_;
     std::vector<Instance> instances_;
-    std::vector<PrimitiveMesh> mesh_sources_;  // per mesh, until uploaded
     std::vector<Mesh> meshes_;
     unsigned program_ = 0, framebuffer_ = 0, colour_buffer_ = 0, id_buffer_ = 0, depth_buffer_ = 0;
     int uniform_model_ = -1, uniform_view_projection_ = -1, uniform_normal_ = -1, uniform_scale_ = -1,

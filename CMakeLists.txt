@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(scpcore VERSION 0.3.0 LANGUAGES CXX)
+project(scpcore VERSION 0.4.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -42,6 +42,7 @@ add_library(scpcore_engine STATIC
   cpp/src/physics/world.cpp
   cpp/src/physics/world_state.cpp
   cpp/src/physics/start_sampler.cpp
+  cpp/src/physics/solver_counters.cpp
   cpp/src/render/gl_api.cpp
   cpp/src/render/gl_context.cpp
   cpp/src/render/egl_context.cpp
@@ -67,7 +68,8 @@ if(SKBUILD)
   install(TARGETS scpcore LIBRARY DESTINATION scpcore)
   install(FILES cpp/include/scpcore/scpcore.h DESTINATION scpcore/include/scpcore)
   install(DIRECTORY assets/ DESTINATION scpcore/assets)
-  install(FILES benchmarks/throughput.py benchmarks/peers.py benchmarks/engine_bench.py DESTINATION scpcore/benchmarks)
+  install(FILES benchmarks/throughput.py benchmarks/peers.py benchmarks/engine_bench.py benchmarks/solver_accuracy.py
+          DESTINATION scpcore/benchmarks)
 endif()
 
 if(SCPCORE_BUILD_TESTS)

@@ -23,6 +23,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -79,12 +80,25 @@ def never_colliding_link_pairs(model: scpcore.Model) -> list[tuple[str, str]]:
     return [(model.body_names[a], model.body_names[b]) for a, b in model.never_colliding_link_pairs]
 
 
+class StageSeconds:
+    """Seconds a peer spent restoring, stepping and rendering, summed over its branches."""
+
+    def __init__(self) -> None:
+        self.restore = self.physics = self.render = 0.0
+
+    def add(self, started: float, restored: float, simulated: float, rendered: float) -> None:
+        self.restore += restored - started
+        self.physics += simulated - restored
+        self.render += rendered - simulated
+
+
 class PybulletPeer:
     name = "pybullet"
 
     def __init__(self, model: scpcore.Model) -> None:
         import pybullet as p
 
+        self.stage_s = StageSeconds()
         self.p = p
         self.client = p.connect(p.DIRECT)
         c = self.client
@@ -190,7 +204,9 @@ class PybulletPeer:
 
     def branch(self, start: int, dof: int, values: np.ndarray) -> np.ndarray:
         p, c = self.p, self.client
+        started = time.perf_counter()
         self.restore(start)
+        restored = time.perf_counter()
         targets = np.zeros(len(self.joints))
         for value in values:
             targets[:] = 0.0
@@ -199,7 +215,10 @@ class PybulletPeer:
                                         forces=self.efforts, physicsClientId=c)
             for _ in range(STEPS_PER_ACTION):
                 p.stepSimulation(physicsClientId=c)
-        return self.render() if self.rendering else np.empty(0)
+        simulated = time.perf_counter()
+        image = self.render() if self.rendering else np.empty(0)
+        self.stage_s.add(started, restored, simulated, time.perf_counter())
+        return image
 
     rendering = True
 
@@ -223,6 +242,7 @@ class MujocoPeer:
     def __init__(self, model: scpcore.Model) -> None:
         import mujoco
 
+        self.stage_s = StageSeconds()
         self.mj = mujoco
         spec = self._spec(model)
         self.model = spec.compile()
@@ -346,17 +366,37 @@ class MujocoPeer:
 
     def branch(self, start: int, dof: int, values: np.ndarray) -> np.ndarray:
         mj, m, d = self.mj, self.model, self.data
+        started = time.perf_counter()
         self.restore(start)
+        restored = time.perf_counter()
         for value in values:
             d.ctrl[:] = 0.0
             d.ctrl[self.actuators[dof]] = value * self.velocities[dof]
             for _ in range(STEPS_PER_ACTION):
                 mj.mj_step(m, d)
-        if not self.rendering:
-            return np.empty(0)
-        mj.mj_forward(m, d)
-        self.renderer.update_scene(d, camera="eyes_camera", scene_option=self.scene_option)
-        return self.renderer.render()
+        simulated = time.perf_counter()
+        image = np.empty(0)
+        if self.rendering:
+            mj.mj_forward(m, d)
+            self.renderer.update_scene(d, camera="eyes_camera", scene_option=self.scene_option)
+            image = self.renderer.render()
+        self.stage_s.add(started, restored, simulated, time.perf_counter())
+        return image
+
+    def solver_work(self, start: int, dof: int, values: np.ndarray) -> dict[str, float]:
+        """Constraint rows (nefc) and solver iterations per step over one branch, untimed."""
+        mj, m, d = self.mj, self.model, self.data
+        self.restore(start)
+        rows = iterations = steps = 0
+        for value in values:
+            d.ctrl[:] = 0.0
+            d.ctrl[self.actuators[dof]] = value * self.velocities[dof]
+            for _ in range(STEPS_PER_ACTION):
+                mj.mj_step(m, d)
+                rows += int(d.nefc)
+                iterations += int(d.solver_niter[0])
+                steps += 1
+        return {"rows_per_step": rows / steps, "iterations_per_step": iterations / steps}
 
     def close(self) -> None:
         self.renderer.close()
@@ -408,3 +448,69 @@ def sanity(system: Any, starts: int, seconds: float = 1.0) -> dict[str, float]:
 
 def sane(figures: dict[str, float]) -> bool:
     return all(figures[k] < bound for k, bound in SANITY_BOUNDS_MM.items())
+
+
+def time_peer(peer: Any, plan: dict[str, np.ndarray], features: Any = None) -> float:
+    """Seconds for a peer to run every SC-experiment of the plan (both branches; with features, the VGG16
+    distance of each pair too, one pair at a time as a plain loop would)."""
+    started = time.perf_counter()
+    for i in range(len(plan["dofs"])):
+        start, dof = int(plan["start_index"][i]), int(plan["dofs"][i])
+        first = peer.branch(start, dof, plan["values"][i])
+        second = peer.branch(start, dof, plan["values"][i][plan["permutations"][i]])
+        if features is not None:
+            f = features.features(np.stack([first, second]))
+            float(((f[0] - f[1]) ** 2).sum())
+    return time.perf_counter() - started
+
+
+PEERS = {"pybullet": PybulletPeer, "mujoco": MujocoPeer}
+
+
+def peer_process_main(connection: Any, system: str, poses: list[StartPose], plan: dict[str, np.ndarray]) -> None:
+    """One copy of a peer in its own process (pybullet and MuJoCo's Python loops hold the GIL, so all-core
+    figures need processes): builds the peer, says it is ready, then times its share of the plan on each
+    'run' until 'close'."""
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    model = scpcore.Model("fetch", "apartment")
+    peer = PEERS[system](model)
+    peer.prepare(poses)
+    connection.send("ready")
+    while connection.recv() == "run":
+        connection.send(time_peer(peer, plan))
+    peer.close()
+
+
+class PeerProcesses:
+    """N processes, each with its own copy of a peer and an equal share of the plan, started together."""
+
+    def __init__(self, system: str, processes: int, poses: list[StartPose], plan: dict[str, np.ndarray]) -> None:
+        import multiprocessing
+
+        context = multiprocessing.get_context("spawn")  # no fork of a process holding GL contexts and threads
+        self.connections, self.processes = [], []
+        for index in range(processes):
+            share = {k: (v[index::processes] if k != "seeds" else v) for k, v in plan.items()}
+            parent, child = context.Pipe()
+            process = context.Process(target=peer_process_main, args=(child, system, poses, share), daemon=True)
+            process.start()
+            self.connections.append(parent)
+            self.processes.append(process)
+        for connection in self.connections:
+            if connection.recv() != "ready":
+                raise RuntimeError(f"a {system} process did not start")
+
+    def run(self) -> float:
+        """Wall-clock seconds until every process has run its share."""
+        started = time.perf_counter()
+        for connection in self.connections:
+            connection.send("run")
+        for connection in self.connections:
+            connection.recv()
+        return time.perf_counter() - started
+
+    def close(self) -> None:
+        for connection in self.connections:
+            connection.send("close")
+        for process in self.processes:
+            process.join(timeout=30)

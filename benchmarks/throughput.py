@@ -4,8 +4,14 @@ torch loop. Prints experiments/s, ratios, scpcore's time per stage and memory, a
 
 Protocol (every system): Fetch in the apartment, the same start states (sampled by scpcore) and the same
 experiments (DOF, 10 values uniform in [-1, 1], a permutation); 1/240 s physics steps, 24 per action; restore,
-10 actions, render 128x128, restore, 10 permuted actions, render. Solver: 50 iterations everywhere (pybullet's
-default; scpcore's default; MuJoCo uses its Newton solver, which has no such setting). No shadows anywhere.
+10 actions, render 128x128, restore, 10 permuted actions, render. Solvers as each system's users run them:
+scpcore at most 30 warm-started iterations (its default), pybullet 50 cold ones (its default; its Python API
+cannot warm-start a multibody's rows), MuJoCo its Newton solver (default tolerance). No shadows anywhere.
+
+Per core: scpcore on 1 thread against each peer in one process. All cores: scpcore on one thread per core
+against one peer process per core, each with an equal share of the plan (the peers' Python loops hold the
+GIL). Alongside: scpcore's physics counters (constraint rows, iterations, time per stage of a step) and
+MuJoCo's rows and iterations per step, so the remaining cost is visible.
 """
 
 from __future__ import annotations
@@ -46,33 +52,28 @@ def make_plan(model: scpcore.Model, experiments: int, seed: int) -> dict[str, np
             "seeds": np.array([start_seed(seed, t) for t in range(trials)], dtype=np.uint64)}
 
 
-def time_peer(peer: Any, plan: dict[str, np.ndarray], features: Vgg16Distance | None = None) -> float:
-    started = time.perf_counter()
-    for i in range(len(plan["dofs"])):
-        start, dof = int(plan["start_index"][i]), int(plan["dofs"][i])
-        first = peer.branch(start, dof, plan["values"][i])
-        second = peer.branch(start, dof, plan["values"][i][plan["permutations"][i]])
-        if features is not None:  # the plain loop: one pair at a time, no shortcut
-            f = features.features(np.stack([first, second]))
-            float(((f[0] - f[1]) ** 2).sum())
-    return time.perf_counter() - started
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="scp-bench bench", description=__doc__.splitlines()[0])
     parser.add_argument("--experiments", type=int, default=20, help="SC-experiments per system per round")
     parser.add_argument("--rounds", type=int, default=3, help="alternating rounds (medians are reported)")
-    parser.add_argument("--threads", type=int, default=0, help="scpcore's 'all threads' count (0: one per core)")
+    parser.add_argument("--threads", type=int, default=0,
+                        help="scpcore threads and peer processes for the all-core figures (0: one per core)")
     parser.add_argument("--systems", default="scpcore,pybullet,mujoco,pipeline",
                         help="comma-separated subset of scpcore, pybullet, mujoco, pipeline")
     parser.add_argument("--json", default="bench.json", help="where to write the figures (default: bench.json)")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--solver-iterations", type=int, default=None,
+                        help="scpcore's solver iterations (default: the model's, 30)")
+    parser.add_argument("--solver-warm-start", type=float, default=None,
+                        help="scpcore's warm-start fraction (default: the model's, 1; 0 and 50 iterations: 0.3's)")
     args = parser.parse_args(argv)
     systems = set(args.systems.split(","))
 
-    from peers import SANITY_BOUNDS_MM, MujocoPeer, PybulletPeer, ScpcoreProbe, sane, sanity, start_poses
+    from peers import (SANITY_BOUNDS_MM, MujocoPeer, PeerProcesses, PybulletPeer, ScpcoreProbe, sane, sanity,
+                       start_poses, time_peer)
 
-    model = scpcore.Model("fetch", "apartment")
+    model = scpcore.Model("fetch", "apartment", solver_iterations=args.solver_iterations,
+                          solver_warm_start=args.solver_warm_start)
     plan = make_plan(model, args.experiments, args.seed)
     baseline_rss = rss_mb()
     pools = {1: Pool(model, num_threads=1)}
@@ -96,12 +97,24 @@ def main(argv: list[str] | None = None) -> int:
     if "pybullet" in systems or "pipeline" in systems:
         peers["pybullet"] = PybulletPeer(model)
         peers["pybullet"].prepare(poses)
-    if "pybullet" in systems:
-        runs["pybullet"] = lambda: time_peer(peers["pybullet"], plan)
     if "mujoco" in systems:
         peers["mujoco"] = MujocoPeer(model)
         peers["mujoco"].prepare(poses)
-        runs["mujoco"] = lambda: time_peer(peers["mujoco"], plan)
+    peer_stages: dict[str, list[dict[str, float]]] = {}
+    process_groups: dict[str, Any] = {}
+    for name in ("pybullet", "mujoco"):
+        if name not in systems:
+            continue
+
+        def run_peer(peer=peers[name], name=name) -> float:
+            before = vars(peer.stage_s).copy()
+            elapsed = time_peer(peer, plan)
+            peer_stages.setdefault(name, []).append({k: v - before[k] for k, v in vars(peer.stage_s).items()})
+            return elapsed
+        runs[name] = run_peer
+        if all_threads > 1:
+            process_groups[name] = PeerProcesses(name, all_threads, poses, plan)
+            runs[f"{name} {all_threads} processes"] = process_groups[name].run
     # Every system is held still for 1 s from the same starts and measured the same way; a system that does not
     # keep its robot and objects in place gets no ratio.
     checked = min(len(starts), 5)
@@ -142,6 +155,7 @@ def main(argv: list[str] | None = None) -> int:
 
     times: dict[str, list[float]] = {name: [] for name in runs}
     stage_rounds: list[dict[str, float]] = []
+    counter_rounds: list[Any] = []
     rss_after: list[float] = []
     for round_index in range(args.rounds):
         order = list(runs) if round_index % 2 == 0 else list(reversed(runs))  # alternate the order
@@ -152,6 +166,7 @@ def main(argv: list[str] | None = None) -> int:
                 t = pools[1].stage_times()
                 stage_rounds.append({"restore": t.restore_s, "physics": t.physics_s, "render": t.render_s,
                                      "readout": t.readout_s})
+                counter_rounds.append(pools[1].physics_counters())
         rss_after.append(rss_mb())
 
     n = len(plan["dofs"])
@@ -162,8 +177,9 @@ def main(argv: list[str] | None = None) -> int:
     for name, rate in rates.items():
         print(f"  {name:<32} {rate:>14.2f}")
     ratios: dict[str, float] = {}
-    pairs = [(f"scpcore {max(pools)} threads", "pybullet"), ("scpcore 1 thread", "pybullet"),
-             (f"scpcore {max(pools)} threads", "mujoco"), ("scpcore 1 thread", "mujoco"),
+    pairs = [("scpcore 1 thread", "pybullet"), ("scpcore 1 thread", "mujoco"),
+             (f"scpcore {max(pools)} threads", f"pybullet {max(pools)} processes"),
+             (f"scpcore {max(pools)} threads", f"mujoco {max(pools)} processes"),
              ("scpcore pipeline (VGG16)", "pybullet + torch loop (VGG16)")]
     insane = {name for name, figures in sanity_figures.items() if not sane(figures)}
     for ours, theirs in pairs:
@@ -179,6 +195,38 @@ def main(argv: list[str] | None = None) -> int:
     if stage_rounds:
         stages = {k: statistics.median(r[k] for r in stage_rounds) / n * 1000.0 for k in stage_rounds[0]}
         print("  scpcore per experiment (1 thread, ms): " + ", ".join(f"{k} {v:.1f}" for k, v in stages.items()))
+    solver: dict[str, Any] = {}
+    if counter_rounds:
+        c = counter_rounds[len(counter_rounds) // 2]
+        rows = (c.contact_rows + c.friction_rows + c.joint_rows) / max(1, c.island_solves)
+        per_step = lambda seconds: seconds / max(1, c.steps) * 1e6
+        solver["scpcore"] = {
+            "steps_per_experiment": c.steps / n, "iterations_per_solve": c.iterations / max(1, c.island_solves),
+            "rows_per_solve": rows, "contact_rows_per_step": c.contact_rows / c.steps,
+            "friction_rows_per_step": c.friction_rows / c.steps, "joint_rows_per_step": c.joint_rows / c.steps,
+            "us_per_step": per_step(c.step_s), "collision_us": per_step(c.collision_s),
+            "setup_us": per_step(c.setup_s), "iterate_us": per_step(c.iterate_s),
+            "other_us": per_step(c.step_s - c.collision_s - c.setup_s - c.iterate_s),
+            "ns_per_row_iteration": c.iterate_s / max(1, c.iterations * rows) * 1e9}
+        f = solver["scpcore"]
+        print(f"  scpcore physics: {f['steps_per_experiment']:.0f} steps per experiment, {f['us_per_step']:.1f} us per "
+              f"step = collision {f['collision_us']:.1f} + solver setup {f['setup_us']:.1f} + iterations "
+              f"{f['iterate_us']:.1f} + integration and the engine's own {f['other_us']:.1f}; "
+              f"{f['rows_per_solve']:.1f} rows per step (contact {f['contact_rows_per_step']:.1f}, friction "
+              f"{f['friction_rows_per_step']:.1f}, motors and limits {f['joint_rows_per_step']:.1f}), "
+              f"{f['iterations_per_solve']:.1f} iterations, {f['ns_per_row_iteration']:.0f} ns per row and iteration")
+    for name, rounds in peer_stages.items():
+        middle = sorted(rounds, key=lambda r: sum(r.values()))[len(rounds) // 2]
+        stages[f"{name}_ms"] = {k: v / n * 1000.0 for k, v in middle.items()}
+        print(f"  {name} per experiment (one process, ms): "
+              + ", ".join(f"{k} {v:.1f}" for k, v in stages[f'{name}_ms'].items()))
+    if "mujoco" in peers:
+        work = [peers["mujoco"].solver_work(int(plan["start_index"][i]), int(plan["dofs"][i]), plan["values"][i])
+                for i in range(min(n, 10))]
+        solver["mujoco"] = {k: float(np.mean([w[k] for w in work])) for k in work[0]}
+        print(f"  mujoco physics: {solver['mujoco']['rows_per_step']:.1f} constraint rows and "
+              f"{solver['mujoco']['iterations_per_step']:.1f} Newton iterations per step (first {len(work)} "
+              "experiments, untimed)")
     if features is not None:
         pair = np.stack([np.zeros((128, 128, 3), np.uint8), np.full((128, 128, 3), 90, np.uint8)])
         started = time.perf_counter()
@@ -202,11 +250,13 @@ def main(argv: list[str] | None = None) -> int:
           + ", ".join(f"{g['rss_mb']:.0f}" for g in growth) + " MB")
     Path(args.json).write_text(json.dumps({"experiments": n, "rounds": args.rounds, "seconds": times,
                                            "experiments_per_s": rates, "ratios": ratios, "scpcore_stage_ms": stages,
-                                           "sanity_mm": sanity_figures,
+                                           "sanity_mm": sanity_figures, "solver": solver,
                                            "memory": memory, "machine": platform.platform()}, indent=1))
     print(f"  wrote {args.json}")
     for peer in peers.values():
         peer.close()
+    for group in process_groups.values():
+        group.close()
     for pool in pools.values():
         pool.close()
     return 0

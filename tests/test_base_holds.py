@@ -135,3 +135,9 @@ def test_a_push_beyond_friction_slides_the_base_and_one_below_it_does_not(tmp_pa
     assert touched and held < SWING_BOUND_M
     slid, touched = push_the_wall(scene, 5.0)  # five times the effort pushes harder than friction holds
     assert touched and slid > 0.01
+
+
+@pytest.mark.parametrize("value", [-0.1, 1.5, float("nan")])
+def test_a_solver_warm_start_outside_zero_to_one_is_refused_naming_the_option(value: float) -> None:
+    with pytest.raises(scpcore.InvalidArgumentError, match="solver_warm_start"):
+        scpcore.Model("fetch", "apartment", solver_warm_start=value)

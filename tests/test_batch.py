@@ -95,3 +95,29 @@ def test_bad_batches_are_refused_with_a_clear_error(apartment: scpcore.Model) ->
         assert pool.run(starts, start_index, dofs, values, permutations).images.any()  # still works
     with pytest.raises(scpcore.InvalidArgumentError, match="num_threads"):
         Pool(apartment, num_threads=-1)
+
+
+def test_pool_physics_counters_sum_the_workers_and_match_a_single_world(apartment: scpcore.Model) -> None:
+    world = scpcore.World(apartment)
+    starts = np.stack([np.frombuffer(world.sample_start(s), np.uint8) for s in (31, 32)])
+    start_index, dofs, values, permutations = plan(apartment, 4)
+    with Pool(apartment, num_threads=2) as pool:
+        pool.run(starts, start_index, dofs, values, permutations)
+        counters = pool.physics_counters()
+        # Every branch plays its actions; the solver's work depends only on the state and actions, so the
+        # counts equal those of one world playing the same branches.
+        assert counters.steps == 4 * 2 * values.shape[1] * apartment.steps_per_action
+        world.reset_physics_counters()
+        for i in range(len(dofs)):
+            for order in (np.arange(values.shape[1]), permutations[i]):
+                world.set_state(starts[start_index[i]].tobytes())
+                for value in values[i][order]:
+                    actions = np.zeros(apartment.dof_count)
+                    actions[dofs[i]] = value
+                    world.step(actions)
+        single = world.physics_counters()
+        assert (counters.iterations, counters.contact_rows, counters.friction_rows, counters.joint_rows) == (
+            single.iterations, single.contact_rows, single.friction_rows, single.joint_rows)
+        assert counters.step_s > counters.iterate_s > 0.0
+        pool.reset_stage_times()
+        assert pool.physics_counters().steps == 0

@@ -141,8 +141,8 @@ TEST(Physics, IdleApartmentStaysStillForTenSeconds) {
             EXPECT_LT(moved, 1e-3) << body_info.name;
             EXPECT_LT(turned, 1e-2) << body_info.name;
         } else if (body_info.index == model->robot.root_link) {
-            // The held base creeps on its wheels: friction at 50 solver iterations does not fully converge
-            // (measured 0.8-1.7 mm and 0.005-0.015 rad of yaw over 10 s; at 200 iterations it vanishes).
+            // Bound from before the wheels held (friction anchors and friction_cfm, 0.3): the held base
+            // then crept 0.8-1.7 mm over 10 s; test_base_holds.py checks the tighter bounds of today.
             EXPECT_LT(moved, 5e-3);
             EXPECT_LT(turned, 3e-2);
         }
@@ -284,4 +284,49 @@ TEST(Physics, AnAccelerationLimitedDriveNeverAcceleratesFasterThanItsLimit) {
     const double action_s = model->options.steps_per_action * model->options.physics_dt;
     EXPECT_LT(std::fabs(qd[wrist]), 1.02 * joint.max_acceleration * action_s);
     EXPECT_GT(std::fabs(qd[wrist]), 0.5 * joint.max_acceleration * action_s);
+}
+
+TEST(Physics, CountersAddUpTheSolverWorkOfEachStep) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    World world(model);
+    world.sample_start(3, SamplerOptions());
+    world.reset_physics_counters();
+    play(world, dof(*model, "shoulder_pan_joint"), 1.0, 2);
+    const PhysicsCounters counters = world.physics_counters();
+    const int steps = 2 * model->options.steps_per_action;
+    EXPECT_EQ(counters.steps, steps);
+    EXPECT_GE(counters.island_solves, steps);  // the robot's island, every step
+    EXPECT_GE(counters.iterations, counters.island_solves);
+    EXPECT_LE(counters.iterations, counters.island_solves * model->options.solver_iterations);
+    // One motor row per DOF every step; wheels and casters on the floor, two friction rows per contact.
+    EXPECT_GE(counters.joint_rows, static_cast<int64_t>(steps * model->dof_joints.size()));
+    EXPECT_GE(counters.contact_rows, steps * 4);
+    EXPECT_EQ(counters.friction_rows % 2, 0);
+    EXPECT_GE(counters.friction_rows, 2 * counters.contact_rows);
+    EXPECT_GT(counters.collision_s, 0.0);
+    EXPECT_GT(counters.iterate_s, 0.0);
+    EXPECT_LT(counters.collision_s + counters.setup_s + counters.iterate_s, counters.step_s);
+    world.reset_physics_counters();
+    EXPECT_EQ(world.physics_counters().steps, 0);
+    EXPECT_EQ(world.physics_counters().iterations, 0);
+}
+
+TEST(Physics, WarmStartingConvergesInFewerIterationsThanAColdStart) {
+    ModelOptions bad;
+    bad.solver_warm_start = 1.5;
+    EXPECT_THROW(make_model(asset("robots/fetch.urdf"), "", bad), Error);
+    ModelOptions cold_options;
+    cold_options.solver_warm_start = 0.0;  // as before 0.4
+    auto warm = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    auto cold = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"), cold_options);
+    auto iterations_holding_still = [](const std::shared_ptr<const Model>& model) {
+        World world(model);
+        world.sample_start(5, SamplerOptions());
+        world.reset_physics_counters();
+        play(world, 0, 0.0, 10);
+        return world.physics_counters().iterations;
+    };
+    const int64_t warm_iterations = iterations_holding_still(warm);
+    const int64_t cold_iterations = iterations_holding_still(cold);
+    EXPECT_LT(warm_iterations, cold_iterations);
 }

@@ -50,6 +50,7 @@ typedef struct scp_model_options {
     int32_t steps_per_action;
     int32_t solver_iterations;
     double solver_residual;
+    double solver_warm_start;
     double friction_cfm;
     double gravity;
     double motor_effort_scale;
@@ -159,6 +160,22 @@ scp_status scp_world_get_contacts(const scp_world* world, int32_t* out_pairs, si
                                   size_t* out_pair_count);
 double scp_world_time(const scp_world* world);
 
+typedef struct scp_physics_counters {
+    int64_t steps;
+    int64_t island_solves;
+    int64_t iterations;
+    int64_t contact_rows;
+    int64_t friction_rows;
+    int64_t joint_rows;
+    double collision_s;
+    double setup_s;
+    double iterate_s;
+    double step_s;
+} scp_physics_counters;
+
+scp_status scp_world_get_physics_counters(const scp_world* world, scp_physics_counters* out_counters);
+void scp_world_reset_physics_counters(scp_world* world);
+
 scp_status scp_world_settle(scp_world* world, int32_t max_steps, int32_t* out_steps);
 
 scp_status scp_world_get_contact_log(const scp_world* world, scp_contact* out, size_t max_contacts,
@@ -257,6 +274,7 @@ scp_status scp_pool_run(scp_pool* pool, const scp_batch* batch);
 scp_status scp_pool_sample_starts(scp_pool* pool, const uint64_t* seeds, size_t count,
                                   const scp_sampler_options* options, uint8_t* out_states, size_t out_size);
 scp_status scp_pool_get_stage_times(const scp_pool* pool, scp_stage_times* out_times);
+scp_status scp_pool_get_physics_counters(const scp_pool* pool, scp_physics_counters* out_counters);
 void scp_pool_reset_stage_times(scp_pool* pool);
 """
 

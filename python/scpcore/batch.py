@@ -9,7 +9,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ._ffi import check, ffi, lib
-from .core import CONTACT_DTYPE, GL_BACKENDS, Model, SamplerOptions, _pointer, sampler_options_struct
+from .core import CONTACT_DTYPE, GL_BACKENDS, Model, PhysicsCounters, SamplerOptions, _pointer, sampler_options_struct
 from .errors import InvalidArgumentError
 
 __all__ = ["Pool", "BatchResult", "StageTimes"]
@@ -159,7 +159,14 @@ class Pool:
         check(lib.scp_pool_get_stage_times(self.handle, out))
         return StageTimes(out.restore_s, out.physics_s, out.render_s, out.readout_s, int(out.experiments))
 
+    def physics_counters(self) -> PhysicsCounters:
+        """The workers' solver rows, iterations and physics stage times, summed (reset with the stage times)."""
+        out = ffi.new("scp_physics_counters*")
+        check(lib.scp_pool_get_physics_counters(self.handle, out))
+        return PhysicsCounters.from_struct(out)
+
     def reset_stage_times(self) -> None:
+        """Resets the stage times and the physics counters."""
         lib.scp_pool_reset_stage_times(self.handle)
 
     def close(self) -> None:

@@ -15,7 +15,7 @@ from ._ffi import check, ffi, lib
 from .errors import InvalidArgumentError
 
 __all__ = ["Model", "World", "Renderer", "DofInfo", "SamplerOptions", "BODY_KINDS", "JOINT_TYPES", "GL_BACKENDS",
-           "CONTACT_DTYPE"]
+           "CONTACT_DTYPE", "PhysicsCounters"]
 
 BODY_KINDS = {0: "robot_link", 1: "static", 2: "movable"}
 JOINT_TYPES = {0: "revolute", 1: "continuous", 2: "prismatic"}
@@ -55,6 +55,28 @@ class SamplerOptions:
     reach: bool = False
     reach_min_m: float = 0.05
     reach_max_m: float = 0.30
+
+
+@dataclass(frozen=True)
+class PhysicsCounters:
+    """What physics steps cost (scp_physics_counters): solver rows and iterations summed over island solves, and
+    seconds per stage of a step."""
+    steps: int
+    island_solves: int
+    iterations: int
+    contact_rows: int
+    friction_rows: int
+    joint_rows: int
+    collision_s: float
+    setup_s: float
+    iterate_s: float
+    step_s: float
+
+    @classmethod
+    def from_struct(cls, out: Any) -> "PhysicsCounters":
+        return cls(int(out.steps), int(out.island_solves), int(out.iterations), int(out.contact_rows),
+                   int(out.friction_rows), int(out.joint_rows), float(out.collision_s), float(out.setup_s),
+                   float(out.iterate_s), float(out.step_s))
 
 
 def sampler_options_struct(options: SamplerOptions) -> Any:
@@ -108,6 +130,7 @@ class Model:
         steps_per_action: int | None = None,
         solver_iterations: int | None = None,
         solver_residual: float | None = None,
+        solver_warm_start: float | None = None,
         friction_cfm: float | None = None,
         gravity: float | None = None,
         motor_effort_scale: float | None = None,
@@ -135,6 +158,7 @@ class Model:
             ("steps_per_action", steps_per_action),
             ("solver_iterations", solver_iterations),
             ("solver_residual", solver_residual),
+            ("solver_warm_start", solver_warm_start),
             ("friction_cfm", friction_cfm),
             ("gravity", gravity),
             ("motor_effort_scale", motor_effort_scale),
@@ -366,6 +390,15 @@ class World:
     @property
     def time(self) -> float:
         return float(lib.scp_world_time(self.handle))
+
+    def physics_counters(self) -> PhysicsCounters:
+        """Solver rows, iterations and stage times of the steps since creation or reset_physics_counters()."""
+        out = ffi.new("scp_physics_counters*")
+        check(lib.scp_world_get_physics_counters(self.handle, out))
+        return PhysicsCounters.from_struct(out)
+
+    def reset_physics_counters(self) -> None:
+        lib.scp_world_reset_physics_counters(self.handle)
 
     def close(self) -> None:
         if self._handle != ffi.NULL:

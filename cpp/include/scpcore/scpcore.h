@@ -54,8 +54,14 @@ typedef struct scp_model_options {
                                      non-fixed joint of the URDF, in URDF order */
     double physics_dt;            /* seconds per physics step; default 1/240 */
     int32_t steps_per_action;     /* physics steps one action lasts; default 24 (0.1 s) */
-    int32_t solver_iterations;    /* sequential-impulse iterations per step; default 50 */
+    int32_t solver_iterations;    /* sequential-impulse iterations per step, at most; default 30 (50 before 0.4,
+                                     which started every step cold) */
     double solver_residual;       /* early-exit residual of the solver; default 1e-7 (pybullet's) */
+    double solver_warm_start;     /* fraction of the last step's impulse each motor, joint-limit and robot contact
+                                     row starts from (Bullet's articulated warm starting), in [0, 1]. A held
+                                     robot needs nearly the same impulses every step, so starting from them
+                                     lands closer to the converged solution in fewer iterations. 0: every step
+                                     starts cold (before 0.4). Every restore starts cold. Default 1 */
     double friction_cfm;          /* constraint force mixing of every friction row (Bullet's m_frictionCFM): a
                                      tangential contact compliance; with friction anchors (ERP 0.2) 1e-5 is a
                                      4.8e6 N/m spring and 1e5 N s/m damper per contact. It makes the split of
@@ -193,6 +199,24 @@ scp_status scp_world_get_contacts(const scp_world* world, int32_t* out_pairs, si
                                   size_t* out_pair_count);
 double scp_world_time(const scp_world* world);
 
+/* What physics steps cost, summed since creation or the last reset (not part of the state): rows and
+ * iterations of Bullet's solver and the time of each stage of a step. */
+typedef struct scp_physics_counters {
+    int64_t steps;
+    int64_t island_solves;   /* one per awake island with constraints, per step */
+    int64_t iterations;      /* solver iterations, summed over island solves */
+    int64_t contact_rows;    /* normal contact rows, summed over island solves */
+    int64_t friction_rows;   /* friction rows (two per contact point, also where the friction is zero) */
+    int64_t joint_rows;      /* motor and joint-limit rows */
+    double collision_s;      /* broadphase and narrowphase */
+    double setup_s;          /* solver setup: Jacobians, effective masses, warm start */
+    double iterate_s;        /* solver iterations */
+    double step_s;           /* whole steps: the above, integration and the engine's own per-step work */
+} scp_physics_counters;
+
+scp_status scp_world_get_physics_counters(const scp_world* world, scp_physics_counters* out_counters);
+void scp_world_reset_physics_counters(scp_world* world);
+
 /* Holds every DOF still until each acceleration-limited drive (URDF <drive max_acceleration>) has reached its
  * commanded position and stopped, at most max_steps physics steps; out_steps (or NULL) gets the steps taken. */
 scp_status scp_world_settle(scp_world* world, int32_t max_steps, int32_t* out_steps);
@@ -317,6 +341,9 @@ scp_status scp_pool_run(scp_pool* pool, const scp_batch* batch);
 scp_status scp_pool_sample_starts(scp_pool* pool, const uint64_t* seeds, size_t count,
                                   const scp_sampler_options* options, uint8_t* out_states, size_t out_size);
 scp_status scp_pool_get_stage_times(const scp_pool* pool, scp_stage_times* out_times);
+/* The workers' physics counters, summed. */
+scp_status scp_pool_get_physics_counters(const scp_pool* pool, scp_physics_counters* out_counters);
+/* Resets the stage times and the physics counters. */
 void scp_pool_reset_stage_times(scp_pool* pool);
 
 #ifdef __cplusplus

@@ -297,8 +297,18 @@ StageTimes Pool::stage_times() const {
     return total;
 }
 
+PhysicsCounters Pool::physics_counters() const {
+    PhysicsCounters total;
+    for (const auto& worker : workers_)
+        if (worker->world) total += worker->world->physics_counters();
+    return total;
+}
+
 void Pool::reset_stage_times() {
-    for (auto& worker : workers_) worker->times = StageTimes();
+    for (auto& worker : workers_) {
+        worker->times = StageTimes();
+        if (worker->world) worker->world->reset_physics_counters();
+    }
 }
 
 }  // namespace scp

@@ -81,7 +81,8 @@ public:
     void sample_starts(const uint64_t* seeds, size_t count, const SamplerOptions& options, uint8_t* out_states,
                        size_t out_size);
     StageTimes stage_times() const;
-    void reset_stage_times();
+    PhysicsCounters physics_counters() const;  // the workers' worlds, summed
+    void reset_stage_times();                  // and the physics counters
 
 private:
     struct Worker {

@@ -32,7 +32,7 @@ struct scp_pool {
 
 namespace {
 
-constexpr const char* kVersion = "0.3.0";
+constexpr const char* kVersion = "0.4.0";
 
 thread_local std::string last_error;
 
@@ -140,6 +140,19 @@ scp::RendererOptions parse_renderer_options(const scp_renderer_options* options)
     return parsed;
 }
 
+void write_counters(const scp::PhysicsCounters& counters, scp_physics_counters* out) {
+    out->steps = counters.steps;
+    out->island_solves = counters.island_solves;
+    out->iterations = counters.iterations;
+    out->contact_rows = counters.contact_rows;
+    out->friction_rows = counters.friction_rows;
+    out->joint_rows = counters.joint_rows;
+    out->collision_s = counters.collision_s;
+    out->setup_s = counters.setup_s;
+    out->iterate_s = counters.iterate_s;
+    out->step_s = counters.step_s;
+}
+
 }  // namespace
 
 extern "C" {
@@ -175,6 +188,7 @@ void scp_model_options_default(scp_model_options* options) {
     options->steps_per_action = defaults.steps_per_action;
     options->solver_iterations = defaults.solver_iterations;
     options->solver_residual = defaults.solver_residual;
+    options->solver_warm_start = defaults.solver_warm_start;
     options->friction_cfm = defaults.friction_cfm;
     options->gravity = defaults.gravity;
     options->motor_effort_scale = defaults.motor_effort_scale;
@@ -198,6 +212,7 @@ scp_status scp_model_create(const scp_model_options* options, scp_model** out_mo
         parsed.steps_per_action = options->steps_per_action;
         parsed.solver_iterations = options->solver_iterations;
         parsed.solver_residual = options->solver_residual;
+        parsed.solver_warm_start = options->solver_warm_start;
         parsed.friction_cfm = options->friction_cfm;
         parsed.gravity = options->gravity;
         parsed.motor_effort_scale = options->motor_effort_scale;
@@ -474,6 +489,18 @@ scp_status scp_world_get_contacts(const scp_world* world, int32_t* out_pairs, si
 
 double scp_world_time(const scp_world* world) { return world ? world->world->time() : 0.0; }
 
+scp_status scp_world_get_physics_counters(const scp_world* world, scp_physics_counters* out_counters) {
+    return guarded([&] {
+        require(world, "world");
+        require(out_counters, "out_counters");
+        write_counters(world->world->physics_counters(), out_counters);
+    });
+}
+
+void scp_world_reset_physics_counters(scp_world* world) {
+    if (world) world->world->reset_physics_counters();
+}
+
 scp_status scp_world_settle(scp_world* world, int32_t max_steps, int32_t* out_steps) {
     if (out_steps) *out_steps = 0;
     return guarded([&] {
@@ -646,6 +673,14 @@ scp_status scp_pool_get_stage_times(const scp_pool* pool, scp_stage_times* out_t
         out_times->render_s = times.render;
         out_times->readout_s = times.readout;
         out_times->experiments = times.experiments;
+    });
+}
+
+scp_status scp_pool_get_physics_counters(const scp_pool* pool, scp_physics_counters* out_counters) {
+    return guarded([&] {
+        require(pool, "pool");
+        require(out_counters, "out_counters");
+        write_counters(pool->pool->physics_counters(), out_counters);
     });
 }
 

@@ -2,6 +2,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -107,9 +108,11 @@ World::Impl::Impl(std::shared_ptr<const Model> model_in) : model(std::move(model
     configuration = std::make_unique<btDefaultCollisionConfiguration>();
     dispatcher = std::make_unique<btCollisionDispatcher>(configuration.get());
     broadphase = std::make_unique<btDbvtBroadphase>();
-    solver = std::make_unique<btMultiBodyConstraintSolver>();
-    dynamics = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
-                                                          configuration.get());
+    solver = std::make_unique<CountingSolver>();
+    solver->counters = &counters;
+    dynamics = std::make_unique<CountingDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
+                                                       configuration.get());
+    dynamics->counters = &counters;
     const ModelOptions& options = model->options;
     dynamics->setGravity(btVector3(0, 0, -options.gravity));
     btContactSolverInfo& info = dynamics->getSolverInfo();
@@ -120,6 +123,12 @@ World::Impl::Impl(std::shared_ptr<const Model> model_in) : model(std::move(model
     // scp_model_options.friction_cfm).
     info.m_frictionCFM = options.friction_cfm;
     info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // randomised order would make replays diverge
+    // Motors, limits and robot contacts start each step from the last step's impulses; the caches that hold
+    // them are cleared at every restore (canonicalize_caches), so both branches of an experiment start alike.
+    if (options.solver_warm_start > 0.0) {
+        info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
+        info.m_articulatedWarmstartingFactor = options.solver_warm_start;
+    }
     filter = std::make_unique<PairFilter>(static_cast<int>(model->robot.links.size()), model->excluded_link_pairs);
     dynamics->getPairCache()->setOverlapFilterCallback(filter.get());
 
@@ -345,10 +354,13 @@ void World::Impl::build_robot() {
         if (joint.type == JointType::Fixed) continue;
         const int mb = link_to_multibody[joint.child_link];
         const double max_impulse = joint.max_effort * model->options.motor_effort_scale * dt;
+        // Finalized now rather than at the first step, so their impulse memory exists and can be cleared.
         motors[j] = std::make_unique<btMultiBodyJointMotor>(multibody.get(), mb, 0.0, max_impulse);
+        motors[j]->finalizeMultiDof();
         dynamics->addMultiBodyConstraint(motors[j].get());
         if (joint.has_limits) {
             limits[j] = std::make_unique<btMultiBodyJointLimitConstraint>(multibody.get(), mb, joint.lower, joint.upper);
+            limits[j]->finalizeMultiDof();
             dynamics->addMultiBodyConstraint(limits[j].get());
         }
     }
@@ -523,11 +535,14 @@ bool World::Impl::drives_settled() const {
 void World::Impl::step_physics(int steps) {
     const double dt = model->options.physics_dt;
     for (int s = 0; s < steps; ++s) {
+        const auto started = std::chrono::steady_clock::now();
         advance_motor_tracking();
         dynamics->stepSimulation(dt, 0, dt);  // maxSubSteps = 0: exactly one fixed step, no accumulator
         move_riders();
         log_contacts();
         time += dt;
+        ++counters.steps;
+        counters.step_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     }
 }
 
@@ -590,6 +605,10 @@ World::~World() = default;
 const Model& World::model() const { return *impl_->model; }
 const std::shared_ptr<const Model>& World::model_ptr() const { return impl_->model; }
 double World::time() const { return impl_->time; }
+
+PhysicsCounters World::physics_counters() const { return impl_->counters; }
+
+void World::reset_physics_counters() { impl_->counters = PhysicsCounters(); }
 
 void World::reset() {
     Eigen::Isometry3d root = Eigen::Isometry3d::Identity();

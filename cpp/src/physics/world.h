@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "model/model.h"
+#include "physics/physics_counters.h"
 
 namespace scp {
 
@@ -83,6 +84,9 @@ public:
     // Body-id pairs (a < b) with a contact point closer than max_distance, from the last collision pass.
     std::vector<std::pair<int, int>> contacts(double max_distance = 1e-3) const;
     double time() const;
+    // Work done by the physics since creation or the last reset (not part of the state).
+    PhysicsCounters physics_counters() const;
+    void reset_physics_counters();
     // Robot link pairs (body ids, a < b) on the two sides of one moving joint: the multibody never lets them
     // collide, whatever links ride on either side.
     std::vector<std::pair<int, int>> joint_adjacent_link_pairs() const;

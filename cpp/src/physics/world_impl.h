@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "model/shape_geometry.h"
+#include "physics/solver_counters.h"
 #include "physics/world.h"
 
 namespace scp {
@@ -41,8 +42,9 @@ struct World::Impl {
     std::unique_ptr<btDefaultCollisionConfiguration> configuration;
     std::unique_ptr<btCollisionDispatcher> dispatcher;
     std::unique_ptr<btDbvtBroadphase> broadphase;
-    std::unique_ptr<btMultiBodyConstraintSolver> solver;
-    std::unique_ptr<btMultiBodyDynamicsWorld> dynamics;
+    std::unique_ptr<CountingSolver> solver;
+    std::unique_ptr<CountingDynamicsWorld> dynamics;
+    PhysicsCounters counters;  // not part of the state
     std::unique_ptr<PairFilter> filter;
 
     std::vector<std::unique_ptr<btCollisionShape>> shapes;  // every shape, compound children included

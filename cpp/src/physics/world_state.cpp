@@ -314,6 +314,12 @@ void World::Impl::canonicalize_caches() {
         else dynamics->addCollisionObject(registration.object, registration.group, registration.mask);
     }
     solver->reset();
+    // Motors and limits keep their last impulse for warm starting: a restored world starts cold, as a new one.
+    for (auto& motor : motors)
+        if (motor) motor->internalSetAppliedImpulse(0, 0.0);
+    for (auto& limit : limits)
+        if (limit)
+            for (int row = 0; row < limit->getNumRows(); ++row) limit->internalSetAppliedImpulse(row, 0.0);
 }
 
 void finish_model_physics(Model& model) {

@@ -1,0 +1,122 @@
+"""How far each solver setting lands from a converged solution, and what it costs.
+
+Usage: python benchmarks/solver_accuracy.py [--experiments 60] [--json solver_accuracy.json]
+
+Bullet's sequential-impulse solver stops after a fixed number of iterations, before it has converged (the
+motor rows of a long arm converge slowly), so every setting is an approximation of the same physics. This
+benchmark plays the same SC-experiments (Fetch in the apartment, the same start states and sequences) under
+each setting and under a reference that runs until its residual is below 1e-14 (at most 1000 iterations), and
+reports each setting's distance from the reference at the end of every branch: base position and yaw, arm and
+torso joint positions (the wheels are continuous and left out), object positions. A second reference
+(2000 iterations, warm started) shows how far two converged solutions already differ: the sensitivity of the
+experiments themselves, below which no setting can be judged.
+
+The state layout does not depend on solver options, but a state names the model it came from; the starts are
+re-stamped with each setting's model fingerprint (bytes 8-16 of the state header) so that all play the same
+start.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+import scpcore
+from scpcore.batch import Pool
+from scpcore.experiment import sample_sequence, start_seed
+
+REFERENCE = {"solver_iterations": 1000, "solver_residual": 1e-14, "solver_warm_start": 0.0}
+SECOND_REFERENCE = {"solver_iterations": 2000, "solver_residual": 1e-16, "solver_warm_start": 1.0}
+SETTINGS = {
+    "cold, 50 iterations (0.3 default)": {"solver_iterations": 50, "solver_warm_start": 0.0},
+    "cold, 30 iterations": {"solver_iterations": 30, "solver_warm_start": 0.0},
+    "cold, 100 iterations": {"solver_iterations": 100, "solver_warm_start": 0.0},
+    "warm 0.85, 50 iterations": {"solver_iterations": 50, "solver_warm_start": 0.85},
+    "warm, 50 iterations": {"solver_iterations": 50, "solver_warm_start": 1.0},
+    "warm, 30 iterations (default)": {"solver_iterations": 30, "solver_warm_start": 1.0},
+    "warm, 20 iterations": {"solver_iterations": 20, "solver_warm_start": 1.0},
+}
+
+
+def fingerprint_of(model: scpcore.Model) -> bytes:
+    return scpcore.World(model).get_state()[8:16]
+
+
+def play(options: dict[str, float], starts: np.ndarray, plan: dict[str, np.ndarray]) -> dict[str, object]:
+    model = scpcore.Model("fetch", "apartment", **options)
+    stamped = starts.copy()
+    stamped[:, 8:16] = np.frombuffer(fingerprint_of(model), dtype=np.uint8)
+    with Pool(model, num_threads=1) as pool:
+        started = time.perf_counter()
+        result = pool.run(stamped, plan["start_index"], plan["dofs"], plan["values"], plan["permutations"])
+        elapsed = time.perf_counter() - started
+        counters = pool.physics_counters()
+    return {"base": result.base_poses, "objects": result.object_poses, "joints": result.joint_positions,
+            "experiments_per_s": len(plan["dofs"]) / elapsed,
+            "iterations_per_solve": counters.iterations / max(1, counters.island_solves),
+            "physics_us_per_step": counters.step_s / max(1, counters.steps) * 1e6}
+
+
+def yaw(poses: np.ndarray) -> np.ndarray:
+    x, y, z, w = (poses[..., i] for i in range(3, 7))
+    return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def distances(run: dict[str, object], reference: dict[str, object], held_joints: np.ndarray) -> dict[str, np.ndarray]:
+    base, ref_base = run["base"], reference["base"]
+    joint_error = np.abs(run["joints"] - reference["joints"])[..., held_joints]
+    return {"base_mm": np.linalg.norm(base[..., :2] - ref_base[..., :2], axis=-1).ravel() * 1e3,
+            "yaw_mrad": np.abs(np.angle(np.exp(1j * (yaw(base) - yaw(ref_base))))).ravel() * 1e3,
+            "joints_mrad_or_mm": joint_error.max(axis=-1).ravel() * 1e3,
+            "objects_mm": np.linalg.norm(run["objects"][..., :3] - reference["objects"][..., :3],
+                                         axis=-1).max(axis=-1).ravel() * 1e3}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--experiments", type=int, default=60)
+    parser.add_argument("--seed", type=int, default=7)
+    parser.add_argument("--json", default="solver_accuracy.json")
+    args = parser.parse_args(argv)
+
+    model = scpcore.Model("fetch", "apartment")
+    trials = (args.experiments + model.dof_count - 1) // model.dof_count
+    plans = [sample_sequence(args.seed, t, d, 10) for t in range(trials) for d in range(model.dof_count)]
+    plans = plans[: args.experiments]
+    plan = {"start_index": np.arange(len(plans)) // model.dof_count, "dofs": np.arange(len(plans)) % model.dof_count,
+            "values": np.stack([v for v, _ in plans]), "permutations": np.stack([p for _, p in plans])}
+    with Pool(model, num_threads=1) as pool:
+        starts = pool.sample_starts(np.array([start_seed(args.seed, t) for t in range(trials)], dtype=np.uint64))
+    held = np.array([d.type != "continuous" for d in model.dofs])
+
+    reference = play(REFERENCE, starts, plan)
+    rows = {"second reference (2000 warm iterations, residual 1e-16)": SECOND_REFERENCE, **SETTINGS}
+    report: dict[str, dict[str, object]] = {}
+    print(f"scpcore {scpcore.__version__}: {len(plans)} SC-experiments x 2 branches, distance from the converged "
+          "reference (cold, residual < 1e-14, at most 1000 iterations) at the end of each branch")
+    print(f"  {'setting':<56} {'iter/solve':>10} {'us/step':>8}   median / 90th percentile / max / share over 1")
+    for name, options in rows.items():
+        run = play(options, starts, plan)
+        figures = distances(run, reference, held)
+        report[name] = {"options": options, "iterations_per_solve": run["iterations_per_solve"],
+                        "physics_us_per_step": run["physics_us_per_step"],
+                        **{k: {"median": float(np.median(v)), "p90": float(np.percentile(v, 90)),
+                               "max": float(v.max()), "share_over_1": float((v > 1.0).mean())}
+                           for k, v in figures.items()}}
+        print(f"  {name:<56} {run['iterations_per_solve']:>10.1f} {run['physics_us_per_step']:>8.0f}")
+        for key, values in figures.items():
+            print(f"      {key:<20} {np.median(values):9.3f} / {np.percentile(values, 90):8.3f} / {values.max():8.3f} / {(values > 1.0).mean():5.3f}")
+        sys.stdout.flush()
+    Path(args.json).write_text(json.dumps({"experiments": len(plans), "reference": REFERENCE, "settings": report},
+                                          indent=1))
+    print(f"  wrote {args.json}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -66,6 +66,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="scpcore's solver iterations (default: the model's, 30)")
     parser.add_argument("--solver-warm-start", type=float, default=None,
                         help="scpcore's warm-start fraction (default: the model's, 1; 0 and 50 iterations: 0.3's)")
+    parser.add_argument("--cold-solver-too", action="store_true",
+                        help="also time scpcore at 1 thread with 0.3's solver (50 cold iterations) from the same "
+                             "starts, to show the warm start's effect side by side")
     args = parser.parse_args(argv)
     systems = set(args.systems.split(","))
 
@@ -93,6 +96,19 @@ def main(argv: list[str] | None = None) -> int:
             return time.perf_counter() - started
         if "scpcore" in systems:
             runs[f"scpcore {threads} thread{'s' if threads > 1 else ''}"] = run_pool
+    if args.cold_solver_too and "scpcore" in systems:
+        cold_model = scpcore.Model("fetch", "apartment", solver_iterations=50, solver_warm_start=0.0)
+        cold_pool = Pool(cold_model, num_threads=1)
+        # The state layout does not depend on solver options; the header names the model (bytes 8-16).
+        cold_starts = starts.copy()
+        cold_starts[:, 8:16] = np.frombuffer(scpcore.World(cold_model).get_state()[8:16], dtype=np.uint8)
+        pools[0] = cold_pool  # closed with the others
+
+        def run_cold() -> float:
+            started = time.perf_counter()
+            cold_pool.run(cold_starts, plan["start_index"], plan["dofs"], plan["values"], plan["permutations"])
+            return time.perf_counter() - started
+        runs["scpcore 1 thread, 0.3 solver"] = run_cold
     peers: dict[str, Any] = {}
     if "pybullet" in systems or "pipeline" in systems:
         peers["pybullet"] = PybulletPeer(model)
@@ -177,7 +193,8 @@ def main(argv: list[str] | None = None) -> int:
     for name, rate in rates.items():
         print(f"  {name:<32} {rate:>14.2f}")
     ratios: dict[str, float] = {}
-    pairs = [("scpcore 1 thread", "pybullet"), ("scpcore 1 thread", "mujoco"),
+    pairs = [("scpcore 1 thread", "scpcore 1 thread, 0.3 solver"),
+             ("scpcore 1 thread", "pybullet"), ("scpcore 1 thread", "mujoco"),
              (f"scpcore {max(pools)} threads", f"pybullet {max(pools)} processes"),
              (f"scpcore {max(pools)} threads", f"mujoco {max(pools)} processes"),
              ("scpcore pipeline (VGG16)", "pybullet + torch loop (VGG16)")]

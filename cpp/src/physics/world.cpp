@@ -25,9 +25,10 @@ constexpr double kSleepAngular = 0.05;
 constexpr double kTrackingGain = 0.2;
 constexpr double kTrackingWindow = 0.05;
 // A settling drive has arrived when it has stopped (rad/s or m/s) this close to its commanded position (rad or
-// m). At 50 iterations the solver cannot quite deliver the last, small catch-up velocities of a long chain, so
-// a held arm comes to rest up to about 1.3e-3 short of where it was sent (100 iterations: 3e-4); it comes to
-// rest at the same place in both branches of an experiment, so stopping there keeps them alike.
+// m). With its truncated iterations the solver cannot quite deliver the last, small catch-up velocities of a
+// long chain, so a held arm comes to rest a little short of where it was sent (measured up to 1.3e-3 at 50
+// cold iterations, 3e-4 at 100); it rests at the same place in both branches of an experiment, so stopping
+// there keeps them alike.
 constexpr double kSettledPosition = 5e-3;
 constexpr double kSettledVelocity = 1e-3;
 // A drive that applied this fraction of its effort limit in a step gave all it has.

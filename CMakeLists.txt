@@ -42,6 +42,7 @@ add_library(scpcore_engine STATIC
   cpp/src/physics/world.cpp
   cpp/src/physics/world_state.cpp
   cpp/src/physics/start_sampler.cpp
+  cpp/src/physics/friction_pruning_solver.cpp
   cpp/src/physics/solver_counters.cpp
   cpp/src/render/gl_api.cpp
   cpp/src/render/gl_context.cpp

@@ -206,8 +206,11 @@ def main(argv: list[str] | None = None) -> int:
                   "fails the sanity check)")
             continue
         if ours in rates and theirs in rates:
-            ratios[f"{ours} / {theirs}"] = rates[ours] / rates[theirs]
-            print(f"  ratio {ours} / {theirs}: {rates[ours] / rates[theirs]:.2f}x")
+            # Each round times both systems minutes apart at most; the per-round ratios show the noise.
+            per_round = sorted(t_theirs / t_ours for t_ours, t_theirs in zip(times[ours], times[theirs]))
+            ratios[f"{ours} / {theirs}"] = {"of_medians": rates[ours] / rates[theirs], "per_round": per_round}
+            print(f"  ratio {ours} / {theirs}: {rates[ours] / rates[theirs]:.2f}x (per round "
+                  f"{per_round[0]:.2f}-{per_round[-1]:.2f}x)")
     stages = {}
     if stage_rounds:
         stages = {k: statistics.median(r[k] for r in stage_rounds) / n * 1000.0 for k in stage_rounds[0]}

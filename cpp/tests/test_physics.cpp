@@ -298,11 +298,12 @@ TEST(Physics, CountersAddUpTheSolverWorkOfEachStep) {
     EXPECT_GE(counters.island_solves, steps);  // the robot's island, every step
     EXPECT_GE(counters.iterations, counters.island_solves);
     EXPECT_LE(counters.iterations, counters.island_solves * model->options.solver_iterations);
-    // One motor row per DOF every step; wheels and casters on the floor, two friction rows per contact.
+    // One motor row per DOF every step; wheels and casters on the floor; two friction rows per contact with
+    // friction (the frictionless casters' rows are dropped, all but one pair a step).
     EXPECT_GE(counters.joint_rows, static_cast<int64_t>(steps * model->dof_joints.size()));
     EXPECT_GE(counters.contact_rows, steps * 4);
     EXPECT_EQ(counters.friction_rows % 2, 0);
-    EXPECT_GE(counters.friction_rows, 2 * counters.contact_rows);
+    EXPECT_LE(counters.friction_rows, 2 * counters.contact_rows);
     EXPECT_GT(counters.collision_s, 0.0);
     EXPECT_GT(counters.iterate_s, 0.0);
     EXPECT_LT(counters.collision_s + counters.setup_s + counters.iterate_s, counters.step_s);

@@ -33,7 +33,7 @@ btScalar CountingSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodies
                                                       btTypedConstraint** constraints, int constraint_count,
                                                       const btContactSolverInfo& info, btIDebugDraw* debug) {
     const auto started = Clock::now();
-    const btScalar result = btMultiBodyConstraintSolver::solveGroupCacheFriendlySetup(
+    const btScalar result = FrictionPruningSolver::solveGroupCacheFriendlySetup(
         bodies, body_count, manifolds, manifold_count, constraints, constraint_count, info, debug);
     if (counters) counters->setup_s += seconds_since(started);
     return result;
@@ -44,7 +44,7 @@ btScalar CountingSolver::solveGroupCacheFriendlyIterations(btCollisionObject** b
                                                            btTypedConstraint** constraints, int constraint_count,
                                                            const btContactSolverInfo& info, btIDebugDraw* debug) {
     const auto started = Clock::now();
-    const btScalar result = btMultiBodyConstraintSolver::solveGroupCacheFriendlyIterations(
+    const btScalar result = FrictionPruningSolver::solveGroupCacheFriendlyIterations(
         bodies, body_count, manifolds, manifold_count, constraints, constraint_count, info, debug);
     if (!counters) return result;
     counters->iterate_s += seconds_since(started);

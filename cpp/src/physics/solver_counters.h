@@ -6,11 +6,12 @@
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
+#include "physics/friction_pruning_solver.h"
 #include "physics/physics_counters.h"
 
 namespace scp {
 
-class CountingSolver : public btMultiBodyConstraintSolver {
+class CountingSolver : public FrictionPruningSolver {
 public:
     PhysicsCounters* counters = nullptr;
 

@@ -40,6 +40,10 @@ SETTINGS = {
     "warm, 50 iterations": {"solver_iterations": 50, "solver_warm_start": 1.0},
     "warm, 30 iterations (default)": {"solver_iterations": 30, "solver_warm_start": 1.0},
     "warm, 20 iterations": {"solver_iterations": 20, "solver_warm_start": 1.0},
+    "warm, 30 iterations, residual 1e-6": {"solver_iterations": 30, "solver_warm_start": 1.0,
+                                           "solver_residual": 1e-6},
+    "warm, 30 iterations, residual 1e-5": {"solver_iterations": 30, "solver_warm_start": 1.0,
+                                           "solver_residual": 1e-5},
 }
 
 
@@ -82,6 +86,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--experiments", type=int, default=60)
     parser.add_argument("--seed", type=int, default=7)
     parser.add_argument("--json", default="solver_accuracy.json")
+    parser.add_argument("--only", default="", help="run only the settings whose names contain this text")
     args = parser.parse_args(argv)
 
     model = scpcore.Model("fetch", "apartment")
@@ -96,6 +101,7 @@ def main(argv: list[str] | None = None) -> int:
 
     reference = play(REFERENCE, starts, plan)
     rows = {"second reference (2000 warm iterations, residual 1e-16)": SECOND_REFERENCE, **SETTINGS}
+    rows = {name: options for name, options in rows.items() if args.only in name}
     report: dict[str, dict[str, object]] = {}
     print(f"scpcore {scpcore.__version__}: {len(plans)} SC-experiments x 2 branches, distance from the converged "
           "reference (cold, residual < 1e-14, at most 1000 iterations) at the end of each branch")

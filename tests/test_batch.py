@@ -20,18 +20,24 @@ def plan(model: scpcore.Model, count: int, length: int = 6) -> tuple[np.ndarray,
     return start_index, dofs, values, permutations
 
 
-def one_by_one(model: scpcore.Model, starts: np.ndarray, start_index, dofs, values, permutations):
-    world, renderer = scpcore.World(model), scpcore.Renderer(model)
-    states, images = [], []
+def play_branches(world: scpcore.World, starts: np.ndarray, start_index, dofs, values, permutations):
+    """Plays every branch of the plan in one world, one after the other; yields after each."""
     for i in range(len(dofs)):
         for order in (np.arange(values.shape[1]), permutations[i]):
             world.set_state(starts[start_index[i]].tobytes())
             for value in values[i][order]:
-                actions = np.zeros(model.dof_count)
+                actions = np.zeros(world.model.dof_count)
                 actions[dofs[i]] = value
                 world.step(actions)
-            states.append(np.frombuffer(world.get_state(), np.uint8))
-            images.append(renderer.render(world))
+            yield
+
+
+def one_by_one(model: scpcore.Model, starts: np.ndarray, start_index, dofs, values, permutations):
+    world, renderer = scpcore.World(model), scpcore.Renderer(model)
+    states, images = [], []
+    for _ in play_branches(world, starts, start_index, dofs, values, permutations):
+        states.append(np.frombuffer(world.get_state(), np.uint8))
+        images.append(renderer.render(world))
     return np.stack(states).reshape(len(dofs), 2, -1), np.stack(images).reshape(len(dofs), 2, 128, 128, 3)
 
 
@@ -108,13 +114,8 @@ def test_pool_physics_counters_sum_the_workers_and_match_a_single_world(apartmen
         # counts equal those of one world playing the same branches.
         assert counters.steps == 4 * 2 * values.shape[1] * apartment.steps_per_action
         world.reset_physics_counters()
-        for i in range(len(dofs)):
-            for order in (np.arange(values.shape[1]), permutations[i]):
-                world.set_state(starts[start_index[i]].tobytes())
-                for value in values[i][order]:
-                    actions = np.zeros(apartment.dof_count)
-                    actions[dofs[i]] = value
-                    world.step(actions)
+        for _ in play_branches(world, starts, start_index, dofs, values, permutations):
+            pass
         single = world.physics_counters()
         assert (counters.iterations, counters.contact_rows, counters.friction_rows, counters.joint_rows) == (
             single.iterations, single.contact_rows, single.friction_rows, single.joint_rows)

@@ -5,7 +5,7 @@ torch loop. Prints experiments/s, ratios, scpcore's time per stage and memory, a
 Protocol (every system): Fetch in the apartment, the same start states (sampled by scpcore) and the same
 experiments (DOF, 10 values uniform in [-1, 1], a permutation); 1/240 s physics steps, 24 per action; restore,
 10 actions, render 128x128, restore, 10 permuted actions, render. Solvers as each system's users run them:
-scpcore at most 30 warm-started iterations (its default), pybullet 50 cold ones (its default; its Python API
+scpcore at most 50 warm-started iterations (its default), pybullet 50 cold ones (its default; its Python API
 cannot warm-start a multibody's rows), MuJoCo its Newton solver (default tolerance). No shadows anywhere.
 
 Per core: scpcore on 1 thread against each peer in one process. All cores: scpcore on one thread per core
@@ -63,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", default="bench.json", help="where to write the figures (default: bench.json)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--solver-iterations", type=int, default=None,
-                        help="scpcore's solver iterations (default: the model's, 30)")
+                        help="scpcore's solver iterations (default: the model's, 50)")
     parser.add_argument("--solver-warm-start", type=float, default=None,
                         help="scpcore's warm-start fraction (default: the model's, 1; 0 and 50 iterations: 0.3's)")
     parser.add_argument("--cold-solver-too", action="store_true",

@@ -54,8 +54,7 @@ typedef struct scp_model_options {
                                      non-fixed joint of the URDF, in URDF order */
     double physics_dt;            /* seconds per physics step; default 1/240 */
     int32_t steps_per_action;     /* physics steps one action lasts; default 24 (0.1 s) */
-    int32_t solver_iterations;    /* sequential-impulse iterations per step, at most; default 30 (50 before 0.4,
-                                     which started every step cold) */
+    int32_t solver_iterations;    /* sequential-impulse iterations per step, at most; default 50 */
     double solver_residual;       /* early-exit residual of the solver; default 1e-7 (pybullet's) */
     double solver_warm_start;     /* fraction of the last step's impulse each motor, joint-limit and robot contact
                                      row starts from (Bullet's articulated warm starting), in [0, 1]. A held

@@ -1,7 +1,5 @@
 #include "physics/friction_pruning_solver.h"
 
-#include <vector>
-
 namespace scp {
 
 void FrictionPruningSolver::convertContacts(btPersistentManifold** manifolds, int manifold_count,
@@ -16,25 +14,25 @@ void FrictionPruningSolver::convertContacts(btPersistentManifold** manifolds, in
     for (int n = 0; n < normals.size(); ++n)
         if (normals[n].m_frictionIndex != 2 * n) return;  // not the layout this relies on: prune nothing
 
-    std::vector<int> kept_pair(normals.size());
+    kept_pair_.resize(normals.size());
     int kept = 0;
     int frictionless_pair = -1;
     for (int n = 0; n < normals.size(); ++n) {
         const bool frictionless = frictions[2 * n].m_friction == 0.0 && frictions[2 * n + 1].m_friction == 0.0;
         if (frictionless && frictionless_pair >= 0) {
-            kept_pair[n] = frictionless_pair;
+            kept_pair_[n] = frictionless_pair;
             continue;
         }
         if (kept != 2 * n) {
             frictions[kept] = frictions[2 * n];
             frictions[kept + 1] = frictions[2 * n + 1];
         }
-        kept_pair[n] = kept;
+        kept_pair_[n] = kept;
         if (frictionless) frictionless_pair = kept;
         kept += 2;
     }
     frictions.resizeNoInitialize(kept);
-    for (int n = 0; n < normals.size(); ++n) normals[n].m_frictionIndex = kept_pair[n];
+    for (int n = 0; n < normals.size(); ++n) normals[n].m_frictionIndex = kept_pair_[n];
 }
 
 }  // namespace scp

@@ -5,11 +5,16 @@
 
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 
+#include <vector>
+
 namespace scp {
 
 class FrictionPruningSolver : public btMultiBodyConstraintSolver {
 protected:
     void convertContacts(btPersistentManifold** manifolds, int manifold_count, const btContactSolverInfo& info) override;
+
+private:
+    std::vector<int> kept_pair_;  // per normal row: its friction pair after pruning; reused, not reallocated
 };
 
 }  // namespace scp

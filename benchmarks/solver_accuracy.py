@@ -11,9 +11,7 @@ torso joint positions (the wheels are continuous and left out), object positions
 (2000 iterations, warm started) shows how far two converged solutions already differ: the sensitivity of the
 experiments themselves, below which no setting can be judged.
 
-The state layout does not depend on solver options, but a state names the model it came from; the starts are
-re-stamped with each setting's model fingerprint (bytes 8-16 of the state header) so that all play the same
-start.
+The starts are re-stamped for each setting's model (throughput.restamped) so that all play the same start.
 """
 
 from __future__ import annotations
@@ -28,7 +26,7 @@ import numpy as np
 
 import scpcore
 from scpcore.batch import Pool
-from scpcore.experiment import sample_sequence, start_seed
+from throughput import make_plan, restamped
 
 REFERENCE = {"solver_iterations": 1000, "solver_residual": 1e-14, "solver_warm_start": 0.0}
 SECOND_REFERENCE = {"solver_iterations": 2000, "solver_residual": 1e-16, "solver_warm_start": 1.0}
@@ -47,14 +45,9 @@ SETTINGS = {
 }
 
 
-def fingerprint_of(model: scpcore.Model) -> bytes:
-    return scpcore.World(model).get_state()[8:16]
-
-
 def play(options: dict[str, float], starts: np.ndarray, plan: dict[str, np.ndarray]) -> dict[str, object]:
     model = scpcore.Model("fetch", "apartment", **options)
-    stamped = starts.copy()
-    stamped[:, 8:16] = np.frombuffer(fingerprint_of(model), dtype=np.uint8)
+    stamped = restamped(starts, model)
     with Pool(model, num_threads=1) as pool:
         started = time.perf_counter()
         result = pool.run(stamped, plan["start_index"], plan["dofs"], plan["values"], plan["permutations"])
@@ -90,20 +83,17 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
 
     model = scpcore.Model("fetch", "apartment")
-    trials = (args.experiments + model.dof_count - 1) // model.dof_count
-    plans = [sample_sequence(args.seed, t, d, 10) for t in range(trials) for d in range(model.dof_count)]
-    plans = plans[: args.experiments]
-    plan = {"start_index": np.arange(len(plans)) // model.dof_count, "dofs": np.arange(len(plans)) % model.dof_count,
-            "values": np.stack([v for v, _ in plans]), "permutations": np.stack([p for _, p in plans])}
+    plan = make_plan(model, args.experiments, args.seed)
+    n = len(plan["dofs"])
     with Pool(model, num_threads=1) as pool:
-        starts = pool.sample_starts(np.array([start_seed(args.seed, t) for t in range(trials)], dtype=np.uint64))
+        starts = pool.sample_starts(plan["seeds"])
     held = np.array([d.type != "continuous" for d in model.dofs])
 
     reference = play(REFERENCE, starts, plan)
     rows = {"second reference (2000 warm iterations, residual 1e-16)": SECOND_REFERENCE, **SETTINGS}
     rows = {name: options for name, options in rows.items() if args.only in name}
     report: dict[str, dict[str, object]] = {}
-    print(f"scpcore {scpcore.__version__}: {len(plans)} SC-experiments x 2 branches, distance from the converged "
+    print(f"scpcore {scpcore.__version__}: {n} SC-experiments x 2 branches, distance from the converged "
           "reference (cold, residual < 1e-14, at most 1000 iterations) at the end of each branch")
     print(f"  {'setting':<56} {'iter/solve':>10} {'us/step':>8}   median / 90th percentile / max / share over 1")
     for name, options in rows.items():
@@ -118,7 +108,7 @@ def main(argv: list[str] | None = None) -> int:
         for key, values in figures.items():
             print(f"      {key:<20} {np.median(values):9.3f} / {np.percentile(values, 90):8.3f} / {values.max():8.3f} / {(values > 1.0).mean():5.3f}")
         sys.stdout.flush()
-    Path(args.json).write_text(json.dumps({"experiments": len(plans), "reference": REFERENCE, "settings": report},
+    Path(args.json).write_text(json.dumps({"experiments": n, "reference": REFERENCE, "settings": report},
                                           indent=1))
     print(f"  wrote {args.json}")
     return 0

@@ -52,6 +52,14 @@ def make_plan(model: scpcore.Model, experiments: int, seed: int) -> dict[str, np
             "seeds": np.array([start_seed(seed, t) for t in range(trials)], dtype=np.uint64)}
 
 
+def restamped(states: np.ndarray, model: scpcore.Model) -> np.ndarray:
+    """The same start states for a model that differs only in solver options: the state layout does not depend
+    on them, but a state's header names its model (fingerprint, bytes 8-16)."""
+    stamped = states.copy()
+    stamped[:, 8:16] = np.frombuffer(scpcore.World(model).get_state()[8:16], dtype=np.uint8)
+    return stamped
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="scp-bench bench", description=__doc__.splitlines()[0])
     parser.add_argument("--experiments", type=int, default=20, help="SC-experiments per system per round")
@@ -96,13 +104,11 @@ def main(argv: list[str] | None = None) -> int:
             return time.perf_counter() - started
         if "scpcore" in systems:
             runs[f"scpcore {threads} thread{'s' if threads > 1 else ''}"] = run_pool
+    cold_pool = None
     if args.cold_solver_too and "scpcore" in systems:
         cold_model = scpcore.Model("fetch", "apartment", solver_iterations=50, solver_warm_start=0.0)
         cold_pool = Pool(cold_model, num_threads=1)
-        # The state layout does not depend on solver options; the header names the model (bytes 8-16).
-        cold_starts = starts.copy()
-        cold_starts[:, 8:16] = np.frombuffer(scpcore.World(cold_model).get_state()[8:16], dtype=np.uint8)
-        pools[0] = cold_pool  # closed with the others
+        cold_starts = restamped(starts, cold_model)
 
         def run_cold() -> float:
             started = time.perf_counter()
@@ -279,6 +285,8 @@ def main(argv: list[str] | None = None) -> int:
         group.close()
     for pool in pools.values():
         pool.close()
+    if cold_pool is not None:
+        cold_pool.close()
     return 0
 
 

@@ -205,7 +205,7 @@ typedef struct scp_physics_counters {
     int64_t island_solves;   /* one per awake island with constraints, per step */
     int64_t iterations;      /* solver iterations, summed over island solves */
     int64_t contact_rows;    /* normal contact rows, summed over island solves */
-    int64_t friction_rows;   /* friction rows (two per contact point, also where the friction is zero) */
+    int64_t friction_rows;   /* friction rows (two per contact point with friction) */
     int64_t joint_rows;      /* motor and joint-limit rows */
     double collision_s;      /* broadphase and narrowphase */
     double setup_s;          /* solver setup: Jacobians, effective masses, warm start */

@@ -11,7 +11,7 @@ struct PhysicsCounters {
     int64_t island_solves = 0;   // one per awake island with constraints, per step
     int64_t iterations = 0;      // solver iterations, summed over island solves
     int64_t contact_rows = 0;    // normal contact rows, summed over island solves
-    int64_t friction_rows = 0;   // friction rows (two per contact point, also where the friction is zero)
+    int64_t friction_rows = 0;   // friction rows (two per contact point with friction)
     int64_t joint_rows = 0;      // motor and joint-limit rows
     double collision_s = 0.0;    // broadphase and narrowphase
     double setup_s = 0.0;        // solver setup: Jacobians, effective masses, warm start

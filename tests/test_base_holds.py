@@ -141,3 +141,24 @@ def test_a_push_beyond_friction_slides_the_base_and_one_below_it_does_not(tmp_pa
 def test_a_solver_warm_start_outside_zero_to_one_is_refused_naming_the_option(value: float) -> None:
     with pytest.raises(scpcore.InvalidArgumentError, match="solver_warm_start"):
         scpcore.Model("fetch", "apartment", solver_warm_start=value)
+
+
+@pytest.mark.parametrize("value", [0, -3, 1001])
+def test_solver_motor_sweeps_outside_one_to_a_thousand_are_refused_naming_the_option(value: int) -> None:
+    with pytest.raises(scpcore.InvalidArgumentError, match="solver_motor_sweeps"):
+        scpcore.Model("fetch", "apartment", solver_motor_sweeps=value)
+
+
+def test_more_motor_sweeps_solve_the_same_step_in_fewer_solver_iterations() -> None:
+    iterations = {}
+    for sweeps in (1, 4):
+        world = scpcore.World(scpcore.Model("fetch", "apartment", solver_motor_sweeps=sweeps))
+        world.sample_start(3)
+        world.reset_physics_counters()
+        actions = np.zeros(world.model.dof_count)
+        actions[world.model.dof_index("shoulder_pan_joint")] = 1.0
+        for _ in range(5):
+            world.step(actions)
+        counters = world.physics_counters()
+        iterations[sweeps] = counters.iterations / counters.island_solves
+    assert iterations[4] < iterations[1]

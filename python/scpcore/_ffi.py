@@ -51,6 +51,7 @@ typedef struct scp_model_options {
     int32_t solver_iterations;
     double solver_residual;
     double solver_warm_start;
+    int32_t solver_motor_sweeps;
     double friction_cfm;
     double gravity;
     double motor_effort_scale;

@@ -189,6 +189,7 @@ void scp_model_options_default(scp_model_options* options) {
     options->solver_iterations = defaults.solver_iterations;
     options->solver_residual = defaults.solver_residual;
     options->solver_warm_start = defaults.solver_warm_start;
+    options->solver_motor_sweeps = defaults.solver_motor_sweeps;
     options->friction_cfm = defaults.friction_cfm;
     options->gravity = defaults.gravity;
     options->motor_effort_scale = defaults.motor_effort_scale;
@@ -213,6 +214,7 @@ scp_status scp_model_create(const scp_model_options* options, scp_model** out_mo
         parsed.solver_iterations = options->solver_iterations;
         parsed.solver_residual = options->solver_residual;
         parsed.solver_warm_start = options->solver_warm_start;
+        parsed.solver_motor_sweeps = options->solver_motor_sweeps;
         parsed.friction_cfm = options->friction_cfm;
         parsed.gravity = options->gravity;
         parsed.motor_effort_scale = options->motor_effort_scale;

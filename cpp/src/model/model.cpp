@@ -28,6 +28,9 @@ void check_options(const ModelOptions& options) {
     if (!(std::isfinite(options.solver_warm_start) && options.solver_warm_start >= 0.0 &&
           options.solver_warm_start <= 1.0))
         fail(SCP_ERR_INVALID_ARGUMENT, "solver_warm_start must be a finite number in [0, 1]");
+    if (options.solver_motor_sweeps < 1 || options.solver_motor_sweeps > 1000)
+        fail(SCP_ERR_INVALID_ARGUMENT, "solver_motor_sweeps must lie in [1, 1000], got " +
+                                           std::to_string(options.solver_motor_sweeps));
     if (!(std::isfinite(options.friction_cfm) && options.friction_cfm >= 0.0 && options.friction_cfm <= 1.0))
         fail(SCP_ERR_INVALID_ARGUMENT, "friction_cfm must be a finite number in [0, 1]");
     if (!(std::isfinite(options.gravity) && options.gravity >= 0.0))
@@ -143,6 +146,7 @@ Model load_model(const ModelOptions& options) {
     hash.add_value(options.solver_iterations);
     hash.add_value(options.solver_residual);
     hash.add_value(options.solver_warm_start);
+    hash.add_value(options.solver_motor_sweeps);
     hash.add_value(options.friction_cfm);
     hash.add_value(options.gravity);
     hash.add_value(options.motor_effort_scale);

@@ -128,6 +128,7 @@ struct ModelOptions {
     int solver_iterations = 50;
     double solver_residual = 1e-7;
     double solver_warm_start = 1.0;  // see scp_model_options
+    int solver_motor_sweeps = 1;     // see scp_model_options
     double friction_cfm = 1e-5;  // see scp_model_options
     double gravity = 9.81;
     double motor_effort_scale = 1.0;

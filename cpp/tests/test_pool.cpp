@@ -1,5 +1,9 @@
 // Batches on threads: bit-identical to one-by-one World runs at any thread count; bad batches are refused.
 #include "batch/pool.h"
+
+#include <system_error>
+#include <thread>
+
 #include "common/random.h"
 #include "test_support.h"
 
@@ -19,13 +23,18 @@ struct Experiments {
         BatchSpec b;
         b.count = dofs.size();
         b.start_states = starts.data();
+        b.start_states_size = starts.size();
         b.start_count = start_count;
         b.state_size = state_size;
         b.start_index = start_index.data();
+        b.start_index_size = start_index.size();
         b.dofs = dofs.data();
+        b.dofs_size = dofs.size();
         b.length = length;
         b.values = values.data();
+        b.values_size = values.size();
         b.permutations = permutations.data();
+        b.permutations_size = permutations.size();
         return b;
     }
 };
@@ -156,4 +165,81 @@ TEST(Pool, BadBatchesAreRefusedWithTheirReason) {
     EXPECT_NE(run(bad_index, images.size()).find("start index 3"), std::string::npos);
     // The pool still works after refusing.
     EXPECT_EQ(run(e, images.size()), "");
+}
+
+TEST(Pool, InputArraysMustCarryTheSizesTheirCountsAskFor) {
+    auto model = make_model(asset("robots/fetch.urdf"), "");
+    PoolOptions options;
+    options.num_threads = 1;
+    Pool pool(model, options);
+    Experiments e = make_experiments(model, 1, 2);
+    std::vector<uint8_t> images(2 * 2 * 128 * 128 * 3);
+    BatchSpec batch = e.spec(model->state_size);
+    batch.images = images.data();
+    batch.images_size = images.size();
+    for (size_t* size : {&batch.start_states_size, &batch.start_index_size, &batch.dofs_size, &batch.values_size,
+                         &batch.permutations_size}) {
+        const size_t kept = *size;
+        *size = kept - 1;
+        EXPECT_NE(error_message([&] { pool.run(batch); }).find("_size: expected"), std::string::npos);
+        *size = kept;
+    }
+    EXPECT_EQ(error_message([&] { pool.run(batch); }), "");
+}
+
+TEST(Pool, AnOutputSizeWhoseProductWrapsAroundIsRefusedBeforeAnyElementIsRead) {
+    auto model = make_model(asset("robots/fetch.urdf"), "");
+    PoolOptions options;
+    options.num_threads = 1;
+    Pool pool(model, options);
+    Experiments e = make_experiments(model, 1, 2);
+    BatchSpec batch = e.spec(model->state_size);
+    // The smallest count whose image size (count * 2 * 128 * 128 * 3) wraps around; the input sizes are claimed to
+    // match, so only the overflow check stands between this batch and reads far past the caller's arrays.
+    const size_t per_branch = 128 * 128 * 3;
+    const size_t wrapped_count = (SIZE_MAX / (2 * per_branch)) + 1;
+    batch.count = wrapped_count;
+    batch.start_index_size = batch.dofs_size = wrapped_count;
+    batch.values_size = batch.permutations_size = wrapped_count * static_cast<size_t>(e.length);
+    std::vector<uint8_t> images(2 * 2 * per_branch);
+    batch.images = images.data();
+    batch.images_size = wrapped_count * 2 * per_branch;  // what an unchecked product gives
+    const std::string message = error_message([&] { pool.run(batch); });
+    EXPECT_NE(message.find("overflows size_t"), std::string::npos) << message;
+}
+
+TEST(Pool, AThreadThatCannotStartStopsTheStartedOnesAndFailsCleanly) {
+    auto model = make_model(asset("robots/fetch.urdf"), "");
+    PoolOptions options;
+    options.num_threads = 3;
+    int started = 0;
+    const ThreadStarter fail_on_third = [&](std::function<void()> body) {
+        if (++started == 3) throw std::system_error(std::make_error_code(std::errc::resource_unavailable_try_again));
+        return std::thread(std::move(body));
+    };
+    const std::string message = error_message([&] { Pool pool(model, options, fail_on_third); });
+    EXPECT_NE(message.find("could not start worker thread 3 of 3"), std::string::npos) << message;
+}
+
+TEST(Pool, ConcurrentCallersAreServedOneAtATimeWithTheBytesOfASingleCall) {
+    auto model = make_model(asset("robots/fetch.urdf"), "");
+    PoolOptions options;
+    options.num_threads = 2;
+    Pool pool(model, options);
+    const Experiments e = make_experiments(model, 2, 8);
+    const size_t image_size = e.dofs.size() * 2 * 128 * 128 * 3;
+    auto play = [&](std::vector<uint8_t>& images) {
+        BatchSpec batch = e.spec(model->state_size);
+        images.assign(image_size, 0);
+        batch.images = images.data();
+        batch.images_size = images.size();
+        pool.run(batch);
+    };
+    std::vector<uint8_t> expected, first, second;
+    play(expected);
+    std::thread other([&] { play(second); });
+    play(first);
+    other.join();
+    EXPECT_EQ(first, expected);
+    EXPECT_EQ(second, expected);
 }

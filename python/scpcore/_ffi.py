@@ -229,13 +229,18 @@ typedef struct scp_pool_options {
 typedef struct scp_batch {
     size_t experiment_count;
     const uint8_t* start_states;
+    size_t start_states_size;
     size_t start_count;
     size_t state_size;
     const int32_t* start_index;
+    size_t start_index_size;
     const int32_t* dofs;
+    size_t dofs_size;
     int32_t length;
     const double* values;
+    size_t values_size;
     const int32_t* permutations;
+    size_t permutations_size;
     uint8_t* images;
     size_t images_size;
     uint8_t* final_states;

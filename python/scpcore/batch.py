@@ -122,12 +122,17 @@ class Pool:
         batch = ffi.new("scp_batch*")
         batch.experiment_count = count
         batch.start_states = ffi.cast("const uint8_t*", ffi.from_buffer(starts))
+        batch.start_states_size = starts.size
         batch.start_count, batch.state_size = starts.shape
         batch.start_index = ffi.cast("const int32_t*", ffi.from_buffer(start_index))
+        batch.start_index_size = start_index.size
         batch.dofs = ffi.cast("const int32_t*", ffi.from_buffer(dof_array))
+        batch.dofs_size = dof_array.size
         batch.length = length
         batch.values = ffi.cast("const double*", ffi.from_buffer(values))
+        batch.values_size = values.size
         batch.permutations = ffi.cast("const int32_t*", ffi.from_buffer(permutation_array))
+        batch.permutations_size = permutation_array.size
         batch.images, batch.images_size = _pointer(result.images, "uint8_t*"), result.images.size
         batch.base_poses, batch.base_poses_size = _pointer(result.base_poses, "double*"), result.base_poses.size
         if model.object_count:

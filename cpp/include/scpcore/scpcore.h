@@ -292,13 +292,19 @@ typedef struct scp_pool_options {
 typedef struct scp_batch {
     size_t experiment_count;
     const uint8_t* start_states;      /* [start_count * state_size] */
+    size_t start_states_size;         /* bytes in start_states; every *_size counts elements and must equal what
+                                         the counts ask for (products checked for overflow) */
     size_t start_count;
     size_t state_size;
     const int32_t* start_index;       /* [experiment_count] */
+    size_t start_index_size;
     const int32_t* dofs;              /* [experiment_count] */
+    size_t dofs_size;
     int32_t length;                   /* actions per sequence */
     const double* values;             /* [experiment_count * length], each in [-1, 1] */
+    size_t values_size;
     const int32_t* permutations;      /* [experiment_count * length], each row a permutation of 0..length-1 */
+    size_t permutations_size;
     uint8_t* images;                  /* [experiment_count * 2 * height * width * 3], required */
     size_t images_size;
     uint8_t* final_states;            /* [experiment_count * 2 * state_size] or NULL */

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <string>
 
+#include "common/checked_size.h"
 #include "common/error.h"
 #include "common/pose_array.h"
 
@@ -30,9 +31,19 @@ void check_output(const void* pointer, size_t given, size_t expected, const char
                                            " elements, got " + std::to_string(given));
 }
 
+void check_input(size_t given, size_t expected, const char* name) {
+    if (given != expected)
+        fail(SCP_ERR_INVALID_ARGUMENT, std::string("batch.") + name + "_size: expected " + std::to_string(expected) +
+                                           " elements, got " + std::to_string(given));
+}
+
 }  // namespace
 
-Pool::Pool(std::shared_ptr<const Model> model, const PoolOptions& options) : model_(std::move(model)), options_(options) {
+Pool::Pool(std::shared_ptr<const Model> model, const PoolOptions& options)
+    : Pool(std::move(model), options, [](std::function<void()> body) { return std::thread(std::move(body)); }) {}
+
+Pool::Pool(std::shared_ptr<const Model> model, const PoolOptions& options, const ThreadStarter& start_thread)
+    : model_(std::move(model)), options_(options) {
     int threads = options_.num_threads;
     if (threads < 0 || threads > 1024)
         fail(SCP_ERR_INVALID_ARGUMENT, "pool: num_threads must lie in [0, 1024] (0: all cores), got " +
@@ -40,21 +51,30 @@ Pool::Pool(std::shared_ptr<const Model> model, const PoolOptions& options) : mod
     if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
     for (int t = 0; t < threads; ++t) workers_.push_back(std::make_unique<Worker>());
     // Each worker builds its world and GL context on its own thread, where the context then stays current.
-    for (auto& worker : workers_) worker->thread = std::thread([this, raw = worker.get()] { worker_main(*raw); });
+    for (size_t t = 0; t < workers_.size(); ++t) {
+        try {
+            Worker* raw = workers_[t].get();
+            raw->thread = start_thread([this, raw] { worker_main(*raw); });
+        } catch (const std::exception& error) {
+            stop_workers();  // the ones already started; a joinable thread must not be destroyed
+            fail(SCP_ERR_INTERNAL, "pool: could not start worker thread " + std::to_string(t + 1) + " of " +
+                                       std::to_string(workers_.size()) + ": " + error.what());
+        }
+    }
     std::unique_lock<std::mutex> lock(mutex_);
     done_.wait(lock, [this] { return initialised_ == static_cast<int>(workers_.size()); });
     if (init_status_ != SCP_OK) {
         const std::string message = init_error_;
         const scp_status status = init_status_;
-        stopping_ = true;
         lock.unlock();
-        wake_.notify_all();
-        for (auto& worker : workers_) worker->thread.join();
+        stop_workers();
         fail(status, "pool: a worker could not start: " + message);
     }
 }
 
-Pool::~Pool() {
+Pool::~Pool() { stop_workers(); }
+
+void Pool::stop_workers() {
     {
         std::lock_guard<std::mutex> lock(mutex_);
         stopping_ = true;
@@ -149,6 +169,38 @@ void Pool::validate(const BatchSpec& b) const {
     if (b.state_size != m.state_size)
         fail(SCP_ERR_STATE, "batch.state_size: states of this model have " + std::to_string(m.state_size) +
                                 " bytes, got " + std::to_string(b.state_size));
+    // Every size is checked before any element is read.
+    const size_t length = static_cast<size_t>(b.length);
+    check_input(b.start_states_size, checked_product({b.start_count, b.state_size}, "batch.start_states"),
+                "start_states");
+    check_input(b.start_index_size, b.count, "start_index");
+    check_input(b.dofs_size, b.count, "dofs");
+    check_input(b.values_size, checked_product({b.count, length}, "batch.values"), "values");
+    check_input(b.permutations_size, checked_product({b.count, length}, "batch.permutations"), "permutations");
+    if (b.settle_steps < 0 || b.settle_steps > 1000000)
+        fail(SCP_ERR_INVALID_ARGUMENT, "batch.settle_steps must lie in [0, 1000000], got " +
+                                           std::to_string(b.settle_steps));
+    if (b.contacts_per_branch < 0 || b.contacts_per_branch > 100000)
+        fail(SCP_ERR_INVALID_ARGUMENT, "batch.contacts_per_branch must lie in [0, 100000], got " +
+                                           std::to_string(b.contacts_per_branch));
+    const size_t branches = checked_product({b.count, 2}, "batch.count");
+    const size_t pixels = static_cast<size_t>(options_.renderer.width) * options_.renderer.height;
+    if (!b.images) fail(SCP_ERR_INVALID_ARGUMENT, "batch.images: required");
+    check_output(b.images, b.images_size, checked_product({branches, pixels, 3}, "batch.images"), "images");
+    check_output(b.final_states, b.final_states_size, checked_product({branches, m.state_size}, "batch.final_states"),
+                 "final_states");
+    check_output(b.base_poses, b.base_poses_size, checked_product({branches, 7}, "batch.base_poses"), "base_poses");
+    check_output(b.object_poses, b.object_poses_size,
+                 checked_product({branches, m.object_body_ids.size(), 7}, "batch.object_poses"), "object_poses");
+    check_output(b.joint_positions, b.joint_positions_size, checked_product({branches, dofs}, "batch.joint_positions"),
+                 "joint_positions");
+    check_output(b.reached_limit, b.reached_limit_size, branches, "reached_limit");
+    check_output(b.contacts, b.contacts_size,
+                 checked_product({branches, static_cast<size_t>(b.contacts_per_branch)}, "batch.contacts"), "contacts");
+    if (b.contacts && !b.contact_counts)
+        fail(SCP_ERR_INVALID_ARGUMENT, "batch.contacts: needs contact_counts too (how many pairs touched)");
+    check_output(b.contact_counts, b.contact_counts_size, branches, "contact_counts");
+    check_output(b.effort_saturated, b.effort_saturated_size, branches, "effort_saturated");
     const World& probe = *workers_.front()->world;
     for (size_t s = 0; s < b.start_count; ++s) {
         try {
@@ -157,7 +209,6 @@ void Pool::validate(const BatchSpec& b) const {
             fail(error.status(), "batch start state " + std::to_string(s) + ": " + error.what());
         }
     }
-    const size_t length = static_cast<size_t>(b.length);
     std::vector<char> seen(length);
     for (size_t i = 0; i < b.count; ++i) {
         const std::string at = "batch experiment " + std::to_string(i) + ": ";
@@ -179,25 +230,6 @@ void Pool::validate(const BatchSpec& b) const {
             seen[p] = 1;
         }
     }
-    const size_t pixels = static_cast<size_t>(options_.renderer.width) * options_.renderer.height;
-    if (!b.images) fail(SCP_ERR_INVALID_ARGUMENT, "batch.images: required");
-    check_output(b.images, b.images_size, b.count * 2 * pixels * 3, "images");
-    check_output(b.final_states, b.final_states_size, b.count * 2 * m.state_size, "final_states");
-    check_output(b.base_poses, b.base_poses_size, b.count * 2 * 7, "base_poses");
-    check_output(b.object_poses, b.object_poses_size, b.count * 2 * m.object_body_ids.size() * 7, "object_poses");
-    check_output(b.joint_positions, b.joint_positions_size, b.count * 2 * dofs, "joint_positions");
-    check_output(b.reached_limit, b.reached_limit_size, b.count * 2, "reached_limit");
-    if (b.settle_steps < 0 || b.settle_steps > 1000000)
-        fail(SCP_ERR_INVALID_ARGUMENT, "batch.settle_steps must lie in [0, 1000000], got " +
-                                           std::to_string(b.settle_steps));
-    if (b.contacts_per_branch < 0 || b.contacts_per_branch > 100000)
-        fail(SCP_ERR_INVALID_ARGUMENT, "batch.contacts_per_branch must lie in [0, 100000], got " +
-                                           std::to_string(b.contacts_per_branch));
-    check_output(b.contacts, b.contacts_size, b.count * 2 * static_cast<size_t>(b.contacts_per_branch), "contacts");
-    if (b.contacts && !b.contact_counts)
-        fail(SCP_ERR_INVALID_ARGUMENT, "batch.contacts: needs contact_counts too (how many pairs touched)");
-    check_output(b.contact_counts, b.contact_counts_size, b.count * 2, "contact_counts");
-    check_output(b.effort_saturated, b.effort_saturated_size, b.count * 2, "effort_saturated");
 }
 
 void Pool::run_experiment(Worker& worker, const BatchSpec& b, size_t i) {
@@ -263,6 +295,7 @@ void Pool::run_experiment(Worker& worker, const BatchSpec& b, size_t i) {
 }
 
 void Pool::run(const BatchSpec& batch) {
+    std::lock_guard<std::mutex> call(call_mutex_);
     validate(batch);
     const std::function<void(Worker&, size_t)> task = [this, &batch](Worker& worker, size_t index) {
         run_experiment(worker, batch, index);
@@ -272,10 +305,11 @@ void Pool::run(const BatchSpec& batch) {
 
 void Pool::sample_starts(const uint64_t* seeds, size_t count, const SamplerOptions& options, uint8_t* out_states,
                          size_t out_size) {
+    std::lock_guard<std::mutex> call(call_mutex_);
     if (count == 0) fail(SCP_ERR_INVALID_ARGUMENT, "sample_starts: at least one seed is needed");
     if (!seeds || !out_states) fail(SCP_ERR_INVALID_ARGUMENT, "sample_starts: seeds and out_states are required");
     const size_t state_size = model_->state_size;
-    if (out_size != count * state_size)
+    if (out_size != checked_product({count, state_size}, "sample_starts: out_states"))
         fail(SCP_ERR_INVALID_ARGUMENT, "sample_starts: out_states needs " + std::to_string(count * state_size) +
                                            " bytes (count * state_size), got " + std::to_string(out_size));
     const std::function<void(Worker&, size_t)> task = [&](Worker& worker, size_t index) {
@@ -286,6 +320,7 @@ void Pool::sample_starts(const uint64_t* seeds, size_t count, const SamplerOptio
 }
 
 StageTimes Pool::stage_times() const {
+    std::lock_guard<std::mutex> call(call_mutex_);
     StageTimes total;
     for (const auto& worker : workers_) {
         total.restore += worker->times.restore;
@@ -298,6 +333,7 @@ StageTimes Pool::stage_times() const {
 }
 
 PhysicsCounters Pool::physics_counters() const {
+    std::lock_guard<std::mutex> call(call_mutex_);
     PhysicsCounters total;
     for (const auto& worker : workers_)
         if (worker->world) total += worker->world->physics_counters();
@@ -305,6 +341,7 @@ PhysicsCounters Pool::physics_counters() const {
 }
 
 void Pool::reset_stage_times() {
+    std::lock_guard<std::mutex> call(call_mutex_);
     for (auto& worker : workers_) {
         worker->times = StageTimes();
         if (worker->world) worker->world->reset_physics_counters();

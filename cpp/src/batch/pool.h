@@ -30,13 +30,18 @@ struct PoolOptions {
 struct BatchSpec {
     size_t count = 0;
     const uint8_t* start_states = nullptr;  // [start_count * state_size]
+    size_t start_states_size = 0;
     size_t start_count = 0;
     size_t state_size = 0;
     const int32_t* start_index = nullptr;   // [count]
+    size_t start_index_size = 0;
     const int32_t* dofs = nullptr;          // [count]
+    size_t dofs_size = 0;
     int32_t length = 0;
     const double* values = nullptr;         // [count * length]
+    size_t values_size = 0;
     const int32_t* permutations = nullptr;  // [count * length]
+    size_t permutations_size = 0;
     uint8_t* images = nullptr;              // [count * 2 * height * width * 3]
     size_t images_size = 0;
     uint8_t* final_states = nullptr;        // [count * 2 * state_size]
@@ -68,9 +73,15 @@ struct StageTimes {
     int64_t experiments = 0;
 };
 
+// Starts one worker thread; std::thread's constructor unless a test injects failures.
+using ThreadStarter = std::function<std::thread(std::function<void()>)>;
+
+// One call at a time: concurrent callers of run, sample_starts and the statistics wait their turn, since they
+// share the workers, their worlds and the dispatch state.
 class Pool {
 public:
     Pool(std::shared_ptr<const Model> model, const PoolOptions& options);
+    Pool(std::shared_ptr<const Model> model, const PoolOptions& options, const ThreadStarter& start_thread);
     ~Pool();
     Pool(const Pool&) = delete;
     Pool& operator=(const Pool&) = delete;
@@ -94,6 +105,7 @@ private:
     };
 
     void worker_main(Worker& worker);
+    void stop_workers();  // tells every started worker to finish and joins it
     // Runs task(worker, index) for every index in [0, count) on the workers; rethrows the first failure.
     void dispatch(size_t count, const std::function<void(Worker&, size_t)>& task);
     void run_experiment(Worker& worker, const BatchSpec& batch, size_t index);
@@ -103,7 +115,8 @@ private:
     PoolOptions options_;
     std::vector<std::unique_ptr<Worker>> workers_;
 
-    std::mutex mutex_;
+    mutable std::mutex call_mutex_;  // held for the whole of each public call
+    std::mutex mutex_;               // the dispatch state below, shared with the workers
     std::condition_variable wake_;
     std::condition_variable done_;
     uint64_t generation_ = 0;

@@ -624,13 +624,18 @@ scp_status scp_pool_run(scp_pool* pool, const scp_batch* batch) {
         scp::BatchSpec spec;
         spec.count = batch->experiment_count;
         spec.start_states = batch->start_states;
+        spec.start_states_size = batch->start_states_size;
         spec.start_count = batch->start_count;
         spec.state_size = batch->state_size;
         spec.start_index = batch->start_index;
+        spec.start_index_size = batch->start_index_size;
         spec.dofs = batch->dofs;
+        spec.dofs_size = batch->dofs_size;
         spec.length = batch->length;
         spec.values = batch->values;
+        spec.values_size = batch->values_size;
         spec.permutations = batch->permutations;
+        spec.permutations_size = batch->permutations_size;
         spec.images = batch->images;
         spec.images_size = batch->images_size;
         spec.final_states = batch->final_states;

@@ -1,0 +1,45 @@
+"""The C ABI under misuse: concurrent callers of one pool, oversized or missing buffers, NULL frees."""
+
+from __future__ import annotations
+
+import threading
+
+import numpy as np
+
+import scpcore
+from scpcore._ffi import ffi, lib
+from scpcore.batch import Pool
+
+
+def test_two_threads_running_one_pool_at_once_get_the_bytes_of_a_single_call(apartment: scpcore.Model) -> None:
+    world = scpcore.World(apartment)
+    starts = np.stack([np.frombuffer(world.sample_start(s), np.uint8) for s in (41, 42)])
+    rng = np.random.default_rng(9)
+    count, length = 20, 4
+    dofs = rng.integers(0, apartment.dof_count, count)
+    values = rng.uniform(-1.0, 1.0, (count, length))
+    permutations = np.stack([rng.permutation(length) for _ in range(count)])
+    start_index = np.arange(count) % 2
+    with Pool(apartment, num_threads=2) as pool:
+        expected = pool.run(starts, start_index, dofs, values, permutations, final_states=True)
+        results: list[object] = [None, None]
+
+        def call(slot: int) -> None:
+            results[slot] = pool.run(starts, start_index, dofs, values, permutations, final_states=True)
+
+        threads = [threading.Thread(target=call, args=(slot,)) for slot in (0, 1)]
+        for thread in threads:
+            thread.start()
+        for thread in threads:
+            thread.join()
+    for result in results:
+        assert result is not None
+        assert np.array_equal(result.images, expected.images)
+        assert np.array_equal(result.final_states, expected.final_states)
+
+
+def test_freeing_null_is_a_no_op_for_every_handle_type() -> None:
+    lib.scp_model_free(ffi.NULL)
+    lib.scp_world_free(ffi.NULL)
+    lib.scp_renderer_free(ffi.NULL)
+    lib.scp_pool_free(ffi.NULL)

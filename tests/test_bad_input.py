@@ -96,8 +96,8 @@ def test_truncated_corrupt_and_foreign_states_are_refused(apartment: scpcore.Mod
     with pytest.raises(scpcore.StateError, match="bad magic"):
         world.set_state(b"\x00" * len(good))
     corrupt = bytearray(good)
-    corrupt[32:40] = np.array([np.nan]).tobytes()
-    with pytest.raises(scpcore.StateError, match="not finite"):
+    corrupt[40:48] = np.array([np.nan]).tobytes()
+    with pytest.raises(scpcore.StateError, match="checksum"):
         world.set_state(bytes(corrupt))
     foreign = scpcore.World(scpcore.Model("fetch", None)).get_state()
     with pytest.raises(scpcore.StateError, match="another model"):

@@ -125,8 +125,65 @@ TEST(Determinism, BadStatesAreRefusedAndLeaveTheWorldAsItWas) {
               std::string::npos);
     std::vector<uint8_t> corrupt = good;
     const double nan = std::nan("");
-    std::memcpy(corrupt.data() + 24 + 8, &nan, 8);
+    std::memcpy(corrupt.data() + kStateHeaderBytes + 8, &nan, 8);
+    EXPECT_NE(error_message([&] { world.set_state(corrupt.data(), corrupt.size()); }).find("checksum"),
+              std::string::npos);
+    World::reseal_state(corrupt.data(), corrupt.size());  // a hand-made state: the checksum fits, the value not
     EXPECT_NE(error_message([&] { world.set_state(corrupt.data(), corrupt.size()); }).find("not finite"),
               std::string::npos);
     EXPECT_EQ(state_of(world), good);
+}
+
+namespace {
+
+// A state with one payload value replaced and the checksum resealed, as a tool that edits states would make.
+std::vector<uint8_t> edited(std::vector<uint8_t> state, size_t value_index, double value) {
+    std::memcpy(state.data() + kStateHeaderBytes + 8 * value_index, &value, 8);
+    World::reseal_state(state.data(), state.size());
+    return state;
+}
+
+}  // namespace
+
+TEST(Determinism, RandomlyMutatedStatesAreAllRefusedByTheirChecksum) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    World world(model);
+    world.sample_start(3, SamplerOptions());
+    const std::vector<uint8_t> good = state_of(world);
+    Random random(17);
+    int accepted = 0;
+    const int trials = 300;
+    for (int t = 0; t < trials; ++t) {
+        std::vector<uint8_t> mutated = good;
+        const size_t at = kStateHeaderBytes + random.below(good.size() - kStateHeaderBytes);
+        mutated[at] ^= static_cast<uint8_t>(1 + random.below(255));  // a byte that really changes
+        if (error_message([&] { world.check_state(mutated.data(), mutated.size()); }).empty()) ++accepted;
+    }
+    EXPECT_EQ(accepted, 0) << "of " << trials;  // before the checksum about a third were accepted
+}
+
+TEST(Determinism, HandMadeStatesWithImpossibleValuesAreRefusedNamingTheValue) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    World world(model);
+    world.sample_start(3, SamplerOptions());
+    const std::vector<uint8_t> good = state_of(world);
+    const size_t values = (good.size() - kStateHeaderBytes) / 8;
+    const size_t first_object = values - 38 * model->object_elements.size();  // 38 values per object
+    auto refused = [&](const std::vector<uint8_t>& state) {
+        return error_message([&] { world.set_state(state.data(), state.size()); });
+    };
+    EXPECT_NE(refused(edited(good, 0, -1.0)).find("time"), std::string::npos);
+    EXPECT_NE(refused(edited(good, 12, 1e6)).find("base velocity"), std::string::npos);
+    // Activation state far outside int's range: undefined behaviour if cast before the range check.
+    EXPECT_NE(refused(edited(good, first_object + 36, 1e300)).find("activation state"), std::string::npos);
+    EXPECT_NE(refused(edited(good, first_object + 36, 2.5)).find("activation state"), std::string::npos);
+    // A reflection: the object's basis with one row negated is orthonormal, with determinant -1.
+    std::vector<uint8_t> mirrored = good;
+    for (size_t k = 0; k < 3; ++k) {
+        double entry = 0.0;
+        std::memcpy(&entry, good.data() + kStateHeaderBytes + 8 * (first_object + k), 8);
+        mirrored = edited(mirrored, first_object + k, -entry);
+    }
+    EXPECT_NE(refused(mirrored).find("reflection"), std::string::npos);
+    EXPECT_EQ(state_of(world), good);  // every refusal left the world as it was
 }

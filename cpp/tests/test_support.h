@@ -86,6 +86,9 @@ inline void play(World& world, int dof_index, double value, int count) {
     for (int i = 0; i < count; ++i) world.step(actions.data(), actions.size());
 }
 
+// Bytes before a state's payload of doubles (magic, version, fingerprint, size, checksum: world_state.cpp).
+constexpr size_t kStateHeaderBytes = 32;
+
 inline std::vector<uint8_t> state_of(World& world) {
     std::vector<uint8_t> state(world.state_size());
     world.get_state(state.data(), state.size());

@@ -63,6 +63,8 @@ public:
     void set_state(const uint8_t* buffer, size_t size);
     // Throws exactly what set_state would for a bad buffer, without changing the world.
     void check_state(const uint8_t* buffer, size_t size) const;
+    // Writes the checksum of an edited state's payload into its header (tests and tools that edit states).
+    static void reseal_state(uint8_t* buffer, size_t size);
 
     void sample_start(uint64_t seed, const SamplerOptions& options);
 

@@ -1,7 +1,8 @@
 // World state as a flat byte vector, and the restore that makes replays bit-exact.
 //
 // Layout (native little-endian; every value after the header is a double):
-//   header   char magic[4] = "SCPS", uint32 format version, uint64 model fingerprint, uint64 total size
+//   header   char magic[4] = "SCPS", uint32 format version, uint64 model fingerprint, uint64 total size,
+//            uint64 FNV-1a checksum of the payload (so a state corrupted on disk is refused, not simulated)
 //   time
 //   base     position[3], world-to-base quaternion[4] (x, y, z, w), angular velocity[3], linear velocity[3]
 //   joints   per non-fixed robot joint in URDF order: position, velocity, motor velocity target, tracked position,
@@ -21,14 +22,21 @@
 #include <string>
 
 #include "common/error.h"
+#include "common/fnv.h"
 #include "physics/world_impl.h"
 
 namespace scp {
 namespace {
 
 constexpr char kMagic[4] = {'S', 'C', 'P', 'S'};
-constexpr uint32_t kFormatVersion = 2;
-constexpr size_t kHeaderSize = 4 + 4 + 8 + 8;
+constexpr uint32_t kFormatVersion = 3;
+constexpr size_t kChecksumOffset = 4 + 4 + 8 + 8;
+constexpr size_t kHeaderSize = kChecksumOffset + 8;
+// Bounds far beyond anything a simulation reaches, so that only a corrupt or hand-made state trips them.
+constexpr double kMaxTime = 1e9;            // s
+constexpr double kMaxPosition = 1e4;        // m, of the base and of objects
+constexpr double kMaxJointPosition = 1e6;   // rad or m (continuous joints accumulate turns)
+constexpr double kMaxSpeed = 1e4;           // m/s or rad/s, every velocity and velocity target
 constexpr size_t kBaseValues = 1 + 3 + 4 + 3 + 3;
 constexpr size_t kJointValues = 5;
 constexpr size_t kLinkValues = 2;
@@ -86,19 +94,39 @@ size_t payload_values(const Model& model) {
            kObjectValues * model.object_elements.size();
 }
 
+uint64_t payload_checksum(const uint8_t* buffer, size_t size) {
+    Fnv1a64 hash;
+    hash.add(buffer + kHeaderSize, size - kHeaderSize);
+    return hash.value();
+}
+
+// A proper rotation: orthonormal with determinant +1 (a reflection is orthonormal too).
 void check_rotation(const btMatrix3x3& basis, const std::string& what) {
     const btMatrix3x3 product = basis * basis.transpose();
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
             if (std::fabs(product[i][j] - (i == j ? 1.0 : 0.0)) > 1e-6)
                 fail(SCP_ERR_STATE, "state: " + what + " is not a rotation (corrupt state)");
+    if (basis.determinant() < 0.0) fail(SCP_ERR_STATE, "state: " + what + " is a reflection, not a rotation (corrupt state)");
 }
 
+// Checked as a double first: casting an out-of-range double to int is undefined behaviour.
 int checked_activation(double value, const std::string& what) {
-    const int state = static_cast<int>(value);
-    if (static_cast<double>(state) != value || state < ACTIVE_TAG || state > DISABLE_SIMULATION)
+    if (!(value >= ACTIVE_TAG && value <= DISABLE_SIMULATION) || value != std::floor(value))
         fail(SCP_ERR_STATE, "state: " + what + " has an invalid activation state (corrupt state)");
-    return state;
+    return static_cast<int>(value);
+}
+
+double bounded(double value, double lower, double upper, const std::string& what) {
+    if (!(value >= lower && value <= upper))
+        fail(SCP_ERR_STATE, "state: " + what + " = " + std::to_string(value) + " is outside [" + std::to_string(lower) +
+                                ", " + std::to_string(upper) + "] (corrupt state)");
+    return value;
+}
+
+btVector3 bounded(const btVector3& v, double limit, const std::string& what) {
+    for (int i = 0; i < 3; ++i) bounded(v[i], -limit, limit, what);
+    return v;
 }
 
 bool is_robot_collider(const World::Impl::Registration& registration, const Model& model) {
@@ -155,6 +183,7 @@ void World::get_state(uint8_t* buffer, size_t size) {
         out.put(object->getDeactivationTime());
     }
     std::memcpy(buffer + kHeaderSize, values.data(), values.size() * 8);
+    reseal_state(buffer, size);
     set_state(buffer, size);
 }
 
@@ -201,6 +230,11 @@ DecodedState decode_state(const World::Impl& impl, const uint8_t* buffer, size_t
         fail(SCP_ERR_STATE, "state: expected " + std::to_string(expected) + " bytes, got " + std::to_string(size) +
                                 (total != size ? " (truncated or padded)" : ""));
 
+    uint64_t checksum = 0;
+    std::memcpy(&checksum, buffer + kChecksumOffset, 8);
+    if (checksum != payload_checksum(buffer, size))
+        fail(SCP_ERR_STATE, "state: the checksum does not match the contents (corrupt state)");
+
     std::vector<double> values(payload_values(m));
     std::memcpy(values.data(), buffer + kHeaderSize, values.size() * 8);
     for (size_t i = 0; i < values.size(); ++i)
@@ -209,29 +243,30 @@ DecodedState decode_state(const World::Impl& impl, const uint8_t* buffer, size_t
 
     DecodedState state;
     Reader in(values.data());
-    state.time = in.get();
-    state.base_position = in.vector();
+    state.time = bounded(in.get(), 0.0, kMaxTime, "time");
+    state.base_position = bounded(in.vector(), kMaxPosition, "base position");
     double q[4];
     for (double& component : q) component = in.get();
     state.base_rotation = btQuaternion(q[0], q[1], q[2], q[3]);
     if (std::fabs(state.base_rotation.length2() - 1.0) > 1e-6)
         fail(SCP_ERR_STATE, "state: base orientation is not a unit quaternion (corrupt state)");
-    state.base_omega = in.vector();
-    state.base_velocity = in.vector();
+    state.base_omega = bounded(in.vector(), kMaxSpeed, "base angular velocity");
+    state.base_velocity = bounded(in.vector(), kMaxSpeed, "base velocity");
     for (size_t j = 0; j < m.robot.joints.size(); ++j) {
         if (m.robot.joints[j].type == JointType::Fixed) continue;
+        const std::string name = "joint '" + m.robot.joints[j].name + "' ";
         JointValues v{static_cast<int>(j), 0.0, 0.0, 0.0, 0.0, 0.0};
-        v.position = in.get();
-        v.velocity = in.get();
-        v.target = in.get();
-        v.tracked = in.get();
-        v.drive_velocity = in.get();
+        v.position = bounded(in.get(), -kMaxJointPosition, kMaxJointPosition, name + "position");
+        v.velocity = bounded(in.get(), -kMaxSpeed, kMaxSpeed, name + "velocity");
+        v.target = bounded(in.get(), -kMaxSpeed, kMaxSpeed, name + "velocity target");
+        v.tracked = bounded(in.get(), -kMaxJointPosition, kMaxJointPosition, name + "tracked position");
+        v.drive_velocity = bounded(in.get(), -kMaxSpeed, kMaxSpeed, name + "drive velocity");
         state.joints.push_back(v);
     }
     for (const auto& registration : impl.registrations) {
         if (!is_robot_collider(registration, m)) continue;
         const int activation = checked_activation(in.get(), "a robot link");
-        state.link_activation.emplace_back(activation, in.get());
+        state.link_activation.emplace_back(activation, bounded(in.get(), 0.0, kMaxTime, "a robot link's deactivation time"));
     }
     for (size_t i = 0; i < impl.objects.size(); ++i) {
         const std::string name = "object '" + m.scene.elements[m.object_elements[i]].name + "'";
@@ -240,18 +275,26 @@ DecodedState decode_state(const World::Impl& impl, const uint8_t* buffer, size_t
         v.interpolation = in.transform();
         check_rotation(v.com.getBasis(), name + " orientation");
         check_rotation(v.interpolation.getBasis(), name + " interpolation orientation");
-        v.linear = in.vector();
-        v.angular = in.vector();
-        v.interpolation_linear = in.vector();
-        v.interpolation_angular = in.vector();
+        bounded(v.com.getOrigin(), kMaxPosition, name + " position");
+        bounded(v.interpolation.getOrigin(), kMaxPosition, name + " interpolation position");
+        v.linear = bounded(in.vector(), kMaxSpeed, name + " velocity");
+        v.angular = bounded(in.vector(), kMaxSpeed, name + " angular velocity");
+        v.interpolation_linear = bounded(in.vector(), kMaxSpeed, name + " interpolation velocity");
+        v.interpolation_angular = bounded(in.vector(), kMaxSpeed, name + " interpolation angular velocity");
         v.activation = checked_activation(in.get(), name);
-        v.deactivation_time = in.get();
+        v.deactivation_time = bounded(in.get(), 0.0, kMaxTime, name + " deactivation time");
         state.objects.push_back(v);
     }
     return state;
 }
 
 }  // namespace
+
+void World::reseal_state(uint8_t* buffer, size_t size) {
+    if (!buffer || size < kHeaderSize) fail(SCP_ERR_INVALID_ARGUMENT, "state buffer: too short to reseal");
+    const uint64_t checksum = payload_checksum(buffer, size);
+    std::memcpy(buffer + kChecksumOffset, &checksum, 8);
+}
 
 void World::check_state(const uint8_t* buffer, size_t size) const {
     decode_state(*impl_, buffer, size, state_size());

@@ -43,3 +43,29 @@ def test_freeing_null_is_a_no_op_for_every_handle_type() -> None:
     lib.scp_world_free(ffi.NULL)
     lib.scp_renderer_free(ffi.NULL)
     lib.scp_pool_free(ffi.NULL)
+
+
+def test_a_renderer_made_on_one_thread_renders_and_is_freed_on_others(apartment: scpcore.Model) -> None:
+    world = scpcore.World(apartment)
+    world.sample_start(5)
+    expected = scpcore.Renderer(apartment).render(world)
+    made: list[scpcore.Renderer] = []
+    keep_alive = threading.Event()
+
+    def make_and_wait() -> None:  # the creating thread stays alive, as a Python finalizer's owner would
+        made.append(scpcore.Renderer(apartment))
+        keep_alive.wait()
+
+    maker = threading.Thread(target=make_and_wait)
+    maker.start()
+    while not made:
+        threading.Event().wait(0.01)
+    try:
+        image = made[0].render(world)  # before 0.5: eglMakeCurrent failed, the context was current on the maker
+        assert np.array_equal(image, expected)
+        closer = threading.Thread(target=made[0].close)
+        closer.start()
+        closer.join()
+    finally:
+        keep_alive.set()
+        maker.join()

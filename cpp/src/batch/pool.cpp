@@ -50,7 +50,7 @@ Pool::Pool(std::shared_ptr<const Model> model, const PoolOptions& options, const
                                            std::to_string(threads));
     if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
     for (int t = 0; t < threads; ++t) workers_.push_back(std::make_unique<Worker>());
-    // Each worker builds its world and GL context on its own thread, where the context then stays current.
+    // Each worker builds its world and renderer on its own thread and is the only one to use them.
     for (size_t t = 0; t < workers_.size(); ++t) {
         try {
             Worker* raw = workers_[t].get();
@@ -131,7 +131,7 @@ void Pool::worker_main(Worker& worker) {
         lock.lock();
         if (--busy_ == 0) done_.notify_all();
     }
-    worker.renderer.reset();  // its GL context is current on this thread
+    worker.renderer.reset();
     worker.world.reset();
 }
 

@@ -105,11 +105,28 @@ void check_options(const RendererOptions& o) {
 
 }  // namespace
 
+namespace {
+
+// Holds a GL context current for one call and releases it however the call ends, so that a Renderer is tied
+// to no thread between calls: any one thread at a time may use it, and any thread may free it.
+class CurrentFor {
+public:
+    explicit CurrentFor(GlContext& context) : context_(context) { context_.make_current(); }
+    ~CurrentFor() { context_.release_current(); }
+    CurrentFor(const CurrentFor&) = delete;
+    CurrentFor& operator=(const CurrentFor&) = delete;
+
+private:
+    GlContext& context_;
+};
+
+}  // namespace
+
 Renderer::Renderer(std::shared_ptr<const Model> model, const RendererOptions& options)
     : model_(std::move(model)), options_(options) {
     check_options(options_);
     context_ = create_gl_context(options_.backend);
-    context_->make_current();
+    const CurrentFor current(*context_);
     const std::string name = context_->description();
     gl_.load(context_->loader(), name);
     auto text = [this](GLenum what) {
@@ -133,9 +150,8 @@ Renderer::Renderer(std::shared_ptr<const Model> model, const RendererOptions& op
 
 Renderer::~Renderer() {
     try {
-        context_->make_current();
+        const CurrentFor current(*context_);
         destroy_gl_objects();
-        context_->release_current();
     } catch (...) {
         // Destructors must not throw; a context that cannot be made current has nothing left to free.
     }
@@ -290,7 +306,7 @@ void Renderer::check_gl(const char* what) {
 void Renderer::render(const World& world, uint8_t* rgb, int32_t* body_ids) {
     if (world.model_ptr().get() != model_.get() && world.model().fingerprint != model_->fingerprint)
         fail(SCP_ERR_INVALID_ARGUMENT, "render: the world was built from another model than the renderer");
-    context_->make_current();
+    const CurrentFor current(*context_);
     const int width = options_.width, height = options_.height;
 
     for (size_t id = 1; id <= model_->bodies.size(); ++id) body_poses_[id] = world.body_pose(static_cast<int>(id));

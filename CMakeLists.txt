@@ -11,6 +11,7 @@ endif()
 
 option(SCPCORE_BUILD_TESTS "Build the C++ unit tests (ctest)" OFF)
 option(SCPCORE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SCPCORE_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)
 
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
@@ -26,9 +27,13 @@ pkg_check_modules(OSMESA REQUIRED osmesa)
 find_package(nlohmann_json 3 REQUIRED)
 
 set(SCPCORE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-unused-parameter)
+if(SCPCORE_FUZZ)
+  set(SCPCORE_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(SCPCORE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 add_library(scpcore_engine STATIC
@@ -88,4 +93,17 @@ if(SCPCORE_BUILD_TESTS)
     endif()
   endforeach()
   target_link_libraries(test_capi PRIVATE scpcore)
+endif()
+
+if(SCPCORE_FUZZ)
+  # clang links no sanitizer runtime into a shared library, so libscpcore.so (with --no-undefined) is left out.
+  set_target_properties(scpcore PROPERTIES EXCLUDE_FROM_ALL ON)
+  # Each target drives the C ABI (compiled in, so coverage reaches it) with bytes from libFuzzer.
+  foreach(fuzz_name fuzz_state fuzz_model fuzz_batch)
+    add_executable(${fuzz_name} cpp/fuzz/${fuzz_name}.cpp cpp/src/capi/scpcore_capi.cpp)
+    target_compile_options(${fuzz_name} PRIVATE ${SCPCORE_WARNINGS})
+    target_compile_definitions(${fuzz_name} PRIVATE SCPCORE_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/assets")
+    target_link_libraries(${fuzz_name} PRIVATE scpcore_engine)
+    target_link_options(${fuzz_name} PRIVATE -fsanitize=fuzzer)
+  endforeach()
 endif()

@@ -1,0 +1,46 @@
+// Shared by the libFuzzer targets: the assets folder, and a reader that turns fuzz bytes into values.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "scpcore/scpcore.h"
+
+namespace scp::fuzz {
+
+// Where robots/ and scenes/ are; set at build time, overridable for a moved checkout.
+inline std::string asset(const std::string& relative) {
+    const char* root = std::getenv("SCPCORE_ASSETS");
+    return std::string(root ? root : SCPCORE_ASSETS) + "/" + relative;
+}
+
+// Consumes fuzz bytes from the front; past the end every value reads as zero.
+class Bytes {
+public:
+    Bytes(const uint8_t* data, size_t size) : data_(data), size_(size) {}
+    template <typename T>
+    T take() {
+        T value{};
+        const size_t n = size_ < sizeof(T) ? size_ : sizeof(T);
+        std::memcpy(&value, data_, n);
+        data_ += n;
+        size_ -= n;
+        return value;
+    }
+    const uint8_t* rest() const { return data_; }
+    size_t rest_size() const { return size_; }
+
+private:
+    const uint8_t* data_;
+    size_t size_;
+};
+
+// A failed call must leave an error message; anything else is a finding.
+inline void expect_message_on_failure(scp_status status) {
+    if (status != SCP_OK && (!scp_last_error() || !*scp_last_error())) std::abort();
+}
+
+}  // namespace scp::fuzz

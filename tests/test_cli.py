@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -27,7 +28,9 @@ def test_view_reports_bad_input_as_an_error_message(tmp_path: Path, capsys) -> N
 
 
 def test_the_console_script_is_installed() -> None:
-    result = subprocess.run([sys.executable, "-m", "scpcore.cli", "--help"], capture_output=True, text=True)
+    script = shutil.which("scp-bench") or str(Path(sys.executable).parent / "scp-bench")
+    assert Path(script).exists(), "scp-bench is not installed next to this Python or on PATH"
+    result = subprocess.run([script, "--help"], capture_output=True, text=True)
     assert result.returncode == 0 and "view" in result.stdout
 
 

@@ -3,6 +3,7 @@ fp32, and the pixel distance."""
 
 from __future__ import annotations
 
+import hashlib
 from pathlib import Path
 
 import numpy as np
@@ -10,6 +11,7 @@ import pytest
 import torch
 
 import scpcore
+from scpcore import features
 from scpcore.features import (PixelDistance, Vgg16Distance, build_vgg16_features, layer_indices,
                               load_vgg16_state_dict)
 
@@ -61,11 +63,27 @@ def test_without_weights_the_fixed_seed_fallback_is_used_and_said(monkeypatch, t
     assert float(conv.weight.std()) == pytest.approx((2.0 / fan_out) ** 0.5, rel=0.1)  # kaiming normal, fan_out
 
 
-def test_the_hub_cache_checkpoint_is_found_by_name(monkeypatch, tmp_path: Path) -> None:
+def test_the_hub_cache_checkpoint_is_found_by_name_but_labelled_by_its_hash(monkeypatch, tmp_path: Path) -> None:
     (tmp_path / "checkpoints").mkdir()
-    torch.save(torchvision_style_state_dict(4), tmp_path / "checkpoints" / "vgg16-397923af.pth")
+    cached = tmp_path / "checkpoints" / "vgg16-397923af.pth"
+    torch.save(torchvision_style_state_dict(4), cached)
     monkeypatch.setattr(torch.hub, "get_dir", lambda: str(tmp_path))
-    assert Vgg16Distance(precision="fp32").weights_info["kind"] == "imagenet"
+    found = Vgg16Distance(precision="fp32").weights_info
+    assert found["path"] == str(cached.resolve())
+    assert found["kind"] == "file"  # the ImageNet file name, other contents: before 0.5 this said "imagenet"
+
+
+def test_imagenet_weights_are_recognised_by_their_published_hash_whatever_the_name(monkeypatch,
+                                                                                    tmp_path: Path) -> None:
+    path = tmp_path / "renamed.pth"
+    torch.save(torchvision_style_state_dict(5), path)
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    monkeypatch.setattr(features, "IMAGENET_SHA256_PREFIX", digest[:8])  # as if this file were the published one
+    assert Vgg16Distance(path, precision="fp32").weights_info["kind"] == "imagenet"
+
+
+def test_auto_precision_is_fp32_on_every_machine() -> None:
+    assert Vgg16Distance(precision="auto", device="cpu").precision == "fp32"
 
 
 def test_missing_corrupt_and_wrong_weights_files_raise_errors_naming_the_path(tmp_path: Path) -> None:

@@ -18,7 +18,7 @@ def test_each_backend_renders_a_non_blank_view_of_the_apartment(apartment: scpco
     world.sample_start(5)
     with scpcore.Renderer(apartment, backend=backend) as renderer:
         assert renderer.backend == backend
-        assert "llvmpipe" in renderer.gl_renderer or renderer.gl_renderer
+        assert renderer.gl_renderer not in ("", "?")  # GL_RENDERER was read from the context
         rgb, ids = renderer.render(world, body_ids=True)
     assert rgb.shape == (128, 128, 3) and rgb.dtype == np.uint8
     assert len(np.unique(rgb.reshape(-1, 3), axis=0)) > 50

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import signal
 import subprocess
@@ -12,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy import stats
 
 import scpcore
 from scpcore.experiment import ExperimentRunner, sample_sequence
@@ -30,6 +32,17 @@ def test_the_identity_permutation_commutes_with_distance_exactly_zero(apartment:
         assert record.identical_images and record.state_commutes
         assert Vgg16Distance(precision="fp32").distances(a[None], b[None])[0] == 0.0
         assert PixelDistance().distances(a[None], b[None])[0] == 0.0
+
+
+@pytest.mark.parametrize("length", [3, 4])
+def test_sampled_permutations_are_uniform_over_the_non_identity_ones(length: int) -> None:
+    counts: dict[tuple[int, ...], int] = {}
+    others = math.factorial(length) - 1
+    for trial in range(100 * others):
+        _, permutation = sample_sequence(11, trial, trial % 7, length)
+        counts[tuple(permutation.tolist())] = counts.get(tuple(permutation.tolist()), 0) + 1
+    assert tuple(range(length)) not in counts and len(counts) == others
+    assert stats.chisquare(list(counts.values())).pvalue > 1e-3
 
 
 def test_sampled_permutations_are_never_the_identity() -> None:
@@ -93,6 +106,25 @@ def test_a_run_refuses_to_overwrite_and_resume_needs_a_run(tmp_path: Path) -> No
         ScpRun(tmp_path / "empty", resume=True)
 
 
+def test_a_resume_whose_setup_changed_is_refused_naming_the_field_unless_forced(tmp_path: Path) -> None:
+    directory = tmp_path / "run"
+    ScpRun(directory, RunParameters(**{**FAST, "trials": 1}), progress=False).run()
+    run_file = directory / "run.json"
+    stored = json.loads(run_file.read_text())
+    pinned = dict(stored["resolved"])
+    assert pinned["model_fingerprint"] and pinned["gl_renderer"] and pinned["scpcore_version"] == scpcore.__version__
+    stored["resolved"]["gl_renderer"] = "another renderer"  # as if resumed on a machine with another GL
+    run_file.write_text(json.dumps(stored))
+    with pytest.raises(scpcore.ProvenanceError, match="gl_renderer was 'another renderer'"):
+        ScpRun(directory, resume=True, progress=False).run()
+    ScpRun(directory, resume=True, force=True, progress=False).run()
+    overrides = json.loads(run_file.read_text())["overrides"]
+    assert overrides[0]["changes"] == [{"field": "gl_renderer", "was": "another renderer",
+                                        "now": pinned["gl_renderer"]}]
+    with pytest.raises(scpcore.InvalidArgumentError, match="--force only applies to --resume"):
+        ScpRun(tmp_path / "other", RunParameters(**FAST), force=True)
+
+
 def test_an_unwritable_output_directory_is_a_clear_error(tmp_path: Path) -> None:
     blocked = tmp_path / "file"
     blocked.write_text("not a directory")
@@ -118,5 +150,5 @@ def test_the_command_line_run_prints_the_table(tmp_path: Path) -> None:
                             capture_output=True, text=True, timeout=300, env={**os.environ})
     assert result.returncode == 0, result.stderr
     assert "DOF" in result.stdout and "torso_lift" in result.stdout and "main cause" in result.stdout
-    assert "trials/s" in result.stderr  # the progress bar
+    assert "2/2" in result.stderr and "trials" in result.stderr  # the progress bar, finished
     assert cli.main(["run", "--out", str(out), "--trials", "2"]) == 2  # refuses to overwrite, as an error message

@@ -14,6 +14,7 @@ from .errors import (
     LibraryNotFoundError,
     OutOfMemoryError,
     ParseError,
+    ProvenanceError,
     ScpError,
     ScpIOError,
     StateError,
@@ -42,6 +43,7 @@ __all__ = [
     "InternalError",
     "LibraryNotFoundError",
     "WeightsError",
+    "ProvenanceError",
     "library_path",
     "__version__",
 ]

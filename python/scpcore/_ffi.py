@@ -92,6 +92,7 @@ typedef struct scp_model_info {
     size_t state_size;
     int32_t room_count;
     int32_t root_body_id;
+    uint64_t fingerprint;
 } scp_model_info;
 
 void scp_model_options_default(scp_model_options* options);

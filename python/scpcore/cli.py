@@ -87,9 +87,11 @@ def command_run(args: argparse.Namespace) -> int:
     if args.resume:
         if not args.out:
             raise InvalidArgumentError("--resume needs --out: the directory of the run to continue")
-        run = ScpRun(args.out, resume=True)
+        run = ScpRun(args.out, resume=True, force=args.force)
         print(f"resuming the run in {args.out} with its stored parameters", file=sys.stderr)
     else:
+        if args.force:
+            raise InvalidArgumentError("--force only applies to --resume")
         parameters = RunParameters(
             robot=args.robot, scene=args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed,
             trials=args.trials, length=args.length, seed=args.seed,
@@ -193,6 +195,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", default=None,
                      help="run directory (default: scp_runs/ROBOT_SCENE, e.g. scp_runs/fetch_apartment)")
     run.add_argument("--resume", action="store_true", help="continue the interrupted run in --out")
+    run.add_argument("--force", action="store_true",
+                     help="with --resume: go on even where the setup (weights, precision, device, renderer, model, "
+                          "version) differs from the run's start; each change is recorded in run.json")
     run.add_argument("--starts", choices=["furniture", "reach"], default="furniture",
                      help="start states: beside furniture, facing it (default), or reach: the gripper 0.05-0.30 m "
                           "from a movable object or a furniture top edge")

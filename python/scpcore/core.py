@@ -190,6 +190,7 @@ class Model:
         self.state_size = int(info.state_size)
         self.room_count = int(info.room_count)
         self.root_body_id = int(info.root_body_id)
+        self.fingerprint = f"{int(info.fingerprint):016x}"  # robot, scene and physics options, hashed
         self.dof_names = [ffi.string(lib.scp_model_dof_name(self._handle, d)).decode() for d in range(self.dof_count)]
         self.body_names = [""] + [
             ffi.string(lib.scp_model_body_name(self._handle, b)).decode() for b in range(1, self.body_count + 1)

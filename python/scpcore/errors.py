@@ -73,3 +73,8 @@ STATUS_ERRORS: dict[int, type[ScpError]] = {
     6: OutOfMemoryError,
     7: InternalError,
 }
+
+
+class ProvenanceError(InvalidArgumentError):
+    """A resumed run whose parameters resolve to another setup (weights, precision, device, renderer, model or
+    version) than the one that started it; names the field."""

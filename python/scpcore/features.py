@@ -18,6 +18,9 @@ IMAGENET_STD = (0.229, 0.224, 0.225)
 # torchvision's VGG16 ("configuration D"): numbers are 3x3 conv widths, "M" a 2x2 max-pool.
 VGG16_CONFIG: list[int | str] = [64, 64, "M", 128, 128, "M", 256, 256, 256, "M", 512, 512, 512, "M", 512, 512, 512, "M"]
 IMAGENET_CHECKPOINT = "vgg16-397923af.pth"
+# torchvision's ImageNet VGG16 is published with the first digits of its SHA-256 in its file name, the check
+# torch.hub applies; scpcore recognises the file by that hash, whatever it is called.
+IMAGENET_SHA256_PREFIX = "397923af"
 FALLBACK_SEED = 0
 
 
@@ -170,8 +173,8 @@ class Vgg16Distance:
 
     weights: a torchvision-layout state-dict file; None looks in torch's hub cache for vgg16-397923af.pth and
     falls back to a fixed-seed network with torchvision's init. `weights_info` says which was used.
-    precision: "fp32", "bf16" (autocast + channels_last) or "auto" (bf16 on a CPU with native bf16 support,
-    fp32 otherwise); on the CPU the network runs channels-last. device: "auto" (CUDA when present), "cpu" or
+    precision: "fp32", "bf16" (autocast + channels_last) or "auto" (fp32, on every machine, so that results
+    do not follow the CPU); on the CPU the network runs channels-last. device: "auto" (CUDA when present), "cpu" or
     "cuda".
     """
 
@@ -196,19 +199,20 @@ class Vgg16Distance:
         self.batch_size = batch_size
         self.device = torch.device("cuda" if device == "cuda" or (device == "auto" and torch.cuda.is_available())
                                    else "cpu")
-        if precision == "auto":
-            bf16_native = self.device.type == "cpu" and torch.backends.mkldnn.is_available() and \
-                bool(torch.ops.mkldnn._is_mkldnn_bf16_supported())
-            precision = "bf16" if bf16_native else "fp32"
-        self.precision = precision
+        # auto is fp32 on every machine: bf16 distances differ from fp32 ones by about 2e-3 relative, and
+        # would follow whether the CPU has native bf16 (README, "Reproducibility"). bf16 only when asked.
+        self.precision = "fp32" if precision == "auto" else precision
+        if self.device.type == "cuda" and self.precision == "fp32":
+            torch.backends.cudnn.allow_tf32 = False  # cuDNN's default TF32 convolutions are not fp32
         self.network = build_vgg16_features(indices[layer])
         if weights is None and default_weights_path().is_file():
             weights = default_weights_path()
         if weights is not None:
             path = Path(weights)
             self.network.load_state_dict(load_vgg16_state_dict(path), strict=True)
-            self.weights_info = {"kind": "imagenet" if path.name == IMAGENET_CHECKPOINT else "file",
-                                 "path": str(path.resolve()), "sha256": _file_digest(path)}
+            digest = _file_digest(path)
+            self.weights_info = {"kind": "imagenet" if digest.startswith(IMAGENET_SHA256_PREFIX) else "file",
+                                 "path": str(path.resolve()), "sha256": digest}
         else:
             _init_like_torchvision(self.network, FALLBACK_SEED)
             self.weights_info = {"kind": "random", "seed": FALLBACK_SEED,

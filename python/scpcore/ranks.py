@@ -7,6 +7,7 @@ import math
 from typing import Callable, Sequence
 
 import numpy as np
+from scipy import stats
 
 from .errors import InvalidArgumentError
 
@@ -14,28 +15,14 @@ __all__ = ["kendall_tau", "bootstrap_tau"]
 
 
 def kendall_tau(first: Sequence[float], second: Sequence[float]) -> float:
-    """Kendall's tau-b (ties in either ranking handled); nan when one ranking is all ties."""
+    """Kendall's tau-b (ties in either ranking handled; scipy.stats.kendalltau); nan when one ranking is all
+    ties."""
     if len(first) != len(second):
         raise InvalidArgumentError(f"kendall_tau: rankings differ in length ({len(first)} vs {len(second)})")
-    first, second = [float(v) for v in first], [float(v) for v in second]
-    concordant = discordant = tied_first_only = tied_second_only = 0
-    for i in range(len(first)):
-        for j in range(i + 1, len(first)):
-            a = (first[i] > first[j]) - (first[i] < first[j])
-            b = (second[i] > second[j]) - (second[i] < second[j])
-            if a == 0 and b == 0:
-                continue
-            if a == 0:
-                tied_first_only += 1
-            elif b == 0:
-                tied_second_only += 1
-            elif a == b:
-                concordant += 1
-            else:
-                discordant += 1
-    untied = concordant + discordant
-    denominator = math.sqrt((untied + tied_first_only) * (untied + tied_second_only))
-    return (concordant - discordant) / denominator if denominator > 0 else math.nan
+    first_array, second_array = np.asarray(first, dtype=float), np.asarray(second, dtype=float)
+    if len(first_array) < 2 or np.all(first_array == first_array[0]) or np.all(second_array == second_array[0]):
+        return math.nan
+    return float(stats.kendalltau(first_array, second_array, variant="b").statistic)
 
 
 def bootstrap_tau(first: np.ndarray, second: np.ndarray, *, resamples: int = 2000, seed: int = 0,

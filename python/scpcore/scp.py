@@ -3,7 +3,8 @@ per-DOF estimates. Results are written as they are computed; a run can be resume
 gives the numbers an uninterrupted run would.
 
 Run directory:
-  run.json           parameters (a resumed run takes them from here)
+  run.json           parameters (a resumed run takes them from here) and the setup they resolved to (pinned:
+                     a resume on another setup is refused unless forced, and then recorded)
   calibration.json   distance scale from views of unrelated start states (sets the default thresholds)
   experiments.jsonl  one line per finished trial, with every experiment's record and distance
   scp.json, scp.csv, scp.png, sweep.png   written when all trials are done
@@ -15,20 +16,22 @@ import json
 import math
 import os
 import platform
+import sys
+import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
+from tqdm import tqdm
 
 from . import __version__
 from .core import Model, SamplerOptions
-from .errors import InvalidArgumentError, ScpIOError
+from .errors import InvalidArgumentError, ProvenanceError, ScpIOError
 from .estimate import DEFAULT_FRACTION, SWEEP_FRACTIONS, DofEstimate, calibrated_thresholds, estimate
 from .experiment import DEFAULT_SETTLE_S, ExperimentRecord, ExperimentRunner
 from .features import make_distance
-from .progress import Progress
 from .ranks import bootstrap_tau
 from .report import write_reports
 
@@ -37,6 +40,13 @@ CALIBRATION_PAIRS = 16
 START_DISTRIBUTIONS = {"furniture": SamplerOptions(), "reach": SamplerOptions(reach=True)}
 # Bootstrap of the SCP-versus-contact rank correlation over trials.
 TAU_RESAMPLES = 2000
+
+
+def progress_bar(total: int, done: int) -> tqdm:
+    """Trials done, rate and time left on stderr; a line every 10 s when stderr is a log, not a terminal."""
+    terminal = sys.stderr.isatty()
+    return tqdm(total=total, initial=done, unit="trials", file=sys.stderr, dynamic_ncols=terminal,
+                mininterval=0.5 if terminal else 10.0)
 
 
 @dataclass
@@ -172,12 +182,35 @@ def scp_contact_agreement(trials: dict[int, list[ExperimentRecord]], dof_count: 
                           "trials"}
 
 
+def resolved_setup(model: Model, distance: Any, renderer: Any) -> dict[str, Any]:
+    """What the run's parameters resolved to on this machine: every distance of one run must come from the
+    same model, network, weights, precision, device and renderer, so run.json pins these."""
+    described = distance.describe()
+    weights = described.get("weights", {})
+    return {
+        "scpcore_version": __version__,
+        "model_fingerprint": model.fingerprint,
+        "features": described["features"],
+        "weights_kind": weights.get("kind", "none"),
+        "weights_sha256": weights.get("sha256", f"seed {weights['seed']}" if "seed" in weights else "none"),
+        "precision": described.get("precision", "none"),
+        "device": described.get("device", "none"),
+        "gl_backend": renderer.backend,
+        "gl_renderer": renderer.gl_renderer,
+    }
+
+
 class ScpRun:
     def __init__(self, directory: str | Path, parameters: RunParameters | None = None, *, resume: bool = False,
-                 on_trial: Callable[[int], None] | None = None, progress: bool = True) -> None:
+                 force: bool = False, on_trial: Callable[[int], None] | None = None, progress: bool = True) -> None:
+        """force: resume even where what the parameters resolve to differs from the run's start (recorded in
+        run.json under "overrides")."""
         self.directory = Path(directory)
         self.on_trial = on_trial
         self.progress = progress
+        self.force = force
+        if force and not resume:
+            raise InvalidArgumentError("--force only applies to --resume")
         run_file = self.directory / "run.json"
         if resume:
             if not run_file.is_file():
@@ -204,10 +237,12 @@ class ScpRun:
         runner = ExperimentRunner(model, length=p.length, backend=p.backend, num_threads=p.threads,
                                   sampler=p.sampler_options(), settle_s=p.settle_s)
         try:
+            setup = resolved_setup(model, distance, runner.renderer)
+            self._pin_setup(setup)
             scale, calibration = self._calibration(runner, distance)
             finished = _read_finished_trials(self.directory / "experiments.jsonl")
             todo = [t for t in range(p.trials) if t not in finished]
-            bar = Progress(p.trials, "trials", done=p.trials - len(todo)) if self.progress and todo else None
+            bar = progress_bar(p.trials, done=p.trials - len(todo)) if self.progress and todo else None
             # Simulation of the next trial (worker threads, GIL released) overlaps features of this one.
             with open(self.directory / "experiments.jsonl", "a") as log, ThreadPoolExecutor(1) as simulator:
                 pending = simulator.submit(runner.run_trial, p.seed, todo[0]) if todo else None
@@ -222,7 +257,7 @@ class ScpRun:
                     os.fsync(log.fileno())
                     finished[trial] = records
                     if bar:
-                        bar.advance()
+                        bar.update()
                     if self.on_trial:
                         self.on_trial(trial)
             if bar:
@@ -239,6 +274,7 @@ class ScpRun:
         summary = {
             "parameters": asdict(p),
             "software": software_versions(renderer_info),
+            "resolved": setup,
             "distance": distance.describe(),
             "weights": distance.describe()["weights"],
             "calibration": {**calibration, "default_fraction": DEFAULT_FRACTION,
@@ -259,6 +295,31 @@ class ScpRun:
         }
         write_reports(self.directory, summary, estimates, threshold, sweep)
         return RunResult(self.directory, estimates, threshold, sweep, summary)
+
+    def _pin_setup(self, setup: dict[str, Any]) -> None:
+        """Stores the resolved setup at a run's start; on resume, refuses any change of it, naming the field,
+        unless forced (then each change is recorded)."""
+        run_file = self.directory / "run.json"
+        stored = json.loads(run_file.read_text())
+        pinned = stored.get("resolved")
+        if pinned is None:
+            stored["resolved"] = setup
+            _write_json(run_file, stored)
+            return
+        changed = [(key, pinned.get(key), value) for key, value in setup.items() if pinned.get(key) != value]
+        if not changed:
+            return
+        if not self.force:
+            key, was, now = changed[0]
+            more = f" (and {', '.join(k for k, _, _ in changed[1:])})" if len(changed) > 1 else ""
+            raise ProvenanceError(f"--resume: {key} was {was!r} when the run started, now {now!r}{more}; the "
+                                  "distances of one run must come from one setup. Resume on the machine and setup "
+                                  "that started it, or add --force to go on and record the change in run.json")
+        stored.setdefault("overrides", []).append(
+            {"at": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "trials_done_before": len(
+                _read_finished_trials(self.directory / "experiments.jsonl")),
+             "changes": [{"field": key, "was": was, "now": now} for key, was, now in changed]})
+        _write_json(run_file, stored)
 
     def _calibration(self, runner: ExperimentRunner, distance: Any) -> tuple[float, dict[str, Any]]:
         """Median distance between camera views of unrelated start states (seeds apart from the trials')."""

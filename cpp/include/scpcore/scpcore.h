@@ -112,6 +112,8 @@ typedef struct scp_model_info {
     size_t state_size;            /* bytes of a world state of this model */
     int32_t room_count;           /* rooms declared by the scene (the sampler keeps the base inside them) */
     int32_t root_body_id;         /* body id of the URDF root link: the base of a mobile robot */
+    uint64_t fingerprint;         /* hash of the robot and scene files and the physics options: equal models
+                                     take each other's states, and a run records which model made it */
 } scp_model_info;
 
 void scp_model_options_default(scp_model_options* options);

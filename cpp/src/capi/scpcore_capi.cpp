@@ -244,6 +244,7 @@ scp_status scp_model_get_info(const scp_model* model, scp_model_info* out_info) 
         out_info->state_size = m.state_size;
         out_info->room_count = static_cast<int32_t>(m.scene.rooms.size());
         out_info->root_body_id = m.robot_body_id(m.robot.root_link);
+        out_info->fingerprint = m.fingerprint;
     });
 }
 

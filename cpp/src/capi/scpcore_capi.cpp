@@ -32,7 +32,7 @@ struct scp_pool {
 
 namespace {
 
-constexpr const char* kVersion = "0.4.0";
+constexpr const char* kVersion = "0.5.0";
 
 thread_local std::string last_error;
 

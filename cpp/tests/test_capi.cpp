@@ -93,7 +93,7 @@ TEST(CApi, RenderChecksBufferSizes) {
 
 TEST(CApi, StatusNamesAreTheConstantNames) {
     EXPECT_STREQ(scp_status_name(SCP_ERR_PARSE), "SCP_ERR_PARSE");
-    EXPECT_STREQ(scp_version(), "0.4.0");
+    EXPECT_STREQ(scp_version(), "0.5.0");
 }
 
 TEST(CApi, TheSceneSeedDefaultsToTheFilePlacementAndMovesObjectsWhenSet) {

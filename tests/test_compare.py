@@ -6,12 +6,13 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from scpcore import InvalidArgumentError
 from scpcore.cli import main
 from scpcore.compare import Combination
-from scpcore.ranks import kendall_tau
+from scpcore.ranks import bootstrap_tau_independent, kendall_tau
 
 
 def test_kendall_tau_b_of_identical_reversed_and_tied_rankings() -> None:
@@ -26,6 +27,19 @@ def test_kendall_tau_b_of_identical_reversed_and_tied_rankings() -> None:
 def test_kendall_tau_refuses_rankings_of_different_lengths() -> None:
     with pytest.raises(InvalidArgumentError, match="differ in length"):
         kendall_tau([1, 2], [1, 2, 3])
+
+
+def test_the_independent_bootstrap_interval_narrows_with_more_trials_and_holds_the_estimate() -> None:
+    rng = np.random.default_rng(3)
+    rates = np.linspace(0.1, 0.9, 6)
+    intervals = []
+    for trials in (20, 200):
+        first = rng.random((trials, 6)) < rates
+        second = rng.random((trials + 5, 6)) < rates
+        tau, (low, high), defined = bootstrap_tau_independent(first, second, resamples=300, seed=1)
+        assert defined > 0 and low <= tau <= high
+        intervals.append(high - low)
+    assert intervals[1] < intervals[0]
 
 
 def test_run_specifications_parse_and_bad_ones_are_named() -> None:
@@ -47,6 +61,8 @@ def test_compare_runs_each_combination_and_reports_rank_agreement(tmp_path: Path
     summary = json.loads((out / "compare.json").read_text())
     assert [r["label"] for r in summary["runs"]] == ["fetch/apartment", "fetch/apartment#5", "jackrabbot/apartment"]
     assert len(summary["runs"][2]["scp"]) == 7 and summary["agreements"][0]["tau"] is not None
+    low, high = summary["agreements"][0]["ci95"]
+    assert low is None or low <= summary["agreements"][0]["tau"] <= high  # None: no resample was defined
     assert (out / "compare.png").stat().st_size > 10_000 and (out / "compare.csv").exists()
     # A second call reuses the finished runs; a different trial count for the same directory is refused.
     assert main(arguments) == 0

@@ -50,11 +50,11 @@ def test_a_distance_equal_to_the_threshold_commutes() -> None:
     assert only.scp == 1.0
 
 
-def test_thresholds_scale_with_the_calibration_and_span_five_times() -> None:
+def test_thresholds_scale_with_the_calibration_and_span_a_hundred_times() -> None:
     default, sweep = calibrated_thresholds(10.0)
     assert default == pytest.approx(0.5)
     assert sweep == pytest.approx([10.0 * f for f in SWEEP_FRACTIONS])
-    assert sweep[-1] / sweep[0] == pytest.approx(5.0)
+    assert sweep[-1] / sweep[0] == pytest.approx(100.0)
     assert sweep[0] < default < sweep[-1]
 
 

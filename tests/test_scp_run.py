@@ -67,7 +67,9 @@ def test_a_run_writes_its_outputs_and_every_distance(tmp_path: Path) -> None:
     assert len(experiments) == FAST["trials"] * 2
     summary = result.summary
     assert summary["weights"] == {"kind": "none"} and summary["software"]["scpcore"] == scpcore.__version__
-    assert len(summary["sweep"]) == 7 and summary["sweep"][-1] / summary["sweep"][0] == pytest.approx(5.0)
+    assert len(summary["sweep"]) == 11 and summary["sweep"][-1] / summary["sweep"][0] == pytest.approx(100.0)
+    stability = summary["sweep_stability"]
+    assert len(stability["tau_vs_default"]) == 11 and stability["thresholds"] == summary["sweep"]
     csv_lines = (tmp_path / "run" / "scp.csv").read_text().splitlines()
     assert csv_lines[0].startswith("dof,trials,commuting,scp,ci95_low,ci95_high,state_scp")
     assert len(csv_lines) == 3

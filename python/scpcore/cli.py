@@ -80,6 +80,7 @@ def _float_list(text: str) -> list[float]:
 
 
 def command_run(args: argparse.Namespace) -> int:
+    from .claims import format_paired_tests
     from .report import format_table
     from .scp import RunParameters, ScpRun, default_run_directory
 
@@ -112,8 +113,15 @@ def command_run(args: argparse.Namespace) -> int:
           f"{summary['parameters']['trials']} trials x {len(result.estimates)} DOFs, sequences of "
           f"{summary['parameters']['length']} actions, {summary['distance']['features']} distance ({described})")
     print(format_table(result.estimates, result.threshold, summary["scp_vs_contact"]))
+    print(format_paired_tests(summary["paired_tests"]))
     sweep_text = ", ".join(f"{t:.3g}" for t in result.sweep)
     print(f"sweep over t = {sweep_text} (calibration scale {summary['calibration']['scale']:.4g}); see sweep.png")
+    stability = summary["sweep_stability"]
+    taus = ", ".join("-" if t is None else f"{t:.2f}" for t in stability["tau_vs_default"])
+    print(f"ranking across the sweep: Kendall tau vs the default threshold {taus}")
+    for claim, per_threshold in stability["claims"].items():
+        held = sum(entry["holds"] for entry in per_threshold)
+        print(f"  {claim}: holds at {held} of {len(per_threshold)} sweep thresholds")
     print(f"wrote {result.directory}/scp.json, scp.csv, scp.png, sweep.png in {time.perf_counter() - started:.0f} s")
     return 0
 
@@ -189,7 +197,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--threshold", type=float, default=None,
                      help="commuting threshold on the distance (default: 0.05 x the calibration scale)")
     run.add_argument("--sweep", type=_float_list, default=None,
-                     help="comma-separated thresholds for the sweep (default: 7 from 0.025 to 0.125 x the scale)")
+                     help="comma-separated thresholds for the sweep (default: 11 from 0.005 to 0.5 x the scale)")
     run.add_argument("--layer", default="pool5", help="VGG16 layer whose output is compared (default: pool5)")
     run.add_argument("--dofs", default=None, help="comma-separated joint names (default: every DOF)")
     run.add_argument("--out", default=None,

@@ -6,15 +6,18 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Sequence
 
+import numpy as np
+
 from .errors import InvalidArgumentError
-from .ranks import kendall_tau
+from .ranks import bootstrap_tau_independent
 from .scp import RunParameters, ScpRun
 
 MIN_SHARED_DOFS = 3  # fewer shared DOFs make a rank correlation meaningless
+TAU_RESAMPLES = 2000
 
 
 @dataclass(frozen=True)
@@ -59,6 +62,7 @@ class RunScp:
     scp: list[float]          # at the run's threshold
     threshold: float
     weights: str              # which VGG16 weights (or none) the distances used
+    commutes: list[list[bool]] = field(default_factory=list, repr=False)  # (trials, dofs) at the threshold
 
 
 @dataclass
@@ -67,6 +71,7 @@ class RankAgreement:
     second: str
     shared_dofs: list[str]
     tau: float | None         # None: fewer than MIN_SHARED_DOFS shared DOFs
+    ci95: list[float | None] = field(default_factory=lambda: [None, None])  # bootstrap over each run's trials
 
 
 @dataclass
@@ -75,7 +80,8 @@ class Comparison:
     agreements: list[RankAgreement]
 
     def to_json(self) -> dict:
-        return {"runs": [asdict(r) for r in self.runs], "agreements": [asdict(a) for a in self.agreements]}
+        runs = [{k: v for k, v in asdict(r).items() if k != "commutes"} for r in self.runs]
+        return {"runs": runs, "agreements": [asdict(a) for a in self.agreements]}
 
 
 def rank_agreements(runs: Sequence[RunScp]) -> list[RankAgreement]:
@@ -83,13 +89,15 @@ def rank_agreements(runs: Sequence[RunScp]) -> list[RankAgreement]:
     for i, first in enumerate(runs):
         for second in runs[i + 1:]:
             shared = [d for d in first.dofs if d in second.dofs]
-            tau = None
+            tau, interval = None, [None, None]
             if len(shared) >= MIN_SHARED_DOFS:
-                a = [first.scp[first.dofs.index(d)] for d in shared]
-                b = [second.scp[second.dofs.index(d)] for d in shared]
-                value = kendall_tau(a, b)
-                tau = None if math.isnan(value) else value
-            agreements.append(RankAgreement(first.label, second.label, shared, tau))
+                a = np.array(first.commutes, dtype=float)[:, [first.dofs.index(d) for d in shared]]
+                b = np.array(second.commutes, dtype=float)[:, [second.dofs.index(d) for d in shared]]
+                value, (low, high), _ = bootstrap_tau_independent(a, b, resamples=TAU_RESAMPLES, seed=0)
+                if not math.isnan(value):
+                    tau = value
+                    interval = [None if math.isnan(low) else low, None if math.isnan(high) else high]
+            agreements.append(RankAgreement(first.label, second.label, shared, tau, interval))
     return agreements
 
 
@@ -108,9 +116,13 @@ def _run_one(label: str, directory: Path, parameters: RunParameters, progress: b
     else:
         ScpRun(directory, parameters, progress=progress).run()
     summary = json.loads((directory / "scp.json").read_text())
-    return RunScp(label=label, directory=str(directory), dofs=[d["name"] for d in summary["dofs"]],
-                  scp=[d["scp"] for d in summary["dofs"]], threshold=summary["threshold"],
-                  weights=summary["weights"]["kind"])
+    dofs = [d["name"] for d in summary["dofs"]]
+    trials = sorted({e["trial"] for e in summary["experiments"]})
+    commutes = np.zeros((len(trials), len(dofs)), dtype=bool)
+    for experiment in summary["experiments"]:
+        commutes[trials.index(experiment["trial"]), experiment["dof"]] = experiment["distance"] <= summary["threshold"]
+    return RunScp(label=label, directory=str(directory), dofs=dofs, scp=[d["scp"] for d in summary["dofs"]],
+                  threshold=summary["threshold"], weights=summary["weights"]["kind"], commutes=commutes.tolist())
 
 
 def compare(directory: str | Path, combinations: Sequence[Combination], base: RunParameters,

@@ -35,13 +35,15 @@ def format_comparison(comparison: Comparison) -> str:
             lines.append(f"{short_name(dof):<20}" +
                          "".join(f"{comparison.runs[i].scp[d]:>{width + 2}.3f}" for i in members))
     lines.append("")
-    lines.append("rank agreement (Kendall tau-b over the shared DOFs)")
+    lines.append("rank agreement (Kendall tau-b over the shared DOFs, 95 % bootstrap interval over each run's trials)")
     for agreement in comparison.agreements:
         if agreement.tau is None:
             why = "no shared DOFs" if not agreement.shared_dofs else f"{len(agreement.shared_dofs)} shared DOFs"
             lines.append(f"  {agreement.first} vs {agreement.second}: - ({why})")
         else:
-            lines.append(f"  {agreement.first} vs {agreement.second}: tau = {agreement.tau:+.3f} over "
+            low, high = agreement.ci95
+            interval = f" [{low:+.2f}, {high:+.2f}]" if low is not None and high is not None else ""
+            lines.append(f"  {agreement.first} vs {agreement.second}: tau = {agreement.tau:+.3f}{interval} over "
                          f"{len(agreement.shared_dofs)} DOFs")
     return "\n".join(lines)
 

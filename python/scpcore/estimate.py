@@ -15,8 +15,9 @@ from .experiment import ExperimentRecord
 Z_95 = 1.959963984540054  # two-sided 95 % normal quantile
 
 # Thresholds are fractions of the calibration scale (median distance between views of unrelated start states):
-# a geometric grid spanning 5x, as the paper's 20 to 100 does, and a default in its middle.
-SWEEP_FRACTIONS = tuple(float(f) for f in np.geomspace(0.025, 0.125, 7))
+# a geometric grid spanning 100x (the paper's 20 to 100 spans 5x), so that a run shows how far its ranking of
+# the DOFs holds, and a default in its middle.
+SWEEP_FRACTIONS = tuple(float(f) for f in np.geomspace(0.005, 0.5, 11))
 DEFAULT_FRACTION = 0.05
 
 

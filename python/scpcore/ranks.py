@@ -11,7 +11,7 @@ from scipy import stats
 
 from .errors import InvalidArgumentError
 
-__all__ = ["kendall_tau", "bootstrap_tau"]
+__all__ = ["kendall_tau", "bootstrap_tau", "bootstrap_tau_independent"]
 
 
 def kendall_tau(first: Sequence[float], second: Sequence[float]) -> float:
@@ -42,6 +42,30 @@ def bootstrap_tau(first: np.ndarray, second: np.ndarray, *, resamples: int = 200
     tau = statistic(np.arange(trials))
     rng = np.random.default_rng(seed)
     values = np.array([statistic(rng.integers(0, trials, trials)) for _ in range(resamples)])
+    values = values[~np.isnan(values)]
+    if values.size == 0:
+        return tau, (math.nan, math.nan), 0
+    tail = (1.0 - level) / 2.0
+    low, high = np.quantile(values, [tail, 1.0 - tail])
+    return tau, (float(low), float(high)), int(values.size)
+
+
+def bootstrap_tau_independent(first: np.ndarray, second: np.ndarray, *, resamples: int = 2000, seed: int = 0,
+                              level: float = 0.95) -> tuple[float, tuple[float, float], int]:
+    """As bootstrap_tau, for two runs sampled independently: (trials_1, dofs) and (trials_2, dofs) arrays of the
+    same DOFs, each run's trials resampled on their own."""
+    first, second = np.asarray(first, dtype=np.float64), np.asarray(second, dtype=np.float64)
+    if first.ndim != 2 or second.ndim != 2 or first.shape[1] != second.shape[1] or min(len(first), len(second)) < 1:
+        raise InvalidArgumentError(f"bootstrap_tau_independent: expected (trials, dofs) arrays over the same DOFs, "
+                                   f"got {first.shape} and {second.shape}")
+    if resamples < 1 or not 0 < level < 1:
+        raise InvalidArgumentError(f"bootstrap_tau_independent: need resamples >= 1 and 0 < level < 1, got "
+                                   f"{resamples}, {level}")
+    tau = kendall_tau(first.mean(axis=0), second.mean(axis=0))
+    rng = np.random.default_rng(seed)
+    values = np.array([kendall_tau(first[rng.integers(0, len(first), len(first))].mean(axis=0),
+                                   second[rng.integers(0, len(second), len(second))].mean(axis=0))
+                       for _ in range(resamples)])
     values = values[~np.isnan(values)]
     if values.size == 0:
         return tau, (math.nan, math.nan), 0

@@ -32,7 +32,8 @@ from .errors import InvalidArgumentError, ProvenanceError, ScpIOError
 from .estimate import DEFAULT_FRACTION, SWEEP_FRACTIONS, DofEstimate, calibrated_thresholds, estimate
 from .experiment import DEFAULT_SETTLE_S, ExperimentRecord, ExperimentRunner
 from .features import make_distance
-from .ranks import bootstrap_tau
+from .claims import paired_tests
+from .ranks import bootstrap_tau, kendall_tau
 from .report import write_reports
 
 CALIBRATION_PAIRS = 16
@@ -161,17 +162,46 @@ def software_versions(extra: dict[str, str] | None = None) -> dict[str, str]:
     return versions
 
 
+def commute_matrix(trials: dict[int, list[ExperimentRecord]], dof_count: int, threshold: float) -> np.ndarray:
+    """(trials, dofs) booleans: did the experiment of that trial and DOF commute at the threshold."""
+    order = sorted(trials)
+    commutes = np.zeros((len(order), dof_count), dtype=bool)
+    for row, trial in enumerate(order):
+        for record in trials[trial]:
+            commutes[row, record.dof] = record.distance <= threshold
+    return commutes
+
+
+def sweep_stability(trials: dict[int, list[ExperimentRecord]], dof_names: list[str], threshold: float,
+                    sweep: list[float]) -> dict[str, Any]:
+    """How the DOF ranking and the paper's orderings fare across the sweep: Kendall's tau-b between each sweep
+    threshold's per-DOF SCP and the default threshold's, and each claim's paired test at every threshold."""
+    reference = commute_matrix(trials, len(dof_names), threshold).mean(axis=0)
+    taus, claims = [], {}
+    for value in sweep:
+        commutes = commute_matrix(trials, len(dof_names), value)
+        tau = kendall_tau(commutes.mean(axis=0), reference)
+        taus.append(None if math.isnan(tau) else tau)
+        for result in paired_tests(commutes, dof_names):
+            claims.setdefault(result["claim"], []).append({"holds": result["holds"],
+                                                           "max_p_holm": result["max_p_holm"]})
+    defined = [t for t in taus if t is not None]
+    return {"thresholds": list(sweep), "tau_vs_default": taus, "min_tau": min(defined) if defined else None,
+            "claims": claims,
+            "definition": "Kendall tau-b between the per-DOF SCP at each sweep threshold and at the default one "
+                          "(None where one ranking is all ties); each ordering claim's paired test per threshold"}
+
+
 def scp_contact_agreement(trials: dict[int, list[ExperimentRecord]], dof_count: int,
                           threshold: float) -> dict[str, Any]:
     """Kendall's tau-b between the per-DOF SCP and the per-DOF fraction of experiments in which the robot
     touched nothing in the scene (the paper's "affects the environment", measured), with a 95 % bootstrap
     interval over trials."""
     order = sorted(trials)
-    commutes = np.zeros((len(order), dof_count))
+    commutes = commute_matrix(trials, dof_count, threshold).astype(float)
     untouched = np.zeros((len(order), dof_count))
     for row, trial in enumerate(order):
         for record in trials[trial]:
-            commutes[row, record.dof] = record.distance <= threshold
             untouched[row, record.dof] = not record.touched_scene
     tau, interval, defined = bootstrap_tau(commutes, untouched, resamples=TAU_RESAMPLES, seed=0)
     return {"tau": None if math.isnan(tau) else tau,
@@ -291,6 +321,8 @@ class ScpRun:
                 for d, e in enumerate(estimates)
             ],
             "scp_vs_contact": scp_contact_agreement(finished, model.dof_count, threshold),
+            "paired_tests": paired_tests(commute_matrix(finished, model.dof_count, threshold), model.dof_names),
+            "sweep_stability": sweep_stability(finished, model.dof_names, threshold, sweep),
             "experiments": [r.to_json() for r in records],
         }
         write_reports(self.directory, summary, estimates, threshold, sweep)

@@ -8,7 +8,7 @@ import pytest
 
 import scpcore
 from scpcore.batch import Pool
-from scpcore.experiment import ExperimentRunner, sample_sequence, start_seed
+from scpcore.experiment import ExperimentRunner, contact_entries, sample_sequence, start_seed
 
 
 def plan(model: scpcore.Model, count: int, length: int = 6) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -71,6 +71,26 @@ def test_the_pool_runner_gives_the_single_world_records_and_images(apartment: sc
         single, a, b = runner.compare(start, dof, values, permutation, trial=1)
         assert single == record
         assert np.array_equal(a, firsts[dof]) and np.array_equal(b, seconds[dof])
+
+
+def test_a_single_experiment_gives_the_bytes_of_a_plain_world_loop(apartment: scpcore.Model) -> None:
+    """compare() is a batch of one on the C side; the loop below is what it did in Python before 0.5."""
+    runner = ExperimentRunner(apartment, num_threads=1)
+    world, renderer = scpcore.World(apartment), scpcore.Renderer(apartment)
+    start = world.sample_start(start_seed(5, 2), runner.sampler)
+    for dof in (apartment.dof_index("shoulder_pan_joint"), apartment.dof_index("r_wheel_joint")):
+        values, permutation = sample_sequence(5, 2, dof, 10)
+        record, first, second = runner.compare(start, dof, values, permutation)
+        for branch, (image, branch_values) in enumerate(((first, values), (second, values[permutation]))):
+            world.set_state(start)
+            for value in branch_values:
+                actions = np.zeros(apartment.dof_count)
+                actions[dof] = value
+                world.step(actions)
+            world.settle(runner.settle_steps)
+            assert np.array_equal(image, renderer.render(world))
+            assert record.contacts[branch] == contact_entries(apartment, world.contact_log())
+            assert record.effort_saturated >= bool(world.effort_saturated()[dof])
 
 
 def test_bad_batches_are_refused_with_a_clear_error(apartment: scpcore.Model) -> None:

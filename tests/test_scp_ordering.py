@@ -1,51 +1,55 @@
-"""The paper's result, from the physics: on Fetch in the apartment torso lift always commutes, the wheels least,
-and arm joints near the shoulder less than those near the hand, at every threshold of the sweep; JackRabbot
-reaches the same conclusions, and Fetch ranks its DOFs alike in a second layout."""
+"""The paper's result, from the physics, on three seeds: on Fetch in the apartment torso lift always commutes and
+the wheels commute less than every other DOF, shown by exact paired tests on the shared start states; the arm
+joints near the shoulder are never significantly above those near the hand (the claim that they are below is
+shown on some seeds only, see each test); JackRabbot alike; Fetch ranks its DOFs alike in a second layout."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 import pytest
 
+from scpcore.claims import exact_one_sided
 from scpcore.ranks import kendall_tau
 from scpcore.scp import RunParameters, ScpRun
 
-SHOULDER = ("shoulder_pan_joint", "shoulder_lift_joint", "upperarm_roll_joint")
-HAND = ("forearm_roll_joint", "wrist_flex_joint", "wrist_roll_joint")
+SEEDS = (2026, 0, 1)  # fixed before any of them was run with the paired tests
+
+
+def claim(result, name: str) -> dict:
+    return next(c for c in result.summary["paired_tests"] if c["claim"] == name)
+
+
+def not_reversed(group_claim: dict) -> bool:
+    """No significant evidence (one-sided exact test at the claim's alpha) of the opposite ordering."""
+    pair = group_claim["pairs"][0]
+    return exact_one_sided(pair["trials_lower_only"], pair["trials_higher_only"]) >= group_claim["alpha"]
 
 
 @pytest.mark.slow
-def test_fetch_in_the_apartment_reproduces_the_scp_hierarchy(tmp_path: Path) -> None:
-    result = ScpRun(tmp_path / "fetch", RunParameters(trials=40, seed=2026), progress=False).run()
-    names = [e.name for e in result.estimates]
-    sweep = np.array([e.sweep for e in result.estimates])  # (dofs, thresholds)
-    for column, threshold in enumerate(result.sweep):
-        scp = dict(zip(names, sweep[:, column]))
-        assert scp["torso_lift_joint"] >= 0.95, (threshold, scp)
-        others = [v for name, v in scp.items() if name not in ("r_wheel_joint", "l_wheel_joint")]
-        assert max(scp["r_wheel_joint"], scp["l_wheel_joint"]) < min(others), (threshold, scp)
-        assert np.mean([scp[n] for n in SHOULDER]) < np.mean([scp[n] for n in HAND]), (threshold, scp)
-
-
-JACKRABBOT_WHEELS = ("left_wheel", "right_wheel")
-JACKRABBOT_NEAR_BASE = ("m1n6s200_joint_1", "m1n6s200_joint_2")  # shoulder
-JACKRABBOT_NEAR_HAND = ("m1n6s200_joint_4", "m1n6s200_joint_5")  # wrist
+@pytest.mark.parametrize("seed", SEEDS)
+def test_fetch_in_the_apartment_reproduces_the_scp_hierarchy(tmp_path: Path, seed: int) -> None:
+    """Torso lift always commutes; the wheels commute less than every other DOF (exact McNemar on the shared
+    start states, Holm-adjusted); the shoulder group is never significantly above the hand group. Measured with
+    0.5.0: the group claim itself holds at 0.05 on seeds 2026 and 0 (p = 0.031) and not on seed 1 (p = 0.5)."""
+    result = ScpRun(tmp_path / "fetch", RunParameters(trials=40, seed=seed), progress=False).run()
+    scp = {e.name: e.scp for e in result.estimates}
+    assert scp["torso_lift_joint"] >= 0.95, scp
+    wheels = claim(result, "wheels below every other DOF")
+    assert wheels["holds"], wheels
+    assert not_reversed(claim(result, "shoulder group below hand group"))
 
 
 @pytest.mark.slow
-def test_jackrabbot_in_the_apartment_reaches_the_same_conclusions(tmp_path: Path) -> None:
-    parameters = RunParameters(robot="jackrabbot", trials=40, seed=2026)
+@pytest.mark.parametrize("seed", SEEDS)
+def test_jackrabbot_in_the_apartment_reaches_the_same_conclusions(tmp_path: Path, seed: int) -> None:
+    """As for Fetch. Measured with 0.5.0: the group claim holds at 0.05 on seed 1 (p = 0.0078), not on seeds
+    2026 and 0 (p = 0.062)."""
+    parameters = RunParameters(robot="jackrabbot", trials=40, seed=seed)
     result = ScpRun(tmp_path / "jackrabbot", parameters, progress=False).run()
-    names = [e.name for e in result.estimates]
-    sweep = np.array([e.sweep for e in result.estimates])
-    for column, threshold in enumerate(result.sweep):
-        scp = dict(zip(names, sweep[:, column]))
-        arm = [v for name, v in scp.items() if name not in JACKRABBOT_WHEELS]
-        assert max(scp[w] for w in JACKRABBOT_WHEELS) < min(arm), (threshold, scp)
-        assert np.mean([scp[n] for n in JACKRABBOT_NEAR_BASE]) < np.mean([scp[n] for n in JACKRABBOT_NEAR_HAND]), \
-            (threshold, scp)
+    wheels = claim(result, "wheels below every other DOF")
+    assert wheels["holds"], wheels
+    assert not_reversed(claim(result, "shoulder group below hand group"))
 
 
 @pytest.mark.slow

@@ -12,7 +12,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from .batch import Pool
+from .batch import BatchResult, Pool
 from .core import Model, Renderer, SamplerOptions, World
 from .errors import InvalidArgumentError
 
@@ -20,7 +20,6 @@ from .errors import InvalidArgumentError
 POSITION_TOLERANCE_M = 1e-3
 ANGLE_TOLERANCE_RAD = np.radians(1.0)
 JOINT_TOLERANCE = 1e-3  # rad or m
-LIMIT_TOLERANCE = 1e-3  # a joint this close to a limit after an action "sits at" it
 # Longest hold after the last action of a branch before its image (drives with an acceleration limit lag
 # behind their commanded position and arrive during it; other robots take no steps).
 DEFAULT_SETTLE_S = 0.5
@@ -176,7 +175,8 @@ def make_record(model: Model, trial: int, dof: int, values: np.ndarray, permutat
 
 class ExperimentRunner:
     """Runs SC-experiments: whole trials as one batch on the engine's worker threads (num_threads, 0 = all
-    cores), single experiments on one world and renderer."""
+    cores), single experiments as a batch of one, on the same engine path; start states and their images on one
+    world and renderer."""
 
     def __init__(self, model: Model, *, length: int = 10, sampler: SamplerOptions | None = None,
                  width: int = 128, height: int = 128, fov_y_deg: float = 90.0, backend: str = "auto",
@@ -194,8 +194,6 @@ class ExperimentRunner:
         self.renderer = Renderer(model, width=width, height=height, fov_y_deg=fov_y_deg, backend=backend)
         self.pool = Pool(model, num_threads=num_threads, width=width, height=height, fov_y_deg=fov_y_deg,
                          backend=backend)
-        self._actions = np.zeros(model.dof_count)
-        self._limits = [(d.lower, d.upper) if d.has_limits else None for d in model.dofs]
 
     def start(self, run_seed: int, trial: int) -> bytes:
         return self.world.sample_start(start_seed(run_seed, trial), self.sampler)
@@ -203,22 +201,6 @@ class ExperimentRunner:
     def start_image(self, run_seed: int, trial: int) -> np.ndarray:
         self.start(run_seed, trial)
         return self.renderer.render(self.world)
-
-    def _play(self, start: bytes, dof: int, values: np.ndarray) -> Outcome:
-        world = self.world
-        world.set_state(start)
-        limits = self._limits[dof]
-        reached = False
-        for value in values:
-            self._actions[:] = 0.0
-            self._actions[dof] = value
-            world.step(self._actions)
-            if limits is not None:
-                q = world.joint_positions()[dof]
-                reached = reached or bool(q <= limits[0] + LIMIT_TOLERANCE or q >= limits[1] - LIMIT_TOLERANCE)
-        world.settle(self.settle_steps)
-        return Outcome(self.renderer.render(world), world.object_poses(), world.body_pose(self.model.root_body_id),
-                       world.joint_positions(), reached, bool(world.effort_saturated()[dof]), world.contact_log())
 
     def run(self, start: bytes, run_seed: int, trial: int, dof: int) -> tuple[ExperimentRecord, np.ndarray, np.ndarray]:
         """One SC-experiment with the trial's sampled sequence: its record (distance not yet set) and the two
@@ -233,9 +215,20 @@ class ExperimentRunner:
         permutation = np.asarray(permutation)
         if sorted(permutation.tolist()) != list(range(len(values))):
             raise InvalidArgumentError(f"permutation: expected a permutation of 0..{len(values) - 1}")
-        first = self._play(start, dof, values)
-        second = self._play(start, dof, values[permutation])
-        return make_record(self.model, trial, dof, values, permutation, first, second), first.image, second.image
+        result = self.pool.run(np.frombuffer(start, dtype=np.uint8)[None], np.zeros(1, np.int64), np.array([dof]),
+                               values[None], permutation[None], settle_steps=self.settle_steps)
+        return self._record(result, 0, trial, dof, values, permutation), result.images[0, 0], result.images[0, 1]
+
+    def _record(self, result: BatchResult, experiment: int, trial: int, dof: int, values: np.ndarray,
+                permutation: np.ndarray) -> ExperimentRecord:
+        """The record of one experiment of a batch (distance not yet set)."""
+        branches = [Outcome(result.images[experiment, b], result.object_poses[experiment, b],
+                            result.base_poses[experiment, b], result.joint_positions[experiment, b],
+                            bool(result.reached_limit[experiment, b]), bool(result.effort_saturated[experiment, b]),
+                            result.branch_contacts(experiment, b),
+                            max(0, int(result.contact_counts[experiment, b]) - result.contacts.shape[2]))
+                    for b in (0, 1)]
+        return make_record(self.model, trial, dof, values, permutation, *branches)
 
     def run_trials(self, run_seed: int, trials: Sequence[int]) -> list[tuple[list[ExperimentRecord], np.ndarray,
                                                                              np.ndarray]]:
@@ -250,15 +243,8 @@ class ExperimentRunner:
                                values, permutations, settle_steps=self.settle_steps)
         output = []
         for i, trial in enumerate(trials):
-            records = []
-            for d in range(dofs):
-                e = i * dofs + d
-                branches = [Outcome(result.images[e, b], result.object_poses[e, b], result.base_poses[e, b],
-                                    result.joint_positions[e, b], bool(result.reached_limit[e, b]),
-                                    bool(result.effort_saturated[e, b]), result.branch_contacts(e, b),
-                                    max(0, int(result.contact_counts[e, b]) - result.contacts.shape[2]))
-                            for b in (0, 1)]
-                records.append(make_record(self.model, trial, d, values[e], permutations[e], *branches))
+            records = [self._record(result, i * dofs + d, trial, d, values[i * dofs + d], permutations[i * dofs + d])
+                       for d in range(dofs)]
             output.append((records, result.images[i * dofs:(i + 1) * dofs, 0], result.images[i * dofs:(i + 1) * dofs, 1]))
         return output
 

@@ -99,3 +99,29 @@ def mesh_robot(collision: str, visual: str) -> str:
   <link name="eye"/>
 </robot>
 """
+
+
+def seven_joint_arm(name: str, root_inertial: bool) -> str:
+    """A table-top arm in the manner of pybullet_data's franka_panda/panda.urdf (root with an inertial) and
+    kuka_iiwa/model.urdf (root without one): no "world" link, seven revolute joints alternating about z and y,
+    0.9 m from base to flange. The flange link is named "eyes", the default camera link."""
+    inertia = '<inertia ixx="0.005" iyy="0.005" izz="0.005" ixy="0" ixz="0" iyz="0"/>'
+    root = f'<inertial><mass value="4"/>{inertia}</inertial>' if root_inertial else ""
+    links = [f"""  <link name="link0">{root}
+    <visual><origin xyz="0 0 0.05"/><geometry><cylinder radius="0.08" length="0.1"/></geometry></visual>
+    <collision><origin xyz="0 0 0.05"/><geometry><cylinder radius="0.08" length="0.1"/></geometry></collision>
+  </link>"""]
+    joints = []
+    for index in range(1, 8):
+        child = "eyes" if index == 7 else f"link{index}"
+        parent = "link0" if index == 1 else f"link{index - 1}"
+        axis = "0 0 1" if index % 2 else "0 1 0"
+        offset = 0.1 if index == 1 else 0.13
+        joints.append(f"""  <joint name="joint{index}" type="revolute"><parent link="{parent}"/><child link="{child}"/>
+    <origin xyz="0 0 {offset}"/><axis xyz="{axis}"/><limit lower="-2.8" upper="2.8" effort="60" velocity="2.0"/>
+  </joint>""")
+        links.append(f"""  <link name="{child}"><inertial><origin xyz="0 0 0.06"/><mass value="1.2"/>{inertia}</inertial>
+    <visual><origin xyz="0 0 0.065"/><geometry><cylinder radius="0.04" length="0.1"/></geometry></visual>
+    <collision><origin xyz="0 0 0.065"/><geometry><cylinder radius="0.04" length="0.1"/></geometry></collision>
+  </link>""")
+    return f'<?xml version="1.0"?>\n<robot name="{name}">\n' + "\n".join(links + joints) + "\n</robot>\n"

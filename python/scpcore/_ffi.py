@@ -57,6 +57,8 @@ typedef struct scp_model_options {
     double motor_effort_scale;
     int32_t self_collision;
     uint64_t scene_seed;
+    int32_t fixed_base;
+    double base_pose[4];
 } scp_model_options;
 
 typedef enum scp_joint_type {

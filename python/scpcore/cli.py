@@ -41,7 +41,8 @@ def _format_range(dof) -> str:
 
 def command_view(args: argparse.Namespace) -> int:
     started = time.perf_counter()
-    model = Model(args.robot, args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed)
+    model = Model(args.robot, args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed,
+                  fixed_base=args.fixed_base or None)
     world = World(model)
     state = world.sample_start(args.seed, SamplerOptions())
     renderer = Renderer(model, width=args.width, height=args.height, fov_y_deg=args.fov, backend=args.backend)
@@ -95,6 +96,7 @@ def command_run(args: argparse.Namespace) -> int:
             raise InvalidArgumentError("--force only applies to --resume")
         parameters = RunParameters(
             robot=args.robot, scene=args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed,
+            fixed_base=args.fixed_base,
             trials=args.trials, length=args.length, seed=args.seed,
             features=args.features, vgg_weights=args.vgg_weights, layer=args.layer, device=args.device,
             precision=args.precision, threshold=args.threshold, sweep=args.sweep,
@@ -184,6 +186,9 @@ def _add_robot_and_scene(parser: argparse.ArgumentParser) -> None:
                         help="bundled scene (apartment, office) or a scene JSON path (default: apartment)")
     parser.add_argument("--scene-seed", type=int, default=0,
                         help="0: objects where the scene puts them; else moved at random on their surfaces")
+    parser.add_argument("--fixed-base", action="store_true",
+                        help="weld the robot's root link to the world (pybullet's useFixedBase), for an arm URDF "
+                             "without a 'world' link; start states mount it on a furniture top near an edge")
 
 
 def build_parser() -> argparse.ArgumentParser:

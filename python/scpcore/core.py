@@ -137,6 +137,8 @@ class Model:
         motor_effort_scale: float | None = None,
         self_collision: bool | None = None,
         scene_seed: int = 0,
+        fixed_base: bool | None = None,
+        base_pose: Sequence[float] | None = None,
     ) -> None:
         self._handle = ffi.NULL
         self.robot_path = assets.robot_path(robot)
@@ -173,6 +175,14 @@ class Model:
             raise InvalidArgumentError(f"scene_seed: expected an integer in [0, 2**64), got {scene_seed!r}")
         options.scene_seed = scene_seed
         self.scene_seed = scene_seed
+        if fixed_base is not None:
+            options.fixed_base = 1 if fixed_base else 0
+        if base_pose is not None:
+            pose = np.asarray(base_pose, dtype=np.float64)
+            if pose.shape != (4,):
+                raise InvalidArgumentError(f"base_pose: expected (x, y, z, yaw), got {base_pose!r}")
+            for i in range(4):
+                options.base_pose[i] = float(pose[i])
         self.physics_dt = float(options.physics_dt)
         self.steps_per_action = int(options.steps_per_action)
         out = ffi.new("scp_model**")

@@ -71,6 +71,7 @@ class RunParameters:
     threads: int = 0  # engine worker threads (0: one per core); results do not depend on it
     starts: str = "furniture"  # start-state distribution: "furniture" (beside furniture, facing it) or "reach"
     settle_s: float = DEFAULT_SETTLE_S  # longest hold after a branch's last action before its image
+    fixed_base: bool = False  # weld the root to the world (an arm without a "world" link), see Model
 
     def validate(self) -> None:
         if self.trials < 1:
@@ -261,7 +262,8 @@ class ScpRun:
 
     def run(self) -> RunResult:
         p = self.parameters
-        model = Model(p.robot, p.scene, camera_link=p.camera_link, dofs=p.dofs, scene_seed=p.scene_seed)
+        model = Model(p.robot, p.scene, camera_link=p.camera_link, dofs=p.dofs, scene_seed=p.scene_seed,
+                      fixed_base=p.fixed_base or None)
         distance = make_distance(p.features, weights=p.vgg_weights, device=p.device, precision=p.precision,
                                  layer=p.layer)
         runner = ExperimentRunner(model, length=p.length, backend=p.backend, num_threads=p.threads,

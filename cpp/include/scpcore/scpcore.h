@@ -77,6 +77,12 @@ typedef struct scp_model_options {
                                      pairs excluded); default 1 */
     uint64_t scene_seed;          /* 0: movable objects where the scene file puts them (default); otherwise each
                                      is moved to a random clear place and yaw on the surface it rests on */
+    int32_t fixed_base;           /* 1: weld the URDF's root link to the world (pybullet's useFixedBase), for
+                                     arms without a "world" link; its mass then does not matter. 0 (default):
+                                     fixed only when a fixed joint attaches the root to a link named "world" */
+    double base_pose[4];          /* x, y, z (m) and yaw (rad) of a fixed base in the scene, where reset puts it
+                                     (the sampler places a fixed base itself, see scp_sampler_options); composed
+                                     with a "world" joint's origin. Only for fixed-base robots; default 0 */
 } scp_model_options;
 
 typedef enum scp_joint_type {

@@ -195,6 +195,8 @@ void scp_model_options_default(scp_model_options* options) {
     options->motor_effort_scale = defaults.motor_effort_scale;
     options->self_collision = defaults.self_collision ? 1 : 0;
     options->scene_seed = defaults.scene_seed;
+    options->fixed_base = defaults.fixed_base ? 1 : 0;
+    for (int i = 0; i < 4; ++i) options->base_pose[i] = defaults.base_pose[i];
 }
 
 scp_status scp_model_create(const scp_model_options* options, scp_model** out_model) {
@@ -222,6 +224,10 @@ scp_status scp_model_create(const scp_model_options* options, scp_model** out_mo
             scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.self_collision: expected 0 or 1");
         parsed.self_collision = options->self_collision == 1;
         parsed.scene_seed = options->scene_seed;
+        if (options->fixed_base != 0 && options->fixed_base != 1)
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.fixed_base: expected 0 or 1");
+        parsed.fixed_base = options->fixed_base == 1;
+        for (int i = 0; i < 4; ++i) parsed.base_pose[i] = options->base_pose[i];
         auto model = std::make_shared<scp::Model>(scp::load_model(parsed));
         scp::finish_model_physics(*model);
         *out_model = new scp_model{std::move(model)};

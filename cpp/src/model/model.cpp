@@ -1,4 +1,5 @@
 // Assembles robot + scene + options into a Model: DOF selection, body table, camera, fingerprint.
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -37,6 +38,11 @@ void check_options(const ModelOptions& options) {
         fail(SCP_ERR_INVALID_ARGUMENT, "gravity must be a finite number >= 0 (it points along -z)");
     if (!positive_finite(options.motor_effort_scale))
         fail(SCP_ERR_INVALID_ARGUMENT, "motor_effort_scale must be a positive finite number");
+    for (int i = 0; i < 3; ++i)
+        if (!(std::isfinite(options.base_pose[i]) && std::fabs(options.base_pose[i]) <= 1e4))
+            fail(SCP_ERR_INVALID_ARGUMENT, "base_pose: x, y and z must be finite and within 1e4 m");
+    if (!(std::isfinite(options.base_pose[3]) && std::fabs(options.base_pose[3]) <= 100.0))
+        fail(SCP_ERR_INVALID_ARGUMENT, "base_pose: yaw must be a finite angle in radians (|yaw| <= 100)");
 }
 
 std::string joint_list(const RobotDesc& robot) {
@@ -69,7 +75,15 @@ Model load_model(const ModelOptions& options) {
     check_options(options);
     Model model;
     model.options = options;
-    model.robot = load_urdf(options.urdf_path);
+    model.robot = load_urdf(options.urdf_path, options.fixed_base);
+    const bool pose_given = std::any_of(options.base_pose.begin(), options.base_pose.end(), [](double v) { return v != 0.0; });
+    if (pose_given && !model.robot.fixed_base)
+        fail(SCP_ERR_INVALID_ARGUMENT, "base_pose: only for a fixed-base robot (" + options.urdf_path +
+                                           " is mobile; set fixed_base to weld its root)");
+    Eigen::Isometry3d base_frame = Eigen::Isometry3d::Identity();
+    base_frame.translation() = Eigen::Vector3d(options.base_pose[0], options.base_pose[1], options.base_pose[2]);
+    base_frame.linear() = Eigen::AngleAxisd(options.base_pose[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    model.robot.fixed_base_origin = base_frame * model.robot.fixed_base_origin;
     if (!options.scene_path.empty()) {
         model.scene = load_scene(options.scene_path);
         if (options.scene_seed != 0) randomize_objects(model.scene, options.scene_seed);
@@ -152,6 +166,8 @@ Model load_model(const ModelOptions& options) {
     hash.add_value(options.motor_effort_scale);
     hash.add_value(options.self_collision);
     hash.add_value(options.scene_seed);
+    hash.add_value(options.fixed_base);
+    for (double value : options.base_pose) hash.add_value(value);
     for (const RobotLink& link : robot.links)  // mesh files are not in the URDF text
         for (const auto* shapes : {&link.visuals, &link.collisions})
             for (const Shape& shape : *shapes)

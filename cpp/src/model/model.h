@@ -88,8 +88,9 @@ struct RobotDesc {
     std::vector<RobotLink> links;    // URDF file order; body id = index + 1
     std::vector<RobotJoint> joints;  // URDF file order
     int root_link = -1;              // the multibody base; a URDF "world" link is not a body
-    bool fixed_base = false;         // root welded to the world through a fixed joint from link "world"
-    Eigen::Isometry3d fixed_base_origin = Eigen::Isometry3d::Identity();  // that joint's origin
+    bool fixed_base = false;         // root welded to the world: a fixed joint from link "world", or asked for
+    Eigen::Isometry3d fixed_base_origin = Eigen::Isometry3d::Identity();  // root frame in the scene at reset
+    bool world_joint = false;        // the URDF bolts the root to "world" itself: it stays where the URDF puts it
     std::vector<int> topological_links;  // root first, every parent before its children
 };
 
@@ -134,6 +135,8 @@ struct ModelOptions {
     double motor_effort_scale = 1.0;
     bool self_collision = true;
     uint64_t scene_seed = 0;  // 0: objects where the scene file puts them; else moved (scene_randomizer.h)
+    bool fixed_base = false;  // weld the root to the world (see scp_model_options)
+    std::array<double, 4> base_pose{};  // x, y, z, yaw of a fixed base (see scp_model_options)
 };
 
 struct Body {

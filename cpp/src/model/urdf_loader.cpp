@@ -176,7 +176,7 @@ void set_inertial(RobotLink& link, const urdf::InertialSharedPtr& inertial, cons
 
 }  // namespace
 
-RobotDesc load_urdf(const std::string& path) {
+RobotDesc load_urdf(const std::string& path, bool weld_root) {
     const std::string text = read_text_file(path, "URDF");
 
     TiXmlDocument document;
@@ -222,6 +222,7 @@ RobotDesc load_urdf(const std::string& path) {
     }
 
     RobotDesc robot;
+    robot.fixed_base = weld_root;
     robot.name = parsed->getName();
     robot.source_path = path;
 
@@ -266,6 +267,7 @@ RobotDesc load_urdf(const std::string& path) {
                 fail(SCP_ERR_PARSE, where(path, line) + ": joint '" + name +
                                         "' attaches to 'world'; only a fixed joint may do that");
             robot.fixed_base = true;
+            robot.world_joint = true;
             robot.fixed_base_origin = to_isometry(source->parent_to_joint_origin_transform);
             continue;
         }
@@ -324,7 +326,8 @@ RobotDesc load_urdf(const std::string& path) {
     const RobotLink& root = robot.links[robot.root_link];
     if (!robot.fixed_base && !(root.mass > 0.0))
         fail(SCP_ERR_PARSE, where(path, root.line) + ": root link '" + root.name +
-                                "' of a mobile robot needs an <inertial> with positive mass");
+                                "' of a mobile robot needs an <inertial> with positive mass (or load an arm with "
+                                "fixed_base, pybullet's useFixedBase, to weld it to the world)");
     return robot;
 }
 

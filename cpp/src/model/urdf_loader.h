@@ -7,6 +7,7 @@
 
 namespace scp {
 
-RobotDesc load_urdf(const std::string& path);
+// weld_root: the root link is welded to the world even without a "world" link (pybullet's useFixedBase).
+RobotDesc load_urdf(const std::string& path, bool weld_root = false);
 
 }  // namespace scp

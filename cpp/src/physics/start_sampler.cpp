@@ -16,6 +16,11 @@
 //    plane for the gripper (the origin of the deepest link of the robot); the base goes where that puts the
 //    gripper, which must then lie reach_min to reach_max from the target (the object's bounding box, or the
 //    edge), with the footprint inside a room.
+//  - a robot welded by the model option fixed_base (an arm without a "world" link): with near_furniture, a piece
+//    of furniture is drawn uniformly, a point uniformly on the edges of its top (the top of its bounding box),
+//    and the root put on the top at footprint radius + gap inward from that point, 1 mm above it, facing across
+//    the top (heading noise as above); the footprint must lie on the top. Without it the root stays at base_pose, and a URDF that
+//    bolts its root to "world" keeps it where the URDF (and base_pose) put it. Joints as above.
 //  - a placement is accepted when no robot link penetrates another link, furniture, walls, objects, or the floor
 //    (links that touch the floor in the zero pose, wheels and casters, may); then all motors hold still for
 //    settle_s simulated seconds so objects come to rest, and the state is taken with time reset to 0; objects at
@@ -132,13 +137,16 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
     }
     if (rooms.empty()) fail(SCP_ERR_INVALID_ARGUMENT, "sampler: the scene has neither rooms nor a floor");
 
-    // Footprint radius from the zero pose at rest; the links allowed to touch the floor are the model's support.
+    // Footprint radius (and, for a fixed base, the root's lowest point) from the zero pose with the root at the
+    // origin; the links allowed to touch the floor are the model's support.
     reset();
-    double footprint = 0.0;
+    if (robot.fixed_base) w.set_robot_configuration(Eigen::Isometry3d::Identity(), w.zero_joint_positions());
+    double footprint = 0.0, root_bottom = 0.0;
     if (!robot.links[robot.root_link].collisions.empty()) {
         const Eigen::AlignedBox3d bounds = w.link_collision_bounds(robot.root_link);
         footprint = std::max({std::fabs(bounds.min().x()), std::fabs(bounds.min().y()), std::fabs(bounds.max().x()),
                               std::fabs(bounds.max().y())});
+        root_bottom = bounds.min().z();
     }
     const int robot_bodies = static_cast<int>(robot.links.size());
 
@@ -191,12 +199,43 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
     }
     const int gripper = deepest_link(robot);
 
+    std::vector<Eigen::AlignedBox3d> furniture_bounds;
+    for (int element : furniture) {
+        Eigen::AlignedBox3d box;
+        for (const Shape& part : m.scene.elements[element].parts) box.extend(shape_bounds(m.scene.elements[element].pose, part));
+        furniture_bounds.push_back(box);
+    }
+
     const double yaw_noise = options.yaw_noise_deg * M_PI / 180.0;
     for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
         Eigen::Vector2d position;
         double yaw = 0.0;
         std::vector<double> joints;
-        if (options.reach) {
+        if (robot.fixed_base) {
+            Eigen::Isometry3d root = robot.fixed_base_origin;
+            if (!robot.world_joint && options.near_furniture && !furniture.empty()) {
+                // Mounted on a furniture top near one of its edges, facing across the top.
+                const Eigen::AlignedBox3d& top = furniture_bounds[random.below(furniture.size())];
+                const auto corners = top_corners(top);
+                const Eigen::Vector2d size = top.sizes().head<2>();
+                const double pick = random.uniform(0.0, 2.0 * (size.x() + size.y()));
+                const double along = random.uniform();
+                const int edge = pick < size.x() ? 0 : pick < size.x() + size.y() ? 1 : pick < 2 * size.x() + size.y() ? 2 : 3;
+                const Eigen::Vector2d inward[4] = {{0.0, 1.0}, {-1.0, 0.0}, {0.0, -1.0}, {1.0, 0.0}};
+                const Eigen::Vector3d on_edge = corners[edge] + along * (corners[(edge + 1) % 4] - corners[edge]);
+                position = on_edge.head<2>() + (footprint + random.uniform(options.min_gap, options.max_gap)) * inward[edge];
+                const Rect surface{top.min().head<2>(), top.max().head<2>()};
+                if (!surface.contains(position, footprint)) continue;
+                yaw = std::atan2(inward[edge].y(), inward[edge].x()) + random.uniform(-yaw_noise, yaw_noise);
+                root = Eigen::Isometry3d::Identity();
+                // 1 mm above the top: the base is welded, and must not start inside the furniture.
+                root.translation() = Eigen::Vector3d(position.x(), position.y(), top.max().z() - root_bottom + 0.001);
+                root.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+            }
+            joints = sample_joints();
+            w.place_objects_as_in_scene();
+            w.set_robot_configuration(root, joints);
+        } else if (options.reach) {
             joints = sample_joints();
             const ReachTarget& target = targets[random.below(targets.size())];
             Eigen::Vector3d anchor = target.box.center();
@@ -266,13 +305,14 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
             yaw = random.uniform(-M_PI, M_PI);
             if (!chosen->contains(position, footprint)) continue;
         }
-        if (!options.reach) joints = sample_joints();
-
-        Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
-        root.translation() = Eigen::Vector3d(position.x(), position.y(), w.resting_base_height);
-        root.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-        w.place_objects_as_in_scene();
-        w.set_robot_configuration(root, joints);
+        if (!robot.fixed_base) {
+            if (!options.reach) joints = sample_joints();
+            Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
+            root.translation() = Eigen::Vector3d(position.x(), position.y(), w.resting_base_height);
+            root.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+            w.place_objects_as_in_scene();
+            w.set_robot_configuration(root, joints);
+        }
         w.canonicalize_caches();
         w.dynamics->performDiscreteCollisionDetection();
         if (robot_collides()) continue;

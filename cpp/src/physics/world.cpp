@@ -136,7 +136,8 @@ World::Impl::Impl(std::shared_ptr<const Model> model_in) : model(std::move(model
 
     build_robot();
     build_scene();
-    set_robot_configuration(Eigen::Isometry3d::Identity(), zero_joint_positions());
+    set_robot_configuration(model->robot.fixed_base ? model->robot.fixed_base_origin : Eigen::Isometry3d::Identity(),
+                            zero_joint_positions());
     canonicalize_caches();
 }
 
@@ -460,8 +461,7 @@ void World::Impl::place_objects_as_in_scene() {
 void World::Impl::set_robot_configuration(const Eigen::Isometry3d& root_frame,
                                           const std::vector<double>& joint_positions) {
     const RobotDesc& robot = model->robot;
-    const Eigen::Isometry3d placed = robot.fixed_base ? robot.fixed_base_origin : root_frame;
-    multibody->setBaseWorldTransform(to_bt(placed * carrier_inertial[robot.root_link]));
+    multibody->setBaseWorldTransform(to_bt(root_frame * carrier_inertial[robot.root_link]));
     multibody->setBaseVel(btVector3(0, 0, 0));
     multibody->setBaseOmega(btVector3(0, 0, 0));
     for (size_t j = 0; j < robot.joints.size(); ++j) {
@@ -613,8 +613,8 @@ PhysicsCounters World::physics_counters() const { return impl_->counters; }
 void World::reset_physics_counters() { impl_->counters = PhysicsCounters(); }
 
 void World::reset() {
-    Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
-    root.translation().z() = impl_->resting_base_height;
+    Eigen::Isometry3d root = model().robot.fixed_base ? model().robot.fixed_base_origin : Eigen::Isometry3d::Identity();
+    if (!model().robot.fixed_base) root.translation().z() = impl_->resting_base_height;
     impl_->set_robot_configuration(root, impl_->zero_joint_positions());
     impl_->place_objects_as_in_scene();
     impl_->time = 0.0;

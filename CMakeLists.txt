@@ -43,6 +43,7 @@ add_library(scpcore_engine STATIC
   cpp/src/model/shape_geometry.cpp
   cpp/src/model/scene_randomizer.cpp
   cpp/src/model/scene_loader.cpp
+  cpp/src/model/carried_links.cpp
   cpp/src/model/model.cpp
   cpp/src/physics/world.cpp
   cpp/src/physics/world_state.cpp

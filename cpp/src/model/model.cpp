@@ -84,6 +84,7 @@ Model load_model(const ModelOptions& options) {
     base_frame.translation() = Eigen::Vector3d(options.base_pose[0], options.base_pose[1], options.base_pose[2]);
     base_frame.linear() = Eigen::AngleAxisd(options.base_pose[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
     model.robot.fixed_base_origin = base_frame * model.robot.fixed_base_origin;
+    model.carried = combine_carried_links(model.robot);
     if (!options.scene_path.empty()) {
         model.scene = load_scene(options.scene_path);
         if (options.scene_seed != 0) randomize_objects(model.scene, options.scene_seed);

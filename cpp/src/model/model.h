@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "model/carried_links.h"
 #include "scpcore/scpcore.h"
 
 namespace scp {
@@ -164,6 +165,7 @@ struct Model {
     // Robot links (body ids) that touch the floor in the zero pose: wheels and casters, the robot's support.
     std::vector<int> support_links;
     size_t state_size = 0;             // filled by physics
+    CarriedLinks carried;              // links on fixed joints and what their carriers weigh, from the URDF
 
     int robot_body_id(int link_index) const { return link_index + 1; }
     // A support link on a floor element (body ids, a < b): the robot standing, not touching the scene.

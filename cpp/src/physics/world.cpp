@@ -105,7 +105,13 @@ bool PairFilter::needBroadphaseCollision(btBroadphaseProxy* a, btBroadphaseProxy
     return true;
 }
 
-World::Impl::Impl(std::shared_ptr<const Model> model_in) : model(std::move(model_in)) {
+World::Impl::Impl(std::shared_ptr<const Model> model_in)
+    : model(std::move(model_in)),
+      carrier(model->carried.carrier),
+      frame_in_carrier(model->carried.frame_in_carrier),
+      carrier_inertial(model->carried.carrier_inertial),
+      combined_mass(model->carried.combined_mass),
+      combined_inertia(model->carried.combined_inertia) {
     configuration = std::make_unique<btDefaultCollisionConfiguration>();
     dispatcher = std::make_unique<btCollisionDispatcher>(configuration.get());
     broadphase = std::make_unique<btDbvtBroadphase>();
@@ -203,69 +209,8 @@ std::vector<double> World::Impl::zero_joint_positions() const {
     return positions;
 }
 
-void World::Impl::combine_carried_links() {
-    const RobotDesc& robot = model->robot;
-    carrier.assign(robot.links.size(), -1);
-    frame_in_carrier.assign(robot.links.size(), Eigen::Isometry3d::Identity());
-    for (int link : robot.topological_links) {  // parents first
-        const int joint = robot.links[link].parent_joint;
-        if (joint >= 0 && robot.joints[joint].type == JointType::Fixed) {
-            const int parent = robot.joints[joint].parent_link;
-            carrier[link] = carrier[parent];
-            frame_in_carrier[link] = frame_in_carrier[parent] * robot.joints[joint].origin;
-        } else {
-            carrier[link] = link;
-        }
-    }
-    // Mass, centre of mass and inertia of everything a carrier carries, in the carrier's link frame.
-    carrier_inertial.assign(robot.links.size(), Eigen::Isometry3d::Identity());
-    combined_mass.assign(robot.links.size(), 0.0);
-    combined_inertia.assign(robot.links.size(), Eigen::Vector3d::Zero());
-    for (size_t c = 0; c < robot.links.size(); ++c) {
-        if (carrier[c] != static_cast<int>(c)) continue;
-        double mass = 0.0;
-        Eigen::Vector3d moment = Eigen::Vector3d::Zero();
-        for (size_t l = 0; l < robot.links.size(); ++l) {
-            if (carrier[l] != static_cast<int>(c)) continue;
-            mass += robot.links[l].mass;
-            moment += robot.links[l].mass * (frame_in_carrier[l] * robot.links[l].inertial_frame).translation();
-        }
-        const Eigen::Vector3d centre = mass > 0.0 ? Eigen::Vector3d(moment / mass) : Eigen::Vector3d::Zero();
-        Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
-        for (size_t l = 0; l < robot.links.size(); ++l) {
-            if (carrier[l] != static_cast<int>(c)) continue;
-            const Eigen::Isometry3d inertial = frame_in_carrier[l] * robot.links[l].inertial_frame;
-            const Eigen::Matrix3d& axes = inertial.linear();
-            const Eigen::Vector3d d = inertial.translation() - centre;
-            inertia += axes * robot.links[l].principal_inertia.asDiagonal() * axes.transpose() +
-                       robot.links[l].mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
-        }
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(inertia);
-        // Order and orient the principal axes as close to the link's own axes as possible: a nearly unrotated
-        // centre-of-mass frame keeps Bullet's bounding boxes of the link's colliders tight.
-        const Eigen::Matrix3d vectors = principal.eigenvectors();
-        Eigen::Matrix3d axes = Eigen::Matrix3d::Zero();
-        Eigen::Vector3d moments = Eigen::Vector3d::Zero();
-        bool used[3] = {false, false, false};
-        for (int axis = 0; axis < 3; ++axis) {
-            int best = -1;
-            for (int k = 0; k < 3; ++k)
-                if (!used[k] && (best < 0 || std::fabs(vectors(axis, k)) > std::fabs(vectors(axis, best)))) best = k;
-            used[best] = true;
-            axes.col(axis) = vectors(axis, best) < 0.0 ? Eigen::Vector3d(-vectors.col(best)) : Eigen::Vector3d(vectors.col(best));
-            moments[axis] = principal.eigenvalues()[best];
-        }
-        if (axes.determinant() < 0.0) axes.col(2) = -axes.col(2);
-        carrier_inertial[c].linear() = axes;
-        carrier_inertial[c].translation() = centre;
-        combined_mass[c] = mass;
-        combined_inertia[c] = moments.cwiseMax(0.0);
-    }
-}
-
 void World::Impl::build_robot() {
     const RobotDesc& robot = model->robot;
-    combine_carried_links();
     // Links on one carrier form one rigid body: contacts between them would only cost solver work.
     for (size_t a = 0; a < robot.links.size(); ++a)
         for (size_t b = a + 1; b < robot.links.size(); ++b)

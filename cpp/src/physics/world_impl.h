@@ -52,11 +52,12 @@ struct World::Impl {
     // Links attached by fixed joints ride on the nearest ancestor with a moving joint (their carrier), so the
     // multibody has one link per moving joint: Featherstone's cost grows with links, fixed ones included.
     std::unique_ptr<btMultiBody> multibody;
-    std::vector<int> carrier;                       // robot link -> the link whose multibody link carries it
-    std::vector<Eigen::Isometry3d> frame_in_carrier;  // robot link frame in its carrier's link frame
-    std::vector<Eigen::Isometry3d> carrier_inertial;  // carrier link -> combined principal inertial frame in it
-    std::vector<double> combined_mass;                // carrier link -> mass of all it carries
-    std::vector<Eigen::Vector3d> combined_inertia;    // carrier link -> principal moments of all it carries
+    // The model's carried links (model/carried_links.h), under the names the multibody code uses.
+    const std::vector<int>& carrier;
+    const std::vector<Eigen::Isometry3d>& frame_in_carrier;
+    const std::vector<Eigen::Isometry3d>& carrier_inertial;
+    const std::vector<double>& combined_mass;
+    const std::vector<Eigen::Vector3d>& combined_inertia;
     std::vector<int> link_to_multibody;     // robot link -> multibody link of its carrier, -1 for the root
     std::vector<std::pair<btMultiBodyLinkCollider*, btMultiBodyLinkCollider*>> riders;  // (rider, carrier's slot)
     std::vector<std::unique_ptr<btMultiBodyLinkCollider>> link_colliders;  // per robot link, may be null
@@ -93,7 +94,6 @@ struct World::Impl {
     ~Impl();
 
     void build_robot();
-    void combine_carried_links();
     void move_riders();
     void build_scene();
     btCollisionShape* make_shape(const Shape& shape);

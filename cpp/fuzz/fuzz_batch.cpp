@@ -16,15 +16,7 @@ struct Fixture {
     int32_t dofs = 0;
     int32_t objects = 0;
 
-    Fixture() {
-        scp_model_options options;
-        scp_model_options_default(&options);
-        const std::string urdf = scp::fuzz::asset("robots/fetch.urdf");
-        const std::string scene = scp::fuzz::asset("scenes/apartment.json");
-        options.urdf_path = urdf.c_str();
-        options.scene_path = scene.c_str();
-        options.steps_per_action = 2;  // short actions: many executions per second
-        if (scp_model_create(&options, &model) != SCP_OK) std::abort();
+    Fixture() : model(scp::fuzz::fetch_in_the_apartment(2)) {  // 2 steps per action: many executions per second
         scp_model_info info;
         if (scp_model_get_info(model, &info) != SCP_OK) std::abort();
         state_size = info.state_size;

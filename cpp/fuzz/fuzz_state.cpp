@@ -13,14 +13,8 @@ struct Fixture {
     scp_world* world = nullptr;
     std::vector<uint8_t> good;
 
-    Fixture() {
-        scp_model_options options;
-        scp_model_options_default(&options);
-        const std::string urdf = scp::fuzz::asset("robots/fetch.urdf");
-        const std::string scene = scp::fuzz::asset("scenes/apartment.json");
-        options.urdf_path = urdf.c_str();
-        options.scene_path = scene.c_str();
-        if (scp_model_create(&options, &model) != SCP_OK || scp_world_create(model, &world) != SCP_OK) std::abort();
+    Fixture() : model(scp::fuzz::fetch_in_the_apartment()) {
+        if (scp_world_create(model, &world) != SCP_OK) std::abort();
         good.resize(scp_world_state_size(world));
         if (scp_world_get_state(world, good.data(), good.size()) != SCP_OK) std::abort();
     }

@@ -17,6 +17,20 @@ inline std::string asset(const std::string& relative) {
     return std::string(root ? root : SCPCORE_ASSETS) + "/" + relative;
 }
 
+// Fetch in the apartment, with steps_per_action given (0: the default); aborts if it does not load.
+inline scp_model* fetch_in_the_apartment(int32_t steps_per_action = 0) {
+    scp_model_options options;
+    scp_model_options_default(&options);
+    const std::string urdf = asset("robots/fetch.urdf");
+    const std::string scene = asset("scenes/apartment.json");
+    options.urdf_path = urdf.c_str();
+    options.scene_path = scene.c_str();
+    if (steps_per_action > 0) options.steps_per_action = steps_per_action;
+    scp_model* model = nullptr;
+    if (scp_model_create(&options, &model) != SCP_OK) std::abort();
+    return model;
+}
+
 // Consumes fuzz bytes from the front; past the end every value reads as zero.
 class Bytes {
 public:

@@ -44,9 +44,12 @@ add_library(scpcore_engine STATIC
   cpp/src/model/scene_randomizer.cpp
   cpp/src/model/scene_loader.cpp
   cpp/src/model/carried_links.cpp
+  cpp/src/model/kinematics.cpp
   cpp/src/model/model.cpp
+  cpp/src/physics/collision_shapes.cpp
   cpp/src/physics/world.cpp
   cpp/src/physics/world_state.cpp
+  cpp/src/physics/model_physics.cpp
   cpp/src/physics/start_sampler.cpp
   cpp/src/physics/friction_pruning_solver.cpp
   cpp/src/physics/solver_counters.cpp

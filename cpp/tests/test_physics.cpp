@@ -331,3 +331,23 @@ TEST(Physics, WarmStartingConvergesInFewerIterationsThanAColdStart) {
     const int64_t cold_iterations = iterations_holding_still(cold);
     EXPECT_LT(warm_iterations, cold_iterations);
 }
+
+TEST(Physics, TheModelKnowsItsDerivedPhysicsBeforeAnyWorldExists) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    auto name = [&](int id) { return model->bodies[id - 1].name; };
+    std::vector<std::pair<std::string, std::string>> touching;
+    for (const auto& [a, b] : model->excluded_link_pairs) touching.emplace_back(name(a), name(b));
+    // The three pairs that overlap in Fetch's zero pose (issue 10), found by collision detection alone.
+    for (const auto& pair : {std::pair<std::string, std::string>{"torso_fixed_link", "shoulder_pan_link"},
+                             {"torso_lift_link", "shoulder_lift_link"}})
+        EXPECT_NE(std::find(touching.begin(), touching.end(), pair), touching.end()) << pair.first;
+    EXPECT_EQ(model->carried.carrier.size(), model->robot.links.size());
+    World world(model);
+    EXPECT_EQ(model->state_size, world.state_size());
+
+    ModelOptions alone;
+    alone.self_collision = false;
+    auto without = make_model(asset("robots/fetch.urdf"), "", alone);
+    EXPECT_TRUE(without->excluded_link_pairs.empty());  // no self-collision: nothing to exclude
+    EXPECT_EQ(without->support_links, model->support_links);
+}

@@ -140,7 +140,7 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
     // Footprint radius (and, for a fixed base, the root's lowest point) from the zero pose with the root at the
     // origin; the links allowed to touch the floor are the model's support.
     reset();
-    if (robot.fixed_base) w.set_robot_configuration(Eigen::Isometry3d::Identity(), w.zero_joint_positions());
+    if (robot.fixed_base) w.set_robot_configuration(Eigen::Isometry3d::Identity(), zero_joint_positions(robot));
     double footprint = 0.0, root_bottom = 0.0;
     if (!robot.links[robot.root_link].collisions.empty()) {
         const Eigen::AlignedBox3d bounds = w.link_collision_bounds(robot.root_link);
@@ -168,7 +168,7 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
     };
 
     auto sample_joints = [&]() {
-        std::vector<double> joints = w.zero_joint_positions();
+        std::vector<double> joints = zero_joint_positions(robot);
         for (int joint_index : m.dof_joints) {
             const RobotJoint& joint = robot.joints[joint_index];
             if (joint.has_limits) {

@@ -14,8 +14,6 @@ namespace scp {
 
 namespace {
 
-// A thin margin keeps small objects (books, cups) from being rounded off by Bullet's default 4 cm margin.
-constexpr double kShapeMargin = 0.002;
 // Objects fall asleep only when nearly still, so slow sliding or rolling is simulated to the end.
 constexpr double kSleepLinear = 0.02;
 constexpr double kSleepAngular = 0.05;
@@ -68,21 +66,6 @@ Eigen::AlignedBox3d World::Impl::link_collision_bounds(int link) const {
     const Eigen::Isometry3d frame = link_frame(link);
     for (const Shape& shape : model->robot.links[link].collisions) bounds.extend(shape_bounds(frame, shape));
     return bounds;
-}
-
-btTransform to_bt(const Eigen::Isometry3d& pose) {
-    const Eigen::Matrix3d& r = pose.linear();
-    btMatrix3x3 basis(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2));
-    return btTransform(basis, to_bt(Eigen::Vector3d(pose.translation())));
-}
-
-Eigen::Isometry3d to_eigen(const btTransform& pose) {
-    Eigen::Isometry3d result = Eigen::Isometry3d::Identity();
-    const btMatrix3x3& b = pose.getBasis();
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) result.linear()(i, j) = b[i][j];
-    result.translation() = to_eigen(pose.getOrigin());
-    return result;
 }
 
 PairFilter::PairFilter(int robot_bodies, const std::vector<std::pair<int, int>>& excluded)
@@ -143,7 +126,7 @@ World::Impl::Impl(std::shared_ptr<const Model> model_in)
     build_robot();
     build_scene();
     set_robot_configuration(model->robot.fixed_base ? model->robot.fixed_base_origin : Eigen::Isometry3d::Identity(),
-                            zero_joint_positions());
+                            zero_joint_positions(model->robot));
     canonicalize_caches();
 }
 
@@ -158,55 +141,6 @@ World::Impl::~Impl() {
         else dynamics->removeCollisionObject(it->object);
     }
     if (multibody) dynamics->removeMultiBody(multibody.get());
-}
-
-btCollisionShape* World::Impl::make_shape(const Shape& shape) {
-    std::unique_ptr<btConvexInternalShape> result;
-    double smallest = 0.0;
-    switch (shape.type) {
-        case ShapeType::Box:
-            result = std::make_unique<btBoxShape>(to_bt(Eigen::Vector3d(shape.size * 0.5)));
-            smallest = 0.5 * shape.size.minCoeff();
-            break;
-        case ShapeType::Cylinder:
-            result = std::make_unique<btCylinderShapeZ>(btVector3(shape.radius, shape.radius, 0.5 * shape.length));
-            smallest = std::min(shape.radius, 0.5 * shape.length);
-            break;
-        case ShapeType::Sphere:
-            return shapes.emplace_back(std::make_unique<btSphereShape>(shape.radius)).get();
-        case ShapeType::Mesh: {
-            auto hull = std::make_unique<btConvexHullShape>();
-            Eigen::AlignedBox3d box;
-            for (const Eigen::Vector3d& v : shape.mesh->vertices) {
-                hull->addPoint(to_bt(v), false);
-                box.extend(v);
-            }
-            hull->optimizeConvexHull();  // keeps only the hull's vertices: support queries scan them all
-            hull->recalcLocalAabb();
-            smallest = 0.5 * box.sizes().minCoeff();
-            result = std::move(hull);
-            break;
-        }
-    }
-    result->setMargin(std::min(kShapeMargin, 0.25 * smallest));
-    return shapes.emplace_back(std::move(result)).get();
-}
-
-btCompoundShape* World::Impl::make_compound(const std::vector<Shape>& parts, const Eigen::Isometry3d& frame_in_body) {
-    auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(parts.size()));
-    for (const Shape& part : parts) compound->addChildShape(to_bt(frame_in_body * part.origin), make_shape(part));
-    auto* raw = compound.get();
-    shapes.push_back(std::move(compound));
-    return raw;
-}
-
-std::vector<double> World::Impl::zero_joint_positions() const {
-    std::vector<double> positions(model->robot.joints.size(), 0.0);
-    for (size_t j = 0; j < positions.size(); ++j) {
-        const RobotJoint& joint = model->robot.joints[j];
-        if (joint.has_limits) positions[j] = std::clamp(0.0, joint.lower, joint.upper);
-    }
-    return positions;
 }
 
 void World::Impl::build_robot() {
@@ -267,7 +201,7 @@ void World::Impl::build_robot() {
         const int holder = carrier[link_index];
         auto collider = std::make_unique<btMultiBodyLinkCollider>(multibody.get(), mb);
         collider->setCollisionShape(
-            make_compound(link.collisions, carrier_inertial[holder].inverse() * frame_in_carrier[link_index]));
+            shapes.compound(link.collisions, carrier_inertial[holder].inverse() * frame_in_carrier[link_index]));
         collider->setFriction(link.friction);
         collider->setRollingFriction(link.rolling_friction);
         collider->setSpinningFriction(link.spinning_friction);
@@ -326,7 +260,7 @@ void World::Impl::build_scene() {
             double total_volume = 0.0;
             for (const Shape& part : element.parts) total_volume += part_volume(part);
             for (const Shape& part : element.parts) masses.push_back(element.mass * part_volume(part) / total_volume);
-            btCompoundShape* compound = make_compound(element.parts, Eigen::Isometry3d::Identity());
+            btCompoundShape* compound = shapes.compound(element.parts, Eigen::Isometry3d::Identity());
             btTransform principal;
             btVector3 inertia;
             compound->calculatePrincipalAxisTransform(masses.data(), principal, inertia);
@@ -346,7 +280,7 @@ void World::Impl::build_scene() {
             object_com_offsets.push_back(principal);
         } else {
             auto object = std::make_unique<btCollisionObject>();
-            object->setCollisionShape(make_compound(element.parts, Eigen::Isometry3d::Identity()));
+            object->setCollisionShape(shapes.compound(element.parts, Eigen::Isometry3d::Identity()));
             object->setWorldTransform(to_bt(element.pose));
             object->setFriction(element.friction);
             object->setCollisionFlags(object->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
@@ -364,7 +298,7 @@ void World::Impl::build_scene() {
 
     // Resting height: the robot's lowest collision point at the zero pose touches the top of the floor.
     if (!model->robot.fixed_base) {
-        set_robot_configuration(Eigen::Isometry3d::Identity(), zero_joint_positions());
+        set_robot_configuration(Eigen::Isometry3d::Identity(), zero_joint_positions(model->robot));
         double lowest = 0.0;
         bool any = false;
         for (size_t link = 0; link < model->robot.links.size(); ++link) {
@@ -560,7 +494,7 @@ void World::reset_physics_counters() { impl_->counters = PhysicsCounters(); }
 void World::reset() {
     Eigen::Isometry3d root = model().robot.fixed_base ? model().robot.fixed_base_origin : Eigen::Isometry3d::Identity();
     if (!model().robot.fixed_base) root.translation().z() = impl_->resting_base_height;
-    impl_->set_robot_configuration(root, impl_->zero_joint_positions());
+    impl_->set_robot_configuration(root, zero_joint_positions(model().robot));
     impl_->place_objects_as_in_scene();
     impl_->time = 0.0;
     impl_->canonicalize_caches();
@@ -619,18 +553,6 @@ bool World::effort_saturated(int dof) const {
 
 void World::clear_contact_log() { impl_->clear_log(); }
 
-std::vector<int> World::floor_touching_links() {
-    constexpr double kNearFloor = 0.01;
-    reset();
-    std::vector<int> links;
-    const RobotDesc& robot = model().robot;
-    for (size_t link = 0; link < robot.links.size(); ++link) {
-        if (robot.links[link].collisions.empty()) continue;
-        if (impl_->link_collision_bounds(static_cast<int>(link)).min().z() < kNearFloor)
-            links.push_back(model().robot_body_id(static_cast<int>(link)));
-    }
-    return links;
-}
 
 void World::joint_positions(double* out) const {
     const Model& m = model();
@@ -662,25 +584,7 @@ Eigen::Isometry3d World::body_pose(int body_id) const {
     fail(SCP_ERR_INTERNAL, "movable element without a rigid body");
 }
 
-std::vector<std::pair<int, int>> World::joint_adjacent_link_pairs() const {
-    const Model& m = model();
-    std::vector<std::pair<int, int>> pairs;
-    const int links = static_cast<int>(m.robot.links.size());
-    for (int a = 0; a < links; ++a) {
-        if (!impl_->link_colliders[a]) continue;
-        for (int b = a + 1; b < links; ++b) {
-            if (!impl_->link_colliders[b]) continue;
-            const int mb_a = impl_->link_to_multibody[a];
-            const int mb_b = impl_->link_to_multibody[b];
-            const bool b_child_of_a = mb_b >= 0 && impl_->multibody->getParent(mb_b) == mb_a;
-            const bool a_child_of_b = mb_a >= 0 && impl_->multibody->getParent(mb_a) == mb_b;
-            if (a_child_of_b || b_child_of_a) pairs.emplace_back(m.robot_body_id(a), m.robot_body_id(b));
-        }
-    }
-    return pairs;
-}
 
-void World::detect_collisions() { impl_->dynamics->performDiscreteCollisionDetection(); }
 
 std::vector<std::pair<int, int>> World::contacts(double max_distance) const {
     std::vector<std::pair<int, int>> pairs;

@@ -74,10 +74,6 @@ public:
     // Whether a DOF's drive gave its full effort in some physics step since the last clear.
     bool effort_saturated(int dof) const;
     void clear_contact_log();
-    // Robot links (body ids) whose collision shapes reach within 1 cm of the floor in the zero pose (after
-    // reset()): wheels and casters, allowed to touch the floor in start states and not counted as contact
-    // with the scene.
-    std::vector<int> floor_touching_links();
 
     void joint_positions(double* out) const;
     void joint_velocities(double* out) const;
@@ -89,11 +85,6 @@ public:
     // Work done by the physics since creation or the last reset (not part of the state).
     PhysicsCounters physics_counters() const;
     void reset_physics_counters();
-    // Robot link pairs (body ids, a < b) on the two sides of one moving joint: the multibody never lets them
-    // collide, whatever links ride on either side.
-    std::vector<std::pair<int, int>> joint_adjacent_link_pairs() const;
-    // A collision pass without stepping, so contacts() describes the current poses.
-    void detect_collisions();
 
     struct Impl;
 
@@ -101,7 +92,11 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-// Fills the physics-derived fields of a freshly loaded model (self-collision exclusions, state size).
+// Fills the physics-derived fields of a freshly loaded model (model_physics.cpp): robot link pairs that touch
+// in the zero pose (excluded from collision) and those the multibody never collides, the support links, the
+// state size. No World is built for it.
 void finish_model_physics(Model& model);
+// Bytes of a world state of this model (layout in world_state.cpp).
+size_t state_size_of(const Model& model);
 
 }  // namespace scp

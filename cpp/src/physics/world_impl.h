@@ -13,16 +13,15 @@
 #include <memory>
 #include <vector>
 
+#include "model/kinematics.h"
 #include "model/shape_geometry.h"
+#include "physics/bullet_eigen.h"
+#include "physics/collision_shapes.h"
 #include "physics/solver_counters.h"
 #include "physics/world.h"
 
 namespace scp {
 
-inline btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
-inline Eigen::Vector3d to_eigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
-btTransform to_bt(const Eigen::Isometry3d& pose);
-Eigen::Isometry3d to_eigen(const btTransform& pose);
 
 // Robot link pairs named by the model never reach the narrow phase; everything else follows group/mask.
 class PairFilter : public btOverlapFilterCallback {
@@ -47,7 +46,7 @@ struct World::Impl {
     PhysicsCounters counters;  // not part of the state
     std::unique_ptr<PairFilter> filter;
 
-    std::vector<std::unique_ptr<btCollisionShape>> shapes;  // every shape, compound children included
+    CollisionShapes shapes;  // every collision shape of this world
 
     // Links attached by fixed joints ride on the nearest ancestor with a moving joint (their carrier), so the
     // multibody has one link per moving joint: Featherstone's cost grows with links, fixed ones included.
@@ -96,8 +95,6 @@ struct World::Impl {
     void build_robot();
     void move_riders();
     void build_scene();
-    btCollisionShape* make_shape(const Shape& shape);
-    btCompoundShape* make_compound(const std::vector<Shape>& parts, const Eigen::Isometry3d& frame_in_body);
 
     // Puts the robot at a configuration: root link frame in the world, one position per robot joint
     // (fixed joints ignored), zero velocities and motor targets.
@@ -119,7 +116,6 @@ struct World::Impl {
     Eigen::Isometry3d link_frame(int link) const;
     Eigen::AlignedBox3d link_collision_bounds(int link) const;  // world bounds of a link's collision shapes
     btTransform link_com(int link) const;
-    std::vector<double> zero_joint_positions() const;
 };
 
 }  // namespace scp

@@ -135,7 +135,9 @@ bool is_robot_collider(const World::Impl::Registration& registration, const Mode
 
 }  // namespace
 
-size_t World::state_size() const { return kHeaderSize + 8 * payload_values(model()); }
+size_t state_size_of(const Model& model) { return kHeaderSize + 8 * payload_values(model); }
+
+size_t World::state_size() const { return state_size_of(model()); }
 
 void World::get_state(uint8_t* buffer, size_t size) {
     const Model& m = model();
@@ -363,28 +365,6 @@ void World::Impl::canonicalize_caches() {
     for (auto& limit : limits)
         if (limit)
             for (int row = 0; row < limit->getNumRows(); ++row) limit->internalSetAppliedImpulse(row, 0.0);
-}
-
-void finish_model_physics(Model& model) {
-    auto probe_model = std::make_shared<Model>(model);
-    probe_model->excluded_link_pairs.clear();
-    World probe(probe_model);
-    probe.detect_collisions();
-    const int robot_bodies = static_cast<int>(model.robot.links.size());
-    // Links that touch in the zero pose (e.g. a finger inside its gripper) would fight forever: exclude them.
-    constexpr double kTouching = 0.005;
-    model.excluded_link_pairs.clear();
-    for (const auto& [a, b] : probe.contacts(kTouching))
-        if (a >= 1 && b <= robot_bodies) model.excluded_link_pairs.emplace_back(a, b);
-    model.never_colliding_link_pairs = probe.joint_adjacent_link_pairs();
-    model.never_colliding_link_pairs.insert(model.never_colliding_link_pairs.end(), model.excluded_link_pairs.begin(),
-                                            model.excluded_link_pairs.end());
-    std::sort(model.never_colliding_link_pairs.begin(), model.never_colliding_link_pairs.end());
-    model.never_colliding_link_pairs.erase(
-        std::unique(model.never_colliding_link_pairs.begin(), model.never_colliding_link_pairs.end()),
-        model.never_colliding_link_pairs.end());
-    model.state_size = probe.state_size();
-    model.support_links = probe.floor_touching_links();
 }
 
 }  // namespace scp

@@ -41,6 +41,18 @@ def one_by_one(model: scpcore.Model, starts: np.ndarray, start_index, dofs, valu
     return np.stack(states).reshape(len(dofs), 2, -1), np.stack(images).reshape(len(dofs), 2, 128, 128, 3)
 
 
+def test_batches_return_the_final_frames_body_ids_a_renderer_gives(apartment: scpcore.Model) -> None:
+    world, renderer = scpcore.World(apartment), scpcore.Renderer(apartment)
+    starts = np.stack([np.frombuffer(world.sample_start(s), np.uint8) for s in (51, 52)])
+    start_index, dofs, values, permutations = plan(apartment, 4)
+    with Pool(apartment, num_threads=2) as pool:
+        result = pool.run(starts, start_index, dofs, values, permutations, body_ids=True)
+        assert pool.run(starts, start_index, dofs, values, permutations).body_ids is None
+    for i, _ in enumerate(play_branches(world, starts, start_index, dofs, values, permutations)):
+        rgb, ids = renderer.render(world, body_ids=True)
+        assert np.array_equal(result.body_ids[i // 2, i % 2], ids) and np.array_equal(result.images[i // 2, i % 2], rgb)
+
+
 def test_batches_match_one_by_one_runs_byte_for_byte_at_one_two_and_four_threads(apartment: scpcore.Model) -> None:
     world = scpcore.World(apartment)
     starts = np.stack([np.frombuffer(world.sample_start(s), np.uint8) for s in (31, 32)])

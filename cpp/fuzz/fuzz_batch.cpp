@@ -80,6 +80,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     const size_t branches = 2 * count;
     std::vector<uint8_t> images(branches * 8 * 8 * 3), states(branches * fixture.state_size), reached(branches);
+    std::vector<int32_t> body_ids(branches * 8 * 8);
     std::vector<double> base(branches * 7), object_poses(branches * static_cast<size_t>(fixture.objects) * 7),
         joints(branches * static_cast<size_t>(fixture.dofs));
     std::vector<int32_t> contact_counts(branches);
@@ -104,6 +105,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     batch.permutations_size = choose.size(cells);
     batch.images = images.data();
     batch.images_size = choose.size(images.size());
+    batch.body_ids = body_ids.data();
+    batch.body_ids_size = choose.size(body_ids.size());
     batch.final_states = states.data();
     batch.final_states_size = choose.size(states.size());
     batch.base_poses = base.data();

@@ -246,6 +246,8 @@ typedef struct scp_batch {
     size_t permutations_size;
     uint8_t* images;
     size_t images_size;
+    int32_t* body_ids;
+    size_t body_ids_size;
     uint8_t* final_states;
     size_t final_states_size;
     double* base_poses;

@@ -28,6 +28,7 @@ class BatchResult:
     contacts: np.ndarray         # (n, 2, contacts_per_branch) CONTACT_DTYPE, the first contact_counts valid
     contact_counts: np.ndarray   # (n, 2) int32: pairs that touched (more than fit when > contacts_per_branch)
     final_states: np.ndarray | None  # (n, 2, state_size) uint8 when requested
+    body_ids: np.ndarray | None = None  # (n, 2, H, W) int32 when requested: per-pixel body ids of the final frames
 
     def branch_contacts(self, experiment: int, branch: int) -> np.ndarray:
         """The contact log of one branch (what fitted in the buffer)."""
@@ -91,9 +92,10 @@ class Pool:
 
     def run(self, starts: np.ndarray, start_index: Sequence[int], dofs: Sequence[int], values: np.ndarray,
             permutations: np.ndarray, *, final_states: bool = False, settle_steps: int = 0,
-            contacts_per_branch: int = 64) -> BatchResult:
+            contacts_per_branch: int = 64, body_ids: bool = False) -> BatchResult:
         """Runs experiment i from starts[start_index[i]] on DOF dofs[i] with values[i] and values[i][perm[i]];
-        each branch then settles for at most settle_steps physics steps (World.settle) before its image."""
+        each branch then settles for at most settle_steps physics steps (World.settle) before its image.
+        body_ids: also return each final frame's per-pixel body ids (an instance-segmentation sensor)."""
         model = self.model
         for name, value in (("settle_steps", settle_steps), ("contacts_per_branch", contacts_per_branch)):
             if not isinstance(value, (int, np.integer)) or not 0 <= int(value) <= 1_000_000:
@@ -118,6 +120,7 @@ class Pool:
             contacts=np.zeros((count, 2, int(contacts_per_branch)), CONTACT_DTYPE),
             contact_counts=np.zeros((count, 2), np.int32),
             final_states=np.empty((count, 2, model.state_size), np.uint8) if final_states else None,
+            body_ids=np.empty((count, 2, self.height, self.width), np.int32) if body_ids else None,
         )
         batch = ffi.new("scp_batch*")
         batch.experiment_count = count
@@ -154,6 +157,9 @@ class Pool:
         if result.final_states is not None:
             batch.final_states = _pointer(result.final_states, "uint8_t*")
             batch.final_states_size = result.final_states.size
+        if result.body_ids is not None:
+            batch.body_ids = _pointer(result.body_ids, "int32_t*")
+            batch.body_ids_size = result.body_ids.size
         check(lib.scp_pool_run(self.handle, batch))
         result.reached_limit = result.reached_limit.astype(bool)
         result.effort_saturated = result.effort_saturated.astype(bool)

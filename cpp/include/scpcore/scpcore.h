@@ -315,6 +315,9 @@ typedef struct scp_batch {
     size_t permutations_size;
     uint8_t* images;                  /* [experiment_count * 2 * height * width * 3], required */
     size_t images_size;
+    int32_t* body_ids;                /* [experiment_count * 2 * height * width] or NULL: each final frame's
+                                         per-pixel body id (an instance-segmentation sensor; 0 = nothing) */
+    size_t body_ids_size;
     uint8_t* final_states;            /* [experiment_count * 2 * state_size] or NULL */
     size_t final_states_size;
     double* base_poses;               /* [experiment_count * 2 * 7] (x, y, z, qx, qy, qz, qw) or NULL */

@@ -187,6 +187,7 @@ void Pool::validate(const BatchSpec& b) const {
     const size_t pixels = static_cast<size_t>(options_.renderer.width) * options_.renderer.height;
     if (!b.images) fail(SCP_ERR_INVALID_ARGUMENT, "batch.images: required");
     check_output(b.images, b.images_size, checked_product({branches, pixels, 3}, "batch.images"), "images");
+    check_output(b.body_ids, b.body_ids_size, checked_product({branches, pixels}, "batch.body_ids"), "body_ids");
     check_output(b.final_states, b.final_states_size, checked_product({branches, m.state_size}, "batch.final_states"),
                  "final_states");
     check_output(b.base_poses, b.base_poses_size, checked_product({branches, 7}, "batch.base_poses"), "base_poses");
@@ -264,7 +265,7 @@ void Pool::run_experiment(Worker& worker, const BatchSpec& b, size_t i) {
         worker.times.physics += seconds_since(t0);
 
         t0 = Clock::now();
-        worker.renderer->render(world, b.images + slot * pixels * 3, nullptr);
+        worker.renderer->render(world, b.images + slot * pixels * 3, b.body_ids ? b.body_ids + slot * pixels : nullptr);
         worker.times.render += seconds_since(t0);
 
         t0 = Clock::now();

@@ -44,6 +44,8 @@ struct BatchSpec {
     size_t permutations_size = 0;
     uint8_t* images = nullptr;              // [count * 2 * height * width * 3]
     size_t images_size = 0;
+    int32_t* body_ids = nullptr;            // [count * 2 * height * width]: per-pixel body ids of the final frames
+    size_t body_ids_size = 0;
     uint8_t* final_states = nullptr;        // [count * 2 * state_size]
     size_t final_states_size = 0;
     double* base_poses = nullptr;           // [count * 2 * 7]

@@ -645,6 +645,8 @@ scp_status scp_pool_run(scp_pool* pool, const scp_batch* batch) {
         spec.permutations_size = batch->permutations_size;
         spec.images = batch->images;
         spec.images_size = batch->images_size;
+        spec.body_ids = batch->body_ids;
+        spec.body_ids_size = batch->body_ids_size;
         spec.final_states = batch->final_states;
         spec.final_states_size = batch->final_states_size;
         spec.base_poses = batch->base_poses;

@@ -111,8 +111,9 @@ class ExperimentRecord:
 
     def cause(self) -> str:
         """The main reason the two branches differ, read from what the robot touched and the simulator's
-        state, in this precedence: moved object, blocked by static, self-collision, joint limit, effort
-        saturation (without contact), base moved (without contact), none found."""
+        state, in this precedence (the first that applies): moved object, blocked by static (furniture, wall or
+        floor outside the support), self-collision, joint limit, effort saturation (with a joint ending
+        differently), base moved (the robot may have touched an object that did not move), none found."""
         return self.explain()[0]
 
     def explain(self) -> tuple[str, str]:

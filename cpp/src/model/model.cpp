@@ -76,7 +76,8 @@ Model load_model(const ModelOptions& options) {
     Model model;
     model.options = options;
     model.robot = load_urdf(options.urdf_path, options.fixed_base);
-    const bool pose_given = std::any_of(options.base_pose.begin(), options.base_pose.end(), [](double v) { return v != 0.0; });
+    const bool pose_given =
+        std::any_of(options.base_pose.begin(), options.base_pose.end(), [](double v) { return v != 0.0; });
     if (pose_given && !model.robot.fixed_base)
         fail(SCP_ERR_INVALID_ARGUMENT, "base_pose: only for a fixed-base robot (" + options.urdf_path +
                                            " is mobile; set fixed_base to weld its root)");

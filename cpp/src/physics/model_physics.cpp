@@ -129,7 +129,8 @@ void finish_model_physics(Model& model) {
     const RobotDesc& robot = model.robot;
     const CarrierTree tree{model};
     const std::vector<double> zero = zero_joint_positions(robot);
-    model.excluded_link_pairs = touching_link_pairs(model, link_frames(robot, Eigen::Isometry3d::Identity(), zero), tree);
+    const std::vector<Eigen::Isometry3d> frames = link_frames(robot, Eigen::Isometry3d::Identity(), zero);
+    model.excluded_link_pairs = touching_link_pairs(model, frames, tree);
     model.never_colliding_link_pairs.clear();
     for (size_t a = 0; a < robot.links.size(); ++a)
         for (size_t b = a + 1; b < robot.links.size(); ++b)

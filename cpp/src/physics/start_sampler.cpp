@@ -19,8 +19,9 @@
 //  - a robot welded by the model option fixed_base (an arm without a "world" link): with near_furniture, a piece
 //    of furniture is drawn uniformly, a point uniformly on the edges of its top (the top of its bounding box),
 //    and the root put on the top at footprint radius + gap inward from that point, 1 mm above it, facing across
-//    the top (heading noise as above); the footprint must lie on the top. Without it the root stays at base_pose, and a URDF that
-//    bolts its root to "world" keeps it where the URDF (and base_pose) put it. Joints as above.
+//    the top (heading noise as above); the footprint must lie on the top. Without it the root stays at
+//    base_pose, and a URDF that bolts its root to "world" keeps it where the URDF (and base_pose) put it.
+//    Joints as above.
 //  - a placement is accepted when no robot link penetrates another link, furniture, walls, objects, or the floor
 //    (links that touch the floor in the zero pose, wheels and casters, may); then all motors hold still for
 //    settle_s simulated seconds so objects come to rest, and the state is taken with time reset to 0; objects at
@@ -68,6 +69,21 @@ std::array<Eigen::Vector3d, 4> top_corners(const Eigen::AlignedBox3d& box) {
     const double z = box.max().z();
     return {Eigen::Vector3d(box.min().x(), box.min().y(), z), Eigen::Vector3d(box.max().x(), box.min().y(), z),
             Eigen::Vector3d(box.max().x(), box.max().y(), z), Eigen::Vector3d(box.min().x(), box.max().y(), z)};
+}
+
+// A point drawn uniformly on the edges of a furniture top, and which edge (0: -y side, 1: +x, 2: +y, 3: -x).
+struct TopEdgePoint {
+    int edge;
+    Eigen::Vector3d point;
+};
+
+TopEdgePoint random_top_edge_point(const Eigen::AlignedBox3d& box, Random& random) {
+    const auto corners = top_corners(box);
+    const Eigen::Vector2d size = box.sizes().head<2>();
+    const double pick = random.uniform(0.0, 2.0 * (size.x() + size.y()));
+    const double along = random.uniform();
+    const int edge = pick < size.x() ? 0 : pick < size.x() + size.y() ? 1 : pick < 2 * size.x() + size.y() ? 2 : 3;
+    return {edge, corners[edge] + along * (corners[(edge + 1) % 4] - corners[edge])};
 }
 
 double distance_to_top_edges(const Eigen::Vector3d& p, const Eigen::AlignedBox3d& box) {
@@ -202,7 +218,8 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
     std::vector<Eigen::AlignedBox3d> furniture_bounds;
     for (int element : furniture) {
         Eigen::AlignedBox3d box;
-        for (const Shape& part : m.scene.elements[element].parts) box.extend(shape_bounds(m.scene.elements[element].pose, part));
+        const SceneElement& piece = m.scene.elements[element];
+        for (const Shape& part : piece.parts) box.extend(shape_bounds(piece.pose, part));
         furniture_bounds.push_back(box);
     }
 
@@ -216,14 +233,11 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
             if (!robot.world_joint && options.near_furniture && !furniture.empty()) {
                 // Mounted on a furniture top near one of its edges, facing across the top.
                 const Eigen::AlignedBox3d& top = furniture_bounds[random.below(furniture.size())];
-                const auto corners = top_corners(top);
-                const Eigen::Vector2d size = top.sizes().head<2>();
-                const double pick = random.uniform(0.0, 2.0 * (size.x() + size.y()));
-                const double along = random.uniform();
-                const int edge = pick < size.x() ? 0 : pick < size.x() + size.y() ? 1 : pick < 2 * size.x() + size.y() ? 2 : 3;
+                const TopEdgePoint on_edge = random_top_edge_point(top, random);
                 const Eigen::Vector2d inward[4] = {{0.0, 1.0}, {-1.0, 0.0}, {0.0, -1.0}, {1.0, 0.0}};
-                const Eigen::Vector3d on_edge = corners[edge] + along * (corners[(edge + 1) % 4] - corners[edge]);
-                position = on_edge.head<2>() + (footprint + random.uniform(options.min_gap, options.max_gap)) * inward[edge];
+                const int edge = on_edge.edge;
+                const double inset = footprint + random.uniform(options.min_gap, options.max_gap);
+                position = on_edge.point.head<2>() + inset * inward[edge];
                 const Rect surface{top.min().head<2>(), top.max().head<2>()};
                 if (!surface.contains(position, footprint)) continue;
                 yaw = std::atan2(inward[edge].y(), inward[edge].x()) + random.uniform(-yaw_noise, yaw_noise);
@@ -239,14 +253,7 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
             joints = sample_joints();
             const ReachTarget& target = targets[random.below(targets.size())];
             Eigen::Vector3d anchor = target.box.center();
-            if (target.furniture) {
-                const auto corners = top_corners(target.box);
-                const Eigen::Vector2d size = target.box.sizes().head<2>();
-                const double pick = random.uniform(0.0, 2.0 * (size.x() + size.y()));
-                const double along = random.uniform();
-                const int edge = pick < size.x() ? 0 : pick < size.x() + size.y() ? 1 : pick < 2 * size.x() + size.y() ? 2 : 3;
-                anchor = corners[edge] + along * (corners[(edge + 1) % 4] - corners[edge]);
-            }
+            if (target.furniture) anchor = random_top_edge_point(target.box, random).point;
             yaw = random.uniform(-M_PI, M_PI);
             const double radius = options.reach_max * std::sqrt(random.uniform());
             const double angle = random.uniform(-M_PI, M_PI);

@@ -14,7 +14,8 @@ import numpy as np
 
 from .errors import InvalidArgumentError
 from .ranks import bootstrap_tau_independent
-from .scp import RunParameters, ScpRun
+from .experiment import ExperimentRecord
+from .scp import RunParameters, ScpRun, commute_matrix
 
 MIN_SHARED_DOFS = 3  # fewer shared DOFs make a rank correlation meaningless
 TAU_RESAMPLES = 2000
@@ -117,10 +118,10 @@ def _run_one(label: str, directory: Path, parameters: RunParameters, progress: b
         ScpRun(directory, parameters, progress=progress).run()
     summary = json.loads((directory / "scp.json").read_text())
     dofs = [d["name"] for d in summary["dofs"]]
-    trials = sorted({e["trial"] for e in summary["experiments"]})
-    commutes = np.zeros((len(trials), len(dofs)), dtype=bool)
+    by_trial: dict[int, list[ExperimentRecord]] = {}
     for experiment in summary["experiments"]:
-        commutes[trials.index(experiment["trial"]), experiment["dof"]] = experiment["distance"] <= summary["threshold"]
+        by_trial.setdefault(experiment["trial"], []).append(ExperimentRecord.from_json(experiment))
+    commutes = commute_matrix(by_trial, len(dofs), summary["threshold"])
     return RunScp(label=label, directory=str(directory), dofs=dofs, scp=[d["scp"] for d in summary["dofs"]],
                   threshold=summary["threshold"], weights=summary["weights"]["kind"], commutes=commutes.tolist())
 

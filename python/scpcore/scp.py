@@ -173,11 +173,11 @@ def commute_matrix(trials: dict[int, list[ExperimentRecord]], dof_count: int, th
     return commutes
 
 
-def sweep_stability(trials: dict[int, list[ExperimentRecord]], dof_names: list[str], threshold: float,
+def sweep_stability(trials: dict[int, list[ExperimentRecord]], dof_names: list[str], reference: np.ndarray,
                     sweep: list[float]) -> dict[str, Any]:
     """How the DOF ranking and the paper's orderings fare across the sweep: Kendall's tau-b between each sweep
-    threshold's per-DOF SCP and the default threshold's, and each claim's paired test at every threshold."""
-    reference = commute_matrix(trials, len(dof_names), threshold).mean(axis=0)
+    threshold's per-DOF SCP and reference (the default threshold's), and each claim's paired test at every
+    threshold."""
     taus, claims = [], {}
     for value in sweep:
         commutes = commute_matrix(trials, len(dof_names), value)
@@ -193,18 +193,17 @@ def sweep_stability(trials: dict[int, list[ExperimentRecord]], dof_names: list[s
                           "(None where one ranking is all ties); each ordering claim's paired test per threshold"}
 
 
-def scp_contact_agreement(trials: dict[int, list[ExperimentRecord]], dof_count: int,
-                          threshold: float) -> dict[str, Any]:
-    """Kendall's tau-b between the per-DOF SCP and the per-DOF fraction of experiments in which the robot
-    touched nothing in the scene (the paper's "affects the environment", measured), with a 95 % bootstrap
-    interval over trials."""
+def scp_contact_agreement(trials: dict[int, list[ExperimentRecord]], commutes: np.ndarray) -> dict[str, Any]:
+    """Kendall's tau-b between the per-DOF SCP (commutes: commute_matrix at the run's threshold) and the
+    per-DOF fraction of experiments in which the robot touched nothing in the scene (the paper's "affects the
+    environment", measured), with a 95 % bootstrap interval over trials."""
     order = sorted(trials)
-    commutes = commute_matrix(trials, dof_count, threshold).astype(float)
+    dof_count = commutes.shape[1]
     untouched = np.zeros((len(order), dof_count))
     for row, trial in enumerate(order):
         for record in trials[trial]:
             untouched[row, record.dof] = not record.touched_scene
-    tau, interval, defined = bootstrap_tau(commutes, untouched, resamples=TAU_RESAMPLES, seed=0)
+    tau, interval, defined = bootstrap_tau(commutes.astype(float), untouched, resamples=TAU_RESAMPLES, seed=0)
     return {"tau": None if math.isnan(tau) else tau,
             "ci95": [None if math.isnan(v) else v for v in interval],
             "resamples": TAU_RESAMPLES, "defined_resamples": defined,
@@ -303,6 +302,7 @@ class ScpRun:
         sweep = sorted(p.sweep) if p.sweep is not None else default_sweep
         records = [r for t in sorted(finished) for r in finished[t]]
         estimates = estimate(records, model.dof_names, threshold, sweep)
+        commutes = commute_matrix(finished, model.dof_count, threshold)
         summary = {
             "parameters": asdict(p),
             "software": software_versions(renderer_info),
@@ -322,9 +322,9 @@ class ScpRun:
                  "distances": [r.distance for r in records if r.dof == d]}
                 for d, e in enumerate(estimates)
             ],
-            "scp_vs_contact": scp_contact_agreement(finished, model.dof_count, threshold),
-            "paired_tests": paired_tests(commute_matrix(finished, model.dof_count, threshold), model.dof_names),
-            "sweep_stability": sweep_stability(finished, model.dof_names, threshold, sweep),
+            "scp_vs_contact": scp_contact_agreement(finished, commutes),
+            "paired_tests": paired_tests(commutes, model.dof_names),
+            "sweep_stability": sweep_stability(finished, model.dof_names, commutes.mean(axis=0), sweep),
             "experiments": [r.to_json() for r in records],
         }
         write_reports(self.directory, summary, estimates, threshold, sweep)

@@ -100,31 +100,44 @@ uint64_t payload_checksum(const uint8_t* buffer, size_t size) {
     return hash.value();
 }
 
+// Names the value a check is about. The message is built only when a check fails, so a good state costs no
+// string work on the restore path.
+struct What {
+    const char* kind;                   // "joint", "object", or the whole description when name is null
+    const std::string* name = nullptr;  // the joint's or object's name
+    const char* field = "";
+    std::string text() const {
+        if (!name) return kind;
+        return std::string(kind) + " '" + *name + "'" + (*field ? std::string(" ") + field : std::string());
+    }
+};
+
 // A proper rotation: orthonormal with determinant +1 (a reflection is orthonormal too).
-void check_rotation(const btMatrix3x3& basis, const std::string& what) {
+void check_rotation(const btMatrix3x3& basis, const What& what) {
     const btMatrix3x3 product = basis * basis.transpose();
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
             if (std::fabs(product[i][j] - (i == j ? 1.0 : 0.0)) > 1e-6)
-                fail(SCP_ERR_STATE, "state: " + what + " is not a rotation (corrupt state)");
-    if (basis.determinant() < 0.0) fail(SCP_ERR_STATE, "state: " + what + " is a reflection, not a rotation (corrupt state)");
+                fail(SCP_ERR_STATE, "state: " + what.text() + " is not a rotation (corrupt state)");
+    if (basis.determinant() < 0.0)
+        fail(SCP_ERR_STATE, "state: " + what.text() + " is a reflection, not a rotation (corrupt state)");
 }
 
 // Checked as a double first: casting an out-of-range double to int is undefined behaviour.
-int checked_activation(double value, const std::string& what) {
+int checked_activation(double value, const What& what) {
     if (!(value >= ACTIVE_TAG && value <= DISABLE_SIMULATION) || value != std::floor(value))
-        fail(SCP_ERR_STATE, "state: " + what + " has an invalid activation state (corrupt state)");
+        fail(SCP_ERR_STATE, "state: " + what.text() + " has an invalid activation state (corrupt state)");
     return static_cast<int>(value);
 }
 
-double bounded(double value, double lower, double upper, const std::string& what) {
+double bounded(double value, double lower, double upper, const What& what) {
     if (!(value >= lower && value <= upper))
-        fail(SCP_ERR_STATE, "state: " + what + " = " + std::to_string(value) + " is outside [" + std::to_string(lower) +
+        fail(SCP_ERR_STATE, "state: " + what.text() + " = " + std::to_string(value) + " is outside [" + std::to_string(lower) +
                                 ", " + std::to_string(upper) + "] (corrupt state)");
     return value;
 }
 
-btVector3 bounded(const btVector3& v, double limit, const std::string& what) {
+btVector3 bounded(const btVector3& v, double limit, const What& what) {
     for (int i = 0; i < 3; ++i) bounded(v[i], -limit, limit, what);
     return v;
 }
@@ -245,46 +258,47 @@ DecodedState decode_state(const World::Impl& impl, const uint8_t* buffer, size_t
 
     DecodedState state;
     Reader in(values.data());
-    state.time = bounded(in.get(), 0.0, kMaxTime, "time");
-    state.base_position = bounded(in.vector(), kMaxPosition, "base position");
+    state.time = bounded(in.get(), 0.0, kMaxTime, What{"time"});
+    state.base_position = bounded(in.vector(), kMaxPosition, What{"base position"});
     double q[4];
     for (double& component : q) component = in.get();
     state.base_rotation = btQuaternion(q[0], q[1], q[2], q[3]);
     if (std::fabs(state.base_rotation.length2() - 1.0) > 1e-6)
         fail(SCP_ERR_STATE, "state: base orientation is not a unit quaternion (corrupt state)");
-    state.base_omega = bounded(in.vector(), kMaxSpeed, "base angular velocity");
-    state.base_velocity = bounded(in.vector(), kMaxSpeed, "base velocity");
+    state.base_omega = bounded(in.vector(), kMaxSpeed, What{"base angular velocity"});
+    state.base_velocity = bounded(in.vector(), kMaxSpeed, What{"base velocity"});
     for (size_t j = 0; j < m.robot.joints.size(); ++j) {
         if (m.robot.joints[j].type == JointType::Fixed) continue;
-        const std::string name = "joint '" + m.robot.joints[j].name + "' ";
+        const std::string* name = &m.robot.joints[j].name;
         JointValues v{static_cast<int>(j), 0.0, 0.0, 0.0, 0.0, 0.0};
-        v.position = bounded(in.get(), -kMaxJointPosition, kMaxJointPosition, name + "position");
-        v.velocity = bounded(in.get(), -kMaxSpeed, kMaxSpeed, name + "velocity");
-        v.target = bounded(in.get(), -kMaxSpeed, kMaxSpeed, name + "velocity target");
-        v.tracked = bounded(in.get(), -kMaxJointPosition, kMaxJointPosition, name + "tracked position");
-        v.drive_velocity = bounded(in.get(), -kMaxSpeed, kMaxSpeed, name + "drive velocity");
+        v.position = bounded(in.get(), -kMaxJointPosition, kMaxJointPosition, What{"joint", name, "position"});
+        v.velocity = bounded(in.get(), -kMaxSpeed, kMaxSpeed, What{"joint", name, "velocity"});
+        v.target = bounded(in.get(), -kMaxSpeed, kMaxSpeed, What{"joint", name, "velocity target"});
+        v.tracked = bounded(in.get(), -kMaxJointPosition, kMaxJointPosition, What{"joint", name, "tracked position"});
+        v.drive_velocity = bounded(in.get(), -kMaxSpeed, kMaxSpeed, What{"joint", name, "drive velocity"});
         state.joints.push_back(v);
     }
     for (const auto& registration : impl.registrations) {
         if (!is_robot_collider(registration, m)) continue;
-        const int activation = checked_activation(in.get(), "a robot link");
-        state.link_activation.emplace_back(activation, bounded(in.get(), 0.0, kMaxTime, "a robot link's deactivation time"));
+        const int activation = checked_activation(in.get(), What{"a robot link"});
+        state.link_activation.emplace_back(activation,
+                                           bounded(in.get(), 0.0, kMaxTime, What{"a robot link's deactivation time"}));
     }
     for (size_t i = 0; i < impl.objects.size(); ++i) {
-        const std::string name = "object '" + m.scene.elements[m.object_elements[i]].name + "'";
+        const std::string* name = &m.scene.elements[m.object_elements[i]].name;
         ObjectValues v;
         v.com = in.transform();
         v.interpolation = in.transform();
-        check_rotation(v.com.getBasis(), name + " orientation");
-        check_rotation(v.interpolation.getBasis(), name + " interpolation orientation");
-        bounded(v.com.getOrigin(), kMaxPosition, name + " position");
-        bounded(v.interpolation.getOrigin(), kMaxPosition, name + " interpolation position");
-        v.linear = bounded(in.vector(), kMaxSpeed, name + " velocity");
-        v.angular = bounded(in.vector(), kMaxSpeed, name + " angular velocity");
-        v.interpolation_linear = bounded(in.vector(), kMaxSpeed, name + " interpolation velocity");
-        v.interpolation_angular = bounded(in.vector(), kMaxSpeed, name + " interpolation angular velocity");
-        v.activation = checked_activation(in.get(), name);
-        v.deactivation_time = bounded(in.get(), 0.0, kMaxTime, name + " deactivation time");
+        check_rotation(v.com.getBasis(), What{"object", name, "orientation"});
+        check_rotation(v.interpolation.getBasis(), What{"object", name, "interpolation orientation"});
+        bounded(v.com.getOrigin(), kMaxPosition, What{"object", name, "position"});
+        bounded(v.interpolation.getOrigin(), kMaxPosition, What{"object", name, "interpolation position"});
+        v.linear = bounded(in.vector(), kMaxSpeed, What{"object", name, "velocity"});
+        v.angular = bounded(in.vector(), kMaxSpeed, What{"object", name, "angular velocity"});
+        v.interpolation_linear = bounded(in.vector(), kMaxSpeed, What{"object", name, "interpolation velocity"});
+        v.interpolation_angular = bounded(in.vector(), kMaxSpeed, What{"object", name, "interpolation angular velocity"});
+        v.activation = checked_activation(in.get(), What{"object", name});
+        v.deactivation_time = bounded(in.get(), 0.0, kMaxTime, What{"object", name, "deactivation time"});
         state.objects.push_back(v);
     }
     return state;

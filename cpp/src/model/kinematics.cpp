@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "model/model.h"
+#include "model/shape_geometry.h"
 
 namespace scp {
 
@@ -31,6 +32,33 @@ std::vector<Eigen::Isometry3d> link_frames(const RobotDesc& robot, const Eigen::
         frames[link] = frames[joint.parent_link] * joint.origin * motion;
     }
     return frames;
+}
+
+Eigen::AlignedBox3d link_collision_bounds(const RobotLink& link, const Eigen::Isometry3d& frame) {
+    Eigen::AlignedBox3d bounds;
+    for (const Shape& shape : link.collisions) bounds.extend(shape_bounds(frame, shape));
+    return bounds;
+}
+
+double resting_base_height(const Model& model, const std::vector<Eigen::Isometry3d>& frames_at_origin) {
+    const RobotDesc& robot = model.robot;
+    double lowest = 0.0, floor_top = 0.0;
+    bool any_link = false, any_floor = false;
+    for (size_t link = 0; link < robot.links.size(); ++link) {
+        if (robot.links[link].collisions.empty()) continue;
+        const double low = link_collision_bounds(robot.links[link], frames_at_origin[link]).min().z();
+        lowest = any_link ? std::min(lowest, low) : low;
+        any_link = true;
+    }
+    for (const SceneElement& element : model.scene.elements) {
+        if (element.category != SceneCategory::Floor) continue;
+        for (const Shape& part : element.parts) {
+            const double top = shape_bounds(element.pose, part).max().z();
+            floor_top = any_floor ? std::max(floor_top, top) : top;
+            any_floor = true;
+        }
+    }
+    return floor_top - lowest;
 }
 
 }  // namespace scp

@@ -8,10 +8,19 @@
 
 namespace scp {
 
+struct Model;
 struct RobotDesc;
+struct RobotLink;
 
 // One position per robot joint: 0, clamped into the joint's limits (fixed joints 0).
 std::vector<double> zero_joint_positions(const RobotDesc& robot);
+
+// Bounds of a link's collision shapes, the link at frame.
+Eigen::AlignedBox3d link_collision_bounds(const RobotLink& link, const Eigen::Isometry3d& frame);
+
+// Root height that puts the robot's lowest collision point on the top of the model's floor, given every link's
+// frame with the root at the origin (whoever computed them: the URDF alone or a simulated multibody).
+double resting_base_height(const Model& model, const std::vector<Eigen::Isometry3d>& frames_at_origin);
 
 // Every link's frame in the world, given the root link's frame and one position per robot joint.
 std::vector<Eigen::Isometry3d> link_frames(const RobotDesc& robot, const Eigen::Isometry3d& root_frame,

@@ -4,7 +4,6 @@
 #include <algorithm>
 
 #include "model/kinematics.h"
-#include "model/shape_geometry.h"
 #include "physics/bullet_eigen.h"
 #include "physics/collision_shapes.h"
 #include "physics/world.h"
@@ -84,41 +83,17 @@ std::vector<std::pair<int, int>> touching_link_pairs(const Model& model, const s
     return pairs;
 }
 
-Eigen::AlignedBox3d collision_bounds(const RobotLink& link, const Eigen::Isometry3d& frame) {
-    Eigen::AlignedBox3d bounds;
-    for (const Shape& shape : link.collisions) bounds.extend(shape_bounds(frame, shape));
-    return bounds;
-}
-
 // Links whose collision shapes reach within kNearFloor of the floor, with the robot at rest in its zero pose.
 std::vector<int> support_links(const Model& model, const std::vector<double>& zero) {
     const RobotDesc& robot = model.robot;
     Eigen::Isometry3d root = robot.fixed_base ? robot.fixed_base_origin : Eigen::Isometry3d::Identity();
-    if (!robot.fixed_base) {
-        const std::vector<Eigen::Isometry3d> at_origin = link_frames(robot, root, zero);
-        double lowest = 0.0, floor_top = 0.0;
-        bool any_link = false, any_floor = false;
-        for (size_t link = 0; link < robot.links.size(); ++link) {
-            if (robot.links[link].collisions.empty()) continue;
-            const double low = collision_bounds(robot.links[link], at_origin[link]).min().z();
-            lowest = any_link ? std::min(lowest, low) : low;
-            any_link = true;
-        }
-        for (const SceneElement& element : model.scene.elements) {
-            if (element.category != SceneCategory::Floor) continue;
-            for (const Shape& part : element.parts) {
-                const double top = shape_bounds(element.pose, part).max().z();
-                floor_top = any_floor ? std::max(floor_top, top) : top;
-                any_floor = true;
-            }
-        }
-        root.translation().z() = floor_top - lowest;
-    }
+    if (!robot.fixed_base)
+        root.translation().z() = resting_base_height(model, link_frames(robot, Eigen::Isometry3d::Identity(), zero));
     const std::vector<Eigen::Isometry3d> frames = link_frames(robot, root, zero);
     std::vector<int> links;
     for (size_t link = 0; link < robot.links.size(); ++link)
         if (!robot.links[link].collisions.empty() &&
-            collision_bounds(robot.links[link], frames[link]).min().z() < kNearFloor)
+            link_collision_bounds(robot.links[link], frames[link]).min().z() < kNearFloor)
             links.push_back(model.robot_body_id(static_cast<int>(link)));
     return links;
 }

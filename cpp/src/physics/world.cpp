@@ -62,10 +62,7 @@ double limited_drive_velocity(const RobotJoint& joint, double target, double lag
 
 
 Eigen::AlignedBox3d World::Impl::link_collision_bounds(int link) const {
-    Eigen::AlignedBox3d bounds;
-    const Eigen::Isometry3d frame = link_frame(link);
-    for (const Shape& shape : model->robot.links[link].collisions) bounds.extend(shape_bounds(frame, shape));
-    return bounds;
+    return scp::link_collision_bounds(model->robot.links[link], link_frame(link));
 }
 
 PairFilter::PairFilter(int robot_bodies, const std::vector<std::pair<int, int>>& excluded)
@@ -296,28 +293,13 @@ void World::Impl::build_scene() {
     }
     place_objects_as_in_scene();
 
-    // Resting height: the robot's lowest collision point at the zero pose touches the top of the floor.
+    // Resting height: the robot's lowest collision point at the zero pose touches the top of the floor, with
+    // the link frames as this world's multibody computes them.
     if (!model->robot.fixed_base) {
         set_robot_configuration(Eigen::Isometry3d::Identity(), zero_joint_positions(model->robot));
-        double lowest = 0.0;
-        bool any = false;
-        for (size_t link = 0; link < model->robot.links.size(); ++link) {
-            if (model->robot.links[link].collisions.empty()) continue;
-            const double low = link_collision_bounds(static_cast<int>(link)).min().z();
-            lowest = any ? std::min(lowest, low) : low;
-            any = true;
-        }
-        double floor_top = 0.0;
-        bool any_floor = false;
-        for (size_t e = 0; e < scene.elements.size(); ++e) {
-            if (scene.elements[e].category != SceneCategory::Floor) continue;
-            for (const Shape& part : scene.elements[e].parts) {
-                const double top = shape_bounds(scene.elements[e].pose, part).max().z();
-                floor_top = any_floor ? std::max(floor_top, top) : top;
-                any_floor = true;
-            }
-        }
-        resting_base_height = floor_top - lowest;
+        std::vector<Eigen::Isometry3d> frames(model->robot.links.size());
+        for (size_t link = 0; link < frames.size(); ++link) frames[link] = link_frame(static_cast<int>(link));
+        resting_base_height = scp::resting_base_height(*model, frames);
     }
 }
 

@@ -128,6 +128,12 @@ void check_sampler_options(const SamplerOptions& o) {
         fail(SCP_ERR_INVALID_ARGUMENT, "sampler: max_attempts must lie in [1, 1000000]");
 }
 
+Eigen::AlignedBox3d element_bounds(const SceneElement& element) {
+    Eigen::AlignedBox3d box;
+    for (const Shape& part : element.parts) box.extend(shape_bounds(element.pose, part));
+    return box;
+}
+
 Rect floor_plan_box(const btCollisionObject& object) {
     btVector3 low, high;
     object.getCollisionShape()->getAabb(object.getWorldTransform(), low, high);
@@ -207,7 +213,7 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
             if (element.category != SceneCategory::Object && element.category != SceneCategory::Furniture) continue;
             ReachTarget target;
             target.furniture = element.category == SceneCategory::Furniture;
-            for (const Shape& part : element.parts) target.box.extend(shape_bounds(element.pose, part));
+            target.box = element_bounds(element);
             targets.push_back(target);
         }
         if (targets.empty())
@@ -216,20 +222,15 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
     const int gripper = deepest_link(robot);
 
     std::vector<Eigen::AlignedBox3d> furniture_bounds;
-    for (int element : furniture) {
-        Eigen::AlignedBox3d box;
-        const SceneElement& piece = m.scene.elements[element];
-        for (const Shape& part : piece.parts) box.extend(shape_bounds(piece.pose, part));
-        furniture_bounds.push_back(box);
-    }
+    for (int element : furniture) furniture_bounds.push_back(element_bounds(m.scene.elements[element]));
 
     const double yaw_noise = options.yaw_noise_deg * M_PI / 180.0;
     for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
         Eigen::Vector2d position;
         double yaw = 0.0;
         std::vector<double> joints;
+        Eigen::Isometry3d root = robot.fixed_base_origin;
         if (robot.fixed_base) {
-            Eigen::Isometry3d root = robot.fixed_base_origin;
             if (!robot.world_joint && options.near_furniture && !furniture.empty()) {
                 // Mounted on a furniture top near one of its edges, facing across the top.
                 const Eigen::AlignedBox3d& top = furniture_bounds[random.below(furniture.size())];
@@ -246,9 +247,6 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
                 root.translation() = Eigen::Vector3d(position.x(), position.y(), top.max().z() - root_bottom + 0.001);
                 root.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
             }
-            joints = sample_joints();
-            w.place_objects_as_in_scene();
-            w.set_robot_configuration(root, joints);
         } else if (options.reach) {
             joints = sample_joints();
             const ReachTarget& target = targets[random.below(targets.size())];
@@ -312,14 +310,14 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
             yaw = random.uniform(-M_PI, M_PI);
             if (!chosen->contains(position, footprint)) continue;
         }
+        if (robot.fixed_base || !options.reach) joints = sample_joints();  // reach starts drew theirs first
         if (!robot.fixed_base) {
-            if (!options.reach) joints = sample_joints();
-            Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
+            root = Eigen::Isometry3d::Identity();
             root.translation() = Eigen::Vector3d(position.x(), position.y(), w.resting_base_height);
             root.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-            w.place_objects_as_in_scene();
-            w.set_robot_configuration(root, joints);
         }
+        w.place_objects_as_in_scene();
+        w.set_robot_configuration(root, joints);
         w.canonicalize_caches();
         w.dynamics->performDiscreteCollisionDetection();
         if (robot_collides()) continue;

@@ -125,3 +125,32 @@ def seven_joint_arm(name: str, root_inertial: bool) -> str:
     <collision><origin xyz="0 0 0.065"/><geometry><cylinder radius="0.04" length="0.1"/></geometry></collision>
   </link>""")
     return f'<?xml version="1.0"?>\n<robot name="{name}">\n' + "\n".join(links + joints) + "\n</robot>\n"
+
+
+def two_joint_arm() -> str:
+    """A table-less SCARA-like arm for object discovery: a post, two links swinging about z at 0.25 m height
+    (0.4 m and 0.35 m long) and a camera ("eyes") on a mast 1.2 m up, looking down at 50 degrees over the
+    workspace in +x. The base is meant to be welded with fixed_base."""
+    inertia = '<inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/>'
+
+    def box_link(name: str, size: str, centre: str, mass: float) -> str:
+        shape = f'<origin xyz="{centre}"/><geometry><box size="{size}"/></geometry>'
+        return (f'  <link name="{name}"><inertial><origin xyz="{centre}"/><mass value="{mass}"/>{inertia}</inertial>\n'
+                f"    <visual>{shape}</visual><collision>{shape}</collision></link>")
+
+    links = [box_link("base", "0.16 0.16 0.2", "0 0 0.1", 5.0),
+             box_link("upper", "0.4 0.06 0.06", "0.2 0 0", 1.0),
+             box_link("fore", "0.35 0.05 0.05", "0.175 0 0", 0.8),
+             '  <link name="mast"/>', '  <link name="eyes"/>']
+    limit = '<limit lower="-2.6" upper="2.6" effort="40" velocity="1.5"/>'
+    joints = [
+        f'  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>'
+        f'<origin xyz="0 0 0.25"/><axis xyz="0 0 1"/>{limit}</joint>',
+        f'  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/>'
+        f'<origin xyz="0.4 0 0"/><axis xyz="0 0 1"/>{limit}</joint>',
+        '  <joint name="mast_joint" type="fixed"><parent link="base"/><child link="mast"/>'
+        '<origin xyz="-0.3 0 1.2"/></joint>',
+        '  <joint name="camera_joint" type="fixed"><parent link="mast"/><child link="eyes"/>'
+        '<origin rpy="0 0.87 0"/></joint>',
+    ]
+    return '<?xml version="1.0"?>\n<robot name="scara">\n' + "\n".join(links + joints) + "\n</robot>\n"

@@ -95,6 +95,7 @@ typedef struct scp_model_info {
     int32_t room_count;
     int32_t root_body_id;
     uint64_t fingerprint;
+    int32_t gripper_body_id;
 } scp_model_info;
 
 void scp_model_options_default(scp_model_options* options);
@@ -109,6 +110,9 @@ const char* scp_model_body_category(const scp_model* model, int32_t body_id);
 scp_status scp_model_get_dof_info(const scp_model* model, int32_t dof_index, scp_dof_info* out_info);
 scp_status scp_model_get_body_kind(const scp_model* model, int32_t body_id, scp_body_kind* out_kind);
 
+scp_status scp_model_get_body_mass(const scp_model* model, int32_t body_id, double* out_mass);
+scp_status scp_model_get_dof_links(const scp_model* model, int32_t dof_index, int32_t* out_body_ids,
+                                   size_t max_links, size_t* out_count);
 scp_status scp_model_object_body_id(const scp_model* model, int32_t object_index, int32_t* out_body_id);
 scp_status scp_model_find_dof(const scp_model* model, const char* joint_name, int32_t* out_dof_index);
 scp_status scp_model_find_body(const scp_model* model, const char* name, int32_t* out_body_id);

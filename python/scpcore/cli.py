@@ -1,5 +1,5 @@
 """scp-bench: the command line. Subcommands: run (the SCP of every DOF of a robot in a scene, with a threshold
-sweep, plots and raw data), compare (several robot / scene runs and the rank agreement of their SCPs), view
+sweep, plots and raw data), objects (which objects the robot can move, from SC-experiments), compare (several robot / scene runs and the rank agreement of their SCPs), view
 (render what the robot's camera sees in a sampled start state and report what the engine loaded) and bench
 (the throughput benchmark against pybullet and MuJoCo)."""
 
@@ -17,6 +17,7 @@ import numpy as np
 from . import __version__, library_path
 from .core import Model, Renderer, SamplerOptions, World
 from .errors import InvalidArgumentError, ScpError
+from .objects.discover import DEFAULT_TRIALS
 
 
 def _save_png(image: np.ndarray, path: Path, scale: int) -> None:
@@ -59,7 +60,7 @@ def command_view(args: argparse.Namespace) -> int:
     counts = Counter(model.body_categories[1:])
     scene_name = model.scene_path.name if model.scene_path else "bare floor"
     print(f"scene  {scene_name}: {model.room_count} rooms, {counts['floor']} floor, {counts['wall']} walls, "
-          f"{counts['furniture']} furniture, {counts['object']} movable objects")
+          f"{counts['furniture']} furniture, {counts['fixture']} fixtures, {counts['object']} movable objects")
     print(f"GL     {renderer.backend}: {renderer.gl_renderer}; OpenGL {renderer.gl_version}")
     base = world.body_pose(model.root_body_id)
     print(f"start  seed {args.seed}: base at ({base[0]:.2f}, {base[1]:.2f}) m, heading {_yaw_deg(base[3:]):.0f} deg; "
@@ -125,6 +126,35 @@ def command_run(args: argparse.Namespace) -> int:
         held = sum(entry["holds"] for entry in per_threshold)
         print(f"  {claim}: holds at {held} of {len(per_threshold)} sweep thresholds")
     print(f"wrote {result.directory}/scp.json, scp.csv, scp.png, sweep.png in {time.perf_counter() - started:.0f} s")
+    return 0
+
+
+def command_objects(args: argparse.Namespace) -> int:
+    from .objects import DiscoveryParameters, DiscoveryRun
+    from .objects.report import format_summary
+
+    started = time.perf_counter()
+    if args.resume:
+        if not args.out:
+            raise InvalidArgumentError("--resume needs --out: the directory of the run to continue")
+        run = DiscoveryRun(args.out, resume=True, force=args.force)
+        print(f"resuming the discovery run in {args.out} with its stored parameters", file=sys.stderr)
+    else:
+        if args.force:
+            raise InvalidArgumentError("--force only applies to --resume")
+        parameters = DiscoveryParameters(
+            robot=args.robot, scene=args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed,
+            fixed_base=args.fixed_base, trials=args.trials, length=args.length, seed=args.seed,
+            dofs=args.dofs.split(",") if args.dofs else None, starts=args.starts, threads=args.threads,
+            backend=args.backend)
+        out = args.out or Path("scp_runs") / f"objects_{Path(args.robot).stem}_{Path(args.scene).stem}"
+        run = DiscoveryRun(out, parameters)
+    discovery, summary = run.run()
+    p = summary["parameters"]
+    print(f"{Path(p['robot']).stem} in {Path(p['scene']).stem}: {summary['trials']} trials, "
+          f"{summary['experiments']} SC-experiments on {', '.join(summary['dofs'])} from {p['starts']} starts")
+    print(format_summary(summary))
+    print(f"wrote {run.directory}/objects.json, objects.csv, objects.png in {time.perf_counter() - started:.0f} s")
     return 0
 
 
@@ -211,10 +241,33 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--force", action="store_true",
                      help="with --resume: go on even where the setup (weights, precision, device, renderer, model, "
                           "version) differs from the run's start; each change is recorded in run.json")
-    run.add_argument("--starts", choices=["furniture", "reach"], default="furniture",
-                     help="start states: beside furniture, facing it (default), or reach: the gripper 0.05-0.30 m "
-                          "from a movable object or a furniture top edge")
+    run.add_argument("--starts", choices=["furniture", "reach", "anywhere"], default="furniture",
+                     help="start states: beside furniture, facing it (default); reach: the gripper 0.05-0.30 m "
+                          "from an object, a fixture or a furniture top edge; anywhere: on free floor in a room "
+                          "(a fixed base stays at its base pose)")
     run.set_defaults(handler=command_run)
+
+    objects = commands.add_parser("objects", help="which objects the robot can move, from SC-experiments on its "
+                                                  "arm, scored against the scene's ground truth")
+    _add_robot_and_scene(objects)
+    objects.add_argument("--trials", type=int, default=DEFAULT_TRIALS,
+                         help=f"start states, one experiment per DOF from each (default: {DEFAULT_TRIALS})")
+    objects.add_argument("--length", type=int, default=10, help="actions per sequence (default: 10)")
+    objects.add_argument("--seed", type=int, default=0, help="run seed (default: 0)")
+    objects.add_argument("--dofs", default=None,
+                         help="comma-separated joint names (default: the arm, every DOF that moves the gripper "
+                              "and not the camera)")
+    objects.add_argument("--starts", choices=["furniture", "reach", "anywhere"], default="reach",
+                         help="start states (as for run; default: reach)")
+    objects.add_argument("--backend", choices=["auto", "egl", "osmesa"], default="auto")
+    objects.add_argument("--threads", type=int, default=0,
+                         help="engine worker threads (default: one per core); results do not depend on it")
+    objects.add_argument("--out", default=None,
+                         help="run directory (default: scp_runs/objects_ROBOT_SCENE)")
+    objects.add_argument("--resume", action="store_true", help="continue the interrupted run in --out")
+    objects.add_argument("--force", action="store_true",
+                         help="with --resume: go on where the setup (model, version, renderer) differs; recorded")
+    objects.set_defaults(handler=command_objects)
 
     compare = commands.add_parser("compare", help="runs over several robots / scenes and their rank agreement")
     compare.add_argument("--runs", nargs="+", default=None, metavar="ROBOT:SCENE[:SCENE_SEED]",

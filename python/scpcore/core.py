@@ -51,7 +51,7 @@ class SamplerOptions:
     joint_limit_margin_s: float = 0.5
     settle_s: float = 0.5
     max_attempts: int = 500
-    # Reach starts: the gripper begins reach_min_m to reach_max_m from a movable object or a furniture top edge.
+    # Reach starts: the gripper begins reach_min_m to reach_max_m from an object, a fixture or a furniture top edge.
     reach: bool = False
     reach_min_m: float = 0.05
     reach_max_m: float = 0.30
@@ -200,6 +200,7 @@ class Model:
         self.state_size = int(info.state_size)
         self.room_count = int(info.room_count)
         self.root_body_id = int(info.root_body_id)
+        self.gripper_body_id = int(info.gripper_body_id)  # the deepest link: an arm's gripper
         self.fingerprint = f"{int(info.fingerprint):016x}"  # robot, scene and physics options, hashed
         self.dof_names = [ffi.string(lib.scp_model_dof_name(self._handle, d)).decode() for d in range(self.dof_count)]
         self.body_names = [""] + [
@@ -218,8 +219,21 @@ class Model:
         for i in range(self.object_count):
             check(lib.scp_model_object_body_id(self._handle, i, body_id))
             self.object_body_ids.append(int(body_id[0]))
+        mass = ffi.new("double*")
+        self.body_masses = [0.0]  # kg per body id: objects' from the scene, links' from the URDF, 0 for statics
+        for b in range(1, self.body_count + 1):
+            check(lib.scp_model_get_body_mass(self._handle, b, mass))
+            self.body_masses.append(float(mass[0]))
         self.dofs = [self._dof_info(d) for d in range(self.dof_count)]
+        self.dof_links = [self._dof_links(d) for d in range(self.dof_count)]
         self.never_colliding_link_pairs = self._never_colliding_link_pairs()
+
+    def _dof_links(self, dof: int) -> list[int]:
+        """Body ids of the robot links the DOF moves (its child link and all below it)."""
+        count = ffi.new("size_t*")
+        buffer = ffi.new("int32_t[]", self.robot_link_count)
+        check(lib.scp_model_get_dof_links(self._handle, dof, buffer, self.robot_link_count, count))
+        return [int(buffer[i]) for i in range(int(count[0]))]
 
     def _never_colliding_link_pairs(self) -> list[tuple[int, int]]:
         """Robot link pairs (body ids, first < second) that never collide: touching in the zero pose, or on the

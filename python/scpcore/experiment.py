@@ -23,6 +23,9 @@ JOINT_TOLERANCE = 1e-3  # rad or m
 # Longest hold after the last action of a branch before its image (drives with an acceleration limit lag
 # behind their commanded position and arrive during it; other robots take no steps).
 DEFAULT_SETTLE_S = 0.5
+# Start-state distributions (README, "Start states").
+START_DISTRIBUTIONS = {"furniture": SamplerOptions(), "reach": SamplerOptions(reach=True),
+                       "anywhere": SamplerOptions(near_furniture=False)}
 
 
 def start_seed(run_seed: int, trial: int) -> int:
@@ -42,7 +45,7 @@ def sample_sequence(run_seed: int, trial: int, dof: int, length: int) -> tuple[n
     return values, permutation
 
 
-def _angle_between(q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
+def angle_between(q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
     dot = np.abs(np.sum(q1 * q2, axis=-1)).clip(0.0, 1.0)
     return 2.0 * np.arccos(dot)
 
@@ -157,9 +160,9 @@ def make_record(model: Model, trial: int, dof: int, values: np.ndarray, permutat
     """Compares the two branches of an experiment: images, the simulator's state and the contact logs."""
     objects_a, objects_b = first.object_poses, second.object_poses
     moved = (np.linalg.norm(objects_a[:, :3] - objects_b[:, :3], axis=1) > POSITION_TOLERANCE_M) | \
-            (_angle_between(objects_a[:, 3:], objects_b[:, 3:]) > ANGLE_TOLERANCE_RAD)
+            (angle_between(objects_a[:, 3:], objects_b[:, 3:]) > ANGLE_TOLERANCE_RAD)
     base_moved = bool(np.linalg.norm(first.base_pose[:3] - second.base_pose[:3]) > POSITION_TOLERANCE_M
-                      or _angle_between(first.base_pose[3:], second.base_pose[3:]) > ANGLE_TOLERANCE_RAD)
+                      or angle_between(first.base_pose[3:], second.base_pose[3:]) > ANGLE_TOLERANCE_RAD)
     return ExperimentRecord(
         trial=trial, dof=dof, dof_name=model.dof_names[dof],
         sequence=[float(v) for v in values], permutation=[int(p) for p in permutation],

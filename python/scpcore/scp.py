@@ -14,40 +14,28 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import platform
-import sys
-import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
-from tqdm import tqdm
 
 from . import __version__
 from .core import Model, SamplerOptions
-from .errors import InvalidArgumentError, ProvenanceError, ScpIOError
+from .errors import InvalidArgumentError, ScpIOError
 from .estimate import DEFAULT_FRACTION, SWEEP_FRACTIONS, DofEstimate, calibrated_thresholds, estimate
-from .experiment import DEFAULT_SETTLE_S, ExperimentRecord, ExperimentRunner
+from .experiment import DEFAULT_SETTLE_S, START_DISTRIBUTIONS, ExperimentRecord, ExperimentRunner
 from .features import make_distance
 from .claims import paired_tests
 from .ranks import bootstrap_tau, kendall_tau
 from .report import write_reports
+from .run_files import (append_trial, pin_setup, prepare_directory, progress_bar, read_trial_log,
+                        software_versions, write_json)
 
 CALIBRATION_PAIRS = 16
-# Start-state distributions (README, "Start states").
-START_DISTRIBUTIONS = {"furniture": SamplerOptions(), "reach": SamplerOptions(reach=True)}
 # Bootstrap of the SCP-versus-contact rank correlation over trials.
 TAU_RESAMPLES = 2000
-
-
-def progress_bar(total: int, done: int) -> tqdm:
-    """Trials done, rate and time left on stderr; a line every 10 s when stderr is a log, not a terminal."""
-    terminal = sys.stderr.isatty()
-    return tqdm(total=total, initial=done, unit="trials", file=sys.stderr, dynamic_ncols=terminal,
-                mininterval=0.5 if terminal else 10.0)
 
 
 @dataclass
@@ -115,52 +103,13 @@ class RunResult:
     summary: dict[str, Any] = field(default_factory=dict)
 
 
-def _write_json(path: Path, data: Any) -> None:
-    temporary = path.with_suffix(path.suffix + ".tmp")
-    temporary.write_text(json.dumps(data, indent=1))
-    os.replace(temporary, path)
-
-
-def _prepare_directory(directory: Path) -> None:
-    try:
-        directory.mkdir(parents=True, exist_ok=True)
-        probe = directory / ".write_test"
-        probe.write_text("")
-        probe.unlink()
-    except OSError as error:
-        raise ScpIOError(f"cannot write to output directory '{directory}': {error.strerror or error}") from None
-
-
 def _read_finished_trials(path: Path) -> dict[int, list[ExperimentRecord]]:
-    """Finished trials from experiments.jsonl; a line cut short by a kill is dropped (and the file trimmed)."""
-    finished: dict[int, list[ExperimentRecord]] = {}
-    if not path.exists():
-        return finished
-    raw = path.read_bytes()
-    keep = raw.rfind(b"\n") + 1
-    if keep != len(raw):
-        with open(path, "r+b") as handle:
-            handle.truncate(keep)
-    for number, line in enumerate(raw[:keep].splitlines(), 1):
-        try:
-            data = json.loads(line)
-            finished[int(data["trial"])] = [ExperimentRecord.from_json(r) for r in data["records"]]
-        except (ValueError, KeyError, TypeError) as error:
-            raise ScpIOError(f"{path}:{number}: unreadable experiment record ({error})") from None
-    return finished
-
-
-def software_versions(extra: dict[str, str] | None = None) -> dict[str, str]:
-    versions = {"scpcore": __version__, "numpy": np.__version__, "python": platform.python_version(),
-                "platform": platform.platform()}
+    """Finished trials from experiments.jsonl (a line cut short by a kill is dropped)."""
     try:
-        import torch
-
-        versions["torch"] = torch.__version__
-    except ImportError:
-        pass
-    versions.update(extra or {})
-    return versions
+        return {trial: [ExperimentRecord.from_json(r) for r in data["records"]]
+                for trial, data in read_trial_log(path).items()}
+    except (KeyError, TypeError) as error:
+        raise ScpIOError(f"{path}: unreadable experiment record ({error})") from None
 
 
 def commute_matrix(trials: dict[int, list[ExperimentRecord]], dof_count: int, threshold: float) -> np.ndarray:
@@ -255,9 +204,9 @@ class ScpRun:
                 raise InvalidArgumentError(f"'{self.directory}' already holds a run: use --resume to continue it, "
                                            "or choose another --out")
         self.parameters.validate()
-        _prepare_directory(self.directory)
+        prepare_directory(self.directory)
         if not resume:
-            _write_json(run_file, {"parameters": asdict(self.parameters), "software": software_versions()})
+            write_json(run_file, {"parameters": asdict(self.parameters), "software": software_versions()})
 
     def run(self) -> RunResult:
         p = self.parameters
@@ -269,7 +218,8 @@ class ScpRun:
                                   sampler=p.sampler_options(), settle_s=p.settle_s)
         try:
             setup = resolved_setup(model, distance, runner.renderer)
-            self._pin_setup(setup)
+            pin_setup(self.directory / "run.json", setup, force=self.force,
+                      trials_done=len(_read_finished_trials(self.directory / "experiments.jsonl")))
             scale, calibration = self._calibration(runner, distance)
             finished = _read_finished_trials(self.directory / "experiments.jsonl")
             todo = [t for t in range(p.trials) if t not in finished]
@@ -283,9 +233,7 @@ class ScpRun:
                         pending = simulator.submit(runner.run_trial, p.seed, todo[position + 1])
                     for record, d in zip(records, distance.distances(first, second)):
                         record.distance = float(d)
-                    log.write(json.dumps({"trial": trial, "records": [r.to_json() for r in records]}) + "\n")
-                    log.flush()
-                    os.fsync(log.fileno())
+                    append_trial(log, {"trial": trial, "records": [r.to_json() for r in records]})
                     finished[trial] = records
                     if bar:
                         bar.update()
@@ -330,31 +278,6 @@ class ScpRun:
         write_reports(self.directory, summary, estimates, threshold, sweep)
         return RunResult(self.directory, estimates, threshold, sweep, summary)
 
-    def _pin_setup(self, setup: dict[str, Any]) -> None:
-        """Stores the resolved setup at a run's start; on resume, refuses any change of it, naming the field,
-        unless forced (then each change is recorded)."""
-        run_file = self.directory / "run.json"
-        stored = json.loads(run_file.read_text())
-        pinned = stored.get("resolved")
-        if pinned is None:
-            stored["resolved"] = setup
-            _write_json(run_file, stored)
-            return
-        changed = [(key, pinned.get(key), value) for key, value in setup.items() if pinned.get(key) != value]
-        if not changed:
-            return
-        if not self.force:
-            key, was, now = changed[0]
-            more = f" (and {', '.join(k for k, _, _ in changed[1:])})" if len(changed) > 1 else ""
-            raise ProvenanceError(f"--resume: {key} was {was!r} when the run started, now {now!r}{more}; the "
-                                  "distances of one run must come from one setup. Resume on the machine and setup "
-                                  "that started it, or add --force to go on and record the change in run.json")
-        stored.setdefault("overrides", []).append(
-            {"at": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "trials_done_before": len(
-                _read_finished_trials(self.directory / "experiments.jsonl")),
-             "changes": [{"field": key, "was": was, "now": now} for key, was, now in changed]})
-        _write_json(run_file, stored)
-
     def _calibration(self, runner: ExperimentRunner, distance: Any) -> tuple[float, dict[str, Any]]:
         """Median distance between camera views of unrelated start states (seeds apart from the trials')."""
         path = self.directory / "calibration.json"
@@ -368,5 +291,5 @@ class ScpRun:
         scale = float(np.median(distances))
         data = {"scale": scale, "pairs": CALIBRATION_PAIRS, "seed": calibration_seed, "distances": distances.tolist(),
                 "definition": "median distance between camera views of two independently sampled start states"}
-        _write_json(path, data)
+        write_json(path, data)
         return scale, data

@@ -120,6 +120,8 @@ typedef struct scp_model_info {
     int32_t root_body_id;         /* body id of the URDF root link: the base of a mobile robot */
     uint64_t fingerprint;         /* hash of the robot and scene files and the physics options: equal models
                                      take each other's states, and a run records which model made it */
+    int32_t gripper_body_id;      /* the deepest link (end of the longest kinematic chain, first in URDF order on
+                                     a tie): the gripper of an arm, what reach starts put near a target */
 } scp_model_info;
 
 void scp_model_options_default(scp_model_options* options);
@@ -130,10 +132,17 @@ scp_status scp_model_get_info(const scp_model* model, scp_model_info* out_info);
 /* Names live as long as the model. NULL (and an error message) for an index out of range. */
 const char* scp_model_dof_name(const scp_model* model, int32_t dof_index);
 const char* scp_model_body_name(const scp_model* model, int32_t body_id);
-/* "robot_link", "floor", "wall", "furniture" or "object". */
+/* "robot_link", "floor", "wall", "furniture", "fixture" (static) or "object" (movable). */
 const char* scp_model_body_category(const scp_model* model, int32_t body_id);
 scp_status scp_model_get_dof_info(const scp_model* model, int32_t dof_index, scp_dof_info* out_info);
 scp_status scp_model_get_body_kind(const scp_model* model, int32_t body_id, scp_body_kind* out_kind);
+/* Mass in kg: a movable object's (its scene file's "mass"), a robot link's (its URDF inertial mass); 0 for
+ * static elements, which do not move. */
+scp_status scp_model_get_body_mass(const scp_model* model, int32_t body_id, double* out_mass);
+/* The robot links a DOF moves: its joint's child link and every link below it, as body ids in URDF order
+ * (the robot's self-model, as from its kinematics). Writes up to max_links; *out_count gets how many there are. */
+scp_status scp_model_get_dof_links(const scp_model* model, int32_t dof_index, int32_t* out_body_ids,
+                                   size_t max_links, size_t* out_count);
 /* Body id of movable object i (0 <= i < object_count). */
 scp_status scp_model_object_body_id(const scp_model* model, int32_t object_index, int32_t* out_body_id);
 scp_status scp_model_find_dof(const scp_model* model, const char* joint_name, int32_t* out_dof_index);
@@ -188,7 +197,7 @@ typedef struct scp_sampler_options {
                                      default 0.5 */
     int32_t max_attempts;         /* collision-free placements tried before giving up; default 500 */
     int32_t reach;                /* 1: reach starts: the base is placed so that the gripper (the deepest link)
-                                     starts reach_min_m to reach_max_m from a movable object or a furniture top
+                                     starts reach_min_m to reach_max_m from an object, a fixture or a furniture top
                                      edge; near_furniture and the gaps are then unused; default 0 */
     double reach_min_m;           /* default 0.05 */
     double reach_max_m;           /* default 0.30 */

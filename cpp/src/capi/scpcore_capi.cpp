@@ -12,6 +12,7 @@
 #include "batch/pool.h"
 #include "common/error.h"
 #include "common/pose_array.h"
+#include "model/kinematics.h"
 #include "model/model.h"
 #include "physics/world.h"
 #include "render/renderer.h"
@@ -32,7 +33,7 @@ struct scp_pool {
 
 namespace {
 
-constexpr const char* kVersion = "0.5.0";
+constexpr const char* kVersion = "0.6.0";
 
 thread_local std::string last_error;
 
@@ -251,6 +252,7 @@ scp_status scp_model_get_info(const scp_model* model, scp_model_info* out_info) 
         out_info->room_count = static_cast<int32_t>(m.scene.rooms.size());
         out_info->root_body_id = m.robot_body_id(m.robot.root_link);
         out_info->fingerprint = m.fingerprint;
+        out_info->gripper_body_id = m.robot_body_id(scp::deepest_link(m.robot));
     });
 }
 
@@ -288,6 +290,7 @@ const char* scp_model_body_category(const scp_model* model, int32_t body_id) {
             case scp::SceneCategory::Floor: category = "floor"; break;
             case scp::SceneCategory::Wall: category = "wall"; break;
             case scp::SceneCategory::Furniture: category = "furniture"; break;
+            case scp::SceneCategory::Fixture: category = "fixture"; break;
             case scp::SceneCategory::Object: category = "object"; break;
         }
     });
@@ -318,6 +321,30 @@ scp_status scp_model_get_body_kind(const scp_model* model, int32_t body_id, scp_
         require(out_kind, "out_kind");
         require_body_id(m, body_id);
         *out_kind = m.bodies[body_id - 1].kind;
+    });
+}
+
+scp_status scp_model_get_body_mass(const scp_model* model, int32_t body_id, double* out_mass) {
+    return guarded([&] {
+        const scp::Model& m = model_of(model);
+        require(out_mass, "out_mass");
+        require_body_id(m, body_id);
+        const scp::Body& body = m.bodies[body_id - 1];
+        *out_mass = body.kind == SCP_BODY_ROBOT_LINK ? m.robot.links[body.index].mass
+                                                     : m.scene.elements[body.index].mass;
+    });
+}
+
+scp_status scp_model_get_dof_links(const scp_model* model, int32_t dof_index, int32_t* out_body_ids,
+                                   size_t max_links, size_t* out_count) {
+    return guarded([&] {
+        const scp::Model& m = model_of(model);
+        require(out_count, "out_count");
+        if (max_links > 0) require(out_body_ids, "out_body_ids");
+        require_dof_index(m, dof_index);
+        const std::vector<int> links = scp::links_below(m.robot, m.robot.joints[m.dof_joints[dof_index]].child_link);
+        *out_count = links.size();
+        for (size_t i = 0; i < links.size() && i < max_links; ++i) out_body_ids[i] = m.robot_body_id(links[i]);
     });
 }
 

@@ -34,6 +34,34 @@ std::vector<Eigen::Isometry3d> link_frames(const RobotDesc& robot, const Eigen::
     return frames;
 }
 
+int deepest_link(const RobotDesc& robot) {
+    int best = robot.root_link, best_depth = 0;
+    for (size_t link = 0; link < robot.links.size(); ++link) {
+        int depth = 0;
+        for (int l = static_cast<int>(link); robot.links[l].parent_joint >= 0;
+             l = robot.joints[robot.links[l].parent_joint].parent_link)
+            ++depth;
+        if (depth > best_depth) {
+            best = static_cast<int>(link);
+            best_depth = depth;
+        }
+    }
+    return best;
+}
+
+std::vector<int> links_below(const RobotDesc& robot, int link) {
+    std::vector<bool> below(robot.links.size(), false);
+    below[link] = true;
+    for (int l : robot.topological_links) {  // parents first, so a parent is marked before its children
+        const int j = robot.links[l].parent_joint;
+        if (j >= 0 && below[robot.joints[j].parent_link]) below[l] = true;
+    }
+    std::vector<int> links;
+    for (size_t l = 0; l < below.size(); ++l)
+        if (below[l]) links.push_back(static_cast<int>(l));
+    return links;
+}
+
 Eigen::AlignedBox3d link_collision_bounds(const RobotLink& link, const Eigen::Isometry3d& frame) {
     Eigen::AlignedBox3d bounds;
     for (const Shape& shape : link.collisions) bounds.extend(shape_bounds(frame, shape));

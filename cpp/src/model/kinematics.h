@@ -26,4 +26,10 @@ double resting_base_height(const Model& model, const std::vector<Eigen::Isometry
 std::vector<Eigen::Isometry3d> link_frames(const RobotDesc& robot, const Eigen::Isometry3d& root_frame,
                                            const std::vector<double>& joint_positions);
 
+// The link at the end of the longest kinematic chain (the gripper of an arm), first in URDF order on a tie.
+int deepest_link(const RobotDesc& robot);
+
+// The link and every link below it in the URDF tree, in URDF order: what moves when the joint above it moves.
+std::vector<int> links_below(const RobotDesc& robot, int link);
+
 }  // namespace scp

@@ -95,7 +95,9 @@ struct RobotDesc {
     std::vector<int> topological_links;  // root first, every parent before its children
 };
 
-enum class SceneCategory { Floor, Wall, Furniture, Object };
+// The category is the scene's ground truth for object discovery: Object is movable (it has a mass); the others
+// are static. Fixture: a static item that looks like an object (a bolted lamp, a built-in appliance).
+enum class SceneCategory { Floor, Wall, Furniture, Fixture, Object };
 
 struct SceneElement {
     std::string name;

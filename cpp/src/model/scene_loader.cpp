@@ -113,8 +113,9 @@ SceneCategory read_category(const Validator& check, const json& value, const std
     if (name == "floor") return SceneCategory::Floor;
     if (name == "wall") return SceneCategory::Wall;
     if (name == "furniture") return SceneCategory::Furniture;
+    if (name == "fixture") return SceneCategory::Fixture;
     if (name == "object") return SceneCategory::Object;
-    check.error(field, "expected floor, wall, furniture or object, got '" + name + "'");
+    check.error(field, "expected floor, wall, furniture, fixture or object, got '" + name + "'");
 }
 
 }  // namespace

@@ -10,9 +10,9 @@
 //    (the middle of the range when narrower than 2m); unlimited joints uniformly in [-pi, pi). The same rule for
 //    every DOF: it keeps a length-l sequence from reaching a limit in most experiments, since a limit makes the
 //    order of actions matter whatever the environment does. Non-DOF movable joints sit at 0 (clamped).
-//  - with reach: the joints are drawn first (as above); then a target uniformly among the movable objects and
-//    the furniture (for furniture, a point uniformly on the edges of its top, the top of its bounding box), a
-//    heading uniformly in [-pi, pi) and a point uniformly within reach_max of the target in the horizontal
+//  - with reach: the joints are drawn first (as above); then a target uniformly among the movable objects, the
+//    fixtures and the furniture (for furniture, a point uniformly on the edges of its top, the top of its
+//    bounding box), a heading uniformly in [-pi, pi) and a point uniformly within reach_max of the target in the horizontal
 //    plane for the gripper (the origin of the deepest link of the robot); the base goes where that puts the
 //    gripper, which must then lie reach_min to reach_max from the target (the object's bounding box, or the
 //    edge), with the footprint inside a room.
@@ -48,7 +48,7 @@ struct Rect {
     double area() const { return (max - min).prod(); }
 };
 
-// What a reach start puts the gripper near: a movable object (its bounding box) or a furniture top edge.
+// What a reach start puts the gripper near: an object or fixture (its bounding box) or a furniture top edge.
 struct ReachTarget {
     bool furniture = false;
     Eigen::AlignedBox3d box;  // object or furniture bounds in the world
@@ -90,22 +90,6 @@ double distance_to_top_edges(const Eigen::Vector3d& p, const Eigen::AlignedBox3d
     const auto corners = top_corners(box);
     double best = std::numeric_limits<double>::infinity();
     for (int i = 0; i < 4; ++i) best = std::min(best, distance_to_segment(p, corners[i], corners[(i + 1) % 4]));
-    return best;
-}
-
-// The link at the end of the longest kinematic chain (the gripper of an arm), first in URDF order on a tie.
-int deepest_link(const RobotDesc& robot) {
-    int best = robot.root_link, best_depth = 0;
-    for (size_t link = 0; link < robot.links.size(); ++link) {
-        int depth = 0;
-        for (int l = static_cast<int>(link); robot.links[l].parent_joint >= 0;
-             l = robot.joints[robot.links[l].parent_joint].parent_link)
-            ++depth;
-        if (depth > best_depth) {
-            best = static_cast<int>(link);
-            best_depth = depth;
-        }
-    }
     return best;
 }
 
@@ -210,14 +194,16 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
         if (robot.fixed_base) fail(SCP_ERR_INVALID_ARGUMENT, "sampler: reach starts need a mobile robot");
         for (size_t e = 0; e < m.scene.elements.size(); ++e) {
             const SceneElement& element = m.scene.elements[e];
-            if (element.category != SceneCategory::Object && element.category != SceneCategory::Furniture) continue;
+            if (element.category != SceneCategory::Object && element.category != SceneCategory::Fixture &&
+                element.category != SceneCategory::Furniture)
+                continue;
             ReachTarget target;
             target.furniture = element.category == SceneCategory::Furniture;
             target.box = element_bounds(element);
             targets.push_back(target);
         }
         if (targets.empty())
-            fail(SCP_ERR_INVALID_ARGUMENT, "sampler: reach starts need movable objects or furniture in the scene");
+            fail(SCP_ERR_INVALID_ARGUMENT, "sampler: reach starts need objects, fixtures or furniture in the scene");
     }
     const int gripper = deepest_link(robot);
 

@@ -61,6 +61,7 @@ float pattern_for(SceneCategory category) {
         case SceneCategory::Floor: return 0.5f;
         case SceneCategory::Wall: return 0.4f;
         case SceneCategory::Furniture: return 0.15f;
+        case SceneCategory::Fixture:  // a fixture must look like an object: only moving it tells them apart
         case SceneCategory::Object: return 0.03f;
     }
     return 0.1f;

@@ -1,0 +1,6 @@
+"""Object discovery with SC-experiments: which objects the robot can move, from its own sensors (camera images,
+segment ids, joint positions), scored against the scene's ground truth."""
+
+from .discover import Discovery, DiscoveryParameters, DiscoveryRun, discover
+
+__all__ = ["discover", "Discovery", "DiscoveryParameters", "DiscoveryRun"]

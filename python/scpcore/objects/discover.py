@@ -1,0 +1,246 @@
+"""Object discovery: which of the objects a robot can reach it can move, from SC-experiments read through its
+own sensors, scored against the scene's truth. `discover` runs it in memory (a notebook); `DiscoveryRun` runs it
+into a directory that a kill does not lose and `--resume` continues.
+
+Run directory:
+  run.json       parameters and the setup they resolved to (a resume on another setup is refused unless forced)
+  trials.jsonl   one line per finished trial: each experiment's evidence (both readings) and scoring data
+  objects.json, objects.csv, objects.png   written when all trials are done
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+from .. import __version__
+from ..core import Model
+from ..errors import InvalidArgumentError
+from ..experiment import DEFAULT_SETTLE_S, START_DISTRIBUTIONS
+from ..run_files import (append_trial, pin_setup, prepare_directory, progress_bar, read_trial_log,
+                         software_versions, write_json)
+from .classify import METHODS, Prediction, classify
+from .report import start_views, write_outputs
+from .rollouts import DiscoveryRollouts, TrialRecord, arm_dofs
+from .scoring import ObjectTruth, object_truths, score
+
+DEFAULT_TRIALS = 300
+BATCH_TRIALS = 4  # trials per engine call: enough experiments to keep the worker threads busy
+
+
+def choose_dofs(model: Model, names: Sequence[str] | None) -> list[int]:
+    """The named DOFs, or the arm's (those that move the gripper and not the camera)."""
+    if names is None:
+        dofs = arm_dofs(model)
+        if not dofs:
+            raise InvalidArgumentError("dofs: the robot has no DOF that moves its gripper without moving its camera; "
+                                       f"name the DOFs to use (one of {', '.join(model.dof_names)})")
+        return dofs
+    if isinstance(names, str) or not names:
+        raise InvalidArgumentError("dofs: expected a non-empty list of DOF names")
+    chosen = []
+    for name in names:
+        if name not in model.dof_names:
+            raise InvalidArgumentError(f"dofs: unknown DOF '{name}'; the robot's DOFs are {', '.join(model.dof_names)}")
+        chosen.append(model.dof_names.index(name))
+    return chosen
+
+
+def check_scene(model: Model) -> None:
+    """Movable and immovable scores need both kinds in the scene."""
+    if model.object_count == 0:
+        raise InvalidArgumentError(f"scene: '{model.scene_path}' has no movable objects (category 'object'); "
+                                   "object discovery needs some to score 'movable'")
+
+
+@dataclass
+class Discovery:
+    """What a discovery found: per method the prediction for every segment seen, and (unless the scoring data was
+    withheld) the truth and the scores."""
+
+    model: Model
+    trials: list[TrialRecord]
+    predictions: dict[str, dict[int, Prediction]]
+    truths: dict[int, ObjectTruth] | None = None
+    scores: dict[str, dict[str, Any]] | None = None
+    seen: set[int] = field(default_factory=set)
+
+    def objects(self) -> list[dict[str, Any]]:
+        """One record per scene element (without scoring data, per segment seen), both methods."""
+        bodies = sorted(self.truths) if self.truths is not None else sorted(self.seen)
+        records = []
+        for body in bodies:
+            record: dict[str, Any] = {"segment_id": body, "name": self.model.body_names[body],
+                                      "seen": body in self.seen}
+            for method in METHODS:
+                p = self.predictions[method].get(body)
+                record[method] = {"predicted": p.predicted if p else "unknown",
+                                  "score": None if p is None or p.score is None else round(p.score, 6),
+                                  "evidence_experiments": (p.movable_evidence + p.immovable_evidence) if p else 0,
+                                  "movable_evidence": p.movable_evidence if p else 0,
+                                  "immovable_evidence": p.immovable_evidence if p else 0}
+            if self.truths is not None:
+                t = self.truths[body]
+                record.update({"category": t.category, "truth": t.truth, "mass_kg": t.mass,
+                               "touched": t.touched_experiments > 0, "touched_experiments": t.touched_experiments,
+                               "moved_experiments": t.moved_experiments})
+            records.append(record)
+        return records
+
+
+def summarise(model: Model, trials: list[TrialRecord], scoring: bool) -> Discovery:
+    predictions = {method: classify(trials, method) for method in METHODS}
+    seen = {s for trial in trials for s in trial.seen}
+    discovery = Discovery(model, trials, predictions, seen=seen)
+    if scoring:
+        discovery.truths = object_truths(model, trials)
+        discovery.scores = {method: score(discovery.truths, predictions[method], seen) for method in METHODS}
+    return discovery
+
+
+def _rollouts(model: Model, dofs: list[int], *, length: int, starts: str, settle_s: float, threads: int,
+              backend: str, scoring: bool) -> DiscoveryRollouts:
+    if starts not in START_DISTRIBUTIONS:
+        raise InvalidArgumentError(f"starts: expected one of {', '.join(START_DISTRIBUTIONS)}, got '{starts}'")
+    if not (isinstance(length, int) and length >= 2):
+        raise InvalidArgumentError(f"length: expected an integer >= 2 (a permutation needs two actions), got {length!r}")
+    if not (isinstance(settle_s, (int, float)) and 0 <= settle_s <= 60):
+        raise InvalidArgumentError(f"settle_s: expected seconds in [0, 60], got {settle_s!r}")
+    return DiscoveryRollouts(model, dofs=dofs, length=length, sampler=START_DISTRIBUTIONS[starts],
+                             settle_steps=int(round(settle_s / model.physics_dt)), num_threads=threads,
+                             backend=backend, scoring=scoring)
+
+
+def _run_trials(rollouts: DiscoveryRollouts, seed: int, todo: list[int],
+                on_trial: Callable[[TrialRecord], None]) -> None:
+    for first in range(0, len(todo), BATCH_TRIALS):
+        for record in rollouts.run_trials(seed, todo[first:first + BATCH_TRIALS]):
+            on_trial(record)
+
+
+def _check_trials(trials: Any) -> None:
+    if not isinstance(trials, int) or isinstance(trials, bool) or trials < 1:
+        raise InvalidArgumentError(f"trials: expected an integer >= 1, got {trials!r}")
+
+
+def discover(model: Model, *, trials: int = DEFAULT_TRIALS, dofs: Sequence[str] | None = None, seed: int = 0,
+             length: int = 10, starts: str = "reach", threads: int = 0, backend: str = "auto",
+             settle_s: float = DEFAULT_SETTLE_S, scoring: bool = True, progress: bool = False) -> Discovery:
+    """Runs `trials` SC-experiment trials (one start state each, one experiment per DOF from it) and classifies
+    every segment seen. scoring=False withholds the contacts and poses from the run entirely (they are then
+    neither computed nor returned); the predictions are the same either way."""
+    _check_trials(trials)
+    check_scene(model)
+    chosen = choose_dofs(model, dofs)
+    rollouts = _rollouts(model, chosen, length=length, starts=starts, settle_s=settle_s, threads=threads,
+                         backend=backend, scoring=scoring)
+    records: list[TrialRecord] = []
+    bar = progress_bar(trials, 0) if progress else None
+    try:
+        def keep(record: TrialRecord) -> None:
+            records.append(record)
+            if bar:
+                bar.update()
+
+        _run_trials(rollouts, seed, list(range(trials)), keep)
+    finally:
+        rollouts.close()
+        if bar:
+            bar.close()
+    return summarise(model, records, scoring)
+
+
+@dataclass
+class DiscoveryParameters:
+    robot: str = "fetch"
+    scene: str = "apartment"
+    camera_link: str = "eyes"
+    scene_seed: int = 0
+    trials: int = DEFAULT_TRIALS
+    length: int = 10
+    seed: int = 0
+    dofs: list[str] | None = None  # None: the arm's DOFs
+    starts: str = "reach"
+    threads: int = 0
+    backend: str = "auto"
+    settle_s: float = DEFAULT_SETTLE_S
+    fixed_base: bool = False
+
+    def model(self) -> Model:
+        return Model(self.robot, self.scene, camera_link=self.camera_link, scene_seed=self.scene_seed,
+                     fixed_base=self.fixed_base or None)
+
+
+class DiscoveryRun:
+    def __init__(self, directory: str | Path, parameters: DiscoveryParameters | None = None, *,
+                 resume: bool = False, force: bool = False, progress: bool = True,
+                 on_trial: Callable[[int], None] | None = None) -> None:
+        """Checks everything (parameters, robot, scene, DOFs) before writing anything."""
+        self.directory = Path(directory)
+        self.progress = progress
+        self.force = force
+        self.on_trial = on_trial
+        if force and not resume:
+            raise InvalidArgumentError("--force only applies to --resume")
+        run_file = self.directory / "run.json"
+        if resume:
+            if not run_file.is_file():
+                raise InvalidArgumentError(f"--resume: '{self.directory}' holds no run (no run.json)")
+            self.parameters = DiscoveryParameters(**json.loads(run_file.read_text())["parameters"])
+        else:
+            if parameters is None:
+                raise InvalidArgumentError("parameters are required for a new run")
+            if run_file.exists() or (self.directory / "trials.jsonl").exists():
+                raise InvalidArgumentError(f"'{self.directory}' already holds a run: use --resume to continue it, "
+                                           "or choose another --out")
+            self.parameters = parameters
+        p = self.parameters
+        _check_trials(p.trials)
+        self.model = p.model()
+        check_scene(self.model)
+        self.dofs = choose_dofs(self.model, p.dofs)
+        self.rollouts = _rollouts(self.model, self.dofs, length=p.length, starts=p.starts, settle_s=p.settle_s,
+                                  threads=p.threads, backend=p.backend, scoring=True)
+        prepare_directory(self.directory)
+        if not resume:
+            write_json(run_file, {"parameters": asdict(p), "software": software_versions()})
+
+    def run(self) -> tuple[Discovery, dict[str, Any]]:
+        p = self.parameters
+        log_path = self.directory / "trials.jsonl"
+        rollouts = self.rollouts
+        try:
+            setup = {"scpcore_version": __version__, "model_fingerprint": self.model.fingerprint,
+                     "gl_backend": rollouts.renderer.backend, "gl_renderer": rollouts.renderer.gl_renderer}
+            finished = {t: TrialRecord.from_json(d) for t, d in read_trial_log(log_path).items()}
+            pin_setup(self.directory / "run.json", setup, force=self.force, trials_done=len(finished))
+            todo = [t for t in range(p.trials) if t not in finished]
+            bar = progress_bar(p.trials, p.trials - len(todo)) if self.progress and todo else None
+            started = time.perf_counter()
+            with open(log_path, "a") as log:
+                def keep(record: TrialRecord) -> None:
+                    append_trial(log, record.to_json())
+                    finished[record.trial] = record
+                    if bar:
+                        bar.update()
+                    if self.on_trial:
+                        self.on_trial(record.trial)
+
+                _run_trials(rollouts, p.seed, todo, keep)
+            elapsed = time.perf_counter() - started
+            if bar:
+                bar.close()
+            discovery = summarise(self.model, [finished[t] for t in sorted(finished)], scoring=True)
+            views = start_views(rollouts, p.seed, list(range(min(4, p.trials))))
+            summary = write_outputs(self.directory, discovery, views, {
+                "parameters": asdict(p), "software": software_versions(
+                    {"gl_backend": rollouts.renderer.backend, "gl_renderer": rollouts.renderer.gl_renderer}),
+                "resolved": setup, "dofs": [self.model.dof_names[d] for d in self.dofs],
+                "runtime": {"trials_run_now": len(todo), "seconds": round(elapsed, 2),
+                            "threads": rollouts.pool.num_threads}})
+        finally:
+            rollouts.close()
+        return discovery, summary

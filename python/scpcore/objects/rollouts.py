@@ -1,0 +1,136 @@
+"""SC-experiments for object discovery on the engine: per trial one sampled start state and one experiment per
+chosen DOF from it, with the segment-id images, and what each reading of them concludes. The scoring data of
+each experiment (which bodies the robot touched, which objects ended elsewhere) is kept apart from the sensing
+and can be withheld: the readings never see it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+import numpy as np
+
+from ..batch import BatchResult, Pool
+from ..core import Model, Renderer, SamplerOptions, World
+from ..errors import InvalidArgumentError
+from ..experiment import angle_between, sample_sequence, start_seed
+from .evidence import SelfModel, Sensed, SensedExperiment, baseline_evidence, sc_evidence, seen_segments
+
+# Scoring only: an object "moved" in a branch when it ended this far from its start pose.
+MOVED_POSITION_M = 0.01
+MOVED_ANGLE_RAD = np.radians(5.0)
+CONTACTS_PER_BRANCH = 64
+
+
+def arm_dofs(model: Model) -> list[int]:
+    """The DOFs that move the gripper (the deepest link) and not the camera: an arm's joints, which leave the
+    view still, so that what changes in it is the world."""
+    return [d for d in range(model.dof_count)
+            if model.gripper_body_id in model.dof_links[d] and model.camera_body_id not in model.dof_links[d]]
+
+
+def self_model(model: Model) -> SelfModel:
+    arm = set(arm_dofs(model))
+    return SelfModel(frozenset(range(1, model.robot_link_count + 1)),
+                     {d: frozenset(model.dof_links[d]) for d in range(model.dof_count)},
+                     frozenset(d for d in range(model.dof_count) if d not in arm and (
+                         model.camera_body_id in model.dof_links[d] or not model.fixed_base)))
+
+
+@dataclass
+class TrialRecord:
+    """One trial as stored: the readings' conclusions per experiment and, unless withheld, its scoring data."""
+
+    trial: int
+    seen: list[int]
+    experiments: list[dict[str, Any]]
+
+    def to_json(self) -> dict[str, Any]:
+        return {"trial": self.trial, "seen": self.seen, "experiments": self.experiments}
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> "TrialRecord":
+        return cls(int(data["trial"]), [int(s) for s in data["seen"]], list(data["experiments"]))
+
+
+class DiscoveryRollouts:
+    """Runs the trials of an object-discovery run as batches on the engine's worker threads; the start views on
+    one world and renderer."""
+
+    def __init__(self, model: Model, *, dofs: Sequence[int], length: int, sampler: SamplerOptions,
+                 settle_steps: int, num_threads: int = 0, backend: str = "auto", width: int = 128,
+                 height: int = 128, scoring: bool = True) -> None:
+        if not dofs:
+            raise InvalidArgumentError("dofs: object discovery needs at least one DOF")
+        self.model = model
+        self.dofs = list(dofs)
+        self.length = length
+        self.sampler = sampler
+        self.settle_steps = settle_steps
+        self.scoring = scoring
+        self.body = self_model(model)
+        self.action_s = model.physics_dt * model.steps_per_action
+        self.world = World(model)
+        self.renderer = Renderer(model, width=width, height=height, backend=backend)
+        self.pool = Pool(model, num_threads=num_threads, width=width, height=height, backend=backend)
+
+    def start_view(self, start: np.ndarray) -> tuple[Sensed, np.ndarray]:
+        """What the robot senses at a start state, and (scoring only) the objects' poses there."""
+        self.world.set_state(start)
+        rgb, ids = self.renderer.render(self.world, body_ids=True)
+        return Sensed(rgb, ids, self.world.joint_positions()), self.world.object_poses()
+
+    def run_trials(self, run_seed: int, trials: Sequence[int]) -> list[TrialRecord]:
+        starts = self.pool.sample_starts([start_seed(run_seed, t) for t in trials], self.sampler)
+        plans = [sample_sequence(run_seed, t, d, self.length) for t in trials for d in self.dofs]
+        values = np.stack([v for v, _ in plans])
+        permutations = np.stack([p for _, p in plans])
+        per_trial = len(self.dofs)
+        result = self.pool.run(starts, np.repeat(np.arange(len(trials)), per_trial),
+                               np.tile(np.array(self.dofs), len(trials)), values, permutations,
+                               settle_steps=self.settle_steps, body_ids=True,
+                               contacts_per_branch=CONTACTS_PER_BRANCH if self.scoring else 0)
+        records = []
+        for i, trial in enumerate(trials):
+            start, start_objects = self.start_view(starts[i])
+            experiments, id_images = [], [start.ids]
+            for k, dof in enumerate(self.dofs):
+                e = i * per_trial + k
+                sensed = self._sensed(result, e, dof, values[e], start)
+                id_images.extend(end.ids for end in sensed.ends)
+                entry: dict[str, Any] = {"dof": self.model.dof_names[dof]}
+                for name, reading in (("sc", sc_evidence), ("baseline", baseline_evidence)):
+                    evidence = reading(sensed, self.body)
+                    entry[name] = {"movable": evidence.movable, "immovable": evidence.immovable,
+                                   "view_changed": evidence.view_changed}
+                if self.scoring:
+                    entry.update(self._scoring(result, e, start_objects))
+                experiments.append(entry)
+            records.append(TrialRecord(trial, sorted(seen_segments(id_images, self.body.link_ids)), experiments))
+        return records
+
+    def _sensed(self, result: BatchResult, e: int, dof: int, values: np.ndarray, start: Sensed) -> SensedExperiment:
+        assert result.body_ids is not None
+        ends = tuple(Sensed(result.images[e, b], result.body_ids[e, b], result.joint_positions[e, b]) for b in (0, 1))
+        travel = float(values.sum()) * self.model.dofs[dof].max_velocity * self.action_s
+        return SensedExperiment(dof, travel, start, ends,  # type: ignore[arg-type]
+                                (bool(result.reached_limit[e, 0]), bool(result.reached_limit[e, 1])))
+
+    def _scoring(self, result: BatchResult, e: int, start_objects: np.ndarray) -> dict[str, list[int]]:
+        """Bodies the robot touched in either branch (support left out) and objects that ended elsewhere."""
+        touched: set[int] = set()
+        moved: set[int] = set()
+        for b in (0, 1):
+            for contact in result.branch_contacts(e, b):
+                if not contact["support"] and int(contact["body_b"]) > self.model.robot_link_count:
+                    touched.add(int(contact["body_b"]))
+            end = result.object_poses[e, b]
+            shifted = (np.linalg.norm(end[:, :3] - start_objects[:, :3], axis=1) > MOVED_POSITION_M) | \
+                      (angle_between(end[:, 3:], start_objects[:, 3:]) > MOVED_ANGLE_RAD)
+            moved.update(self.model.object_body_ids[i] for i in np.flatnonzero(shifted))
+        return {"touched": sorted(touched), "moved": sorted(moved)}
+
+    def close(self) -> None:
+        self.pool.close()
+        self.renderer.close()
+        self.world.close()

@@ -1,0 +1,106 @@
+"""The files every resumable run keeps: atomic JSON writes, an append-only log of finished trials that survives a
+kill, the pinned setup that a resume must match, the software versions and the progress bar."""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from tqdm import tqdm
+
+from . import __version__
+from .errors import ProvenanceError, ScpIOError
+
+
+def progress_bar(total: int, done: int) -> tqdm:
+    """Trials done, rate and time left on stderr; a line every 10 s when stderr is a log, not a terminal."""
+    terminal = sys.stderr.isatty()
+    return tqdm(total=total, initial=done, unit="trials", file=sys.stderr, dynamic_ncols=terminal,
+                mininterval=0.5 if terminal else 10.0)
+
+
+def write_json(path: Path, data: Any) -> None:
+    """Written whole or not at all (a temporary file renamed over the old one)."""
+    temporary = path.with_suffix(path.suffix + ".tmp")
+    temporary.write_text(json.dumps(data, indent=1))
+    os.replace(temporary, path)
+
+
+def prepare_directory(directory: Path) -> None:
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        probe = directory / ".write_test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as error:
+        raise ScpIOError(f"cannot write to output directory '{directory}': {error.strerror or error}") from None
+
+
+def read_trial_log(path: Path) -> dict[int, dict[str, Any]]:
+    """Finished trials of a JSON-lines log (one object with a "trial" number per line); a line cut short by a kill
+    is dropped and the file trimmed to the last whole line."""
+    finished: dict[int, dict[str, Any]] = {}
+    if not path.exists():
+        return finished
+    raw = path.read_bytes()
+    keep = raw.rfind(b"\n") + 1
+    if keep != len(raw):
+        with open(path, "r+b") as handle:
+            handle.truncate(keep)
+    for number, line in enumerate(raw[:keep].splitlines(), 1):
+        try:
+            data = json.loads(line)
+            finished[int(data["trial"])] = data
+        except (ValueError, KeyError, TypeError) as error:
+            raise ScpIOError(f"{path}:{number}: unreadable trial record ({error})") from None
+    return finished
+
+
+def append_trial(log: Any, record: dict[str, Any]) -> None:
+    """One finished trial, on disk before the call returns."""
+    log.write(json.dumps(record) + "\n")
+    log.flush()
+    os.fsync(log.fileno())
+
+
+def software_versions(extra: dict[str, str] | None = None) -> dict[str, str]:
+    versions = {"scpcore": __version__, "numpy": np.__version__, "python": platform.python_version(),
+                "platform": platform.platform()}
+    try:
+        import torch
+
+        versions["torch"] = torch.__version__
+    except ImportError:
+        pass
+    versions.update(extra or {})
+    return versions
+
+
+def pin_setup(run_file: Path, setup: dict[str, Any], *, force: bool, trials_done: int) -> None:
+    """Stores the resolved setup at a run's start; on resume, refuses any change of it, naming the field,
+    unless forced (then each change is recorded under "overrides")."""
+    stored = json.loads(run_file.read_text())
+    pinned = stored.get("resolved")
+    if pinned is None:
+        stored["resolved"] = setup
+        write_json(run_file, stored)
+        return
+    changed = [(key, pinned.get(key), value) for key, value in setup.items() if pinned.get(key) != value]
+    if not changed:
+        return
+    if not force:
+        key, was, now = changed[0]
+        more = f" (and {', '.join(k for k, _, _ in changed[1:])})" if len(changed) > 1 else ""
+        raise ProvenanceError(f"--resume: {key} was {was!r} when the run started, now {now!r}{more}; the "
+                              "results of one run must come from one setup. Resume on the machine and setup "
+                              "that started it, or add --force to go on and record the change in run.json")
+    stored.setdefault("overrides", []).append(
+        {"at": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "trials_done_before": trials_done,
+         "changes": [{"field": key, "was": was, "now": now} for key, was, now in changed]})
+    write_json(run_file, stored)

@@ -1,0 +1,193 @@
+"""Object discovery (scpcore.objects): on a small bench a welded two-joint arm tells the light box it can push
+from the static block it is stopped by, and says nothing of a crate out of its reach; the answer does not depend
+on threads, interruption, or whether the scoring data exists; bad input is refused before anything is written."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import scpcore
+from robot_files import two_joint_arm
+from scpcore.objects import DiscoveryParameters, DiscoveryRun, discover
+from scpcore.objects.evidence import Sensed, moved_segments
+
+BENCH = {
+    "schema": "scpcore-scene/1",
+    "name": "workbench",
+    "rooms": [{"name": "lab", "min": [-2, -2], "max": [4, 2]}],
+    "elements": [
+        {"name": "floor", "category": "floor", "pos": [1, 0, 0], "colour": [0.55, 0.5, 0.45],
+         "parts": [{"shape": "box", "size": [6, 4, 0.1], "offset": [0, 0, -0.05]}]},
+        {"name": "block", "category": "furniture", "pos": [0.55, -0.4, 0], "colour": [0.6, 0.3, 0.2],
+         "parts": [{"shape": "box", "size": [0.2, 0.2, 0.4], "offset": [0, 0, 0.2]}]},
+        {"name": "box", "category": "object", "mass": 0.3, "pos": [0.55, 0.4, 0.15], "colour": [0.2, 0.4, 0.8],
+         "parts": [{"shape": "box", "size": [0.14, 0.14, 0.3]}]},
+        {"name": "far_crate", "category": "object", "mass": 2.0, "pos": [2.6, 0.3, 0.15], "colour": [0.3, 0.7, 0.3],
+         "parts": [{"shape": "box", "size": [0.3, 0.3, 0.3]}]},
+    ],
+}
+TRIALS = 40
+
+
+@pytest.fixture(scope="module")
+def bench_files(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
+    directory = tmp_path_factory.mktemp("bench")
+    urdf, scene = directory / "scara.urdf", directory / "workbench.json"
+    urdf.write_text(two_joint_arm())
+    scene.write_text(json.dumps(BENCH))
+    return urdf, scene
+
+
+@pytest.fixture(scope="module")
+def bench(bench_files: tuple[Path, Path]) -> scpcore.Model:
+    return scpcore.Model(bench_files[0], bench_files[1], fixed_base=True)
+
+
+def predictions(discovery, method: str = "sc") -> dict[str, str]:
+    return {o["name"]: o[method]["predicted"] for o in discovery.objects()}
+
+
+@pytest.fixture(scope="module")
+def reference(bench: scpcore.Model):
+    return discover(bench, trials=TRIALS, starts="anywhere", threads=2)
+
+
+def test_the_light_box_is_movable_the_static_block_immovable_and_the_unreached_crate_unknown(reference) -> None:
+    found = {o["name"]: o for o in reference.objects()}
+    assert found["box"]["sc"]["predicted"] == "movable"
+    assert found["block"]["sc"]["predicted"] == "immovable"
+    assert found["far_crate"]["sc"]["predicted"] == "unknown"
+    assert found["far_crate"]["seen"] and not found["far_crate"]["touched"]
+    assert found["box"]["touched"] and found["box"]["moved_experiments"] > 0  # physics agrees it was pushed
+    assert found["block"]["touched"] and found["block"]["truth"] == "immovable"
+    assert reference.scores["sc"]["touched"]["movable"]["precision"] == 1.0
+
+
+def test_the_classification_is_the_same_at_one_two_and_four_threads(bench: scpcore.Model, reference) -> None:
+    expected = [t.to_json() for t in reference.trials]
+    for threads in (1, 4):
+        again = discover(bench, trials=TRIALS, starts="anywhere", threads=threads)
+        assert [t.to_json() for t in again.trials] == expected
+        assert again.objects() == reference.objects()
+
+
+def test_withholding_the_scoring_data_leaves_the_output_unchanged(bench: scpcore.Model, reference) -> None:
+    blind = discover(bench, trials=TRIALS, starts="anywhere", threads=2, scoring=False)
+    assert blind.truths is None and blind.scores is None
+    assert all("touched" not in e and "moved" not in e for t in blind.trials for e in t.experiments)
+    sensing_only = [{**t.to_json(), "experiments": [{k: v for k, v in e.items() if k not in ("touched", "moved")}
+                                                    for e in t.experiments]} for t in reference.trials]
+    assert [t.to_json() for t in blind.trials] == sensing_only
+    seen = {o["segment_id"]: o for o in reference.objects() if o["seen"]}
+    for record in blind.objects():
+        for method in ("sc", "baseline"):
+            assert record[method] == seen[record["segment_id"]][method]
+
+
+class Interrupted(Exception):
+    pass
+
+
+def test_a_resumed_run_classifies_as_an_uninterrupted_one(tmp_path: Path, bench_files, reference) -> None:
+    parameters = DiscoveryParameters(robot=str(bench_files[0]), scene=str(bench_files[1]), trials=TRIALS,
+                                     starts="anywhere", threads=2, fixed_base=True)
+
+    def stop_after_ten(trial: int) -> None:
+        if trial == 9:
+            raise Interrupted
+
+    with pytest.raises(Interrupted):
+        DiscoveryRun(tmp_path / "run", parameters, progress=False, on_trial=stop_after_ten).run()
+    assert (tmp_path / "run" / "trials.jsonl").read_text().count("\n") == 10
+    assert not (tmp_path / "run" / "objects.json").exists()
+    discovery, summary = DiscoveryRun(tmp_path / "run", resume=True, progress=False).run()
+    assert summary["runtime"]["trials_run_now"] == TRIALS - 10
+    assert discovery.objects() == reference.objects()
+    stored = json.loads((tmp_path / "run" / "objects.json").read_text())
+    assert stored["objects"] == reference.objects()
+    rows = (tmp_path / "run" / "objects.csv").read_text().splitlines()
+    assert len(rows) == 1 + len(reference.objects()) and rows[0].startswith("segment_id,name,category,truth")
+    assert (tmp_path / "run" / "objects.png").stat().st_size > 10_000
+
+
+def sensed(ids: np.ndarray) -> Sensed:
+    palette = np.array([[200, 200, 220], [40, 40, 40], [90, 60, 30], [20, 90, 200], [180, 40, 40]], np.uint8)
+    return Sensed(palette[ids], ids.astype(np.int32), np.zeros(1))
+
+
+def test_a_moved_object_explains_the_change_not_the_surface_it_uncovered() -> None:
+    before = np.full((64, 64), 2)  # a table top
+    before[:, 48:] = 4             # a wall behind it
+    after = before.copy()
+    before[20:30, 20:30] = 3       # a mug on the table
+    after[20:30, 26:36] = 3        # pushed 6 pixels
+    moved, view_changed = moved_segments(sensed(before), sensed(after), frozenset({1}))
+    assert moved == [3] and not view_changed
+
+
+def test_a_view_swayed_by_one_pixel_shows_nothing_moved_and_a_turned_view_is_no_evidence() -> None:
+    scene = np.full((64, 64), 2)
+    scene[:, 40:] = 4
+    scene[20:30, 20:30] = 3
+    swayed = np.roll(scene, 1, axis=1)
+    assert moved_segments(sensed(scene), sensed(swayed), frozenset({1})) == ([], False)
+    turned = np.roll(scene, 4, axis=1)
+    assert moved_segments(sensed(scene), sensed(turned), frozenset({1})) == ([], True)
+
+
+def test_what_the_robot_itself_covers_in_either_view_is_not_evidence() -> None:
+    before = np.full((64, 64), 2)
+    before[20:30, 20:30] = 3
+    after = before.copy()
+    after[15:35, 15:35] = 1  # the arm now covers the mug
+    assert moved_segments(sensed(before), sensed(after), frozenset({1})) == ([], False)
+
+
+def write_bench(tmp_path: Path, elements: list[dict], name: str) -> Path:
+    path = tmp_path / f"{name}.json"
+    path.write_text(json.dumps({**BENCH, "elements": elements}))
+    return path
+
+
+def test_bad_input_is_refused_by_name_and_nothing_is_written(tmp_path: Path, bench_files) -> None:
+    urdf = str(bench_files[0])
+    no_movables = write_bench(tmp_path, BENCH["elements"][:2], "no_movables")
+    out = tmp_path / "out"
+    cases = [
+        (dict(scene=str(no_movables)), scpcore.InvalidArgumentError, "no movable objects"),
+        (dict(trials=0), scpcore.InvalidArgumentError, "trials: expected an integer >= 1"),
+        (dict(dofs=["wrist"]), scpcore.InvalidArgumentError, "unknown DOF 'wrist'.*shoulder, elbow"),
+    ]
+    for change, error, message in cases:
+        parameters = DiscoveryParameters(**{**dict(robot=urdf, scene=str(bench_files[1]), starts="anywhere",
+                                                   fixed_base=True), **change})
+        with pytest.raises(error, match=message):
+            DiscoveryRun(out, parameters, progress=False)
+        assert not out.exists()
+    massless = [dict(e) for e in BENCH["elements"]]
+    del massless[2]["mass"]
+    heavy_fixture = [dict(e) for e in BENCH["elements"]] + [
+        {"name": "bolted_lamp", "category": "fixture", "mass": 1.0, "pos": [0, 1, 0],
+         "parts": [{"shape": "cylinder", "radius": 0.05, "length": 0.3}]}]
+    for elements, message in ((massless, r"elements\[2\]: an object needs 'mass'"),
+                              (heavy_fixture, r"elements\[4\].mass: only category 'object' has a mass")):
+        scene = write_bench(tmp_path, elements, "wrong_truth")
+        with pytest.raises(scpcore.ParseError, match=message):
+            DiscoveryRun(out, DiscoveryParameters(robot=urdf, scene=str(scene), fixed_base=True), progress=False)
+        assert not out.exists()
+    with pytest.raises(scpcore.InvalidArgumentError, match="no movable objects"):
+        discover(scpcore.Model(urdf, no_movables, fixed_base=True), trials=2, starts="anywhere")
+
+
+def test_a_fixture_is_a_static_element_that_looks_like_an_object(tmp_path: Path, bench_files) -> None:
+    elements = [dict(e) for e in BENCH["elements"]] + [
+        {"name": "bolted_lamp", "category": "fixture", "pos": [0.2, 0.7, 0], "colour": [0.9, 0.9, 0.5],
+         "parts": [{"shape": "cylinder", "radius": 0.05, "length": 0.3, "offset": [0, 0, 0.15]}]}]
+    model = scpcore.Model(bench_files[0], write_bench(tmp_path, elements, "fixture"), fixed_base=True)
+    lamp = model.body_id("bolted_lamp")
+    assert model.body_categories[lamp] == "fixture" and model.body_kinds[lamp] == "static"
+    assert model.body_masses[lamp] == 0.0 and model.body_masses[model.body_id("box")] == 0.3

@@ -121,3 +121,46 @@ TEST(CApi, TheSceneSeedDefaultsToTheFilePlacementAndMovesObjectsWhenSet) {
     EXPECT_EQ(moved, again);
     EXPECT_NE(moved, file);
 }
+
+TEST(CApi, BodiesReportTheirSceneTruthMassAndTheLinksEachDofMoves) {
+    const std::string urdf = asset("robots/fetch.urdf"), scene = asset("scenes/apartment.json");
+    scp_model_options options;
+    scp_model_options_default(&options);
+    options.urdf_path = urdf.c_str();
+    options.scene_path = scene.c_str();
+    scp_model* model = nullptr;
+    ASSERT_EQ(scp_model_create(&options, &model), SCP_OK) << scp_last_error();
+    int32_t lamp = 0, armchair = 0, wrist = 0, wheel = 0;
+    ASSERT_EQ(scp_model_find_body(model, "bedside_lamp", &lamp), SCP_OK);
+    ASSERT_EQ(scp_model_find_body(model, "armchair", &armchair), SCP_OK);
+    EXPECT_STREQ(scp_model_body_category(model, lamp), "fixture");
+    scp_body_kind kind;
+    ASSERT_EQ(scp_model_get_body_kind(model, lamp, &kind), SCP_OK);
+    EXPECT_EQ(kind, SCP_BODY_STATIC);
+    double mass = -1.0;
+    ASSERT_EQ(scp_model_get_body_mass(model, lamp, &mass), SCP_OK);
+    EXPECT_EQ(mass, 0.0);
+    ASSERT_EQ(scp_model_get_body_mass(model, armchair, &mass), SCP_OK);
+    EXPECT_EQ(mass, 30.0);
+    EXPECT_EQ(scp_model_get_body_mass(model, 0, &mass), SCP_ERR_INVALID_ARGUMENT);
+
+    scp_model_info info;
+    ASSERT_EQ(scp_model_get_info(model, &info), SCP_OK);
+    EXPECT_STREQ(scp_model_body_name(model, info.gripper_body_id), "r_gripper_finger_link");
+    ASSERT_EQ(scp_model_find_dof(model, "wrist_roll_joint", &wrist), SCP_OK);
+    ASSERT_EQ(scp_model_find_dof(model, "r_wheel_joint", &wheel), SCP_OK);
+    size_t count = 0;
+    ASSERT_EQ(scp_model_get_dof_links(model, wrist, nullptr, 0, &count), SCP_OK);
+    std::vector<int32_t> links(count);
+    ASSERT_EQ(scp_model_get_dof_links(model, wrist, links.data(), links.size(), &count), SCP_OK);
+    std::vector<std::string> names;
+    for (int32_t id : links) names.push_back(scp_model_body_name(model, id));
+    EXPECT_EQ(names, (std::vector<std::string>{"wrist_roll_link", "gripper_link", "r_gripper_finger_link",
+                                               "l_gripper_finger_link"}));
+    int32_t wheel_link = 0;
+    ASSERT_EQ(scp_model_get_dof_links(model, wheel, &wheel_link, 1, &count), SCP_OK);
+    EXPECT_EQ(count, 1u);
+    EXPECT_STREQ(scp_model_body_name(model, wheel_link), "r_wheel_link");
+    EXPECT_EQ(scp_model_get_dof_links(model, 99, nullptr, 0, &count), SCP_ERR_INVALID_ARGUMENT);
+    scp_model_free(model);
+}

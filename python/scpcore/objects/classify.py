@@ -1,10 +1,11 @@
-"""From per-experiment evidence to one class per segment. Seeing a settled object move is conclusive (nothing
-else moves it); pressing on a segment that did not give is circumstantial (the arm may have pressed on
-something else next to it in the image), so:
-  movable    at least one experiment showed the segment moving;
-  immovable  none did, and at least one showed the arm held back against it;
-  unknown    seen, but no experiment said anything about it.
-The score is the fraction of the segment's evidence that said movable."""
+"""From per-experiment evidence to one class per segment, by the majority of its evidence:
+  movable    more experiments showed the segment moving than showed the arm held back against it;
+  immovable  more showed the arm held back against it than showed it moving;
+  unknown    seen, but no experiment said anything about it, or as many said one as the other.
+Neither kind of evidence is conclusive alone: a static segment is sometimes credited with a few changed pixels
+(a sway the filters missed, an uncovered surface the explanation got wrong), and an object the arm pressed on
+but could not shift (or pressed beside) gets held-back evidence. The score is the fraction of the segment's
+evidence that said movable."""
 
 from __future__ import annotations
 
@@ -44,6 +45,6 @@ def classify(trials: Iterable[TrialRecord], method: str) -> dict[int, Prediction
     predictions = {}
     for segment in sorted(seen | set(movable) | set(immovable)):
         m, i = movable.get(segment, 0), immovable.get(segment, 0)
-        predicted = "movable" if m else "immovable" if i else "unknown"
+        predicted = "movable" if m > i else "immovable" if i > m else "unknown"
         predictions[segment] = Prediction(segment, predicted, m / (m + i) if m + i else None, m, i)
     return predictions

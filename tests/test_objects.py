@@ -191,3 +191,18 @@ def test_a_fixture_is_a_static_element_that_looks_like_an_object(tmp_path: Path,
     lamp = model.body_id("bolted_lamp")
     assert model.body_categories[lamp] == "fixture" and model.body_kinds[lamp] == "static"
     assert model.body_masses[lamp] == 0.0 and model.body_masses[model.body_id("box")] == 0.3
+
+
+@pytest.mark.slow
+def test_fetch_in_the_apartment_tells_movable_from_immovable_on_what_it_touched() -> None:
+    """Bundled Fetch, reach starts, run seed 2026, 120 trials. Measured with 0.6.0 (SC method, touched objects):
+    movable F1 0.75 [0.53, 0.91], immovable precision 1.00 (13 predicted), with 22 movable objects (14 moved, 8
+    touched and never moved) and 16 immovable ones touched. Asserted with margin; the scene must offer at least 10
+    touchable objects of each kind."""
+    found = discover(scpcore.Model("fetch", "apartment"), trials=120, seed=2026)
+    touched = found.scores["sc"]["touched"]
+    assert touched["movable"]["f1"] >= 0.55
+    assert touched["immovable"]["precision"] >= 0.85 and touched["immovable"]["predicted"] >= 8
+    records = [o for o in found.objects() if o["touched"]]
+    assert sum(o["truth"] != "immovable" for o in records) >= 10
+    assert sum(o["truth"] == "immovable" for o in records) >= 10

@@ -50,7 +50,7 @@ class SamplerOptions:
     yaw_noise_deg: float = 30.0
     joint_limit_margin_s: float = 0.5
     settle_s: float = 0.5
-    max_attempts: int = 500
+    max_attempts: int = 5000
     # Reach starts: the gripper begins reach_min_m to reach_max_m from an object, a fixture or a furniture top edge.
     reach: bool = False
     reach_min_m: float = 0.05

@@ -195,7 +195,7 @@ typedef struct scp_sampler_options {
                                      of the range if it is narrower); default 0.5 */
     double settle_s;              /* simulated seconds with all motors holding before the state is taken;
                                      default 0.5 */
-    int32_t max_attempts;         /* collision-free placements tried before giving up; default 500 */
+    int32_t max_attempts;         /* collision-free placements tried before giving up; default 5000 */
     int32_t reach;                /* 1: reach starts: the base is placed so that the gripper (the deepest link)
                                      starts reach_min_m to reach_max_m from an object, a fixture or a furniture top
                                      edge; near_furniture and the gaps are then unused; default 0 */

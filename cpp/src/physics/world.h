@@ -22,7 +22,7 @@ struct SamplerOptions {
     double yaw_noise_deg = 30.0;
     double joint_limit_margin_s = 0.5;
     double settle_s = 0.5;
-    int max_attempts = 500;
+    int max_attempts = 5000;
     // Reach starts: the gripper within [reach_min, reach_max] m of a movable object or a furniture top edge.
     bool reach = false;
     double reach_min = 0.05;

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Sequence
@@ -116,9 +117,19 @@ def _rollouts(model: Model, dofs: list[int], *, length: int, starts: str, settle
 
 def _run_trials(rollouts: DiscoveryRollouts, seed: int, todo: list[int],
                 on_trial: Callable[[TrialRecord], None]) -> None:
-    for first in range(0, len(todo), BATCH_TRIALS):
-        for record in rollouts.run_trials(seed, todo[first:first + BATCH_TRIALS]):
-            on_trial(record)
+    """Batches of trials; the engine simulates the next batch (worker threads, GIL released) while this thread
+    reads the images of the last."""
+    batches = [todo[first:first + BATCH_TRIALS] for first in range(0, len(todo), BATCH_TRIALS)]
+    if not batches:
+        return
+    with ThreadPoolExecutor(1) as engine:
+        pending = engine.submit(rollouts.simulate, seed, batches[0])
+        for position in range(len(batches)):
+            simulated = pending.result()
+            if position + 1 < len(batches):
+                pending = engine.submit(rollouts.simulate, seed, batches[position + 1])
+            for record in rollouts.read(simulated):
+                on_trial(record)
 
 
 def _check_trials(trials: Any) -> None:

@@ -53,6 +53,14 @@ class TrialRecord:
         return cls(int(data["trial"]), [int(s) for s in data["seen"]], list(data["experiments"]))
 
 
+@dataclass
+class SimulatedTrials:
+    trials: list[int]
+    starts: np.ndarray
+    values: np.ndarray
+    result: BatchResult
+
+
 class DiscoveryRollouts:
     """Runs the trials of an object-discovery run as batches on the engine's worker threads; the start views on
     one world and renderer."""
@@ -80,19 +88,25 @@ class DiscoveryRollouts:
         rgb, ids = self.renderer.render(self.world, body_ids=True)
         return Sensed(rgb, ids, self.world.joint_positions()), self.world.object_poses()
 
-    def run_trials(self, run_seed: int, trials: Sequence[int]) -> list[TrialRecord]:
+    def simulate(self, run_seed: int, trials: Sequence[int]) -> "SimulatedTrials":
+        """The engine's part: start states and both branches of every experiment, with their images."""
         starts = self.pool.sample_starts([start_seed(run_seed, t) for t in trials], self.sampler)
         plans = [sample_sequence(run_seed, t, d, self.length) for t in trials for d in self.dofs]
         values = np.stack([v for v, _ in plans])
         permutations = np.stack([p for _, p in plans])
-        per_trial = len(self.dofs)
-        result = self.pool.run(starts, np.repeat(np.arange(len(trials)), per_trial),
+        result = self.pool.run(starts, np.repeat(np.arange(len(trials)), len(self.dofs)),
                                np.tile(np.array(self.dofs), len(trials)), values, permutations,
                                settle_steps=self.settle_steps, body_ids=True,
                                contacts_per_branch=CONTACTS_PER_BRANCH if self.scoring else 0)
+        return SimulatedTrials(list(trials), starts, values, result)
+
+    def read(self, simulated: "SimulatedTrials") -> list[TrialRecord]:
+        """The robot's part: each reading of each experiment, from what it sensed (and, apart, the scoring)."""
+        per_trial = len(self.dofs)
+        result, values = simulated.result, simulated.values
         records = []
-        for i, trial in enumerate(trials):
-            start, start_objects = self.start_view(starts[i])
+        for i, trial in enumerate(simulated.trials):
+            start, start_objects = self.start_view(simulated.starts[i])
             experiments, id_images = [], [start.ids]
             for k, dof in enumerate(self.dofs):
                 e = i * per_trial + k
@@ -108,6 +122,9 @@ class DiscoveryRollouts:
                 experiments.append(entry)
             records.append(TrialRecord(trial, sorted(seen_segments(id_images, self.body.link_ids)), experiments))
         return records
+
+    def run_trials(self, run_seed: int, trials: Sequence[int]) -> list[TrialRecord]:
+        return self.read(self.simulate(run_seed, trials))
 
     def _sensed(self, result: BatchResult, e: int, dof: int, values: np.ndarray, start: Sensed) -> SensedExperiment:
         assert result.body_ids is not None

@@ -204,5 +204,21 @@ def test_fetch_in_the_apartment_tells_movable_from_immovable_on_what_it_touched(
     assert touched["movable"]["f1"] >= 0.55
     assert touched["immovable"]["precision"] >= 0.85 and touched["immovable"]["predicted"] >= 8
     records = [o for o in found.objects() if o["touched"]]
-    assert sum(o["truth"] != "immovable" for o in records) >= 10
+    assert sum(o["truth"] in ("movable", "movable, not moved") for o in records) >= 10
     assert sum(o["truth"] == "immovable" for o in records) >= 10
+
+
+def test_the_command_line_prints_both_methods_and_refuses_a_second_run_in_one_directory(
+        tmp_path: Path, bench_files, capsys: pytest.CaptureFixture[str]) -> None:
+    from scpcore.cli import main
+
+    arguments = ["objects", "--robot", str(bench_files[0]), "--scene", str(bench_files[1]), "--fixed-base",
+                 "--starts", "anywhere", "--trials", "6", "--out", str(tmp_path / "cli")]
+    assert main(arguments) == 0
+    printed = capsys.readouterr().out
+    assert "6 trials, 12 SC-experiments on shoulder, elbow from anywhere starts" in printed
+    assert "SC method                  movable" in printed and "single-sequence baseline   immovable" in printed
+    assert "On all objects seen:" in printed
+    assert main(arguments) == 2
+    assert "already holds a run" in capsys.readouterr().err
+    assert main(["objects", "--out", str(tmp_path / "cli"), "--resume"]) == 0

@@ -31,7 +31,8 @@ def not_reversed(group_claim: dict) -> bool:
 def test_fetch_in_the_apartment_reproduces_the_scp_hierarchy(tmp_path: Path, seed: int) -> None:
     """Torso lift always commutes; the wheels commute less than every other DOF (exact McNemar on the shared
     start states, Holm-adjusted); the shoulder group is never significantly above the hand group. Measured with
-    0.5.0: the group claim itself holds at 0.05 on seeds 2026 and 0 (p = 0.031) and not on seed 1 (p = 0.5)."""
+    0.6.0 (and 0.5.0): the group claim itself holds at 0.05 on seeds 2026 and 0 (p = 0.031) and not on seed 1
+    (p = 0.5)."""
     result = ScpRun(tmp_path / "fetch", RunParameters(trials=40, seed=seed), progress=False).run()
     scp = {e.name: e.scp for e in result.estimates}
     assert scp["torso_lift_joint"] >= 0.95, scp
@@ -43,8 +44,8 @@ def test_fetch_in_the_apartment_reproduces_the_scp_hierarchy(tmp_path: Path, see
 @pytest.mark.slow
 @pytest.mark.parametrize("seed", SEEDS)
 def test_jackrabbot_in_the_apartment_reaches_the_same_conclusions(tmp_path: Path, seed: int) -> None:
-    """As for Fetch. Measured with 0.5.0: the group claim holds at 0.05 on seed 1 (p = 0.0078), not on seeds
-    2026 and 0 (p = 0.062)."""
+    """As for Fetch. Measured with 0.6.0: the group claim holds at 0.05 on seeds 1 (p = 0.0078) and 0
+    (p = 0.020), not on seed 2026 (p = 0.11; 0.5.0's scenes: 0.0078, 0.062 and 0.062)."""
     parameters = RunParameters(robot="jackrabbot", trials=40, seed=seed)
     result = ScpRun(tmp_path / "jackrabbot", parameters, progress=False).run()
     wheels = claim(result, "wheels below every other DOF")

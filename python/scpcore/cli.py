@@ -10,7 +10,7 @@ import sys
 import time
 from collections import Counter
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -81,20 +81,27 @@ def _float_list(text: str) -> list[float]:
         raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got '{text}'") from None
 
 
+def _new_or_resumed(args: argparse.Namespace, new: Callable[[], Any], resumed: Callable[[], Any]) -> Any:
+    """--resume continues the run in --out with its stored parameters; otherwise a new run, without --force."""
+    if args.resume:
+        if not args.out:
+            raise InvalidArgumentError("--resume needs --out: the directory of the run to continue")
+        run = resumed()
+        print(f"resuming the run in {args.out} with its stored parameters", file=sys.stderr)
+        return run
+    if args.force:
+        raise InvalidArgumentError("--force only applies to --resume")
+    return new()
+
+
 def command_run(args: argparse.Namespace) -> int:
     from .claims import format_paired_tests
     from .report import format_table
     from .scp import RunParameters, ScpRun, default_run_directory
 
     started = time.perf_counter()
-    if args.resume:
-        if not args.out:
-            raise InvalidArgumentError("--resume needs --out: the directory of the run to continue")
-        run = ScpRun(args.out, resume=True, force=args.force)
-        print(f"resuming the run in {args.out} with its stored parameters", file=sys.stderr)
-    else:
-        if args.force:
-            raise InvalidArgumentError("--force only applies to --resume")
+
+    def new_run() -> ScpRun:
         parameters = RunParameters(
             robot=args.robot, scene=args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed,
             fixed_base=args.fixed_base,
@@ -103,7 +110,9 @@ def command_run(args: argparse.Namespace) -> int:
             precision=args.precision, threshold=args.threshold, sweep=args.sweep,
             dofs=args.dofs.split(",") if args.dofs else None, backend=args.backend, threads=args.threads,
             starts=args.starts)
-        run = ScpRun(args.out or default_run_directory(parameters), parameters)
+        return ScpRun(args.out or default_run_directory(parameters), parameters)
+
+    run = _new_or_resumed(args, new_run, lambda: ScpRun(args.out, resume=True, force=args.force))
     result = run.run()
     summary = result.summary
     weights = summary["weights"]
@@ -134,21 +143,17 @@ def command_objects(args: argparse.Namespace) -> int:
     from .objects.report import format_summary
 
     started = time.perf_counter()
-    if args.resume:
-        if not args.out:
-            raise InvalidArgumentError("--resume needs --out: the directory of the run to continue")
-        run = DiscoveryRun(args.out, resume=True, force=args.force)
-        print(f"resuming the discovery run in {args.out} with its stored parameters", file=sys.stderr)
-    else:
-        if args.force:
-            raise InvalidArgumentError("--force only applies to --resume")
+
+    def new_run() -> DiscoveryRun:
         parameters = DiscoveryParameters(
             robot=args.robot, scene=args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed,
             fixed_base=args.fixed_base, trials=args.trials, length=args.length, seed=args.seed,
             dofs=args.dofs.split(",") if args.dofs else None, starts=args.starts, threads=args.threads,
             backend=args.backend)
         out = args.out or Path("scp_runs") / f"objects_{Path(args.robot).stem}_{Path(args.scene).stem}"
-        run = DiscoveryRun(out, parameters)
+        return DiscoveryRun(out, parameters)
+
+    run = _new_or_resumed(args, new_run, lambda: DiscoveryRun(args.out, resume=True, force=args.force))
     discovery, summary = run.run()
     p = summary["parameters"]
     print(f"{Path(p['robot']).stem} in {Path(p['scene']).stem}: {summary['trials']} trials, "

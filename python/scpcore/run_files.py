@@ -9,13 +9,15 @@ import platform
 import sys
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable, TypeVar
 
 import numpy as np
 from tqdm import tqdm
 
 from . import __version__
-from .errors import ProvenanceError, ScpIOError
+from .errors import InvalidArgumentError, ProvenanceError, ScpIOError
+
+Parameters = TypeVar("Parameters")
 
 
 def progress_bar(total: int, done: int) -> tqdm:
@@ -40,6 +42,25 @@ def prepare_directory(directory: Path) -> None:
         probe.unlink()
     except OSError as error:
         raise ScpIOError(f"cannot write to output directory '{directory}': {error.strerror or error}") from None
+
+
+def run_parameters(directory: Path, parameters: Parameters | None, *, resume: bool, force: bool, log_name: str,
+                   from_stored: Callable[..., Parameters]) -> Parameters:
+    """A run's parameters: on resume those stored in directory/run.json, else the given ones once the directory is
+    known to hold no run (no run.json, no trial log)."""
+    if force and not resume:
+        raise InvalidArgumentError("--force only applies to --resume")
+    run_file = directory / "run.json"
+    if resume:
+        if not run_file.is_file():
+            raise InvalidArgumentError(f"--resume: '{directory}' holds no run (no run.json)")
+        return from_stored(**json.loads(run_file.read_text())["parameters"])
+    if parameters is None:
+        raise InvalidArgumentError("parameters are required for a new run")
+    if run_file.exists() or (directory / log_name).exists():
+        raise InvalidArgumentError(f"'{directory}' already holds a run: use --resume to continue it, or choose "
+                                   "another --out")
+    return parameters
 
 
 def read_trial_log(path: Path) -> dict[int, dict[str, Any]]:

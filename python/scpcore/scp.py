@@ -31,7 +31,7 @@ from .claims import paired_tests
 from .ranks import bootstrap_tau, kendall_tau
 from .report import write_reports
 from .run_files import (append_trial, pin_setup, prepare_directory, progress_bar, read_trial_log,
-                        software_versions, write_json)
+                        run_parameters, software_versions, write_json)
 
 CALIBRATION_PAIRS = 16
 # Bootstrap of the SCP-versus-contact rank correlation over trials.
@@ -188,25 +188,13 @@ class ScpRun:
         self.on_trial = on_trial
         self.progress = progress
         self.force = force
-        if force and not resume:
-            raise InvalidArgumentError("--force only applies to --resume")
-        run_file = self.directory / "run.json"
-        if resume:
-            if not run_file.is_file():
-                raise InvalidArgumentError(f"--resume: '{self.directory}' holds no run (no run.json)")
-            stored = json.loads(run_file.read_text())
-            self.parameters = RunParameters(**stored["parameters"])
-        else:
-            if parameters is None:
-                raise InvalidArgumentError("parameters are required for a new run")
-            self.parameters = parameters
-            if (self.directory / "experiments.jsonl").exists() or run_file.exists():
-                raise InvalidArgumentError(f"'{self.directory}' already holds a run: use --resume to continue it, "
-                                           "or choose another --out")
+        self.parameters = run_parameters(self.directory, parameters, resume=resume, force=force,
+                                         log_name="experiments.jsonl", from_stored=RunParameters)
         self.parameters.validate()
         prepare_directory(self.directory)
         if not resume:
-            write_json(run_file, {"parameters": asdict(self.parameters), "software": software_versions()})
+            write_json(self.directory / "run.json",
+                       {"parameters": asdict(self.parameters), "software": software_versions()})
 
     def run(self) -> RunResult:
         p = self.parameters

@@ -10,7 +10,6 @@ Run directory:
 
 from __future__ import annotations
 
-import json
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
@@ -22,7 +21,7 @@ from ..core import Model
 from ..errors import InvalidArgumentError
 from ..experiment import DEFAULT_SETTLE_S, START_DISTRIBUTIONS
 from ..run_files import (append_trial, pin_setup, prepare_directory, progress_bar, read_trial_log,
-                         software_versions, write_json)
+                         run_parameters, software_versions, write_json)
 from .classify import METHODS, Prediction, classify
 from .report import start_views, write_outputs
 from .rollouts import DiscoveryRollouts, TrialRecord, arm_dofs
@@ -194,20 +193,8 @@ class DiscoveryRun:
         self.progress = progress
         self.force = force
         self.on_trial = on_trial
-        if force and not resume:
-            raise InvalidArgumentError("--force only applies to --resume")
-        run_file = self.directory / "run.json"
-        if resume:
-            if not run_file.is_file():
-                raise InvalidArgumentError(f"--resume: '{self.directory}' holds no run (no run.json)")
-            self.parameters = DiscoveryParameters(**json.loads(run_file.read_text())["parameters"])
-        else:
-            if parameters is None:
-                raise InvalidArgumentError("parameters are required for a new run")
-            if run_file.exists() or (self.directory / "trials.jsonl").exists():
-                raise InvalidArgumentError(f"'{self.directory}' already holds a run: use --resume to continue it, "
-                                           "or choose another --out")
-            self.parameters = parameters
+        self.parameters = run_parameters(self.directory, parameters, resume=resume, force=force,
+                                         log_name="trials.jsonl", from_stored=DiscoveryParameters)
         p = self.parameters
         _check_trials(p.trials)
         self.model = p.model()
@@ -217,7 +204,7 @@ class DiscoveryRun:
                                   threads=p.threads, backend=p.backend, scoring=True)
         prepare_directory(self.directory)
         if not resume:
-            write_json(run_file, {"parameters": asdict(p), "software": software_versions()})
+            write_json(self.directory / "run.json", {"parameters": asdict(p), "software": software_versions()})
 
     def run(self) -> tuple[Discovery, dict[str, Any]]:
         p = self.parameters

@@ -62,6 +62,8 @@ add_library(scpcore_engine STATIC
   cpp/src/batch/pool.cpp
 )
 target_include_directories(scpcore_engine PUBLIC cpp/include cpp/src)
+# One version for the library and its tests: scp_version() returns it, the Python package checks it at import.
+target_compile_definitions(scpcore_engine PUBLIC SCPCORE_VERSION="${PROJECT_VERSION}")
 target_include_directories(scpcore_engine SYSTEM PRIVATE ${EGL_INCLUDE_DIRS} ${OSMESA_INCLUDE_DIRS})
 target_compile_options(scpcore_engine PRIVATE ${SCPCORE_WARNINGS})
 target_link_libraries(scpcore_engine PUBLIC PkgConfig::BULLET PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::EIGEN PkgConfig::ASSIMP

@@ -1,4 +1,5 @@
 // The C boundary: statuses, thread-local messages, NULL handling, nothing thrown across.
+#include <cstdio>
 #include <thread>
 
 #include "scpcore/scpcore.h"
@@ -93,7 +94,11 @@ TEST(CApi, RenderChecksBufferSizes) {
 
 TEST(CApi, StatusNamesAreTheConstantNames) {
     EXPECT_STREQ(scp_status_name(SCP_ERR_PARSE), "SCP_ERR_PARSE");
-    EXPECT_STREQ(scp_version(), "0.5.0");
+    // "MAJOR.MINOR.PATCH", the CMake project's version (what the Python package checks at import).
+    EXPECT_STREQ(scp_version(), SCPCORE_VERSION);
+    int major = -1, minor = -1, patch = -1;
+    char rest = 0;
+    EXPECT_EQ(std::sscanf(scp_version(), "%d.%d.%d%c", &major, &minor, &patch, &rest), 3) << scp_version();
 }
 
 TEST(CApi, TheSceneSeedDefaultsToTheFilePlacementAndMovesObjectsWhenSet) {

@@ -33,7 +33,7 @@ struct scp_pool {
 
 namespace {
 
-constexpr const char* kVersion = "0.6.0";
+constexpr const char* kVersion = SCPCORE_VERSION;  // CMakeLists.txt project(VERSION)
 
 thread_local std::string last_error;
 

@@ -42,6 +42,9 @@ add_library(scpcore_engine STATIC
   cpp/src/model/mesh_loader.cpp
   cpp/src/model/shape_geometry.cpp
   cpp/src/model/scene_randomizer.cpp
+  cpp/src/model/supports.cpp
+  cpp/src/envs/task.cpp
+  cpp/src/envs/env_pool.cpp
   cpp/src/model/scene_loader.cpp
   cpp/src/model/carried_links.cpp
   cpp/src/model/kinematics.cpp
@@ -87,7 +90,8 @@ endif()
 if(SCPCORE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
-  foreach(test_name test_model test_meshes_and_scenes test_physics test_determinism test_render test_capi test_pool)
+  foreach(test_name test_model test_meshes_and_scenes test_physics test_determinism test_render test_capi test_pool
+                    test_envs)
     add_executable(${test_name} cpp/tests/${test_name}.cpp)
     target_compile_options(${test_name} PRIVATE ${SCPCORE_WARNINGS})
     target_compile_definitions(${test_name} PRIVATE SCPCORE_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/assets")

@@ -29,4 +29,6 @@ python3 -m pip install --quiet --upgrade pip
 # torch first and pinned: 2.13.0 has a CPU wheel on this machine class's local disk; an unpinned torch would
 # pull a multi-GB CUDA build.
 python3 -m pip install --quiet "torch==2.13.0"
-python3 -m pip install --quiet ".[test]"
+# Extras after torch, so that none of them pulls another torch: test (pytest) always; the test command adds rl
+# (gymnasium, stable-baselines3) through SCPCORE_EXTRAS.
+python3 -m pip install --quiet ".[${SCPCORE_EXTRAS:-test}]"

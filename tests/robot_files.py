@@ -129,7 +129,7 @@ def seven_joint_arm(name: str, root_inertial: bool) -> str:
 
 def two_joint_arm() -> str:
     """A table-less SCARA-like arm for object discovery: a post, two links swinging about z at 0.25 m height
-    (0.4 m and 0.35 m long) and a camera ("eyes") on a mast 1.2 m up, looking down at 50 degrees over the
+    (0.4 m and 0.35 m long) with a "hand" at the tip (the deepest link), and a camera ("eyes") on a mast 1.2 m up, looking down at 50 degrees over the
     workspace in +x. The base is meant to be welded with fixed_base."""
     inertia = '<inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/>'
 
@@ -141,13 +141,15 @@ def two_joint_arm() -> str:
     links = [box_link("base", "0.16 0.16 0.2", "0 0 0.1", 5.0),
              box_link("upper", "0.4 0.06 0.06", "0.2 0 0", 1.0),
              box_link("fore", "0.35 0.05 0.05", "0.175 0 0", 0.8),
-             '  <link name="mast"/>', '  <link name="eyes"/>']
+             '  <link name="hand"/>', '  <link name="mast"/>', '  <link name="eyes"/>']
     limit = '<limit lower="-2.6" upper="2.6" effort="40" velocity="1.5"/>'
     joints = [
         f'  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>'
         f'<origin xyz="0 0 0.25"/><axis xyz="0 0 1"/>{limit}</joint>',
         f'  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/>'
         f'<origin xyz="0.4 0 0"/><axis xyz="0 0 1"/>{limit}</joint>',
+        '  <joint name="hand_joint" type="fixed"><parent link="fore"/><child link="hand"/>'
+        '<origin xyz="0.35 0 0"/></joint>',
         '  <joint name="mast_joint" type="fixed"><parent link="base"/><child link="mast"/>'
         '<origin xyz="-0.3 0 1.2"/></joint>',
         '  <joint name="camera_joint" type="fixed"><parent link="mast"/><child link="eyes"/>'

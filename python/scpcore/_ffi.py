@@ -291,6 +291,66 @@ scp_status scp_pool_sample_starts(scp_pool* pool, const uint64_t* seeds, size_t 
 scp_status scp_pool_get_stage_times(const scp_pool* pool, scp_stage_times* out_times);
 scp_status scp_pool_get_physics_counters(const scp_pool* pool, scp_physics_counters* out_counters);
 void scp_pool_reset_stage_times(scp_pool* pool);
+
+typedef struct scp_env_pool scp_env_pool;
+
+typedef enum scp_task_kind {
+    SCP_TASK_REACH = 0,
+    SCP_TASK_PUSH = 1
+} scp_task_kind;
+
+typedef struct scp_env_options {
+    scp_task_kind task;
+    const char* dofs;
+    int32_t max_steps;
+    double goal_min_m;
+    double goal_max_m;
+    double success_radius_m;
+    double object_max_distance_m;
+    double fall_drop_m;
+    scp_sampler_options sampler;
+    int32_t max_start_draws;
+    int32_t num_threads;
+    scp_renderer_options renderer;
+    int32_t images;
+} scp_env_options;
+
+typedef struct scp_env_info {
+    size_t env_count;
+    size_t observation_size;
+    size_t action_size;
+    int32_t thread_count;
+    int32_t width;
+    int32_t height;
+} scp_env_info;
+
+typedef struct scp_env_step {
+    const double* actions;
+    size_t actions_size;
+    double* observations;
+    size_t observations_size;
+    double* rewards;
+    size_t rewards_size;
+    uint8_t* terminated;
+    size_t terminated_size;
+    uint8_t* truncated;
+    size_t truncated_size;
+    uint8_t* success;
+    size_t success_size;
+    uint8_t* images;
+    size_t images_size;
+} scp_env_step;
+
+void scp_env_options_default(scp_env_options* options);
+scp_status scp_env_pool_create(const scp_model* model, const scp_env_options* options, size_t env_count,
+                               scp_env_pool** out_pool);
+void scp_env_pool_free(scp_env_pool* pool);
+scp_status scp_env_pool_get_info(const scp_env_pool* pool, scp_env_info* out_info);
+
+scp_status scp_env_pool_reset(scp_env_pool* pool, const uint64_t* seeds, size_t seeds_size, double* observations,
+                              size_t observations_size, uint8_t* images, size_t images_size);
+
+scp_status scp_env_pool_step(scp_env_pool* pool, const scp_env_step* step);
 """
 
 ffi = cffi.FFI()

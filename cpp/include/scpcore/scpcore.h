@@ -376,6 +376,77 @@ scp_status scp_pool_get_physics_counters(const scp_pool* pool, scp_physics_count
 /* Resets the stage times and the physics counters. */
 void scp_pool_reset_stage_times(scp_pool* pool);
 
+/* ---------------------------------------------------------------- environments (reinforcement learning) */
+
+/* N task environments stepped in one call on worker threads (a vector environment), each with its own world:
+ * actions in, observations, rewards and end flags out, in caller buffers. An environment whose episode ended is
+ * reset by the next step call (gymnasium's next-step auto-reset): that call returns its first observation with
+ * reward 0 and no end flag. Results depend only on each environment's seed and actions, not on threads. */
+typedef struct scp_env_pool scp_env_pool;
+
+typedef enum scp_task_kind {
+    SCP_TASK_REACH = 0,               /* touch the movable object nearest the gripper; reward -|gripper - object| */
+    SCP_TASK_PUSH = 1                 /* push it to a goal on its surface; reward -|object - goal| (horizontal)
+                                         - 0.1 |gripper - object|; success within success_radius_m */
+} scp_task_kind;
+
+typedef struct scp_env_options {
+    scp_task_kind task;               /* default SCP_TASK_PUSH */
+    const char* dofs;                 /* comma-separated DOF names the agent acts on, the others hold still;
+                                         NULL or "": every DOF */
+    int32_t max_steps;                /* actions per episode before truncation; default 50 */
+    double goal_min_m;                /* push: goal distance from the object's start; default 0.10 */
+    double goal_max_m;                /* default 0.25 */
+    double success_radius_m;          /* default 0.05 */
+    double object_max_distance_m;     /* the task object lies this close to the gripper at the start; default 0.5 */
+    double fall_drop_m;               /* push: the episode ends, failed, when the object drops this far; default 0.1 */
+    scp_sampler_options sampler;      /* start states; default reach starts */
+    int32_t max_start_draws;          /* start states drawn per reset for one with an object in reach; default 64 */
+    int32_t num_threads;              /* 0: one per hardware thread */
+    scp_renderer_options renderer;    /* the camera of image observations */
+    int32_t images;                   /* 1: reset and step also write each environment's camera image; default 0 */
+} scp_env_options;
+
+typedef struct scp_env_info {
+    size_t env_count;
+    size_t observation_size;          /* doubles per environment: q, qdot of the acting DOFs, then gripper (3),
+                                         object position (3) and quaternion (x, y, z, w), goal (3), gripper - object
+                                         (3), object - goal (3), positions in the robot base frame */
+    size_t action_size;               /* acting DOFs */
+    int32_t thread_count;
+    int32_t width;                    /* image size (when images) */
+    int32_t height;
+} scp_env_info;
+
+/* One step's buffers (element counts; images only when the pool was made with images). */
+typedef struct scp_env_step {
+    const double* actions;            /* [env_count * action_size], each in [-1, 1] */
+    size_t actions_size;
+    double* observations;             /* [env_count * observation_size] */
+    size_t observations_size;
+    double* rewards;                  /* [env_count] */
+    size_t rewards_size;
+    uint8_t* terminated;              /* [env_count]: success, or the pushed object fell */
+    size_t terminated_size;
+    uint8_t* truncated;               /* [env_count]: max_steps reached */
+    size_t truncated_size;
+    uint8_t* success;                 /* [env_count] */
+    size_t success_size;
+    uint8_t* images;                  /* [env_count * height * width * 3] or NULL */
+    size_t images_size;
+} scp_env_step;
+
+void scp_env_options_default(scp_env_options* options);
+scp_status scp_env_pool_create(const scp_model* model, const scp_env_options* options, size_t env_count,
+                               scp_env_pool** out_pool);
+void scp_env_pool_free(scp_env_pool* pool);
+scp_status scp_env_pool_get_info(const scp_env_pool* pool, scp_env_info* out_info);
+/* New episodes: seeds[env_count]; observations[env_count * observation_size]; images as in scp_env_step. */
+scp_status scp_env_pool_reset(scp_env_pool* pool, const uint64_t* seeds, size_t seeds_size, double* observations,
+                              size_t observations_size, uint8_t* images, size_t images_size);
+/* Every action is checked before any environment moves. */
+scp_status scp_env_pool_step(scp_env_pool* pool, const scp_env_step* step);
+
 #ifdef __cplusplus
 }
 #endif

@@ -135,7 +135,7 @@ void Pool::worker_main(Worker& worker) {
     worker.world.reset();
 }
 
-void Pool::dispatch(size_t count, const std::function<void(Worker&, size_t)>& task) {
+void Pool::dispatch(size_t count, const std::function<void(Worker&, size_t)>& task, const char* item) {
     std::unique_lock<std::mutex> lock(mutex_);
     task_ = &task;
     task_count_ = count;
@@ -152,7 +152,7 @@ void Pool::dispatch(size_t count, const std::function<void(Worker&, size_t)>& ta
         try {
             std::rethrow_exception(failure);
         } catch (const Error& error) {
-            fail(error.status(), "experiment " + std::to_string(failure_index_) + ": " + error.what());
+            fail(error.status(), std::string(item) + " " + std::to_string(failure_index_) + ": " + error.what());
         }
     }
 }
@@ -317,7 +317,15 @@ void Pool::sample_starts(const uint64_t* seeds, size_t count, const SamplerOptio
         worker.world->sample_start(seeds[index], options);
         worker.world->get_state(out_states + index * state_size, state_size);
     };
-    dispatch(count, task);
+    dispatch(count, task, "seed");
+}
+
+void Pool::for_each(size_t count, const char* item, const std::function<void(Renderer&, size_t)>& task) {
+    std::lock_guard<std::mutex> call(call_mutex_);
+    const std::function<void(Worker&, size_t)> run = [&task](Worker& worker, size_t index) {
+        task(*worker.renderer, index);
+    };
+    dispatch(count, run, item);
 }
 
 StageTimes Pool::stage_times() const {

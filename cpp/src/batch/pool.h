@@ -93,6 +93,9 @@ public:
     // out_states[count * state_size] (out_size elements) receives the start state drawn from each seed.
     void sample_starts(const uint64_t* seeds, size_t count, const SamplerOptions& options, uint8_t* out_states,
                        size_t out_size);
+    // Runs task(renderer, index) for every index in [0, count) on the workers, each with its own renderer (GL
+    // context); for work on worlds the caller owns (vector environments). Failures name the item: "env 3: ...".
+    void for_each(size_t count, const char* item, const std::function<void(Renderer&, size_t)>& task);
     StageTimes stage_times() const;
     PhysicsCounters physics_counters() const;  // the workers' worlds, summed
     void reset_stage_times();                  // and the physics counters
@@ -109,7 +112,7 @@ private:
     void worker_main(Worker& worker);
     void stop_workers();  // tells every started worker to finish and joins it
     // Runs task(worker, index) for every index in [0, count) on the workers; rethrows the first failure.
-    void dispatch(size_t count, const std::function<void(Worker&, size_t)>& task);
+    void dispatch(size_t count, const std::function<void(Worker&, size_t)>& task, const char* item = "experiment");
     void run_experiment(Worker& worker, const BatchSpec& batch, size_t index);
     void validate(const BatchSpec& batch) const;
 

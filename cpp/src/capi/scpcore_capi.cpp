@@ -10,6 +10,7 @@
 #include <string>
 
 #include "batch/pool.h"
+#include "envs/env_pool.h"
 #include "common/error.h"
 #include "common/pose_array.h"
 #include "model/kinematics.h"
@@ -29,6 +30,10 @@ struct scp_renderer {
 };
 struct scp_pool {
     std::unique_ptr<scp::Pool> pool;
+};
+
+struct scp_env_pool {
+    std::unique_ptr<scp::EnvPool> pool;
 };
 
 namespace {
@@ -729,6 +734,115 @@ scp_status scp_pool_get_physics_counters(const scp_pool* pool, scp_physics_count
 
 void scp_pool_reset_stage_times(scp_pool* pool) {
     if (pool) pool->pool->reset_stage_times();
+}
+
+// ------------------------------------------------------------------------------------------------ environments
+
+void scp_env_options_default(scp_env_options* options) {
+    if (!options) return;
+    const scp::TaskOptions defaults = scp::default_task_options();
+    options->task = SCP_TASK_PUSH;
+    options->dofs = nullptr;
+    options->max_steps = defaults.max_steps;
+    options->goal_min_m = defaults.goal_min;
+    options->goal_max_m = defaults.goal_max;
+    options->success_radius_m = defaults.success_radius;
+    options->object_max_distance_m = defaults.object_max_distance;
+    options->fall_drop_m = defaults.fall_drop;
+    scp_sampler_options_default(&options->sampler);
+    options->sampler.reach = defaults.sampler.reach ? 1 : 0;
+    options->max_start_draws = defaults.max_start_draws;
+    options->num_threads = 0;
+    scp_renderer_options_default(&options->renderer);
+    options->images = 0;
+}
+
+scp_status scp_env_pool_create(const scp_model* model, const scp_env_options* options, size_t env_count,
+                               scp_env_pool** out_pool) {
+    if (out_pool) *out_pool = nullptr;
+    return guarded([&] {
+        const scp::Model& m = model_of(model);
+        require(options, "options");
+        require(out_pool, "out_pool");
+        scp::EnvPoolOptions parsed;
+        if (options->task != SCP_TASK_REACH && options->task != SCP_TASK_PUSH)
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "env options.task: expected SCP_TASK_REACH or SCP_TASK_PUSH");
+        parsed.task.kind = options->task == SCP_TASK_REACH ? scp::TaskKind::Reach : scp::TaskKind::Push;
+        if (options->dofs && *options->dofs) {
+            std::stringstream names(options->dofs);
+            std::string name;
+            while (std::getline(names, name, ',')) {
+                int found = -1;
+                for (size_t d = 0; d < m.dof_joints.size(); ++d)
+                    if (m.robot.joints[m.dof_joints[d]].name == name) found = static_cast<int>(d);
+                if (found < 0) scp::fail(SCP_ERR_INVALID_ARGUMENT, "env options.dofs: unknown DOF '" + name + "'");
+                for (int chosen : parsed.task.dofs)
+                    if (chosen == found) scp::fail(SCP_ERR_INVALID_ARGUMENT, "env options.dofs: '" + name + "' twice");
+                parsed.task.dofs.push_back(found);
+            }
+        }
+        parsed.task.max_steps = options->max_steps;
+        parsed.task.goal_min = options->goal_min_m;
+        parsed.task.goal_max = options->goal_max_m;
+        parsed.task.success_radius = options->success_radius_m;
+        parsed.task.object_max_distance = options->object_max_distance_m;
+        parsed.task.fall_drop = options->fall_drop_m;
+        parsed.task.sampler = parse_sampler_options(&options->sampler);
+        parsed.task.max_start_draws = options->max_start_draws;
+        parsed.num_threads = options->num_threads;
+        parsed.renderer = parse_renderer_options(&options->renderer);
+        if (options->images != 0 && options->images != 1)
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "env options.images: expected 0 or 1");
+        parsed.images = options->images == 1;
+        *out_pool = new scp_env_pool{std::make_unique<scp::EnvPool>(model->model, parsed, env_count)};
+    });
+}
+
+void scp_env_pool_free(scp_env_pool* pool) { delete pool; }
+
+scp_status scp_env_pool_get_info(const scp_env_pool* pool, scp_env_info* out_info) {
+    return guarded([&] {
+        require(pool, "pool");
+        require(out_info, "out_info");
+        const scp::EnvPool& p = *pool->pool;
+        out_info->env_count = p.count();
+        out_info->observation_size = p.observation_size();
+        out_info->action_size = p.action_size();
+        out_info->thread_count = p.thread_count();
+        out_info->width = p.options().renderer.width;
+        out_info->height = p.options().renderer.height;
+    });
+}
+
+scp_status scp_env_pool_reset(scp_env_pool* pool, const uint64_t* seeds, size_t seeds_size, double* observations,
+                              size_t observations_size, uint8_t* images, size_t images_size) {
+    return guarded([&] {
+        require(pool, "pool");
+        pool->pool->reset(seeds, seeds_size, observations, observations_size, images, images_size);
+    });
+}
+
+scp_status scp_env_pool_step(scp_env_pool* pool, const scp_env_step* step) {
+    return guarded([&] {
+        require(pool, "pool");
+        require(step, "step");
+        scp::EnvStepSpec spec;
+        spec.actions = step->actions;
+        spec.actions_size = step->actions_size;
+        spec.observations = step->observations;
+        spec.observations_size = step->observations_size;
+        spec.rewards = step->rewards;
+        spec.rewards_size = step->rewards_size;
+        spec.terminated = step->terminated;
+        spec.terminated_size = step->terminated_size;
+        spec.truncated = step->truncated;
+        spec.truncated_size = step->truncated_size;
+        spec.success = step->success;
+        spec.success_size = step->success_size;
+        spec.images = step->images;
+        spec.images_size = step->images_size;
+        pool->pool->step(spec);
+    });
 }
 
 }  // extern "C"

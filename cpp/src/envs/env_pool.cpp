@@ -1,0 +1,115 @@
+#include "envs/env_pool.h"
+
+#include <cmath>
+#include <string>
+
+#include "common/checked_size.h"
+#include "common/error.h"
+#include "common/random.h"
+
+namespace scp {
+namespace {
+
+void check_buffer(const void* pointer, size_t given, size_t expected, const char* name) {
+    if (!pointer) fail(SCP_ERR_INVALID_ARGUMENT, std::string("env step: ") + name + " is required");
+    if (given != expected)
+        fail(SCP_ERR_INVALID_ARGUMENT, std::string("env step: ") + name + ": expected " + std::to_string(expected) +
+                                           " elements, got " + std::to_string(given));
+}
+
+}  // namespace
+
+uint64_t episode_seed(uint64_t seed, uint64_t episode) {
+    Random random(seed ^ (0xA0761D6478BD642FULL * (episode + 1)));
+    return random.next_u64();
+}
+
+EnvPool::EnvPool(std::shared_ptr<const Model> model, const EnvPoolOptions& options, size_t count)
+    : model_(std::move(model)), options_(options) {
+    if (count == 0 || count > 65536)
+        fail(SCP_ERR_INVALID_ARGUMENT, "env pool: env_count must lie in [1, 65536], got " + std::to_string(count));
+    if (options_.task.dofs.empty())
+        for (size_t d = 0; d < model_->dof_joints.size(); ++d) options_.task.dofs.push_back(static_cast<int>(d));
+    observation_size_ = task_observation_size(options_.task);
+    for (size_t e = 0; e < count; ++e) {
+        Env env;
+        env.world = std::make_unique<World>(model_);
+        env.task = std::make_unique<Task>(model_, options_.task);
+        envs_.push_back(std::move(env));
+    }
+    PoolOptions pool_options;
+    pool_options.num_threads = options_.num_threads;
+    pool_options.renderer = options_.renderer;
+    pool_ = std::make_unique<Pool>(model_, pool_options);
+}
+
+void EnvPool::check_images(const uint8_t* images, size_t images_size) const {
+    const size_t expected = checked_product({envs_.size(), static_cast<size_t>(options_.renderer.width),
+                                             static_cast<size_t>(options_.renderer.height), 3}, "env images");
+    if (!options_.images) {
+        if (images || images_size)
+            fail(SCP_ERR_INVALID_ARGUMENT, "env: images were not asked for when the pool was made (options.images)");
+        return;
+    }
+    check_buffer(images, images_size, expected, "images");
+}
+
+void EnvPool::reset(const uint64_t* seeds, size_t seeds_size, double* observations, size_t observations_size,
+                    uint8_t* images, size_t images_size) {
+    check_buffer(seeds, seeds_size, envs_.size(), "seeds");
+    check_buffer(observations, observations_size, checked_product({envs_.size(), observation_size_}, "observations"),
+                 "observations");
+    check_images(images, images_size);
+    const size_t pixels = static_cast<size_t>(options_.renderer.width) * options_.renderer.height;
+    pool_->for_each(envs_.size(), "env", [&](Renderer& renderer, size_t e) {
+        Env& env = envs_[e];
+        env.seed = seeds[e];
+        env.episode = 0;
+        env.task->reset(*env.world, episode_seed(env.seed, 0));
+        env.ended = false;
+        env.ready = true;
+        env.task->observe(*env.world, observations + e * observation_size_, observation_size_);
+        if (images) renderer.render(*env.world, images + e * pixels * 3, nullptr);
+    });
+}
+
+void EnvPool::step(const EnvStepSpec& s) {
+    const size_t n = envs_.size(), actions = action_size();
+    check_buffer(s.actions, s.actions_size, checked_product({n, actions}, "actions"), "actions");
+    check_buffer(s.observations, s.observations_size, checked_product({n, observation_size_}, "observations"),
+                 "observations");
+    check_buffer(s.rewards, s.rewards_size, n, "rewards");
+    check_buffer(s.terminated, s.terminated_size, n, "terminated");
+    check_buffer(s.truncated, s.truncated_size, n, "truncated");
+    check_buffer(s.success, s.success_size, n, "success");
+    check_images(s.images, s.images_size);
+    for (size_t e = 0; e < n; ++e)
+        if (!envs_[e].ready) fail(SCP_ERR_INVALID_ARGUMENT, "env " + std::to_string(e) + ": step before reset");
+    // Every action is checked before any environment moves, so a bad one leaves them all as they were.
+    for (size_t k = 0; k < n * actions; ++k)
+        if (!std::isfinite(s.actions[k]) || s.actions[k] < -1.0 || s.actions[k] > 1.0)
+            fail(SCP_ERR_INVALID_ARGUMENT, "env " + std::to_string(k / actions) + ": action " +
+                                               std::to_string(k % actions) + " must be finite and in [-1, 1], got " +
+                                               std::to_string(s.actions[k]));
+    const size_t pixels = static_cast<size_t>(options_.renderer.width) * options_.renderer.height;
+    pool_->for_each(n, "env", [&](Renderer& renderer, size_t e) {
+        Env& env = envs_[e];
+        TaskStep result;
+        if (env.ended) {
+            ++env.episode;
+            env.task->reset(*env.world, episode_seed(env.seed, env.episode));
+            env.ended = false;
+        } else {
+            result = env.task->step(*env.world, s.actions + e * actions, actions);
+            env.ended = result.terminated || result.truncated;
+        }
+        s.rewards[e] = result.reward;
+        s.terminated[e] = result.terminated ? 1 : 0;
+        s.truncated[e] = result.truncated ? 1 : 0;
+        s.success[e] = result.success ? 1 : 0;
+        env.task->observe(*env.world, s.observations + e * observation_size_, observation_size_);
+        if (s.images) renderer.render(*env.world, s.images + e * pixels * 3, nullptr);
+    });
+}
+
+}  // namespace scp

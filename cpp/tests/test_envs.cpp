@@ -1,0 +1,113 @@
+// The vector environment: N environments in one pool give the bytes of N pools of one, through auto-resets;
+// a refused step moves nothing; the push task's goal lies on the object's surface.
+#include <cmath>
+#include <vector>
+
+#include "envs/env_pool.h"
+#include "test_support.h"
+
+using scp::testing::asset;
+using scp::testing::make_model;
+
+namespace {
+
+scp::EnvPoolOptions arm_options(const scp::Model& model, int threads) {
+    scp::EnvPoolOptions options;
+    options.num_threads = threads;
+    options.task.max_steps = 4;  // every environment ends and auto-resets within the test
+    for (const char* name : {"shoulder_pan_joint", "elbow_flex_joint", "wrist_flex_joint"})
+        options.task.dofs.push_back(scp::testing::dof(model, name));
+    return options;
+}
+
+struct Outputs {
+    std::vector<double> observations, rewards;
+    std::vector<uint8_t> terminated, truncated, success;
+    explicit Outputs(const scp::EnvPool& pool)
+        : observations(pool.count() * pool.observation_size()), rewards(pool.count()), terminated(pool.count()),
+          truncated(pool.count()), success(pool.count()) {}
+    scp::EnvStepSpec spec(const std::vector<double>& actions) {
+        scp::EnvStepSpec s;
+        s.actions = actions.data();
+        s.actions_size = actions.size();
+        s.observations = observations.data();
+        s.observations_size = observations.size();
+        s.rewards = rewards.data();
+        s.rewards_size = rewards.size();
+        s.terminated = terminated.data();
+        s.terminated_size = terminated.size();
+        s.truncated = truncated.data();
+        s.truncated_size = truncated.size();
+        s.success = success.data();
+        s.success_size = success.size();
+        return s;
+    }
+};
+
+}  // namespace
+
+TEST(EnvPool, ManyEnvironmentsInOnePoolGiveTheBytesOfEachAlone) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    const size_t count = 3, steps = 10;
+    scp::EnvPool together(model, arm_options(*model, 2), count);
+    std::vector<std::unique_ptr<scp::EnvPool>> alone;
+    for (size_t e = 0; e < count; ++e) alone.push_back(std::make_unique<scp::EnvPool>(model, arm_options(*model, 1), 1));
+    const std::vector<uint64_t> seeds = {11, 12, 13};
+    Outputs all(together);
+    together.reset(seeds.data(), seeds.size(), all.observations.data(), all.observations.size(), nullptr, 0);
+    std::vector<Outputs> one;
+    for (size_t e = 0; e < count; ++e) {
+        one.emplace_back(*alone[e]);
+        alone[e]->reset(&seeds[e], 1, one[e].observations.data(), one[e].observations.size(), nullptr, 0);
+    }
+    const size_t obs = together.observation_size(), acts = together.action_size();
+    int ends = 0;
+    for (size_t k = 0; k < steps; ++k) {
+        std::vector<double> actions(count * acts);
+        for (size_t i = 0; i < actions.size(); ++i) actions[i] = std::sin(0.7 * static_cast<double>(i + 5 * k));
+        together.step(all.spec(actions));
+        for (size_t e = 0; e < count; ++e) {
+            std::vector<double> mine(actions.begin() + e * acts, actions.begin() + (e + 1) * acts);
+            alone[e]->step(one[e].spec(mine));
+            ASSERT_EQ(std::vector<double>(all.observations.begin() + e * obs, all.observations.begin() + (e + 1) * obs),
+                      one[e].observations) << "step " << k << " env " << e;
+            EXPECT_EQ(all.rewards[e], one[e].rewards[0]);
+            EXPECT_EQ(all.truncated[e], one[e].truncated[0]);
+            ends += all.truncated[e] + all.terminated[e];
+        }
+    }
+    EXPECT_GE(ends, static_cast<int>(count));
+}
+
+TEST(EnvPool, ARefusedStepMovesNoEnvironment) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    scp::EnvPool refused(model, arm_options(*model, 2), 2), clean(model, arm_options(*model, 2), 2);
+    const std::vector<uint64_t> seeds = {5, 6};
+    Outputs a(refused), b(clean);
+    refused.reset(seeds.data(), 2, a.observations.data(), a.observations.size(), nullptr, 0);
+    clean.reset(seeds.data(), 2, b.observations.data(), b.observations.size(), nullptr, 0);
+    std::vector<double> bad(2 * refused.action_size(), 0.3);
+    bad.back() = std::nan("");
+    const std::string message = scp::testing::error_message([&] { refused.step(a.spec(bad)); });
+    EXPECT_NE(message.find("env 1: action 2 must be finite"), std::string::npos) << message;
+    const std::vector<double> hold(2 * refused.action_size(), 0.3);
+    refused.step(a.spec(hold));
+    clean.step(b.spec(hold));
+    EXPECT_EQ(a.observations, b.observations);
+}
+
+TEST(EnvPool, ThePushGoalLiesOnTheObjectsSurfaceAtTheDrawnDistance) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    scp::World world(model);
+    scp::TaskOptions options = scp::default_task_options();
+    scp::Task task(model, options);
+    for (uint64_t seed = 0; seed < 5; ++seed) {
+        task.reset(world, seed);
+        const Eigen::Vector3d object = world.body_pose(task.object_body()).translation();
+        const double distance = (task.goal() - object).head<2>().norm();
+        EXPECT_GE(distance, options.goal_min - 1e-9);
+        EXPECT_LE(distance, options.goal_max + 1e-9);
+        EXPECT_EQ(task.goal().z(), object.z());
+        EXPECT_EQ(model->bodies[task.object_body() - 1].kind, SCP_BODY_MOVABLE);
+    }
+}

@@ -1,0 +1,135 @@
+"""The engine's vector environment (scp_env_pool): N task environments stepped in one C call on worker threads,
+into numpy buffers, with the GIL released. gymnasium's classes (scpcore.envs.gym) sit on top of it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+import numpy as np
+
+from .._ffi import check, ffi, lib
+from ..core import GL_BACKENDS, Model, SamplerOptions, _pointer, sampler_options_struct
+from ..errors import InvalidArgumentError
+
+TASKS = {"reach": 0, "push": 1}
+
+
+@dataclass
+class StepResult:
+    observations: np.ndarray  # (n, observation_size) float64
+    rewards: np.ndarray       # (n,) float64
+    terminated: np.ndarray    # (n,) bool
+    truncated: np.ndarray     # (n,) bool
+    success: np.ndarray       # (n,) bool
+    images: np.ndarray | None  # (n, H, W, 3) uint8 with images=True
+
+
+class EnvPool:
+    """count environments of one task on one model. dofs: the DOF names the agent acts on (None: all);
+    goal_range_m: (push) the goal's distance from the object's start; success_radius_m: (push) how close counts."""
+
+    def __init__(self, model: Model, count: int, *, task: str = "push", dofs: Sequence[str] | None = None,
+                 max_steps: int = 50, goal_range_m: tuple[float, float] = (0.10, 0.25),
+                 success_radius_m: float = 0.05, images: bool = False, width: int = 128, height: int = 128,
+                 num_threads: int = 0, backend: str = "auto", sampler: SamplerOptions | None = None) -> None:
+        self._handle = ffi.NULL
+        if task not in TASKS:
+            raise InvalidArgumentError(f"task: expected one of {', '.join(TASKS)}, got {task!r}")
+        if backend not in GL_BACKENDS:
+            raise InvalidArgumentError(f"backend: expected one of {sorted(GL_BACKENDS)}, got {backend!r}")
+        if not isinstance(count, (int, np.integer)) or isinstance(count, bool) or count < 1:
+            raise InvalidArgumentError(f"count: expected an integer >= 1, got {count!r}")
+        if isinstance(dofs, str):
+            raise InvalidArgumentError("dofs: expected a sequence of DOF names, got one string")
+        self.model = model
+        options = ffi.new("scp_env_options*")
+        lib.scp_env_options_default(options)
+        options.task = TASKS[task]
+        keep = []
+        if dofs is not None:
+            keep.append(ffi.new("char[]", ",".join(dofs).encode()))
+            options.dofs = keep[-1]
+        options.max_steps = int(max_steps)
+        options.goal_min_m, options.goal_max_m = (float(v) for v in goal_range_m)
+        options.success_radius_m = float(success_radius_m)
+        if sampler is not None:
+            options.sampler = sampler_options_struct(sampler)[0]
+        options.num_threads = int(num_threads)
+        options.renderer.width, options.renderer.height = int(width), int(height)
+        options.renderer.backend = GL_BACKENDS[backend]
+        options.images = 1 if images else 0
+        out = ffi.new("scp_env_pool**")
+        check(lib.scp_env_pool_create(model.handle, options, int(count), out))
+        self._handle = out[0]
+        info = ffi.new("scp_env_info*")
+        check(lib.scp_env_pool_get_info(self._handle, info))
+        self.count = int(info.env_count)
+        self.observation_size = int(info.observation_size)
+        self.action_size = int(info.action_size)
+        self.thread_count = int(info.thread_count)
+        self.task = task
+        self.images = bool(images)
+        self.image_shape = (int(info.height), int(info.width), 3)
+        self.dof_names = list(dofs) if dofs is not None else list(model.dof_names)
+
+    @property
+    def handle(self) -> Any:
+        if self._handle == ffi.NULL:
+            raise InvalidArgumentError("env pool: used after close()")
+        return self._handle
+
+    def _image_buffer(self) -> np.ndarray | None:
+        return np.empty((self.count,) + self.image_shape, np.uint8) if self.images else None
+
+    def reset(self, seeds: Sequence[int]) -> tuple[np.ndarray, np.ndarray | None]:
+        """New episodes from per-environment seeds: (observations, images)."""
+        seed_array = np.ascontiguousarray(seeds, dtype=np.uint64)
+        if seed_array.shape != (self.count,):
+            raise InvalidArgumentError(f"seeds: expected {self.count} seeds, got shape {seed_array.shape}")
+        observations = np.empty((self.count, self.observation_size))
+        images = self._image_buffer()
+        check(lib.scp_env_pool_reset(self.handle, ffi.cast("const uint64_t*", ffi.from_buffer(seed_array)),
+                                     seed_array.size, _pointer(observations, "double*"), observations.size,
+                                     _pointer(images, "uint8_t*") if images is not None else ffi.NULL,
+                                     images.size if images is not None else 0))
+        return observations, images
+
+    def step(self, actions: np.ndarray) -> StepResult:
+        array = np.asarray(actions)
+        if array.shape != (self.count, self.action_size):
+            raise InvalidArgumentError(f"actions: expected shape ({self.count}, {self.action_size}), got "
+                                       f"{array.shape}")
+        array = np.ascontiguousarray(array, dtype=np.float64)
+        result = StepResult(np.empty((self.count, self.observation_size)), np.empty(self.count),
+                            np.empty(self.count, np.uint8), np.empty(self.count, np.uint8),
+                            np.empty(self.count, np.uint8), self._image_buffer())
+        step = ffi.new("scp_env_step*")
+        step.actions, step.actions_size = ffi.cast("const double*", ffi.from_buffer(array)), array.size
+        step.observations = _pointer(result.observations, "double*")
+        step.observations_size = result.observations.size
+        step.rewards, step.rewards_size = _pointer(result.rewards, "double*"), self.count
+        step.terminated, step.terminated_size = _pointer(result.terminated, "uint8_t*"), self.count
+        step.truncated, step.truncated_size = _pointer(result.truncated, "uint8_t*"), self.count
+        step.success, step.success_size = _pointer(result.success, "uint8_t*"), self.count
+        if result.images is not None:
+            step.images, step.images_size = _pointer(result.images, "uint8_t*"), result.images.size
+        check(lib.scp_env_pool_step(self.handle, step))
+        result.terminated = result.terminated.astype(bool)
+        result.truncated = result.truncated.astype(bool)
+        result.success = result.success.astype(bool)
+        return result
+
+    def close(self) -> None:
+        if self._handle != ffi.NULL:
+            lib.scp_env_pool_free(self._handle)
+            self._handle = ffi.NULL
+
+    def __enter__(self) -> "EnvPool":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        self.close()

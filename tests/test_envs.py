@@ -1,0 +1,169 @@
+"""The gymnasium environments (scpcore.envs): every registered id passes gymnasium's checker; one seed and one
+action sequence give the same bytes every time, and the vector env equals its environments stepped one by one,
+through auto-resets; scripted hands reach and push with the reward and success the task documents; bad input is
+refused by name."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+gymnasium = pytest.importorskip("gymnasium")
+
+import scpcore  # noqa: E402
+from robot_files import two_joint_arm  # noqa: E402
+from scpcore.envs import EnvPool  # noqa: E402
+from scpcore.envs.gym import ENV_IDS, ScpEnv, ScpVectorEnv  # noqa: E402
+from gymnasium.utils.env_checker import check_env  # noqa: E402
+from test_objects import BENCH  # noqa: E402
+
+ARM = ["shoulder_pan_joint", "shoulder_lift_joint", "upperarm_roll_joint", "elbow_flex_joint", "forearm_roll_joint",
+       "wrist_flex_joint", "wrist_roll_joint"]
+UPPER, FORE = 0.4, 0.35  # the bench arm's link lengths (robot_files.two_joint_arm)
+
+
+@pytest.fixture(scope="module")
+def bench(tmp_path_factory: pytest.TempPathFactory) -> scpcore.Model:
+    directory = tmp_path_factory.mktemp("envbench")
+    (directory / "scara.urdf").write_text(two_joint_arm())
+    (directory / "bench.json").write_text(json.dumps(BENCH))
+    return scpcore.Model(directory / "scara.urdf", directory / "bench.json", fixed_base=True)
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_every_registered_id_passes_the_gymnasium_checker(env_id: str) -> None:
+    env = gymnasium.make(env_id, max_steps=10, render_mode="rgb_array")
+    check_env(env.unwrapped)
+    observation, _ = env.reset(seed=1)
+    assert env.observation_space.contains(observation)
+    assert env.render().shape == (128, 128, 3)
+    env.close()
+
+
+def play(env, seed: int, actions: list[np.ndarray]) -> list[bytes]:
+    observation, _ = env.reset(seed=seed)
+    record = [np.asarray(observation).tobytes()]
+    for action in actions:
+        observation, reward, terminated, truncated, info = env.step(action)
+        record.append(np.asarray(observation).tobytes() + np.float64(reward).tobytes()
+                      + bytes([terminated, truncated, info["is_success"]]))
+    return record
+
+
+def test_one_seed_and_one_action_sequence_give_the_same_bytes(apartment: scpcore.Model) -> None:
+    rng = np.random.default_rng(0)
+    actions = [rng.uniform(-1, 1, len(ARM)) for _ in range(12)]
+    first = play(ScpEnv(model=apartment, dofs=ARM), 7, actions)
+    again = play(ScpEnv(model=apartment, dofs=ARM), 7, actions)
+    assert first == again
+    assert play(ScpEnv(model=apartment, dofs=ARM), 8, actions) != first
+
+
+def test_the_vector_env_equals_its_environments_stepped_one_by_one_through_auto_resets(
+        apartment: scpcore.Model) -> None:
+    count, steps, max_steps = 3, 14, 5  # every environment ends and auto-resets twice
+    vector = ScpVectorEnv(count, model=apartment, dofs=ARM, max_steps=max_steps, num_threads=2)
+    singles = [EnvPool(apartment, 1, dofs=ARM, max_steps=max_steps, num_threads=1) for _ in range(count)]
+    rng = np.random.default_rng(1)
+    actions = rng.uniform(-1, 1, (steps, count, len(ARM)))
+    observations, _ = vector.reset(seed=40)
+    for i, single in enumerate(singles):
+        assert np.array_equal(single.reset([40 + i])[0][0], observations[i])
+    ends = 0
+    for k in range(steps):
+        observations, rewards, terminated, truncated, info = vector.step(actions[k])
+        ends += int(terminated.sum() + truncated.sum())
+        for i, single in enumerate(singles):
+            alone = single.step(actions[k, i:i + 1])
+            assert np.array_equal(alone.observations[0], observations[i]), (k, i)
+            assert alone.rewards[0] == rewards[i] and alone.truncated[0] == truncated[i]
+            assert alone.terminated[0] == terminated[i] and alone.success[0] == info["is_success"][i]
+    assert ends >= 2 * count
+    vector.close()
+
+
+def inverse_kinematics(radius: float, angle: float) -> np.ndarray:
+    """Shoulder and elbow angles that put the bench arm's hand at (radius, angle) around its base."""
+    cosine = np.clip((radius**2 - UPPER**2 - FORE**2) / (2 * UPPER * FORE), -1.0, 1.0)
+    elbow = np.arccos(cosine)
+    return np.array([angle - np.arctan2(FORE * np.sin(elbow), UPPER + FORE * np.cos(elbow)), elbow])
+
+
+def toward(q: np.ndarray, target: np.ndarray) -> np.ndarray:
+    return np.clip((target - q) / (1.5 * 0.1), -1.0, 1.0)  # one action moves at most 1.5 rad/s x 0.1 s
+
+
+def polar(point: np.ndarray) -> tuple[float, float]:
+    return float(np.hypot(point[0], point[1])), float(np.arctan2(point[1], point[0]))
+
+
+def test_a_hand_driven_into_the_object_raises_the_reach_reward_to_a_touch(bench: scpcore.Model) -> None:
+    env = ScpEnv(model=bench, task="reach", starts="anywhere", max_steps=40)
+    observation, _ = env.reset(seed=2)
+    rewards = []
+    for _ in range(40):
+        target = inverse_kinematics(*polar(observation[7:9]))  # the object's centre: the hand meets its side
+        observation, reward, terminated, truncated, info = env.step(toward(observation[0:2], target))
+        rewards.append(reward)
+        if terminated or truncated:
+            break
+    assert terminated and info["is_success"]  # touching the object is the reach task's success
+    assert rewards[-1] > rewards[0] + 0.03
+    assert reward == pytest.approx(-np.linalg.norm(observation[17:20]), abs=1e-9)  # -|hand - object|
+
+
+@pytest.mark.parametrize("seed", [10, 39])
+def test_a_scripted_sweep_pushes_the_box_onto_its_goal(bench: scpcore.Model, seed: int) -> None:
+    """Seeds whose goal (8 cm from the box) lies along the arc the arm sweeps: fold, turn behind the box,
+    unfold, then sweep the forearm through the box."""
+    env = ScpEnv(model=bench, task="push", starts="anywhere", max_steps=80, goal_range_m=(0.08, 0.08))
+    observation, _ = env.reset(seed=seed)
+    box_radius, box_angle = polar(observation[7:9])
+    goal_radius, goal_angle = polar(observation[14:17])
+    assert abs(goal_radius - box_radius) < 0.02 and np.linalg.norm(observation[20:22]) == pytest.approx(0.08)
+    side = np.sign(goal_angle - box_angle)
+    plan = [inverse_kinematics(0.2, polar(observation[4:6])[1]), inverse_kinematics(0.2, box_angle - side * 0.45),
+            inverse_kinematics(box_radius + 0.05, box_angle - side * 0.45)]
+    first_reward = None
+    for _ in range(80):
+        q = observation[0:2]
+        if plan and np.abs(plan[0] - q).max() < 0.02:
+            plan.pop(0)
+        target = plan[0] if plan else inverse_kinematics(box_radius + 0.05, polar(observation[4:6])[1] + side * 0.04)
+        observation, reward, terminated, truncated, info = env.step(toward(q, target))
+        first_reward = reward if first_reward is None else first_reward
+        if terminated or truncated:
+            break
+    assert terminated and info["is_success"]
+    assert np.linalg.norm(observation[20:22]) < 0.05  # object - goal, horizontally
+    assert reward > first_reward
+
+
+def test_bad_actions_and_ids_are_refused_by_name(apartment: scpcore.Model) -> None:
+    env = ScpEnv(model=apartment, dofs=ARM)
+    env.reset(seed=0)
+    for action, message in ((np.full(7, np.nan), "action 0 must be finite and in \\[-1, 1\\], got nan"),
+                            (np.full(7, 1.5), "action 0 must be finite and in \\[-1, 1\\], got 1.5"),
+                            (np.zeros(6), "action: expected shape \\(7,\\), got \\(6,\\)")):
+        with pytest.raises(scpcore.InvalidArgumentError, match=message):
+            env.step(action)
+    vector = ScpVectorEnv(2, model=apartment, dofs=ARM, num_threads=1)
+    vector.reset(seed=0)
+    with pytest.raises(scpcore.InvalidArgumentError, match="actions: expected shape \\(2, 7\\)"):
+        vector.step(np.zeros((3, 7)))
+    bad = np.zeros((2, 7))
+    bad[1, 3] = np.inf
+    with pytest.raises(scpcore.InvalidArgumentError, match="env 1: action 3 must be finite"):
+        vector.step(bad)
+    twin = ScpVectorEnv(2, model=apartment, dofs=ARM, num_threads=1)
+    twin.reset(seed=0)
+    hold = np.full((2, 7), 0.5)
+    assert np.array_equal(vector.step(hold)[0], twin.step(hold)[0])  # the refused step moved nothing
+    with pytest.raises(scpcore.InvalidArgumentError, match="unknown DOF 'elbow'"):
+        ScpEnv(model=apartment, dofs=["elbow"])
+    with pytest.raises(scpcore.InvalidArgumentError, match="task: expected one of reach, push, got 'fly'"):
+        ScpEnv(model=apartment, task="fly")
+    with pytest.raises(gymnasium.error.NameNotFound, match="FetchFly"):
+        gymnasium.make("scpcore/FetchFly-v0")

@@ -167,3 +167,41 @@ def test_bad_actions_and_ids_are_refused_by_name(apartment: scpcore.Model) -> No
         ScpEnv(model=apartment, task="fly")
     with pytest.raises(gymnasium.error.NameNotFound, match="FetchFly"):
         gymnasium.make("scpcore/FetchFly-v0")
+
+
+def test_same_step_auto_reset_is_next_step_auto_reset_one_call_earlier(apartment: scpcore.Model) -> None:
+    """The ending step returns the new episode's first observation, and the ending one apart: what next-step
+    auto-reset returns at the ending step and at the call after it."""
+    kwargs = dict(dofs=ARM, max_steps=3, num_threads=1)
+    same = EnvPool(apartment, 2, autoreset="same_step", **kwargs)
+    later = EnvPool(apartment, 2, **kwargs)
+    same.reset([3, 4])
+    later.reset([3, 4])
+    hold = np.full((2, len(ARM)), 0.2)
+    for _ in range(2):
+        assert np.array_equal(same.step(hold).observations, later.step(hold).observations)
+    ending, ended = same.step(hold), later.step(hold)
+    assert ending.truncated.all() and ended.truncated.all()
+    assert np.array_equal(ending.final_observations, ended.observations)
+    assert np.array_equal(ending.observations, later.step(hold).observations)  # the reset, one call later
+    with pytest.raises(scpcore.InvalidArgumentError, match="autoreset: expected one of next_step, same_step"):
+        EnvPool(apartment, 1, autoreset="never")
+
+
+def test_the_stable_baselines3_vec_env_hands_over_the_last_observation_of_each_episode(
+        apartment: scpcore.Model) -> None:
+    pytest.importorskip("stable_baselines3")
+    from scpcore.envs.sb3 import Sb3VecEnv
+
+    vector = Sb3VecEnv(apartment, 2, dofs=ARM[:2], max_steps=2, seed=9, num_threads=1)
+    reference = EnvPool(apartment, 2, dofs=ARM[:2], max_steps=2, num_threads=1)
+    assert np.array_equal(vector.reset(), reference.reset([9, 10])[0])
+    hold = np.full((2, 2), -0.4)
+    vector.step(hold)
+    reference.step(hold)
+    observations, rewards, dones, infos = vector.step(hold)
+    last = reference.step(hold)
+    assert dones.all() and all(info["TimeLimit.truncated"] for info in infos)
+    assert all(np.array_equal(info["terminal_observation"], last.observations[i]) for i, info in enumerate(infos))
+    assert np.array_equal(rewards, last.rewards.astype(np.float32))
+    assert np.array_equal(observations, reference.step(hold).observations)  # the next episode's start

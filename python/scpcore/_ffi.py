@@ -299,6 +299,11 @@ typedef enum scp_task_kind {
     SCP_TASK_PUSH = 1
 } scp_task_kind;
 
+typedef enum scp_autoreset {
+    SCP_AUTORESET_NEXT_STEP = 0,
+    SCP_AUTORESET_SAME_STEP = 1
+} scp_autoreset;
+
 typedef struct scp_env_options {
     scp_task_kind task;
     const char* dofs;
@@ -313,6 +318,7 @@ typedef struct scp_env_options {
     int32_t num_threads;
     scp_renderer_options renderer;
     int32_t images;
+    scp_autoreset autoreset;
 } scp_env_options;
 
 typedef struct scp_env_info {
@@ -339,6 +345,8 @@ typedef struct scp_env_step {
     size_t success_size;
     uint8_t* images;
     size_t images_size;
+    double* final_observations;
+    size_t final_observations_size;
 } scp_env_step;
 
 void scp_env_options_default(scp_env_options* options);

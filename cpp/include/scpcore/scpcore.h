@@ -380,8 +380,8 @@ void scp_pool_reset_stage_times(scp_pool* pool);
 
 /* N task environments stepped in one call on worker threads (a vector environment), each with its own world:
  * actions in, observations, rewards and end flags out, in caller buffers. An environment whose episode ended is
- * reset by the next step call (gymnasium's next-step auto-reset): that call returns its first observation with
- * reward 0 and no end flag. Results depend only on each environment's seed and actions, not on threads. */
+ * reset by the next step call (gymnasium's next-step auto-reset: that call returns its first observation with
+ * reward 0 and no end flag), or with SCP_AUTORESET_SAME_STEP by the step that ended it. Results depend only on each environment's seed and actions, not on threads. */
 typedef struct scp_env_pool scp_env_pool;
 
 typedef enum scp_task_kind {
@@ -389,6 +389,12 @@ typedef enum scp_task_kind {
     SCP_TASK_PUSH = 1                 /* push it to a goal on its surface; reward -|object - goal| (horizontal)
                                          - 0.1 |gripper - object|; success within success_radius_m */
 } scp_task_kind;
+
+typedef enum scp_autoreset {
+    SCP_AUTORESET_NEXT_STEP = 0,      /* the step after the end resets (gymnasium's vector default) */
+    SCP_AUTORESET_SAME_STEP = 1       /* the ending step resets and returns the new first observation; the last
+                                         one goes to scp_env_step.final_observations (stable-baselines3) */
+} scp_autoreset;
 
 typedef struct scp_env_options {
     scp_task_kind task;               /* default SCP_TASK_PUSH */
@@ -405,6 +411,7 @@ typedef struct scp_env_options {
     int32_t num_threads;              /* 0: one per hardware thread */
     scp_renderer_options renderer;    /* the camera of image observations */
     int32_t images;                   /* 1: reset and step also write each environment's camera image; default 0 */
+    scp_autoreset autoreset;          /* default SCP_AUTORESET_NEXT_STEP */
 } scp_env_options;
 
 typedef struct scp_env_info {
@@ -434,6 +441,9 @@ typedef struct scp_env_step {
     size_t success_size;
     uint8_t* images;                  /* [env_count * height * width * 3] or NULL */
     size_t images_size;
+    double* final_observations;       /* same-step auto-reset: [env_count * observation_size], the last observation
+                                         of each episode that ended in this step (other rows untouched); else NULL */
+    size_t final_observations_size;
 } scp_env_step;
 
 void scp_env_options_default(scp_env_options* options);

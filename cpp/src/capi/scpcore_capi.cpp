@@ -755,6 +755,7 @@ void scp_env_options_default(scp_env_options* options) {
     options->num_threads = 0;
     scp_renderer_options_default(&options->renderer);
     options->images = 0;
+    options->autoreset = SCP_AUTORESET_NEXT_STEP;
 }
 
 scp_status scp_env_pool_create(const scp_model* model, const scp_env_options* options, size_t env_count,
@@ -794,6 +795,11 @@ scp_status scp_env_pool_create(const scp_model* model, const scp_env_options* op
         if (options->images != 0 && options->images != 1)
             scp::fail(SCP_ERR_INVALID_ARGUMENT, "env options.images: expected 0 or 1");
         parsed.images = options->images == 1;
+        if (options->autoreset != SCP_AUTORESET_NEXT_STEP && options->autoreset != SCP_AUTORESET_SAME_STEP)
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "env options.autoreset: expected SCP_AUTORESET_NEXT_STEP or "
+                                                "SCP_AUTORESET_SAME_STEP");
+        parsed.autoreset = options->autoreset == SCP_AUTORESET_SAME_STEP ? scp::Autoreset::SameStep
+                                                                         : scp::Autoreset::NextStep;
         *out_pool = new scp_env_pool{std::make_unique<scp::EnvPool>(model->model, parsed, env_count)};
     });
 }
@@ -841,6 +847,8 @@ scp_status scp_env_pool_step(scp_env_pool* pool, const scp_env_step* step) {
         spec.success_size = step->success_size;
         spec.images = step->images;
         spec.images_size = step->images_size;
+        spec.final_observations = step->final_observations;
+        spec.final_observations_size = step->final_observations_size;
         pool->pool->step(spec);
     });
 }

@@ -83,6 +83,11 @@ void EnvPool::step(const EnvStepSpec& s) {
     check_buffer(s.truncated, s.truncated_size, n, "truncated");
     check_buffer(s.success, s.success_size, n, "success");
     check_images(s.images, s.images_size);
+    if (options_.autoreset == Autoreset::SameStep)
+        check_buffer(s.final_observations, s.final_observations_size,
+                     checked_product({n, observation_size_}, "final_observations"), "final_observations");
+    else if (s.final_observations || s.final_observations_size)
+        fail(SCP_ERR_INVALID_ARGUMENT, "env step: final_observations is for same-step auto-reset only");
     for (size_t e = 0; e < n; ++e)
         if (!envs_[e].ready) fail(SCP_ERR_INVALID_ARGUMENT, "env " + std::to_string(e) + ": step before reset");
     // Every action is checked before any environment moves, so a bad one leaves them all as they were.
@@ -107,6 +112,12 @@ void EnvPool::step(const EnvStepSpec& s) {
         s.terminated[e] = result.terminated ? 1 : 0;
         s.truncated[e] = result.truncated ? 1 : 0;
         s.success[e] = result.success ? 1 : 0;
+        if (env.ended && options_.autoreset == Autoreset::SameStep) {
+            env.task->observe(*env.world, s.final_observations + e * observation_size_, observation_size_);
+            ++env.episode;
+            env.task->reset(*env.world, episode_seed(env.seed, env.episode));
+            env.ended = false;
+        }
         env.task->observe(*env.world, s.observations + e * observation_size_, observation_size_);
         if (s.images) renderer.render(*env.world, s.images + e * pixels * 3, nullptr);
     });

@@ -14,8 +14,14 @@
 
 namespace scp {
 
+// When an environment whose episode ended is reset: by the next step call (gymnasium's vector default), or by the
+// step that ended it, which then returns the new episode's first observation and the last one apart
+// (stable-baselines3's and EnvPool's convention).
+enum class Autoreset { NextStep, SameStep };
+
 struct EnvPoolOptions {
     TaskOptions task = default_task_options();
+    Autoreset autoreset = Autoreset::NextStep;
     int num_threads = 0;
     RendererOptions renderer;
     bool images = false;  // observations include the camera image
@@ -37,6 +43,8 @@ struct EnvStepSpec {
     size_t success_size = 0;
     uint8_t* images = nullptr;         // [count * height * width * 3] or null
     size_t images_size = 0;
+    double* final_observations = nullptr;  // [count * observation_size], same-step auto-reset only: the last
+    size_t final_observations_size = 0;    // observation of an episode that ended in this step (others untouched)
 };
 
 // The seed of an environment's episode k (0 at reset): what its start state and goal are drawn from.

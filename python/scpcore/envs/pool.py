@@ -13,6 +13,7 @@ from ..core import GL_BACKENDS, Model, SamplerOptions, _pointer, sampler_options
 from ..errors import InvalidArgumentError
 
 TASKS = {"reach": 0, "push": 1}
+AUTORESETS = {"next_step": 0, "same_step": 1}
 
 
 @dataclass
@@ -23,19 +24,25 @@ class StepResult:
     truncated: np.ndarray     # (n,) bool
     success: np.ndarray       # (n,) bool
     images: np.ndarray | None  # (n, H, W, 3) uint8 with images=True
+    final_observations: np.ndarray | None = None  # same-step auto-reset: rows of the episodes that ended
 
 
 class EnvPool:
     """count environments of one task on one model. dofs: the DOF names the agent acts on (None: all);
-    goal_range_m: (push) the goal's distance from the object's start; success_radius_m: (push) how close counts."""
+    goal_range_m: (push) the goal's distance from the object's start; success_radius_m: (push) how close counts.
+    autoreset: "next_step" (gymnasium's vector default) or "same_step" (the ending step resets and returns the last
+    observation in StepResult.final_observations, as stable-baselines3 expects)."""
 
     def __init__(self, model: Model, count: int, *, task: str = "push", dofs: Sequence[str] | None = None,
                  max_steps: int = 50, goal_range_m: tuple[float, float] = (0.10, 0.25),
                  success_radius_m: float = 0.05, images: bool = False, width: int = 128, height: int = 128,
-                 num_threads: int = 0, backend: str = "auto", sampler: SamplerOptions | None = None) -> None:
+                 num_threads: int = 0, backend: str = "auto", sampler: SamplerOptions | None = None,
+                 autoreset: str = "next_step") -> None:
         self._handle = ffi.NULL
         if task not in TASKS:
             raise InvalidArgumentError(f"task: expected one of {', '.join(TASKS)}, got {task!r}")
+        if autoreset not in AUTORESETS:
+            raise InvalidArgumentError(f"autoreset: expected one of {', '.join(AUTORESETS)}, got {autoreset!r}")
         if backend not in GL_BACKENDS:
             raise InvalidArgumentError(f"backend: expected one of {sorted(GL_BACKENDS)}, got {backend!r}")
         if not isinstance(count, (int, np.integer)) or isinstance(count, bool) or count < 1:
@@ -59,6 +66,8 @@ class EnvPool:
         options.renderer.width, options.renderer.height = int(width), int(height)
         options.renderer.backend = GL_BACKENDS[backend]
         options.images = 1 if images else 0
+        options.autoreset = AUTORESETS[autoreset]
+        self.autoreset = autoreset
         out = ffi.new("scp_env_pool**")
         check(lib.scp_env_pool_create(model.handle, options, int(count), out))
         self._handle = out[0]
@@ -114,6 +123,10 @@ class EnvPool:
         step.success, step.success_size = _pointer(result.success, "uint8_t*"), self.count
         if result.images is not None:
             step.images, step.images_size = _pointer(result.images, "uint8_t*"), result.images.size
+        if self.autoreset == "same_step":
+            result.final_observations = np.full((self.count, self.observation_size), np.nan)
+            step.final_observations = _pointer(result.final_observations, "double*")
+            step.final_observations_size = result.final_observations.size
         check(lib.scp_env_pool_step(self.handle, step))
         result.terminated = result.terminated.astype(bool)
         result.truncated = result.truncated.astype(bool)

@@ -24,6 +24,7 @@ class Sb3VecEnv(VecEnv):
                             sampler=sampler, autoreset="same_step", **task_options)
         observation_space = spaces.Box(-np.inf, np.inf, (self.pool.observation_size,), np.float64)
         action_space = spaces.Box(-1.0, 1.0, (self.pool.action_size,), np.float64)
+        self.render_mode = None  # SB3 reads it; images are not part of these observations
         super().__init__(num_envs, observation_space, action_space)
         self.base_seed = int(seed)
         self._actions: np.ndarray | None = None

@@ -163,6 +163,33 @@ def command_objects(args: argparse.Namespace) -> int:
     return 0
 
 
+def command_rl(args: argparse.Namespace) -> int:
+    from .envs.rl_experiment import RlExperiment, RlParameters
+    from .envs.rl_report import format_table
+
+    started = time.perf_counter()
+    out = Path(args.out or ("scp_runs/rl_quick" if args.quick else "scp_runs/rl"))
+
+    def report(message: str) -> None:
+        print(f"[{time.perf_counter() - started:6.0f} s] {message}", file=sys.stderr, flush=True)
+
+    if args.resume:
+        experiment = RlExperiment(out, resume=True, progress=report)
+    else:
+        changes = {k: v for k, v in (("seeds", args.seeds), ("steps", args.steps), ("scp", args.scp),
+                                     ("threads", args.threads)) if v is not None}
+        parameters = RlParameters.quick_version(**changes) if args.quick else RlParameters(**changes)
+        experiment = RlExperiment(out, parameters, progress=report)
+    summary = experiment.run()
+    p = summary["parameters"]
+    print(f"PPO on {p['robot']} {p['task']} in {p['scene']}: {p['seeds']} seeds x {p['steps']} environment steps per "
+          f"condition; DOFs selected: {', '.join(summary['conditions']['scp'])} (SCP < 1 in "
+          f"{summary['conditions']['scp_source']})")
+    print(format_table(summary))
+    print(f"wrote {out}/rl.json, rl.csv, rl.png in {time.perf_counter() - started:.0f} s")
+    return 0
+
+
 def command_compare(args: argparse.Namespace) -> int:
     from .compare import DEFAULT_COMBINATIONS, Combination, compare
     from .compare_report import format_comparison, write_comparison
@@ -273,6 +300,16 @@ def build_parser() -> argparse.ArgumentParser:
     objects.add_argument("--force", action="store_true",
                          help="with --resume: go on where the setup (model, version, renderer) differs; recorded")
     objects.set_defaults(handler=command_objects)
+
+    rl = commands.add_parser("rl", help="PPO with all DOFs, the SCP-selected ones and random subsets (needs .[rl])")
+    rl.add_argument("--quick", action="store_true", help="a small version in minutes (2 seeds, 4,096 steps per run)")
+    rl.add_argument("--scp", default=None, help="scp.json to select DOFs from (default: run an SCP run first)")
+    rl.add_argument("--seeds", type=int, default=None, help="seeds per condition (default: 5; quick: 2)")
+    rl.add_argument("--steps", type=int, default=None, help="environment steps per run (default: 120,000)")
+    rl.add_argument("--threads", type=int, default=None, help="engine threads (default: one per core)")
+    rl.add_argument("--out", default=None, help="directory (default: scp_runs/rl or scp_runs/rl_quick)")
+    rl.add_argument("--resume", action="store_true", help="continue the experiment in --out")
+    rl.set_defaults(handler=command_rl)
 
     compare = commands.add_parser("compare", help="runs over several robots / scenes and their rank agreement")
     compare.add_argument("--runs", nargs="+", default=None, metavar="ROBOT:SCENE[:SCENE_SEED]",

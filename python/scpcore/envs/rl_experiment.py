@@ -1,0 +1,223 @@
+"""The SCP-guided RL experiment (`scp-bench rl`): PPO on a world-changing task with (a) every DOF, (b) the DOFs an
+SCP run selects (those that did not commute in every experiment: SCP below 1 at the run's threshold), and (c) a
+random subset of the same size, new for each seed (the control that separates "SCP chose the right DOFs" from
+"fewer DOFs are easier"). Every (condition, seed) run is appended to runs.jsonl as it finishes; a resumed
+experiment skips the finished ones.
+
+Run directory:
+  experiment.json  parameters, the SCP source and the DOFs of each condition
+  runs.jsonl       one line per finished run: its episodes (end step, return, success)
+  rl.json, rl.csv, rl.png   written when all runs are done
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from ..core import Model
+from ..errors import InvalidArgumentError
+from ..experiment import START_DISTRIBUTIONS
+from ..run_files import append_trial, prepare_directory, read_trial_log, software_versions, write_json
+
+CONDITIONS = ("all", "scp", "random")
+SCP_CUTOFF = 1.0  # a DOF is selected when its SCP is below this: it failed to commute at least once
+PPO_STEPS_PER_ENV = 256  # rollout length per environment between PPO updates
+
+
+@dataclass
+class RlParameters:
+    robot: str = "fetch"
+    scene: str = "apartment"
+    task: str = "push"
+    goal_range_m: tuple[float, float] = (0.05, 0.10)
+    max_steps: int = 30
+    envs: int = 8
+    steps: int = 120_000          # environment steps per run
+    seeds: int = 5
+    threads: int = 0
+    success_level: float = 0.10   # steps to reach this success rate (fixed before any run)
+    bins: int = 20                # learning-curve points
+    scp: str | None = None        # scp.json to select from; None: run one (scp/ in the directory)
+    scp_trials: int = 30
+    scp_features: str = "vgg16"
+    quick: bool = False
+
+    @classmethod
+    def quick_version(cls, **changes: Any) -> "RlParameters":
+        """Minutes, for CI: two seeds, 4,096 steps per run, a 10-trial pixel-distance SCP run."""
+        return cls(**{**dict(steps=4096, seeds=2, envs=4, scp_trials=10, scp_features="pixel", bins=8, quick=True),
+                      **changes})
+
+    def validate(self) -> None:
+        if self.seeds < 2:
+            raise InvalidArgumentError(f"seeds: at least 2 per condition, got {self.seeds}")
+        if self.envs < 1 or self.steps < PPO_STEPS_PER_ENV * self.envs:
+            raise InvalidArgumentError(f"steps: at least {PPO_STEPS_PER_ENV} x envs for one PPO update, got "
+                                       f"{self.steps} with {self.envs} envs")
+        if not 0.0 < self.success_level < 1.0:
+            raise InvalidArgumentError(f"success_level: expected a rate in (0, 1), got {self.success_level}")
+
+
+def select_dofs(scp_summary: dict[str, Any]) -> list[str]:
+    """Condition (b): the DOFs whose SCP is below SCP_CUTOFF in the SCP run."""
+    return [d["name"] for d in scp_summary["dofs"] if d["scp"] < SCP_CUTOFF]
+
+
+def random_subset(names: list[str], size: int, seed: int) -> list[str]:
+    rng = np.random.default_rng([seed, 7])
+    return [names[i] for i in sorted(rng.choice(len(names), size=size, replace=False))]
+
+
+@dataclass
+class Episodes:
+    end_steps: list[int] = field(default_factory=list)
+    returns: list[float] = field(default_factory=list)
+    successes: list[bool] = field(default_factory=list)
+
+
+def train(model: Model, parameters: RlParameters, dofs: list[str], seed: int) -> Episodes:
+    """One PPO run (stable-baselines3, its default MLP policy) on the engine's vector environment."""
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.vec_env import VecMonitor
+
+    from .sb3 import Sb3VecEnv
+
+    torch.set_num_threads(1)  # the engine's threads do the simulation; a tiny MLP gains nothing from more
+    env = VecMonitor(Sb3VecEnv(model, parameters.envs, task=parameters.task, dofs=dofs,
+                               max_steps=parameters.max_steps, seed=1_000_000 * (seed + 1),
+                               num_threads=parameters.threads, sampler=START_DISTRIBUTIONS["reach"],
+                               goal_range_m=tuple(parameters.goal_range_m)), info_keywords=("is_success",))
+    episodes = Episodes()
+
+    class Record(BaseCallback):
+        def _on_step(self) -> bool:
+            for info in self.locals["infos"]:
+                if "episode" in info:
+                    episodes.end_steps.append(int(self.num_timesteps))
+                    episodes.returns.append(float(info["episode"]["r"]))
+                    episodes.successes.append(bool(info["is_success"]))
+            return True
+
+    learner = PPO("MlpPolicy", env, n_steps=PPO_STEPS_PER_ENV, batch_size=256, seed=seed, device="cpu", verbose=0)
+    learner.learn(parameters.steps, callback=Record())
+    env.close()
+    return episodes
+
+
+def curves(episodes: Episodes, steps: int, bins: int) -> tuple[np.ndarray, np.ndarray]:
+    """Success rate and mean return of the episodes ending in each of `bins` equal step intervals (NaN where none
+    ended)."""
+    edges = np.linspace(0, steps, bins + 1)
+    ends = np.asarray(episodes.end_steps)
+    success = np.full(bins, np.nan)
+    returns = np.full(bins, np.nan)
+    for b in range(bins):
+        inside = (ends > edges[b]) & (ends <= edges[b + 1])
+        if inside.any():
+            success[b] = float(np.mean(np.asarray(episodes.successes)[inside]))
+            returns[b] = float(np.mean(np.asarray(episodes.returns)[inside]))
+    return success, returns
+
+
+def steps_to_level(success: np.ndarray, steps: int, level: float) -> float | None:
+    """The end of the first curve interval whose success rate reaches level; None if none does."""
+    reached = np.flatnonzero(np.nan_to_num(success, nan=0.0) >= level)
+    return float((reached[0] + 1) * steps / len(success)) if reached.size else None
+
+
+class RlExperiment:
+    def __init__(self, directory: str | Path, parameters: RlParameters | None = None, *, resume: bool = False,
+                 progress: Callable[[str], None] | None = None) -> None:
+        self.directory = Path(directory)
+        self.progress = progress or (lambda message: None)
+        file = self.directory / "experiment.json"
+        if resume:
+            if not file.is_file():
+                raise InvalidArgumentError(f"--resume: '{self.directory}' holds no RL experiment")
+            stored = json.loads(file.read_text())
+            self.parameters = RlParameters(**{**stored["parameters"],
+                                              "goal_range_m": tuple(stored["parameters"]["goal_range_m"])})
+            self.conditions: dict[str, Any] = stored["conditions"]
+        else:
+            if parameters is None:
+                raise InvalidArgumentError("parameters are required for a new experiment")
+            if file.exists():
+                raise InvalidArgumentError(f"'{self.directory}' already holds an RL experiment: use --resume")
+            self.parameters = parameters
+            self.conditions = {}
+        self.parameters.validate()
+        self.model = Model(self.parameters.robot, self.parameters.scene)
+        prepare_directory(self.directory)
+
+    def _choose_conditions(self) -> None:
+        p = self.parameters
+        if p.scp is not None:
+            scp_path = Path(p.scp)
+            if not scp_path.is_file():
+                raise InvalidArgumentError(f"scp: no scp.json at '{scp_path}'")
+        else:
+            from ..scp import RunParameters, ScpRun
+
+            scp_directory = self.directory / "scp"
+            scp_path = scp_directory / "scp.json"
+            if not scp_path.is_file():
+                self.progress(f"SCP run ({p.scp_trials} trials, {p.scp_features} features) for the DOF selection")
+                resume = (scp_directory / "run.json").is_file()
+                ScpRun(scp_directory, None if resume else RunParameters(
+                    robot=p.robot, scene=p.scene, trials=p.scp_trials, features=p.scp_features,
+                    threads=p.threads), resume=resume, progress=False).run()
+        summary = json.loads(scp_path.read_text())
+        names = list(self.model.dof_names)
+        if [d["name"] for d in summary["dofs"]] != names:
+            raise InvalidArgumentError(f"scp: '{scp_path}' is for DOFs {[d['name'] for d in summary['dofs']]}, not "
+                                       f"this robot's {names}")
+        selected = select_dofs(summary)
+        if not selected or len(selected) == len(names):
+            raise InvalidArgumentError(f"scp: the SCP run selects {len(selected)} of {len(names)} DOFs; the "
+                                       "experiment needs a proper subset")
+        self.conditions = {"all": names, "scp": selected,
+                           "random": {str(s): random_subset(names, len(selected), s) for s in range(p.seeds)},
+                           "scp_source": str(scp_path), "scp_threshold": summary["threshold"],
+                           "scp_values": {d["name"]: d["scp"] for d in summary["dofs"]}}
+        write_json(self.directory / "experiment.json", {"parameters": asdict(self.parameters),
+                                                        "conditions": self.conditions,
+                                                        "software": software_versions()})
+
+    def dofs_of(self, condition: str, seed: int) -> list[str]:
+        chosen = self.conditions[condition]
+        return chosen[str(seed)] if condition == "random" else chosen
+
+    def run(self) -> dict[str, Any]:
+        if not self.conditions:
+            self._choose_conditions()
+        p = self.parameters
+        log_path = self.directory / "runs.jsonl"
+        finished = {int(k): v for k, v in read_trial_log(log_path).items()}
+        started = time.perf_counter()
+        with open(log_path, "a") as log:
+            for condition_index, condition in enumerate(CONDITIONS):
+                for seed in range(p.seeds):
+                    key = condition_index * 1000 + seed
+                    if key in finished:
+                        continue
+                    self.progress(f"run {condition} seed {seed}: {len(self.dofs_of(condition, seed))} DOFs")
+                    run_started = time.perf_counter()
+                    episodes = train(self.model, p, self.dofs_of(condition, seed), seed)
+                    record = {"trial": key, "condition": condition, "seed": seed, **asdict(episodes),
+                              "seconds": round(time.perf_counter() - run_started, 1)}
+                    append_trial(log, record)
+                    finished[key] = record
+        from .rl_report import summarise, write_outputs
+
+        summary = summarise(p, self.conditions, list(finished.values()))
+        summary["runtime_s_this_session"] = round(time.perf_counter() - started, 1)
+        write_outputs(self.directory, summary)
+        return summary

@@ -134,6 +134,16 @@ def test_an_unwritable_output_directory_is_a_clear_error(tmp_path: Path) -> None
         ScpRun(blocked / "run", RunParameters(**FAST))
 
 
+def test_a_run_with_a_bad_robot_scene_dof_or_weights_file_writes_nothing(tmp_path: Path) -> None:
+    for change, error in (({"robot": str(tmp_path / "missing.urdf")}, scpcore.InvalidArgumentError),
+                          ({"scene": str(tmp_path / "missing.json")}, scpcore.InvalidArgumentError),
+                          ({"dofs": ["no_such_joint"]}, scpcore.InvalidArgumentError),
+                          ({"features": "vgg16", "vgg_weights": str(tmp_path / "missing.pth")}, scpcore.ScpError)):
+        with pytest.raises(error):
+            ScpRun(tmp_path / "run", RunParameters(**{**FAST, **change}))
+        assert not (tmp_path / "run").exists(), change
+
+
 @pytest.mark.parametrize("change, message", [
     ({"trials": 0}, "trials"), ({"length": 1}, "length"), ({"features": "sift"}, "features"),
     ({"sweep": [1.0]}, "sweep"),

@@ -191,6 +191,12 @@ class ScpRun:
         self.parameters = run_parameters(self.directory, parameters, resume=resume, force=force,
                                          log_name="experiments.jsonl", from_stored=RunParameters)
         self.parameters.validate()
+        p = self.parameters
+        # The robot, scene, DOFs and weights are checked before anything is written: a bad one leaves no run.
+        self.model = Model(p.robot, p.scene, camera_link=p.camera_link, dofs=p.dofs, scene_seed=p.scene_seed,
+                           fixed_base=p.fixed_base or None)
+        self.distance = make_distance(p.features, weights=p.vgg_weights, device=p.device, precision=p.precision,
+                                      layer=p.layer)
         prepare_directory(self.directory)
         if not resume:
             write_json(self.directory / "run.json",
@@ -198,10 +204,7 @@ class ScpRun:
 
     def run(self) -> RunResult:
         p = self.parameters
-        model = Model(p.robot, p.scene, camera_link=p.camera_link, dofs=p.dofs, scene_seed=p.scene_seed,
-                      fixed_base=p.fixed_base or None)
-        distance = make_distance(p.features, weights=p.vgg_weights, device=p.device, precision=p.precision,
-                                 layer=p.layer)
+        model, distance = self.model, self.distance
         runner = ExperimentRunner(model, length=p.length, backend=p.backend, num_threads=p.threads,
                                   sampler=p.sampler_options(), settle_s=p.settle_s)
         try:

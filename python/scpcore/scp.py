@@ -209,10 +209,9 @@ class ScpRun:
                                   sampler=p.sampler_options(), settle_s=p.settle_s)
         try:
             setup = resolved_setup(model, distance, runner.renderer)
-            pin_setup(self.directory / "run.json", setup, force=self.force,
-                      trials_done=len(_read_finished_trials(self.directory / "experiments.jsonl")))
-            scale, calibration = self._calibration(runner, distance)
             finished = _read_finished_trials(self.directory / "experiments.jsonl")
+            pin_setup(self.directory / "run.json", setup, force=self.force, trials_done=len(finished))
+            scale, calibration = self._calibration(runner, distance)
             todo = [t for t in range(p.trials) if t not in finished]
             bar = progress_bar(p.trials, done=p.trials - len(todo)) if self.progress and todo else None
             # Simulation of the next trial (worker threads, GIL released) overlaps features of this one.

@@ -1,6 +1,5 @@
 #include "envs/env_pool.h"
 
-#include <cmath>
 #include <string>
 
 #include "common/checked_size.h"
@@ -91,11 +90,11 @@ void EnvPool::step(const EnvStepSpec& s) {
     for (size_t e = 0; e < n; ++e)
         if (!envs_[e].ready) fail(SCP_ERR_INVALID_ARGUMENT, "env " + std::to_string(e) + ": step before reset");
     // Every action is checked before any environment moves, so a bad one leaves them all as they were.
-    for (size_t k = 0; k < n * actions; ++k)
-        if (!std::isfinite(s.actions[k]) || s.actions[k] < -1.0 || s.actions[k] > 1.0)
-            fail(SCP_ERR_INVALID_ARGUMENT, "env " + std::to_string(k / actions) + ": action " +
-                                               std::to_string(k % actions) + " must be finite and in [-1, 1], got " +
-                                               std::to_string(s.actions[k]));
+    const size_t bad = first_bad_action(s.actions, n * actions);
+    if (bad < n * actions)
+        fail(SCP_ERR_INVALID_ARGUMENT, "env " + std::to_string(bad / actions) + ": action " +
+                                           std::to_string(bad % actions) + " must be finite and in [-1, 1], got " +
+                                           std::to_string(s.actions[bad]));
     const size_t pixels = static_cast<size_t>(options_.renderer.width) * options_.renderer.height;
     pool_->for_each(n, "env", [&](Renderer& renderer, size_t e) {
         Env& env = envs_[e];

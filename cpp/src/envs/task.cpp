@@ -38,6 +38,12 @@ TaskOptions default_task_options() {
 
 size_t task_observation_size(const TaskOptions& options) { return 2 * options.dofs.size() + 19; }
 
+size_t first_bad_action(const double* actions, size_t count) {
+    for (size_t k = 0; k < count; ++k)
+        if (!std::isfinite(actions[k]) || actions[k] < -1.0 || actions[k] > 1.0) return k;
+    return count;
+}
+
 Task::Task(std::shared_ptr<const Model> model, const TaskOptions& options)
     : model_(std::move(model)), options_(options), statics_(static_parts(model_->scene)) {
     const Model& m = *model_;
@@ -136,13 +142,12 @@ TaskStep Task::step(World& world, const double* actions, size_t count) {
     if (!actions || count != options_.dofs.size())
         fail(SCP_ERR_INVALID_ARGUMENT, "task: expected " + std::to_string(options_.dofs.size()) +
                                            " actions (one per acting DOF), got " + std::to_string(count));
+    const size_t bad = first_bad_action(actions, count);
+    if (bad < count)
+        fail(SCP_ERR_INVALID_ARGUMENT, "task: action " + std::to_string(bad) + " must be finite and in [-1, 1], got " +
+                                           std::to_string(actions[bad]));
     std::fill(full_actions_.begin(), full_actions_.end(), 0.0);
-    for (size_t k = 0; k < count; ++k) {
-        if (!std::isfinite(actions[k]) || actions[k] < -1.0 || actions[k] > 1.0)
-            fail(SCP_ERR_INVALID_ARGUMENT, "task: action " + std::to_string(k) + " must be finite and in [-1, 1], got " +
-                                               std::to_string(actions[k]));
-        full_actions_[options_.dofs[k]] = actions[k];
-    }
+    for (size_t k = 0; k < count; ++k) full_actions_[options_.dofs[k]] = actions[k];
     world.clear_contact_log();
     world.step(full_actions_.data(), full_actions_.size());
     ++steps_;

@@ -37,6 +37,9 @@ TaskOptions default_task_options();
 //   (x, y, z, w; 4), goal (3; reach: the object's start position), gripper - object (3), object - goal (3).
 size_t task_observation_size(const TaskOptions& options);
 
+// Index of the first action that is not finite or lies outside [-1, 1]; count when all are good.
+size_t first_bad_action(const double* actions, size_t count);
+
 struct TaskStep {
     double reward = 0.0;
     bool terminated = false;  // success, or (push) the object fell

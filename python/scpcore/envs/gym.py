@@ -35,6 +35,15 @@ def _sampler(starts: str) -> Any:
     return START_DISTRIBUTIONS[starts]
 
 
+def _pool(count: int, robot: str, scene: str, model: Model | None, render_mode: str | None,
+          image_observation: bool, starts: str, **options: Any) -> EnvPool:
+    """The engine pool behind either class: images when they are observed or rendered."""
+    if render_mode not in (None, "rgb_array"):
+        raise InvalidArgumentError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
+    return EnvPool(model or Model(robot, scene), count, images=image_observation or render_mode == "rgb_array",
+                   sampler=_sampler(starts), **options)
+
+
 def _seed_of(rng: np.random.Generator) -> int:
     return int(rng.integers(0, 2**63))
 
@@ -52,15 +61,12 @@ class ScpEnv(gymnasium.Env):
                  render_mode: str | None = None, width: int = 128, height: int = 128, backend: str = "auto",
                  starts: str = "reach", goal_range_m: tuple[float, float] = (0.10, 0.25),
                  success_radius_m: float = 0.05, model: Model | None = None) -> None:
-        if render_mode not in (None, "rgb_array"):
-            raise InvalidArgumentError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
-        self.model = model or Model(robot, scene)
         self.render_mode = render_mode
         self.image_observation = image_observation
-        self._pool = EnvPool(self.model, 1, task=task, dofs=dofs, max_steps=max_steps,
-                             images=image_observation or render_mode == "rgb_array", width=width, height=height,
-                             num_threads=1, backend=backend, sampler=_sampler(starts),
-                             goal_range_m=goal_range_m, success_radius_m=success_radius_m)
+        self._pool = _pool(1, robot, scene, model, render_mode, image_observation, starts, task=task, dofs=dofs,
+                           max_steps=max_steps, width=width, height=height, num_threads=1, backend=backend,
+                           goal_range_m=goal_range_m, success_radius_m=success_radius_m)
+        self.model = self._pool.model
         self.observation_space, self.action_space = _spaces(self._pool, image_observation)
         self._image: np.ndarray | None = None
 
@@ -101,16 +107,13 @@ class ScpVectorEnv(VectorEnv):
                  render_mode: str | None = None, width: int = 128, height: int = 128, backend: str = "auto",
                  num_threads: int = 0, starts: str = "reach", goal_range_m: tuple[float, float] = (0.10, 0.25),
                  success_radius_m: float = 0.05, model: Model | None = None) -> None:
-        if render_mode not in (None, "rgb_array"):
-            raise InvalidArgumentError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
-        self.model = model or Model(robot, scene)
         self.num_envs = int(num_envs)
         self.render_mode = render_mode
         self.image_observation = image_observation
-        self._pool = EnvPool(self.model, self.num_envs, task=task, dofs=dofs, max_steps=max_steps,
-                             images=image_observation or render_mode == "rgb_array", width=width, height=height,
-                             num_threads=num_threads, backend=backend, sampler=_sampler(starts),
-                             goal_range_m=goal_range_m, success_radius_m=success_radius_m)
+        self._pool = _pool(self.num_envs, robot, scene, model, render_mode, image_observation, starts, task=task,
+                           dofs=dofs, max_steps=max_steps, width=width, height=height, num_threads=num_threads,
+                           backend=backend, goal_range_m=goal_range_m, success_radius_m=success_radius_m)
+        self.model = self._pool.model
         self.single_observation_space, self.single_action_space = _spaces(self._pool, image_observation)
         self.observation_space = gymnasium.vector.utils.batch_space(self.single_observation_space, self.num_envs)
         self.action_space = gymnasium.vector.utils.batch_space(self.single_action_space, self.num_envs)

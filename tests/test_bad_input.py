@@ -34,6 +34,21 @@ def test_a_urdf_joint_to_a_missing_link_points_at_the_joint_line(tmp_path: Path)
         scpcore.Model(urdf, None)
 
 
+def test_a_urdf_joint_loop_is_rejected_even_when_another_link_is_the_root(tmp_path: Path) -> None:
+    mass = '<inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial>'
+    urdf = write(tmp_path / "loop.urdf", "\n".join([
+        '<robot name="r">',
+        f'  <link name="base">{mass}</link>',
+        f'  <link name="upper">{mass}</link>',
+        f'  <link name="lower">{mass}</link>',
+        '  <joint name="j" type="fixed"><parent link="upper"/><child link="lower"/></joint>',
+        '  <joint name="k" type="fixed"><parent link="lower"/><child link="upper"/></joint>',
+        "</robot>",
+    ]))
+    with pytest.raises(scpcore.ParseError, match=rf"{urdf}:\d+: joints '.', '.' form a loop"):
+        scpcore.Model(urdf, None)
+
+
 def test_an_unknown_joint_is_named_with_the_valid_ones() -> None:
     with pytest.raises(scpcore.InvalidArgumentError, match="unknown DOF 'elbow_joint'.*elbow_flex_joint"):
         scpcore.Model("fetch", None, dofs=["elbow_joint"])

@@ -65,6 +65,35 @@ TEST(Model, UrdfSemanticErrorPointsAtTheJointLine) {
     EXPECT_NE(message.find(urdf.path() + ":4"), std::string::npos) << message;
 }
 
+// urdfdom accepts a loop that leaves another link the root (and leaks its links); these must be parse errors.
+TEST(Model, JointsThatAreNotATreeAreRejectedAtTheJointLine) {
+    const std::string link = "<inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" "
+                             "iyz=\"0\"/></inertial>";
+    auto robot = [&](const std::string& joints) {
+        return "<robot name=\"r\">\n  <link name=\"a\">" + link + "</link>\n  <link name=\"b\">" + link +
+               "</link>\n  <link name=\"c\">" + link + "</link>\n" + joints + "</robot>\n";
+    };
+    const std::string fixed = "type=\"fixed\"><parent link=\"";
+    const struct {
+        std::string joints, expected;
+    } cases[] = {
+        {"  <joint name=\"j\" " + fixed + "a\"/><child link=\"b\"/></joint>\n  <joint name=\"k\" " + fixed +
+             "c\"/><child link=\"c\"/></joint>\n",
+         ":6: joint 'k' connects link 'c' to itself"},
+        {"  <joint name=\"j\" " + fixed + "c\"/><child link=\"b\"/></joint>\n  <joint name=\"k\" " + fixed +
+             "b\"/><child link=\"c\"/></joint>\n",
+         "form a loop"},
+        {"  <joint name=\"j\" " + fixed + "a\"/><child link=\"b\"/></joint>\n  <joint name=\"k\" " + fixed +
+             "c\"/><child link=\"b\"/></joint>\n",
+         ":6: link 'b' is the child of joint 'k' and of joint 'j' (line 5)"},
+    };
+    for (const auto& test : cases) {
+        TempFile urdf(".urdf", robot(test.joints));
+        const std::string message = error_message([&] { make_model(urdf.path(), ""); });
+        EXPECT_NE(message.find(test.expected), std::string::npos) << message;
+    }
+}
+
 TEST(Model, UnknownDofListsTheValidNames) {
     ModelOptions options;
     options.dof_names = {"elbow_flex_joint", "no_such_joint"};

@@ -66,6 +66,54 @@ int line_for_message(const std::string& message, const ElementLines& lines) {
     return best_line;
 }
 
+// The link named by a joint's <parent> or <child> (the first such element, as urdfdom reads it); empty if none.
+std::string joint_link(const TiXmlElement* joint_element, const char* role) {
+    const TiXmlElement* element = joint_element->FirstChildElement(role);
+    const char* link = element ? element->Attribute("link") : nullptr;
+    return link ? link : "";
+}
+
+// Joints must form a tree: no link is its own ancestor and none has two parent joints. Checked before urdfdom
+// sees the file, because urdfdom links parents to children by shared pointers, so a loop is both accepted (when
+// another link is still the root) and leaked (its links keep each other alive).
+void check_joint_tree(const TiXmlElement* robot_element, const std::string& path) {
+    struct Edge {
+        std::string joint, parent;
+        int line;
+    };
+    std::map<std::string, Edge> parent_of;  // child link -> the joint that carries it
+    for (const TiXmlElement* element = robot_element->FirstChildElement("joint"); element;
+         element = element->NextSiblingElement("joint")) {
+        const char* name = element->Attribute("name");
+        const std::string joint = name ? name : "";
+        const std::string parent = joint_link(element, "parent");
+        const std::string child = joint_link(element, "child");
+        if (parent.empty() || child.empty()) continue;  // urdfdom reports the missing link
+        if (parent == child)
+            fail(SCP_ERR_PARSE, where(path, element->Row()) + ": joint '" + joint + "' connects link '" + parent +
+                                    "' to itself; the joints of a URDF form a tree");
+        const auto [existing, inserted] = parent_of.emplace(child, Edge{joint, parent, element->Row()});
+        if (!inserted)
+            fail(SCP_ERR_PARSE, where(path, element->Row()) + ": link '" + child + "' is the child of joint '" +
+                                    joint + "' and of joint '" + existing->second.joint + "' (line " +
+                                    std::to_string(existing->second.line) +
+                                    "); each link has at most one parent joint");
+    }
+    for (const auto& [start, first_edge] : parent_of) {
+        std::string link = first_edge.parent;
+        std::string loop = "'" + first_edge.joint + "'";
+        for (size_t steps = 0; steps < parent_of.size(); ++steps) {
+            if (link == start)
+                fail(SCP_ERR_PARSE, where(path, first_edge.line) + ": joints " + loop +
+                                        " form a loop; the joints of a URDF form a tree");
+            const auto up = parent_of.find(link);
+            if (up == parent_of.end()) break;
+            loop += ", '" + up->second.joint + "'";
+            link = up->second.parent;
+        }
+    }
+}
+
 Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
     Eigen::Isometry3d result = Eigen::Isometry3d::Identity();
     result.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
@@ -202,6 +250,8 @@ RobotDesc load_urdf(const std::string& path, bool weld_root) {
         }
     }
 
+    check_joint_tree(robot_element, path);
+
     urdf::ModelInterfaceSharedPtr parsed;
     {
         std::lock_guard<std::mutex> lock(urdfdom_mutex());
@@ -271,6 +321,9 @@ RobotDesc load_urdf(const std::string& path, bool weld_root) {
             robot.fixed_base_origin = to_isometry(source->parent_to_joint_origin_transform);
             continue;
         }
+        if (source->child_link_name == "world")
+            fail(SCP_ERR_PARSE, where(path, line) + ": joint '" + name +
+                                    "' has 'world' as its child; 'world' can only be a parent");
         RobotJoint joint;
         joint.name = name;
         joint.line = line;

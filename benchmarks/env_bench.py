@@ -1,10 +1,12 @@
-"""Environment steps per second of scpcore's vector environment (one C call steps N worlds on the engine's
-threads) against gymnasium's SyncVectorEnv over the single scpcore environment (N Python step calls), on the
-same task, DOFs, seeds and actions, in alternating rounds. Per-core figures divide by the threads used.
+"""Environment steps per second of the push task (or reach) on: scpcore's vector environment (one C call steps N
+worlds on the engine's threads) at 1 thread and at all cores; gymnasium's SyncVectorEnv over the single scpcore
+environment (N Python step calls); and the same task built on pybullet (benchmarks/pybullet_push_env.py over
+peers.py's PybulletPeer) in a SyncVectorEnv (one process) and an AsyncVectorEnv (one process per core). Same
+DOFs (the 7 arm joints), episode length and goal range as `scp-bench rl`; random actions from one seed; alternating
+rounds, median. Per-core figures divide by the cores used. Before any ratio, scpcore and the pybullet peer are
+checked as in the SC benchmark (peers.sanity: 1 s of holding still from the starts moves nothing by 1 mm).
 
-    python benchmarks/env_bench.py [--envs 8] [--steps 200] [--rounds 3] [--task push]
-
-The pybullet peer of the push task (issue 13) is not built yet."""
+    python benchmarks/env_bench.py [--envs 8] [--steps 200] [--rounds 3] [--task push]"""
 
 from __future__ import annotations
 
@@ -13,6 +15,10 @@ import os
 import time
 
 import numpy as np
+
+MAX_STEPS = 30
+GOAL_RANGE_M = (0.05, 0.10)
+STARTS = 32  # start states the pybullet peer restores from (drawn by scpcore's reach sampler)
 
 
 def main() -> int:
@@ -26,27 +32,46 @@ def main() -> int:
     import gymnasium
 
     import scpcore
+    from peers import SANITY_BOUNDS_MM, ScpcoreProbe, sane, sanity
+    from pybullet_push_env import PybulletPushEnv, reach_starts
     from scpcore.envs.gym import ScpEnv, ScpVectorEnv
 
     model = scpcore.Model("fetch", "apartment")
     arm = [d for d in model.dof_names if d not in ("r_wheel_joint", "l_wheel_joint", "torso_lift_joint")]
     actions = np.random.default_rng(0).uniform(-1, 1, (args.steps, args.envs, len(arm)))
     cores = os.cpu_count() or 1
+    task = dict(task=args.task, dofs=arm, max_steps=MAX_STEPS, goal_range_m=GOAL_RANGE_M)
+    starts = reach_starts(model, STARTS)
+    autoreset = gymnasium.vector.AutoresetMode.NEXT_STEP
 
-    def vector(threads: int):
-        return ScpVectorEnv(args.envs, model=model, task=args.task, dofs=arm, num_threads=threads)
+    def pybullet_env() -> PybulletPushEnv:
+        return PybulletPushEnv(arm, starts, max_steps=MAX_STEPS, goal_range_m=GOAL_RANGE_M)
 
-    def sync():
-        return gymnasium.vector.SyncVectorEnv(
-            [lambda: ScpEnv(model=model, task=args.task, dofs=arm) for _ in range(args.envs)],
-            autoreset_mode=gymnasium.vector.AutoresetMode.NEXT_STEP)
+    checked = 8
+    peer_env = pybullet_env()
+    figures = {"scpcore": sanity(ScpcoreProbe(model, starts), checked), "pybullet": sanity(peer_env.peer, checked)}
+    peer_env.close()
+    print(f"sanity over 1 s of holding still from {checked} starts (bounds "
+          f"{', '.join(f'{k} {v:g} mm' for k, v in SANITY_BOUNDS_MM.items())}):")
+    for name, values in figures.items():
+        print(f"  {name:<10} " + ", ".join(f"{k} {v:.3f} mm" for k, v in values.items()) +
+              ("" if sane(values) else "  FAILS"))
 
-    systems = {"scpcore vector, 1 thread": (lambda: vector(1), 1),
-               f"scpcore vector, {cores} threads": (lambda: vector(cores), cores),
-               "gymnasium SyncVectorEnv over ScpEnv": (sync, 1)}
+    systems = {
+        "scpcore vector, 1 thread": (lambda: ScpVectorEnv(args.envs, model=model, num_threads=1, **task), 1),
+        f"scpcore vector, {cores} threads": (lambda: ScpVectorEnv(args.envs, model=model, num_threads=cores,
+                                                                  **task), cores),
+        "gymnasium SyncVectorEnv over ScpEnv": (lambda: gymnasium.vector.SyncVectorEnv(
+            [lambda: ScpEnv(model=model, **task) for _ in range(args.envs)], autoreset_mode=autoreset), 1),
+    }
+    if args.task == "push":
+        systems["pybullet SyncVectorEnv"] = (lambda: gymnasium.vector.SyncVectorEnv(
+            [pybullet_env for _ in range(args.envs)], autoreset_mode=autoreset), 1)
+        systems[f"pybullet AsyncVectorEnv, {cores} processes"] = (lambda: gymnasium.vector.AsyncVectorEnv(
+            [pybullet_env for _ in range(args.envs)], autoreset_mode=autoreset, context="spawn"), cores)
     rates: dict[str, list[float]] = {name: [] for name in systems}
     for _ in range(args.rounds):
-        for name, (make, _threads) in systems.items():
+        for name, (make, _cores) in systems.items():
             env = make()
             env.reset(seed=0)
             started = time.perf_counter()
@@ -55,12 +80,19 @@ def main() -> int:
             rates[name].append(args.envs * args.steps / (time.perf_counter() - started))
             env.close()
     print(f"{args.task}, Fetch in the apartment, {len(arm)} arm DOFs, {args.envs} envs x {args.steps} steps, "
-          f"median of {args.rounds} alternating rounds ({cores} cores)")
-    reference = float(np.median(rates["gymnasium SyncVectorEnv over ScpEnv"]))
-    for name, (_make, threads) in systems.items():
+          f"episodes of {MAX_STEPS} actions, median of {args.rounds} alternating rounds ({cores} cores)")
+    per_core = {name: float(np.median(rates[name])) / used for name, (_make, used) in systems.items()}
+    pybullet_per_core = max((v for k, v in per_core.items() if k.startswith("pybullet")), default=None)
+    if pybullet_per_core is not None and not all(sane(v) for v in figures.values()):
+        print("  no ratio to pybullet: a system fails the sanity check")
+        pybullet_per_core = None
+    for name, (_make, used) in systems.items():
         median = float(np.median(rates[name]))
-        print(f"  {name:<40} {median:8.1f} env steps/s  {median / threads:8.1f} per core  "
-              f"{median / reference:5.2f}x SyncVectorEnv  (rounds {', '.join(f'{r:.0f}' for r in rates[name])})")
+        ratio = f"  {per_core[name] / pybullet_per_core:5.2f}x pybullet per core" if pybullet_per_core else ""
+        print(f"  {name:<40} {median:8.1f} env steps/s  {per_core[name]:8.1f} per core{ratio}  "
+              f"(rounds {', '.join(f'{r:.0f}' for r in rates[name])})")
+    if pybullet_per_core:
+        print("  (the ratio is to pybullet's better per-core figure)")
     return 0
 
 

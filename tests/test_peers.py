@@ -46,3 +46,31 @@ def test_each_peer_holds_its_robot_and_objects_still_like_scpcore(fetch_starts, 
         peer.close()
     assert peers.sane(figures), figures
     assert peers.sane(peers.sanity(peers.ScpcoreProbe(model, states), len(states)))
+
+
+def test_the_pybullet_push_env_observes_the_gripper_and_object_where_scpcore_does(fetch_starts) -> None:
+    pytest.importorskip("pybullet")
+    from pybullet_push_env import PybulletPushEnv, reach_starts
+    from scipy.spatial.transform import Rotation
+
+    model, _ = fetch_starts
+    arm = [d for d in model.dof_names if d not in ("r_wheel_joint", "l_wheel_joint", "torso_lift_joint")]
+    starts = reach_starts(model, 3)
+    env = PybulletPushEnv(arm, starts)
+    world = scpcore.World(model)
+    k = len(arm)
+    for seed in range(3):
+        observation, _ = env.reset(seed=seed)
+        world.set_state(starts[env.start].tobytes())
+        base = world.body_pose(model.root_body_id)
+        to_base = Rotation.from_quat(base[3:]).inv()
+        hand = to_base.apply(world.body_pose(model.gripper_body_id)[:3] - base[:3])
+        objects = to_base.apply(world.object_poses()[:, :3] - base[:3])
+        np.testing.assert_allclose(observation[:k], world.joint_positions()[[model.dof_index(d) for d in arm]],
+                                   atol=1e-6)
+        np.testing.assert_allclose(observation[2 * k:2 * k + 3], hand, atol=1e-3)
+        # the task object is the one nearest the gripper, as in scpcore's task
+        nearest = objects[np.argmin(np.linalg.norm(objects - hand, axis=1))]
+        np.testing.assert_allclose(observation[2 * k + 3:2 * k + 6], nearest, atol=1e-3)
+        assert 0.05 - 1e-9 <= np.linalg.norm(observation[-3:][:2]) <= 0.10 + 1e-9  # object - goal
+    env.close()

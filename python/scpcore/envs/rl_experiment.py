@@ -203,8 +203,9 @@ class RlExperiment:
         finished = {int(k): v for k, v in read_trial_log(log_path).items()}
         started = time.perf_counter()
         with open(log_path, "a") as log:
-            for condition_index, condition in enumerate(CONDITIONS):
-                for seed in range(p.seeds):
+            # Seed-major, so that an interrupted experiment holds whole (all, scp, random) triples to compare.
+            for seed in range(p.seeds):
+                for condition_index, condition in enumerate(CONDITIONS):
                     key = condition_index * 1000 + seed
                     if key in finished:
                         continue

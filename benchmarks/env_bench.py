@@ -6,7 +6,10 @@ DOFs (the 7 arm joints), episode length and goal range as `scp-bench rl`; random
 rounds, median. Per-core figures divide by the cores used. Before any ratio, scpcore and the pybullet peer are
 checked as in the SC benchmark (peers.sanity: 1 s of holding still from the starts moves nothing by 1 mm).
 
-    python benchmarks/env_bench.py [--envs 8] [--steps 200] [--rounds 3] [--task push]"""
+    python benchmarks/env_bench.py [--envs 8] [--steps 200] [--rounds 3] [--task push] [--max-steps 30]
+
+--max-steps longer than --steps measures stepping alone: no episode ends, so no environment resets (scpcore draws
+a fresh reach start per reset, pybullet restores one of its pre-drawn starts)."""
 
 from __future__ import annotations
 
@@ -27,6 +30,7 @@ def main() -> int:
     parser.add_argument("--steps", type=int, default=200)
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--task", default="push", choices=["reach", "push"])
+    parser.add_argument("--max-steps", type=int, default=MAX_STEPS, help="actions per episode")
     args = parser.parse_args()
 
     import gymnasium
@@ -40,12 +44,12 @@ def main() -> int:
     arm = [d for d in model.dof_names if d not in ("r_wheel_joint", "l_wheel_joint", "torso_lift_joint")]
     actions = np.random.default_rng(0).uniform(-1, 1, (args.steps, args.envs, len(arm)))
     cores = os.cpu_count() or 1
-    task = dict(task=args.task, dofs=arm, max_steps=MAX_STEPS, goal_range_m=GOAL_RANGE_M)
+    task = dict(task=args.task, dofs=arm, max_steps=args.max_steps, goal_range_m=GOAL_RANGE_M)
     starts = reach_starts(model, STARTS)
     autoreset = gymnasium.vector.AutoresetMode.NEXT_STEP
 
     def pybullet_env() -> PybulletPushEnv:
-        return PybulletPushEnv(arm, starts, max_steps=MAX_STEPS, goal_range_m=GOAL_RANGE_M)
+        return PybulletPushEnv(arm, starts, max_steps=args.max_steps, goal_range_m=GOAL_RANGE_M)
 
     checked = 8
     peer_env = pybullet_env()
@@ -80,7 +84,7 @@ def main() -> int:
             rates[name].append(args.envs * args.steps / (time.perf_counter() - started))
             env.close()
     print(f"{args.task}, Fetch in the apartment, {len(arm)} arm DOFs, {args.envs} envs x {args.steps} steps, "
-          f"episodes of {MAX_STEPS} actions, median of {args.rounds} alternating rounds ({cores} cores)")
+          f"episodes of {args.max_steps} actions, median of {args.rounds} alternating rounds ({cores} cores)")
     per_core = {name: float(np.median(rates[name])) / used for name, (_make, used) in systems.items()}
     pybullet_per_core = max((v for k, v in per_core.items() if k.startswith("pybullet")), default=None)
     if pybullet_per_core is not None and not all(sane(v) for v in figures.values()):

@@ -30,5 +30,5 @@ python3 -m pip install --quiet --upgrade pip
 # pull a multi-GB CUDA build.
 python3 -m pip install --quiet "torch==2.13.0"
 # Extras after torch, so that none of them pulls another torch: test (pytest) always; the test command adds rl
-# (gymnasium, stable-baselines3) through SCPCORE_EXTRAS.
+# (gymnasium, stable-baselines3) and ray through SCPCORE_EXTRAS.
 python3 -m pip install --quiet ".[${SCPCORE_EXTRAS:-test}]"

@@ -3,7 +3,7 @@
 # then runs the Python test suite against the installed package.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-SCPCORE_EXTRAS=test,rl bash scripts/bootstrap.sh
+SCPCORE_EXTRAS=test,rl,ray bash scripts/bootstrap.sh
 cmake -S . -B build/ctest -G Ninja -DSCPCORE_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build/ctest
 ctest --test-dir build/ctest --output-on-failure

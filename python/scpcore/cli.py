@@ -6,6 +6,7 @@ sweep, plots and raw data), objects (which objects the robot can move, from SC-e
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 import time
 from collections import Counter
@@ -94,6 +95,25 @@ def _new_or_resumed(args: argparse.Namespace, new: Callable[[], Any], resumed: C
     return new()
 
 
+def _executor(args: argparse.Namespace) -> Any:
+    """A RayExecutor for --ray (stopped on leaving, if it started a local cluster), else no executor."""
+    if args.ray is None:
+        return contextlib.nullcontext(None)
+    from .cluster import RayExecutor
+
+    return RayExecutor(None if args.ray == "local" else args.ray, actors=args.ray_actors,
+                       threads_per_actor=args.ray_threads)
+
+
+def _add_ray(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--ray", nargs="?", const="local", default=None, metavar="ADDRESS",
+                        help="run the work units on Ray actors (needs .[ray]): 'auto', HOST:PORT or ray://HOST:PORT "
+                             "of a running cluster; without ADDRESS, a local cluster on this machine")
+    parser.add_argument("--ray-actors", type=int, default=None,
+                        help="actors (default: the cluster's CPUs / --ray-threads)")
+    parser.add_argument("--ray-threads", type=int, default=1, help="CPUs and engine threads per actor (default: 1)")
+
+
 def command_run(args: argparse.Namespace) -> int:
     from .claims import format_paired_tests
     from .report import format_table
@@ -101,7 +121,7 @@ def command_run(args: argparse.Namespace) -> int:
 
     started = time.perf_counter()
 
-    def new_run() -> ScpRun:
+    def new_run(executor: Any) -> ScpRun:
         parameters = RunParameters(
             robot=args.robot, scene=args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed,
             fixed_base=args.fixed_base,
@@ -110,10 +130,12 @@ def command_run(args: argparse.Namespace) -> int:
             precision=args.precision, threshold=args.threshold, sweep=args.sweep,
             dofs=args.dofs.split(",") if args.dofs else None, backend=args.backend, threads=args.threads,
             starts=args.starts)
-        return ScpRun(args.out or default_run_directory(parameters), parameters)
+        return ScpRun(args.out or default_run_directory(parameters), parameters, executor=executor)
 
-    run = _new_or_resumed(args, new_run, lambda: ScpRun(args.out, resume=True, force=args.force))
-    result = run.run()
+    with _executor(args) as executor:
+        run = _new_or_resumed(args, lambda: new_run(executor),
+                              lambda: ScpRun(args.out, resume=True, force=args.force, executor=executor))
+        result = run.run()
     summary = result.summary
     weights = summary["weights"]
     described = {"imagenet": f"ImageNet weights {weights.get('path')}", "file": f"weights file {weights.get('path')}",
@@ -277,6 +299,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="start states: beside furniture, facing it (default); reach: the gripper 0.05-0.30 m "
                           "from an object, a fixture or a furniture top edge; anywhere: on free floor in a room "
                           "(a fixed base stays at its base pose)")
+    _add_ray(run)
     run.set_defaults(handler=command_run)
 
     objects = commands.add_parser("objects", help="which objects the robot can move, from SC-experiments on its "

@@ -14,10 +14,11 @@ from __future__ import annotations
 
 import json
 import math
+from contextlib import closing
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 import numpy as np
 
@@ -179,12 +180,53 @@ def resolved_setup(model: Model, distance: Any, renderer: Any) -> dict[str, Any]
     }
 
 
+def build_model(p: RunParameters) -> Model:
+    return Model(p.robot, p.scene, camera_link=p.camera_link, dofs=p.dofs, scene_seed=p.scene_seed,
+                 fixed_base=p.fixed_base or None)
+
+
+def build_distance(p: RunParameters) -> Any:
+    return make_distance(p.features, weights=p.vgg_weights, device=p.device, precision=p.precision, layer=p.layer)
+
+
+def build_runner(model: Model, p: RunParameters, threads: int) -> ExperimentRunner:
+    return ExperimentRunner(model, length=p.length, backend=p.backend, num_threads=threads,
+                            sampler=p.sampler_options(), settle_s=p.settle_s)
+
+
+def trial_record(trial: int, simulated: tuple[list[ExperimentRecord], np.ndarray, np.ndarray],
+                 distance: Any) -> dict[str, Any]:
+    """A simulated trial (ExperimentRunner.run_trial) with its distances, as experiments.jsonl stores it: the one
+    form a trial takes whether it ran in this process or on a cluster actor."""
+    records, first, second = simulated
+    for record, d in zip(records, distance.distances(first, second)):
+        record.distance = float(d)
+    return {"trial": trial, "records": [r.to_json() for r in records]}
+
+
+def local_trials(runner: ExperimentRunner, distance: Any, seed: int, todo: list[int]) -> Iterator[dict[str, Any]]:
+    """The trials' records in order; the engine simulates the next trial (worker threads, GIL released) while
+    this thread computes the distances of the last."""
+    if not todo:
+        return
+    with ThreadPoolExecutor(1) as simulator:
+        pending = simulator.submit(runner.run_trial, seed, todo[0])
+        for position, trial in enumerate(todo):
+            simulated = pending.result()
+            if position + 1 < len(todo):
+                pending = simulator.submit(runner.run_trial, seed, todo[position + 1])
+            yield trial_record(trial, simulated, distance)
+
+
 class ScpRun:
     def __init__(self, directory: str | Path, parameters: RunParameters | None = None, *, resume: bool = False,
-                 force: bool = False, on_trial: Callable[[int], None] | None = None, progress: bool = True) -> None:
+                 force: bool = False, on_trial: Callable[[int], None] | None = None, progress: bool = True,
+                 executor: Any = None) -> None:
         """force: resume even where what the parameters resolve to differs from the run's start (recorded in
-        run.json under "overrides")."""
+        run.json under "overrides"). executor: a scpcore.cluster.RayExecutor to run the trials on a Ray cluster
+        (None: in this process)."""
         self.directory = Path(directory)
+        self.executor = executor
         self.on_trial = on_trial
         self.progress = progress
         self.force = force
@@ -193,10 +235,7 @@ class ScpRun:
         self.parameters.validate()
         p = self.parameters
         # The robot, scene, DOFs and weights are checked before anything is written: a bad one leaves no run.
-        self.model = Model(p.robot, p.scene, camera_link=p.camera_link, dofs=p.dofs, scene_seed=p.scene_seed,
-                           fixed_base=p.fixed_base or None)
-        self.distance = make_distance(p.features, weights=p.vgg_weights, device=p.device, precision=p.precision,
-                                      layer=p.layer)
+        self.model, self.distance = build_model(p), build_distance(p)
         prepare_directory(self.directory)
         if not resume:
             write_json(self.directory / "run.json",
@@ -205,8 +244,8 @@ class ScpRun:
     def run(self) -> RunResult:
         p = self.parameters
         model, distance = self.model, self.distance
-        runner = ExperimentRunner(model, length=p.length, backend=p.backend, num_threads=p.threads,
-                                  sampler=p.sampler_options(), settle_s=p.settle_s)
+        # On a cluster the actors simulate; this process's runner only draws the calibration views.
+        runner = build_runner(model, p, 1 if self.executor else p.threads)
         try:
             setup = resolved_setup(model, distance, runner.renderer)
             finished = _read_finished_trials(self.directory / "experiments.jsonl")
@@ -214,17 +253,17 @@ class ScpRun:
             scale, calibration = self._calibration(runner, distance)
             todo = [t for t in range(p.trials) if t not in finished]
             bar = progress_bar(p.trials, done=p.trials - len(todo)) if self.progress and todo else None
-            # Simulation of the next trial (worker threads, GIL released) overlaps features of this one.
-            with open(self.directory / "experiments.jsonl", "a") as log, ThreadPoolExecutor(1) as simulator:
-                pending = simulator.submit(runner.run_trial, p.seed, todo[0]) if todo else None
-                for position, trial in enumerate(todo):
-                    records, first, second = pending.result()
-                    if position + 1 < len(todo):
-                        pending = simulator.submit(runner.run_trial, p.seed, todo[position + 1])
-                    for record, d in zip(records, distance.distances(first, second)):
-                        record.distance = float(d)
-                    append_trial(log, {"trial": trial, "records": [r.to_json() for r in records]})
-                    finished[trial] = records
+            if self.executor:
+                results = self.executor.map_unordered("scp", asdict(p), setup, todo)
+            else:
+                results = local_trials(runner, distance, p.seed, todo)
+            with open(self.directory / "experiments.jsonl", "a") as log, closing(results):
+                for result in results:
+                    trial = int(result["trial"])
+                    if trial in finished:  # a unit rerun after its actor was presumed lost: recorded once
+                        continue
+                    append_trial(log, result)
+                    finished[trial] = [ExperimentRecord.from_json(r) for r in result["records"]]
                     if bar:
                         bar.update()
                     if self.on_trial:

@@ -1,0 +1,134 @@
+"""Runs on a Ray cluster (`.[ray]`): a local cluster on loopback, started here and always stopped."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+ray = pytest.importorskip("ray")
+
+import scpcore  # noqa: E402
+from scpcore.cluster import ClusterError, RayExecutor, VersionSkewError, connect, shutdown  # noqa: E402
+from scpcore.scp import RunParameters, ScpRun  # noqa: E402
+
+TRIALS = 6
+PARAMETERS = RunParameters(trials=TRIALS, features="pixel", threads=1)
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """A 2-CPU local cluster for this module, shut down whatever the tests do."""
+    info = connect(None, num_cpus=2)
+    try:
+        yield info
+    finally:
+        shutdown()
+
+
+@pytest.fixture(scope="module")
+def local_run(tmp_path_factory) -> Path:
+    directory = tmp_path_factory.mktemp("local") / "run"
+    ScpRun(directory, PARAMETERS, progress=False).run()
+    return directory
+
+
+def trial_log(directory: Path) -> list[int]:
+    return [json.loads(line)["trial"] for line in (directory / "experiments.jsonl").read_text().splitlines()]
+
+
+def results(directory: Path) -> dict:
+    """scp.json without what may differ between a local and a cluster run of one machine: nothing, today; the
+    software block names the process that wrote it."""
+    summary = json.loads((directory / "scp.json").read_text())
+    summary.pop("software")
+    return summary
+
+
+def trials_by_number(directory: Path) -> dict[int, str]:
+    return {json.loads(line)["trial"]: line for line in (directory / "experiments.jsonl").read_text().splitlines()}
+
+
+def test_a_run_on_ray_records_what_the_same_run_records_in_one_process(cluster, local_run, tmp_path) -> None:
+    with RayExecutor(actors=2) as executor:
+        ScpRun(tmp_path / "ray", PARAMETERS, progress=False, executor=executor).run()
+    assert results(tmp_path / "ray") == results(local_run)
+    assert trials_by_number(tmp_path / "ray") == trials_by_number(local_run)  # byte for byte, in any order
+
+
+def test_killing_an_actor_mid_run_loses_and_duplicates_no_trial(cluster, local_run, tmp_path) -> None:
+    executor = RayExecutor(actors=2)
+    killed: list[int] = []
+
+    def kill_one_actor(trial: int) -> None:
+        if not killed:
+            pid = next(iter(executor.workers.values()))["pid"]
+            os.kill(pid, signal.SIGKILL)
+            killed.append(pid)
+
+    ScpRun(tmp_path / "ray", PARAMETERS, progress=False, executor=executor, on_trial=kill_one_actor).run()
+    assert killed and executor.lost_actors == 1 and executor.reruns >= 1
+    assert sorted(trial_log(tmp_path / "ray")) == list(range(TRIALS))  # each trial once
+    assert results(tmp_path / "ray") == results(local_run)
+
+
+def test_a_driver_killed_mid_run_resumes_on_ray_to_the_same_result(cluster, local_run, tmp_path) -> None:
+    out = tmp_path / "run"
+    command = [sys.executable, "-m", "scpcore.cli", "run", "--trials", str(TRIALS), "--features", "pixel",
+               "--threads", "1", "--out", str(out), "--ray", cluster["address"], "--ray-actors", "1"]
+    driver = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 240
+        while time.monotonic() < deadline and driver.poll() is None:
+            log = out / "experiments.jsonl"
+            if log.exists() and len(log.read_text().splitlines()) >= 2:
+                break
+            time.sleep(0.2)
+        assert driver.poll() is None, "the driver finished before it could be killed"
+        driver.send_signal(signal.SIGKILL)
+    finally:
+        driver.wait()
+    done = len(trial_log(out))
+    assert 2 <= done < TRIALS
+    resumed = subprocess.run(command[:-6] + ["--out", str(out), "--resume", "--ray", cluster["address"]],
+                             capture_output=True, text=True, timeout=600)
+    assert resumed.returncode == 0, resumed.stderr
+    assert sorted(trial_log(out)) == list(range(TRIALS))
+    assert results(out) == results(local_run)
+
+
+def test_actors_of_another_scpcore_version_are_refused(cluster, tmp_path, monkeypatch) -> None:
+    import scpcore.cluster.executor as executor_module
+
+    monkeypatch.setattr(executor_module, "__version__", "0.0.1")  # this driver only; actors import their own
+    with RayExecutor(actors=1) as executor:
+        with pytest.raises(VersionSkewError, match=r"scpcore_version is '[0-9.]+', the driver's '0.0.1'"):
+            ScpRun(tmp_path / "ray", PARAMETERS, progress=False, executor=executor).run()
+
+
+def test_actors_that_load_another_model_are_refused(cluster, tmp_path) -> None:
+    scene = tmp_path / "room.json"
+    shutil.copy(scpcore.assets.scene_path("apartment"), scene)
+    with RayExecutor(actors=1) as executor:
+        run = ScpRun(tmp_path / "ray", replace(PARAMETERS, scene=str(scene)), progress=False, executor=executor)
+        # the scene file changes after the driver loaded it (the floor repainted): the actors load another model
+        data = json.loads(scene.read_text())
+        data["elements"][0]["colour"] = [0.2, 0.6, 0.2]
+        scene.write_text(json.dumps(data))
+        with pytest.raises(VersionSkewError, match="model_fingerprint"):
+            run.run()
+
+
+def test_an_unreachable_address_is_named_within_the_timeout() -> None:
+    started = time.monotonic()
+    with pytest.raises(ClusterError, match=r"nothing answers at 127\.0\.0\.1:9 within"):
+        RayExecutor("127.0.0.1:9")
+    assert time.monotonic() - started < 15

@@ -46,15 +46,14 @@ def trial_log(directory: Path) -> list[int]:
 
 
 def results(directory: Path) -> dict:
-    """scp.json without what may differ between a local and a cluster run of one machine: nothing, today; the
-    software block names the process that wrote it."""
+    """scp.json without its provenance: the software that wrote it and where the trials ran."""
     summary = json.loads((directory / "scp.json").read_text())
-    summary.pop("software")
+    summary.pop("software"), summary.pop("executor")
     return summary
 
 
-def trials_by_number(directory: Path) -> dict[int, str]:
-    return {json.loads(line)["trial"]: line for line in (directory / "experiments.jsonl").read_text().splitlines()}
+def trials_by_number(directory: Path, log: str = "experiments.jsonl") -> dict[int, str]:
+    return {json.loads(line)["trial"]: line for line in (directory / log).read_text().splitlines()}
 
 
 def test_a_run_on_ray_records_what_the_same_run_records_in_one_process(cluster, local_run, tmp_path) -> None:
@@ -132,3 +131,36 @@ def test_an_unreachable_address_is_named_within_the_timeout() -> None:
     with pytest.raises(ClusterError, match=r"nothing answers at 127\.0\.0\.1:9 within"):
         RayExecutor("127.0.0.1:9")
     assert time.monotonic() - started < 15
+
+
+def test_object_discovery_on_ray_records_what_it_records_in_one_process(cluster, tmp_path) -> None:
+    from scpcore.objects import DiscoveryParameters, DiscoveryRun
+
+    parameters = DiscoveryParameters(trials=8, threads=1)
+    DiscoveryRun(tmp_path / "local", parameters, progress=False).run()
+    with RayExecutor(actors=2) as executor:
+        DiscoveryRun(tmp_path / "ray", parameters, progress=False, executor=executor).run()
+    assert trials_by_number(tmp_path / "ray", "trials.jsonl") == trials_by_number(tmp_path / "local", "trials.jsonl")
+    local, on_ray = (json.loads((tmp_path / d / "objects.json").read_text()) for d in ("local", "ray"))
+    for summary in (local, on_ray):
+        summary.pop("software"), summary.pop("runtime")
+    assert on_ray == local
+
+
+def test_rl_runs_on_ray_record_what_they_record_in_one_process(cluster, local_run, tmp_path) -> None:
+    from scpcore.envs.rl_experiment import RlExperiment, RlParameters
+
+    parameters = RlParameters(steps=1024, envs=4, seeds=2, max_steps=10, bins=4, scp=str(local_run / "scp.json"))
+    RlExperiment(tmp_path / "local", parameters).run()
+    with RayExecutor(actors=2) as executor:
+        RlExperiment(tmp_path / "ray", parameters, executor=executor).run()
+
+    def runs(directory: Path) -> dict[int, dict]:
+        records = {json.loads(line)["trial"]: json.loads(line)
+                   for line in (directory / "runs.jsonl").read_text().splitlines()}
+        for record in records.values():
+            record.pop("seconds")
+        return records
+
+    assert len(runs(tmp_path / "ray")) == 6
+    assert runs(tmp_path / "ray") == runs(tmp_path / "local")

@@ -166,17 +166,19 @@ def command_objects(args: argparse.Namespace) -> int:
 
     started = time.perf_counter()
 
-    def new_run() -> DiscoveryRun:
+    def new_run(executor: Any) -> DiscoveryRun:
         parameters = DiscoveryParameters(
             robot=args.robot, scene=args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed,
             fixed_base=args.fixed_base, trials=args.trials, length=args.length, seed=args.seed,
             dofs=args.dofs.split(",") if args.dofs else None, starts=args.starts, threads=args.threads,
             backend=args.backend)
         out = args.out or Path("scp_runs") / f"objects_{Path(args.robot).stem}_{Path(args.scene).stem}"
-        return DiscoveryRun(out, parameters)
+        return DiscoveryRun(out, parameters, executor=executor)
 
-    run = _new_or_resumed(args, new_run, lambda: DiscoveryRun(args.out, resume=True, force=args.force))
-    discovery, summary = run.run()
+    with _executor(args) as executor:
+        run = _new_or_resumed(args, lambda: new_run(executor),
+                              lambda: DiscoveryRun(args.out, resume=True, force=args.force, executor=executor))
+        discovery, summary = run.run()
     p = summary["parameters"]
     print(f"{Path(p['robot']).stem} in {Path(p['scene']).stem}: {summary['trials']} trials, "
           f"{summary['experiments']} SC-experiments on {', '.join(summary['dofs'])} from {p['starts']} starts")
@@ -195,14 +197,15 @@ def command_rl(args: argparse.Namespace) -> int:
     def report(message: str) -> None:
         print(f"[{time.perf_counter() - started:6.0f} s] {message}", file=sys.stderr, flush=True)
 
-    if args.resume:
-        experiment = RlExperiment(out, resume=True, progress=report)
-    else:
-        changes = {k: v for k, v in (("seeds", args.seeds), ("steps", args.steps), ("scp", args.scp),
-                                     ("threads", args.threads)) if v is not None}
-        parameters = RlParameters.quick_version(**changes) if args.quick else RlParameters(**changes)
-        experiment = RlExperiment(out, parameters, progress=report)
-    summary = experiment.run()
+    with _executor(args) as executor:
+        if args.resume:
+            experiment = RlExperiment(out, resume=True, progress=report, executor=executor)
+        else:
+            changes = {k: v for k, v in (("seeds", args.seeds), ("steps", args.steps), ("scp", args.scp),
+                                         ("threads", args.threads)) if v is not None}
+            parameters = RlParameters.quick_version(**changes) if args.quick else RlParameters(**changes)
+            experiment = RlExperiment(out, parameters, progress=report, executor=executor)
+        summary = experiment.run()
     p = summary["parameters"]
     print(f"PPO on {p['robot']} {p['task']} in {p['scene']}: {p['seeds']} seeds x {p['steps']} environment steps per "
           f"condition; DOFs selected: {', '.join(summary['conditions']['scp'])} (SCP < 1 in "
@@ -223,7 +226,8 @@ def command_compare(args: argparse.Namespace) -> int:
                          vgg_weights=args.vgg_weights, device=args.device, precision=args.precision,
                          backend=args.backend, threads=args.threads)
     out = Path(args.out)
-    comparison = compare(out, combinations, base, progress=True)
+    with _executor(args) as executor:
+        comparison = compare(out, combinations, base, progress=True, executor=executor)
     write_comparison(out, comparison)
     print(format_comparison(comparison))
     print(f"wrote {out}/compare.json, compare.csv, compare.png (runs in {out}/<run>/) in "
@@ -322,6 +326,7 @@ def build_parser() -> argparse.ArgumentParser:
     objects.add_argument("--resume", action="store_true", help="continue the interrupted run in --out")
     objects.add_argument("--force", action="store_true",
                          help="with --resume: go on where the setup (model, version, renderer) differs; recorded")
+    _add_ray(objects)
     objects.set_defaults(handler=command_objects)
 
     rl = commands.add_parser("rl", help="PPO with all DOFs, the SCP-selected ones and random subsets (needs .[rl])")
@@ -332,6 +337,7 @@ def build_parser() -> argparse.ArgumentParser:
     rl.add_argument("--threads", type=int, default=None, help="engine threads (default: one per core)")
     rl.add_argument("--out", default=None, help="directory (default: scp_runs/rl or scp_runs/rl_quick)")
     rl.add_argument("--resume", action="store_true", help="continue the experiment in --out")
+    _add_ray(rl)
     rl.set_defaults(handler=command_rl)
 
     compare = commands.add_parser("compare", help="runs over several robots / scenes and their rank agreement")
@@ -340,6 +346,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_run_settings(compare)
     compare.add_argument("--out", default="scp_runs/compare", help="directory for the runs and the summary "
                                                                    "(default: %(default)s); finished runs are reused")
+    _add_ray(compare)
     compare.set_defaults(handler=command_compare)
 
     bench = commands.add_parser("bench", add_help=False,

@@ -8,7 +8,7 @@ import json
 import math
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -102,7 +102,7 @@ def rank_agreements(runs: Sequence[RunScp]) -> list[RankAgreement]:
     return agreements
 
 
-def _run_one(label: str, directory: Path, parameters: RunParameters, progress: bool) -> RunScp:
+def _run_one(label: str, directory: Path, parameters: RunParameters, progress: bool, executor: Any) -> RunScp:
     """Runs (or resumes, or reuses when finished) the run in directory; refuses one with other parameters."""
     run_file = directory / "run.json"
     if run_file.exists():
@@ -113,9 +113,9 @@ def _run_one(label: str, directory: Path, parameters: RunParameters, progress: b
             raise InvalidArgumentError(f"'{directory}' holds a run with other parameters ({', '.join(differing)}); "
                                        "choose another --out")
         if not (directory / "scp.json").exists():
-            ScpRun(directory, resume=True, progress=progress).run()
+            ScpRun(directory, resume=True, progress=progress, executor=executor).run()
     else:
-        ScpRun(directory, parameters, progress=progress).run()
+        ScpRun(directory, parameters, progress=progress, executor=executor).run()
     summary = json.loads((directory / "scp.json").read_text())
     dofs = [d["name"] for d in summary["dofs"]]
     by_trial: dict[int, list[ExperimentRecord]] = {}
@@ -127,8 +127,9 @@ def _run_one(label: str, directory: Path, parameters: RunParameters, progress: b
 
 
 def compare(directory: str | Path, combinations: Sequence[Combination], base: RunParameters,
-            progress: bool = True) -> Comparison:
-    """One run per combination in directory/<robot>_<scene>[_sceneN], each with base's other parameters."""
+            progress: bool = True, executor: Any = None) -> Comparison:
+    """One run per combination in directory/<robot>_<scene>[_sceneN], each with base's other parameters; with
+    executor (scpcore.cluster.RayExecutor), each run's trials are spread over the cluster's actors in turn."""
     if len(combinations) < 2:
         raise InvalidArgumentError("compare needs at least two runs")
     labels = [c.label for c in combinations]
@@ -140,5 +141,6 @@ def compare(directory: str | Path, combinations: Sequence[Combination], base: Ru
         parameters = replace(base, robot=combination.robot, scene=combination.scene,
                              scene_seed=combination.scene_seed)
         parameters.validate()
-        runs.append(_run_one(combination.label, directory / combination.directory_name, parameters, progress))
+        runs.append(_run_one(combination.label, directory / combination.directory_name, parameters, progress,
+                                 executor))
     return Comparison(runs, rank_agreements(runs))

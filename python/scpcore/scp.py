@@ -284,6 +284,7 @@ class ScpRun:
             "parameters": asdict(p),
             "software": software_versions(renderer_info),
             "resolved": setup,
+            "executor": self.executor.describe() if self.executor else {"kind": "local", "threads": p.threads},
             "distance": distance.describe(),
             "weights": distance.describe()["weights"],
             "calibration": {**calibration, "default_fraction": DEFAULT_FRACTION,

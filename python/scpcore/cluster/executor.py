@@ -141,6 +141,11 @@ class RayExecutor:
                                "replacements allowed; the finished units are recorded, --resume continues")
         return self._start(kind, parameters, setup, 1)
 
+    def describe(self) -> dict[str, Any]:
+        """For a run's outputs: where its units ran and what was lost on the way."""
+        return {"kind": "ray", "address": self.cluster["address"], "actors": self.actor_count,
+                "threads_per_actor": self.threads, "lost_actors": self.lost_actors, "reruns": self.reruns}
+
     def close(self) -> None:
         if self.owns_cluster:
             shutdown()

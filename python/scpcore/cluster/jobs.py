@@ -28,4 +28,46 @@ class ScpTrials:
         self.runner.close()
 
 
-JOBS = {"scp": ScpTrials}
+class DiscoveryTrials:
+    """An object-discovery run's trials: a unit is a batch of trial numbers (one engine call), returned as the
+    trial records trials.jsonl stores."""
+
+    def __init__(self, parameters: dict[str, Any], threads: int) -> None:
+        from ..objects.discover import DiscoveryParameters, discovery_rollouts, discovery_setup
+
+        self.parameters = DiscoveryParameters(**parameters)
+        self.model = self.parameters.model()
+        self.rollouts = discovery_rollouts(self.parameters, self.model, threads)
+        self.setup = discovery_setup(self.model, self.rollouts)
+
+    def run(self, trials: tuple[int, ...]) -> list[dict[str, Any]]:
+        return [r.to_json() for r in self.rollouts.run_trials(self.parameters.seed, list(trials))]
+
+    def close(self) -> None:
+        self.rollouts.close()
+
+
+class RlRuns:
+    """An RL experiment's PPO runs: a unit is one (condition, seed) run (envs.rl_experiment.RlUnit), returned as
+    runs.jsonl stores it. The actor's threads step its vector env; the results do not depend on them."""
+
+    def __init__(self, parameters: dict[str, Any], threads: int) -> None:
+        from dataclasses import replace
+
+        from ..core import Model
+        from ..envs.rl_experiment import RlParameters, rl_setup
+
+        self.parameters = replace(RlParameters.from_stored(parameters), threads=threads)
+        self.model = Model(self.parameters.robot, self.parameters.scene)
+        self.setup = rl_setup(self.model)
+
+    def run(self, unit: Any) -> dict[str, Any]:
+        from ..envs.rl_experiment import run_unit
+
+        return run_unit(self.model, self.parameters, unit)
+
+    def close(self) -> None:
+        pass
+
+
+JOBS = {"scp": ScpTrials, "objects": DiscoveryTrials, "rl": RlRuns}

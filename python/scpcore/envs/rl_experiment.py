@@ -14,12 +14,14 @@ from __future__ import annotations
 
 import json
 import time
+from contextlib import closing
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 import numpy as np
 
+from .. import __version__
 from ..core import Model
 from ..errors import InvalidArgumentError
 from ..experiment import START_DISTRIBUTIONS
@@ -54,6 +56,11 @@ class RlParameters:
         return cls(**{**dict(steps=4096, seeds=2, envs=4, scp_trials=10, scp_features="pixel", bins=8, quick=True),
                       **changes})
 
+    @classmethod
+    def from_stored(cls, data: dict[str, Any]) -> "RlParameters":
+        """The parameters as experiment.json (or a cluster actor) receives them, JSON lists back to tuples."""
+        return cls(**{**data, "goal_range_m": tuple(data["goal_range_m"])})
+
     def validate(self) -> None:
         if self.seeds < 2:
             raise InvalidArgumentError(f"seeds: at least 2 per condition, got {self.seeds}")
@@ -72,6 +79,33 @@ def select_dofs(scp_summary: dict[str, Any]) -> list[str]:
 def random_subset(names: list[str], size: int, seed: int) -> list[str]:
     rng = np.random.default_rng([seed, 7])
     return [names[i] for i in sorted(rng.choice(len(names), size=size, replace=False))]
+
+
+@dataclass(frozen=True)
+class RlUnit:
+    """One PPO run of the experiment (its runs.jsonl key, condition, seed and acting DOFs)."""
+
+    key: int
+    condition: str
+    seed: int
+    dofs: tuple[str, ...]
+
+
+def rl_setup(model: Model) -> dict[str, Any]:
+    """What an RL run's results depend on beyond the parameters (cluster actors must match it)."""
+    import stable_baselines3
+    import torch
+
+    return {"scpcore_version": __version__, "model_fingerprint": model.fingerprint,
+            "torch": torch.__version__, "stable_baselines3": stable_baselines3.__version__}
+
+
+def run_unit(model: Model, parameters: "RlParameters", unit: RlUnit) -> dict[str, Any]:
+    """One run as runs.jsonl stores it, in this process or on a cluster actor."""
+    started = time.perf_counter()
+    episodes = train(model, parameters, list(unit.dofs), unit.seed)
+    return {"trial": unit.key, "condition": unit.condition, "seed": unit.seed, **asdict(episodes),
+            "seconds": round(time.perf_counter() - started, 1)}
 
 
 @dataclass
@@ -135,16 +169,18 @@ def steps_to_level(success: np.ndarray, steps: int, level: float) -> float | Non
 
 class RlExperiment:
     def __init__(self, directory: str | Path, parameters: RlParameters | None = None, *, resume: bool = False,
-                 progress: Callable[[str], None] | None = None) -> None:
+                 progress: Callable[[str], None] | None = None, executor: Any = None) -> None:
+        """executor: a scpcore.cluster.RayExecutor to run the PPO runs (and the SCP run choosing the DOFs) on a
+        Ray cluster, one run per actor at a time (None: in this process)."""
         self.directory = Path(directory)
+        self.executor = executor
         self.progress = progress or (lambda message: None)
         file = self.directory / "experiment.json"
         if resume:
             if not file.is_file():
                 raise InvalidArgumentError(f"--resume: '{self.directory}' holds no RL experiment")
             stored = json.loads(file.read_text())
-            self.parameters = RlParameters(**{**stored["parameters"],
-                                              "goal_range_m": tuple(stored["parameters"]["goal_range_m"])})
+            self.parameters = RlParameters.from_stored(stored["parameters"])
             self.conditions: dict[str, Any] = stored["conditions"]
         else:
             if parameters is None:
@@ -173,7 +209,7 @@ class RlExperiment:
                 resume = (scp_directory / "run.json").is_file()
                 ScpRun(scp_directory, None if resume else RunParameters(
                     robot=p.robot, scene=p.scene, trials=p.scp_trials, features=p.scp_features,
-                    threads=p.threads), resume=resume, progress=False).run()
+                    threads=p.threads), resume=resume, progress=False, executor=self.executor).run()
         summary = json.loads(scp_path.read_text())
         names = list(self.model.dof_names)
         if [d["name"] for d in summary["dofs"]] != names:
@@ -195,6 +231,11 @@ class RlExperiment:
         chosen = self.conditions[condition]
         return chosen[str(seed)] if condition == "random" else chosen
 
+    def _local_runs(self, todo: list["RlUnit"]) -> Iterator[dict[str, Any]]:
+        for unit in todo:
+            self.progress(f"run {unit.condition} seed {unit.seed}: {len(unit.dofs)} DOFs")
+            yield run_unit(self.model, self.parameters, unit)
+
     def run(self) -> dict[str, Any]:
         if not self.conditions:
             self._choose_conditions()
@@ -202,20 +243,21 @@ class RlExperiment:
         log_path = self.directory / "runs.jsonl"
         finished = {int(k): v for k, v in read_trial_log(log_path).items()}
         started = time.perf_counter()
-        with open(log_path, "a") as log:
-            # Seed-major, so that an interrupted experiment holds whole (all, scp, random) triples to compare.
-            for seed in range(p.seeds):
-                for condition_index, condition in enumerate(CONDITIONS):
-                    key = condition_index * 1000 + seed
-                    if key in finished:
-                        continue
-                    self.progress(f"run {condition} seed {seed}: {len(self.dofs_of(condition, seed))} DOFs")
-                    run_started = time.perf_counter()
-                    episodes = train(self.model, p, self.dofs_of(condition, seed), seed)
-                    record = {"trial": key, "condition": condition, "seed": seed, **asdict(episodes),
-                              "seconds": round(time.perf_counter() - run_started, 1)}
-                    append_trial(log, record)
-                    finished[key] = record
+        # Seed-major, so that an interrupted experiment holds whole (all, scp, random) triples to compare.
+        todo = [RlUnit(index * 1000 + seed, condition, seed, tuple(self.dofs_of(condition, seed)))
+                for seed in range(p.seeds) for index, condition in enumerate(CONDITIONS)
+                if index * 1000 + seed not in finished]
+        if self.executor:
+            self.progress(f"{len(todo)} runs on {self.executor.actor_count} Ray actors")
+            records = self.executor.map_unordered("rl", asdict(p), rl_setup(self.model), todo)
+        else:
+            records = self._local_runs(todo)
+        with open(log_path, "a") as log, closing(records):
+            for record in records:
+                if record["trial"] in finished:  # a unit rerun after its actor was presumed lost: recorded once
+                    continue
+                append_trial(log, record)
+                finished[record["trial"]] = record
         from .rl_report import summarise, write_outputs
 
         summary = summarise(p, self.conditions, list(finished.values()))

@@ -11,6 +11,7 @@ Run directory:
 from __future__ import annotations
 
 import time
+from contextlib import closing
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -114,11 +115,28 @@ def _rollouts(model: Model, dofs: list[int], *, length: int, starts: str, settle
                              backend=backend, scoring=scoring)
 
 
+def trial_batches(todo: list[int]) -> list[list[int]]:
+    """The trials in engine calls of BATCH_TRIALS (on a cluster, one work unit each)."""
+    return [todo[first:first + BATCH_TRIALS] for first in range(0, len(todo), BATCH_TRIALS)]
+
+
+def discovery_setup(model: Model, rollouts: DiscoveryRollouts) -> dict[str, Any]:
+    """What a discovery run's results depend on beyond its parameters (pinned in run.json; cluster actors must
+    match it)."""
+    return {"scpcore_version": __version__, "model_fingerprint": model.fingerprint,
+            "gl_backend": rollouts.renderer.backend, "gl_renderer": rollouts.renderer.gl_renderer}
+
+
+def discovery_rollouts(p: "DiscoveryParameters", model: Model, threads: int) -> DiscoveryRollouts:
+    return _rollouts(model, choose_dofs(model, p.dofs), length=p.length, starts=p.starts, settle_s=p.settle_s,
+                     threads=threads, backend=p.backend, scoring=True)
+
+
 def _run_trials(rollouts: DiscoveryRollouts, seed: int, todo: list[int],
                 on_trial: Callable[[TrialRecord], None]) -> None:
     """Batches of trials; the engine simulates the next batch (worker threads, GIL released) while this thread
     reads the images of the last."""
-    batches = [todo[first:first + BATCH_TRIALS] for first in range(0, len(todo), BATCH_TRIALS)]
+    batches = trial_batches(todo)
     if not batches:
         return
     with ThreadPoolExecutor(1) as engine:
@@ -187,9 +205,11 @@ class DiscoveryParameters:
 class DiscoveryRun:
     def __init__(self, directory: str | Path, parameters: DiscoveryParameters | None = None, *,
                  resume: bool = False, force: bool = False, progress: bool = True,
-                 on_trial: Callable[[int], None] | None = None) -> None:
-        """Checks everything (parameters, robot, scene, DOFs) before writing anything."""
+                 on_trial: Callable[[int], None] | None = None, executor: Any = None) -> None:
+        """Checks everything (parameters, robot, scene, DOFs) before writing anything. executor: a
+        scpcore.cluster.RayExecutor to run the trials on a Ray cluster (None: in this process)."""
         self.directory = Path(directory)
+        self.executor = executor
         self.progress = progress
         self.force = force
         self.on_trial = on_trial
@@ -200,8 +220,8 @@ class DiscoveryRun:
         self.model = p.model()
         check_scene(self.model)
         self.dofs = choose_dofs(self.model, p.dofs)
-        self.rollouts = _rollouts(self.model, self.dofs, length=p.length, starts=p.starts, settle_s=p.settle_s,
-                                  threads=p.threads, backend=p.backend, scoring=True)
+        # On a cluster the actors simulate; this process's rollouts only draw the report's start views.
+        self.rollouts = discovery_rollouts(p, self.model, 1 if executor else p.threads)
         prepare_directory(self.directory)
         if not resume:
             write_json(self.directory / "run.json", {"parameters": asdict(p), "software": software_versions()})
@@ -211,8 +231,7 @@ class DiscoveryRun:
         log_path = self.directory / "trials.jsonl"
         rollouts = self.rollouts
         try:
-            setup = {"scpcore_version": __version__, "model_fingerprint": self.model.fingerprint,
-                     "gl_backend": rollouts.renderer.backend, "gl_renderer": rollouts.renderer.gl_renderer}
+            setup = discovery_setup(self.model, rollouts)
             finished = {t: TrialRecord.from_json(d) for t, d in read_trial_log(log_path).items()}
             pin_setup(self.directory / "run.json", setup, force=self.force, trials_done=len(finished))
             todo = [t for t in range(p.trials) if t not in finished]
@@ -220,6 +239,8 @@ class DiscoveryRun:
             started = time.perf_counter()
             with open(log_path, "a") as log:
                 def keep(record: TrialRecord) -> None:
+                    if record.trial in finished:  # a unit rerun after its actor was presumed lost: recorded once
+                        return
                     append_trial(log, record.to_json())
                     finished[record.trial] = record
                     if bar:
@@ -227,7 +248,14 @@ class DiscoveryRun:
                     if self.on_trial:
                         self.on_trial(record.trial)
 
-                _run_trials(rollouts, p.seed, todo, keep)
+                if self.executor:
+                    batches = [tuple(b) for b in trial_batches(todo)]
+                    with closing(self.executor.map_unordered("objects", asdict(p), setup, batches)) as results:
+                        for records in results:
+                            for data in records:
+                                keep(TrialRecord.from_json(data))
+                else:
+                    _run_trials(rollouts, p.seed, todo, keep)
             elapsed = time.perf_counter() - started
             if bar:
                 bar.close()
@@ -238,7 +266,8 @@ class DiscoveryRun:
                     {"gl_backend": rollouts.renderer.backend, "gl_renderer": rollouts.renderer.gl_renderer}),
                 "resolved": setup, "dofs": [self.model.dof_names[d] for d in self.dofs],
                 "runtime": {"trials_run_now": len(todo), "seconds": round(elapsed, 2),
-                            "threads": rollouts.pool.num_threads}})
+                            "executor": self.executor.describe() if self.executor else
+                            {"kind": "local", "threads": rollouts.pool.num_threads}}})
         finally:
             rollouts.close()
         return discovery, summary

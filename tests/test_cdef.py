@@ -6,7 +6,7 @@ import re
 from pathlib import Path
 
 import pycparser
-from pycparser import c_ast, c_generator
+from pycparser import c_generator
 
 from scpcore import _ffi
 

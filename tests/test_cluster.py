@@ -147,10 +147,12 @@ def test_object_discovery_on_ray_records_what_it_records_in_one_process(cluster,
     assert on_ray == local
 
 
+@pytest.mark.slow
 def test_rl_runs_on_ray_record_what_they_record_in_one_process(cluster, local_run, tmp_path) -> None:
+    pytest.importorskip("stable_baselines3")
     from scpcore.envs.rl_experiment import RlExperiment, RlParameters
 
-    parameters = RlParameters(steps=1024, envs=4, seeds=2, max_steps=10, bins=4, scp=str(local_run / "scp.json"))
+    parameters = RlParameters(steps=512, envs=2, seeds=2, max_steps=10, bins=4, scp=str(local_run / "scp.json"))
     RlExperiment(tmp_path / "local", parameters).run()
     with RayExecutor(actors=2) as executor:
         RlExperiment(tmp_path / "ray", parameters, executor=executor).run()

@@ -91,30 +91,48 @@ class RayExecutor:
             return
         actors = self._start(kind, parameters, setup, min(self.actor_count, len(queue)))
         in_flight: dict[Any, tuple[int, Any]] = {}  # result ref -> (actor key, unit)
+        busy = dict.fromkeys(actors, 0)             # actor key -> units in flight
         returned: set[Any] = set()
+
+        def feed(key: int) -> None:
+            while queue and busy[key] < UNITS_IN_FLIGHT_PER_ACTOR:
+                unit = queue.popleft()
+                in_flight[actors[key].run.remote(unit)] = (key, unit)
+                busy[key] += 1
+
         try:
-            while queue or in_flight:
-                for key, actor in actors.items():
-                    busy = sum(1 for k, _ in in_flight.values() if k == key)
-                    while queue and busy < UNITS_IN_FLIGHT_PER_ACTOR:
-                        unit = queue.popleft()
-                        in_flight[actor.run.remote(unit)] = (key, unit)
-                        busy += 1
-                ready, _ = ray.wait(list(in_flight), num_returns=1)
+            for key in actors:
+                feed(key)
+            while in_flight:
+                refs = list(in_flight)
+                ready, waiting = ray.wait(refs, num_returns=1)
+                if waiting:  # whatever else has finished meanwhile, in one call
+                    ready += ray.wait(waiting, num_returns=len(waiting), timeout=0)[0]
                 for ref in ready:
+                    if ref not in in_flight:  # dropped with its lost actor in this pass
+                        continue
                     key, unit = in_flight.pop(ref)
+                    busy[key] -= 1
                     try:
                         result = ray.get(ref)
                     except ray.exceptions.RayActorError:
                         self._lose(key, unit, actors, in_flight, queue)
-                        actors.update(self._replace(kind, parameters, setup, actors))
+                        del busy[key]
+                        for new_key, actor in self._replace(kind, parameters, setup, actors).items():
+                            actors[new_key], busy[new_key] = actor, 0
+                        for live in actors:
+                            feed(live)
                         continue
                     except ray.exceptions.RayTaskError as error:
                         raise error.as_instanceof_cause() from None  # the unit's own error, as raised
+                    feed(key)
                     if unit in returned:
                         continue
                     returned.add(unit)
                     yield result
+            if queue:
+                raise ClusterError(f"{len(queue)} units left and no actor to run them; the finished ones are "
+                                   "recorded, --resume continues")
         finally:
             for actor in actors.values():
                 ray.kill(actor)

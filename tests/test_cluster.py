@@ -166,3 +166,9 @@ def test_rl_runs_on_ray_record_what_they_record_in_one_process(cluster, local_ru
 
     assert len(runs(tmp_path / "ray")) == 6
     assert runs(tmp_path / "ray") == runs(tmp_path / "local")
+
+
+def test_bad_actor_counts_are_named() -> None:
+    for name, options in (("actors", {"actors": 0}), ("threads_per_actor", {"threads_per_actor": 0})):
+        with pytest.raises(scpcore.InvalidArgumentError, match=rf"{name}: expected an integer >= 1, got 0"):
+            RayExecutor("127.0.0.1:9", **options)

@@ -10,6 +10,7 @@ from collections import deque
 from typing import Any, Iterable, Iterator
 
 from .. import __version__
+from ..errors import InvalidArgumentError
 from .connect import ClusterError, VersionSkewError, _ray, connect, shutdown
 from .jobs import JOBS
 
@@ -42,8 +43,9 @@ class RayExecutor:
     def __init__(self, address: str | None = None, *, actors: int | None = None, threads_per_actor: int = 1,
                  num_cpus: int | None = None, max_replacements: int | None = None) -> None:
         ray = _ray()
-        if threads_per_actor < 1:
-            raise ClusterError(f"threads_per_actor: expected >= 1, got {threads_per_actor}")
+        for name, value in (("threads_per_actor", threads_per_actor), ("actors", actors)):
+            if value is not None and (not isinstance(value, int) or isinstance(value, bool) or value < 1):
+                raise InvalidArgumentError(f"{name}: expected an integer >= 1, got {value!r}")
         self.owns_cluster = address is None and not ray.is_initialized()
         self.cluster = connect(address, num_cpus=num_cpus)
         self.threads = threads_per_actor
@@ -62,24 +64,34 @@ class RayExecutor:
             actors[key] = remote.remote(kind, parameters, self.threads)
         refs = {key: actor.handshake.remote({**setup, "scpcore_version": __version__})
                 for key, actor in actors.items()}
-        for key, ref in refs.items():
-            try:
-                answer = ray.get(ref, timeout=HANDSHAKE_TIMEOUT_S)
-            except ray.exceptions.GetTimeoutError:
-                raise ClusterError(f"an actor did not start within {HANDSHAKE_TIMEOUT_S:g} s") from None
-            except ray.exceptions.RayActorError as error:
-                raise ClusterError(f"an actor failed to start: {error}") from None
-            if answer["differing"]:
-                field, (driver, actor) = next(iter(answer["differing"].items()))
-                for other in actors.values():
-                    ray.kill(other)
-                raise VersionSkewError(
-                    f"actor on {answer['host']} (pid {answer['pid']}): {field} is {actor!r}, the driver's "
-                    f"{driver!r}; every unit of a run must come from one version, model and setup"
-                    + (f" (also differing: {', '.join(list(answer['differing'])[1:])})"
-                       if len(answer["differing"]) > 1 else ""))
+        try:
+            answers = {key: self._answer(ref) for key, ref in refs.items()}
+        except BaseException:
+            for actor in actors.values():
+                ray.kill(actor)
+            raise
+        for key, answer in answers.items():
             self.workers[key] = {"pid": answer["pid"], "host": answer["host"]}
         return actors
+
+    @staticmethod
+    def _answer(ref: Any) -> dict[str, Any]:
+        """An actor's handshake; refuses one that differs from the driver."""
+        ray = _ray()
+        try:
+            answer = ray.get(ref, timeout=HANDSHAKE_TIMEOUT_S)
+        except ray.exceptions.GetTimeoutError:
+            raise ClusterError(f"an actor did not start within {HANDSHAKE_TIMEOUT_S:g} s") from None
+        except ray.exceptions.RayActorError as error:
+            raise ClusterError(f"an actor failed to start: {error}") from None
+        if answer["differing"]:
+            field, (driver, actor) = next(iter(answer["differing"].items()))
+            others = list(answer["differing"])[1:]
+            raise VersionSkewError(
+                f"actor on {answer['host']} (pid {answer['pid']}): {field} is {actor!r}, the driver's {driver!r}; "
+                "every unit of a run must come from one version, model and setup"
+                + (f" (also differing: {', '.join(others)})" if others else ""))
+        return answer
 
     def map_unordered(self, kind: str, parameters: dict[str, Any], setup: dict[str, Any],
                       units: Iterable[Any]) -> Iterator[Any]:

@@ -79,6 +79,21 @@ def test_killing_an_actor_mid_run_loses_and_duplicates_no_trial(cluster, local_r
     assert results(tmp_path / "ray") == results(local_run)
 
 
+def test_a_run_that_loses_every_actor_stops_with_its_finished_trials_kept(cluster, local_run, tmp_path) -> None:
+    executor = RayExecutor(actors=1, max_replacements=0)
+
+    def kill_the_actor(trial: int) -> None:
+        for worker in list(executor.workers.values()):
+            os.kill(worker["pid"], signal.SIGKILL)
+
+    with pytest.raises(ClusterError, match="no actor to run them"):
+        ScpRun(tmp_path / "ray", PARAMETERS, progress=False, executor=executor, on_trial=kill_the_actor).run()
+    kept = trial_log(tmp_path / "ray")
+    assert 1 <= len(kept) < TRIALS and len(set(kept)) == len(kept)
+    ScpRun(tmp_path / "ray", resume=True, progress=False).run()  # the rest, in this process
+    assert results(tmp_path / "ray") == results(local_run)
+
+
 def test_a_driver_killed_mid_run_resumes_on_ray_to_the_same_result(cluster, local_run, tmp_path) -> None:
     out = tmp_path / "run"
     command = [sys.executable, "-m", "scpcore.cli", "run", "--trials", str(TRIALS), "--features", "pixel",
@@ -166,6 +181,48 @@ def test_rl_runs_on_ray_record_what_they_record_in_one_process(cluster, local_ru
 
     assert len(runs(tmp_path / "ray")) == 6
     assert runs(tmp_path / "ray") == runs(tmp_path / "local")
+
+
+def test_an_address_that_times_out_is_named_within_the_timeout(monkeypatch) -> None:
+    import socket
+
+    import scpcore.cluster.connection as connection
+
+    def silent(endpoint, timeout):
+        time.sleep(timeout)
+        raise socket.timeout("timed out")
+
+    monkeypatch.setattr(connection.socket, "create_connection", silent)
+    started = time.monotonic()
+    with pytest.raises(ClusterError, match=r"nothing answers at 10\.1\.2\.3:6379 within 0\.5 s"):
+        connect("10.1.2.3:6379", timeout_s=0.5)
+    assert time.monotonic() - started < 5
+
+
+def test_another_address_while_connected_and_too_many_actors_are_refused(cluster) -> None:
+    import socket
+
+    listener = socket.socket()
+    listener.bind(("127.0.0.1", 0))
+    listener.listen()
+    try:
+        with pytest.raises(ClusterError, match="already connected to the cluster at"):
+            RayExecutor(f"127.0.0.1:{listener.getsockname()[1]}")
+    finally:
+        listener.close()
+    with pytest.raises(scpcore.InvalidArgumentError, match=r"--ray-actors 3 x --ray-threads 1 needs 3 CPUs; .* has 2"):
+        RayExecutor(actors=3)
+
+
+def test_a_unit_that_fails_raises_its_own_error_on_the_driver(cluster) -> None:
+    from dataclasses import asdict
+
+    from scpcore.cluster.jobs import ScpTrials
+
+    setup = ScpTrials(asdict(PARAMETERS), 1).setup
+    with RayExecutor(actors=1) as executor:
+        with pytest.raises(ValueError):
+            list(executor.map_unordered("scp", asdict(PARAMETERS), setup, [-1]))  # no trial -1
 
 
 def test_bad_actor_counts_are_named() -> None:

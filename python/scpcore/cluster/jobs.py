@@ -24,9 +24,6 @@ class ScpTrials:
 
         return trial_record(trial, self.runner.run_trial(self.parameters.seed, trial), self.distance)
 
-    def close(self) -> None:
-        self.runner.close()
-
 
 class DiscoveryTrials:
     """An object-discovery run's trials: a unit is a batch of trial numbers (one engine call), returned as the
@@ -42,9 +39,6 @@ class DiscoveryTrials:
 
     def run(self, trials: tuple[int, ...]) -> list[dict[str, Any]]:
         return [r.to_json() for r in self.rollouts.run_trials(self.parameters.seed, list(trials))]
-
-    def close(self) -> None:
-        self.rollouts.close()
 
 
 class RlRuns:
@@ -65,9 +59,6 @@ class RlRuns:
         from ..envs.rl_experiment import run_unit
 
         return run_unit(self.model, self.parameters, unit)
-
-    def close(self) -> None:
-        pass
 
 
 JOBS = {"scp": ScpTrials, "objects": DiscoveryTrials, "rl": RlRuns}

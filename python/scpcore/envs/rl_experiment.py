@@ -258,9 +258,11 @@ class RlExperiment:
                     continue
                 append_trial(log, record)
                 finished[record["trial"]] = record
+                self.progress(f"finished {record['condition']} seed {record['seed']} ({record['seconds']:.0f} s)")
         from .rl_report import summarise, write_outputs
 
         summary = summarise(p, self.conditions, list(finished.values()))
+        summary["executor"] = self.executor.describe() if self.executor else {"kind": "local", "threads": p.threads}
         summary["runtime_s_this_session"] = round(time.perf_counter() - started, 1)
         write_outputs(self.directory, summary)
         return summary

@@ -55,7 +55,10 @@ def connect(address: str | None = None, *, num_cpus: int | None = None,
                                f"{timeout_s:g} s ({error.strerror or error}); is the head node started "
                                "(ray start --head)?") from None
     if ray.is_initialized():
-        return {"address": ray.get_runtime_context().gcs_address, "cpus": int(ray.cluster_resources().get("CPU", 0))}
+        current = ray.get_runtime_context().gcs_address
+        if endpoint is not None and f"{endpoint[0]}:{endpoint[1]}" != current:
+            raise ClusterError(f"--ray {address}: this process is already connected to the cluster at {current}")
+        return {"address": current, "cpus": int(ray.cluster_resources().get("CPU", 0))}
     # A local cluster's workers inherit this process's environment (the library and assets it found); a remote
     # cluster's use their nodes' own installs, which the actors' handshake checks against the driver's.
     options: dict[str, Any] = {"logging_level": logging.WARNING, "include_dashboard": False}

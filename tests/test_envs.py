@@ -142,6 +142,29 @@ def test_a_scripted_sweep_pushes_the_box_onto_its_goal(bench: scpcore.Model, see
     assert reward > first_reward
 
 
+def test_an_object_knocked_off_its_table_costs_the_rest_of_the_episode(apartment: scpcore.Model) -> None:
+    """Every push step costs, so a fall must not end the episode cheaply: the falling step's reward is the fallen
+    state's cost (full distance to the goal, plus the approach term) for each action left, itself included."""
+    max_steps = 30
+    pool = EnvPool(apartment, 16, task="push", max_steps=max_steps, goal_range_m=(0.05, 0.10), num_threads=2,
+                   autoreset="same_step")
+    pool.reset(list(range(16)))
+    rng = np.random.default_rng(0)
+    steps = np.zeros(16, dtype=int)
+    falls = 0
+    for _ in range(120):
+        result = pool.step(rng.uniform(-1.0, 1.0, (16, pool.action_size)))
+        steps += 1
+        for i in np.flatnonzero(result.terminated & ~result.success.astype(bool)):
+            last = result.final_observations[i]
+            cost = np.linalg.norm(last[-3:]) + 0.1 * np.linalg.norm(last[-6:-3])  # object - goal, hand - object
+            assert last[-1] < -0.09  # it fell: 0.1 m below the goal's height (the base frame may tilt a little)
+            assert result.rewards[i] == pytest.approx(-cost * (max_steps - steps[i] + 1), rel=1e-9)
+            falls += 1
+        steps[result.terminated | result.truncated] = 0
+    assert falls >= 2  # random arm swings knock objects off in about 6 % of episodes
+
+
 def test_bad_actions_and_ids_are_refused_by_name(apartment: scpcore.Model) -> None:
     env = ScpEnv(model=apartment, dofs=ARM)
     env.reset(seed=0)

@@ -333,7 +333,7 @@ def build_parser() -> argparse.ArgumentParser:
     rl.add_argument("--quick", action="store_true", help="a small version in minutes (2 seeds, 4,096 steps per run)")
     rl.add_argument("--scp", default=None, help="scp.json to select DOFs from (default: run an SCP run first)")
     rl.add_argument("--seeds", type=int, default=None, help="seeds per condition (default: 5; quick: 2)")
-    rl.add_argument("--steps", type=int, default=None, help="environment steps per run (default: 120,000)")
+    rl.add_argument("--steps", type=int, default=None, help="environment steps per run (default: 60,000)")
     rl.add_argument("--threads", type=int, default=None, help="engine threads (default: one per core)")
     rl.add_argument("--out", default=None, help="directory (default: scp_runs/rl or scp_runs/rl_quick)")
     rl.add_argument("--resume", action="store_true", help="continue the experiment in --out")

@@ -132,9 +132,10 @@ double Task::reward_of(const World& world, bool* success) const {
         *success = touching;
         return -(hand - object).norm();
     }
-    const double to_goal = (object - goal_).head<2>().norm();
-    *success = to_goal < options_.success_radius;
-    return -to_goal - kApproachWeight * (hand - object).norm();
+    // Success is judged on the table's plane; the reward uses the full distance so that an object knocked off
+    // its table is far from the goal, never nearer than one left standing beside it.
+    *success = (object - goal_).head<2>().norm() < options_.success_radius;
+    return -(object - goal_).norm() - kApproachWeight * (hand - object).norm();
 }
 
 TaskStep Task::step(World& world, const double* actions, size_t count) {
@@ -156,6 +157,9 @@ TaskStep Task::step(World& world, const double* actions, size_t count) {
     const bool fell = options_.kind == TaskKind::Push &&
                       world.body_pose(object_body_).translation().z() < object_start_z_ - options_.fall_drop;
     result.terminated = result.success || fell;
+    // Every step costs, so ending an episode early would itself pay: a fall is charged for the rest of the
+    // episode at the fallen state's cost, never cheaper than staying fallen until truncation.
+    if (fell) result.reward *= static_cast<double>(options_.max_steps - steps_ + 1);
     result.truncated = !result.terminated && steps_ >= options_.max_steps;
     return result;
 }

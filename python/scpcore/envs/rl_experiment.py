@@ -30,6 +30,7 @@ from ..run_files import append_trial, prepare_directory, read_trial_log, softwar
 CONDITIONS = ("all", "scp", "random")
 SCP_CUTOFF = 1.0  # a DOF is selected when its SCP is below this: it failed to commute at least once
 PPO_STEPS_PER_ENV = 256  # rollout length per environment between PPO updates
+PPO_GAMMA = 0.99  # PPO's default discount; VecNormalize scales rewards by the same discounted return
 
 
 @dataclass
@@ -40,7 +41,7 @@ class RlParameters:
     goal_range_m: tuple[float, float] = (0.05, 0.10)
     max_steps: int = 30
     envs: int = 8
-    steps: int = 120_000          # environment steps per run
+    steps: int = 60_000           # environment steps per run
     seeds: int = 5
     threads: int = 0
     success_level: float = 0.10   # steps to reach this success rate (fixed before any run)
@@ -116,11 +117,13 @@ class Episodes:
 
 
 def train(model: Model, parameters: RlParameters, dofs: list[str], seed: int) -> Episodes:
-    """One PPO run (stable-baselines3, its default MLP policy) on the engine's vector environment."""
+    """One PPO run (stable-baselines3, its default MLP policy) on the engine's vector environment, observations
+    and rewards normalised by running statistics (VecNormalize), as stable-baselines3's zoo sets PPO up for
+    continuous control: the observation mixes radians, unbounded wheel angles and metres."""
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
-    from stable_baselines3.common.vec_env import VecMonitor
+    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
     from .sb3 import Sb3VecEnv
 
@@ -129,6 +132,8 @@ def train(model: Model, parameters: RlParameters, dofs: list[str], seed: int) ->
                                max_steps=parameters.max_steps, seed=1_000_000 * (seed + 1),
                                num_threads=parameters.threads, sampler=START_DISTRIBUTIONS["reach"],
                                goal_range_m=tuple(parameters.goal_range_m)), info_keywords=("is_success",))
+    # VecMonitor inside: the episodes recorded carry the task's own (unnormalised) returns.
+    env = VecNormalize(env, gamma=PPO_GAMMA)
     episodes = Episodes()
 
     class Record(BaseCallback):
@@ -140,7 +145,8 @@ def train(model: Model, parameters: RlParameters, dofs: list[str], seed: int) ->
                     episodes.successes.append(bool(info["is_success"]))
             return True
 
-    learner = PPO("MlpPolicy", env, n_steps=PPO_STEPS_PER_ENV, batch_size=256, seed=seed, device="cpu", verbose=0)
+    learner = PPO("MlpPolicy", env, n_steps=PPO_STEPS_PER_ENV, batch_size=256, gamma=PPO_GAMMA, seed=seed,
+                  device="cpu", verbose=0)
     learner.learn(parameters.steps, callback=Record())
     env.close()
     return episodes

@@ -75,6 +75,22 @@ def test_a_run_writes_its_outputs_and_every_distance(tmp_path: Path) -> None:
     assert len(csv_lines) == 3
 
 
+def test_a_trial_log_records_each_trial_once_across_reopening(tmp_path: Path) -> None:
+    """A unit rerun after its actor was presumed lost hands in a second result: the log keeps the first."""
+    from scpcore.run_files import TrialLog, read_trial_log
+
+    path = tmp_path / "trials.jsonl"
+    with TrialLog(path, []) as log:
+        assert log.record({"trial": 4, "value": "first"})
+        assert not log.record({"trial": 4, "value": "rerun"})
+        assert log.record({"trial": 1, "value": "first"})
+    with TrialLog(path, read_trial_log(path)) as log:  # as a resumed run opens it
+        assert not log.record({"trial": 1, "value": "rerun"})
+        assert log.record({"trial": 2, "value": "first"})
+    assert {t: d["value"] for t, d in read_trial_log(path).items()} == {4: "first", 1: "first", 2: "first"}
+    assert path.read_text().count("\n") == 3
+
+
 def test_resume_after_a_kill_gives_the_uninterrupted_result(tmp_path: Path) -> None:
     reference = tmp_path / "reference"
     ScpRun(reference, RunParameters(**FAST), progress=False).run()

@@ -9,7 +9,7 @@ import platform
 import sys
 import time
 from pathlib import Path
-from typing import Any, Callable, TypeVar
+from typing import Any, Callable, Iterable, TypeVar
 
 import numpy as np
 from tqdm import tqdm
@@ -83,11 +83,33 @@ def read_trial_log(path: Path) -> dict[int, dict[str, Any]]:
     return finished
 
 
-def append_trial(log: Any, record: dict[str, Any]) -> None:
-    """One finished trial, on disk before the call returns."""
-    log.write(json.dumps(record) + "\n")
-    log.flush()
-    os.fsync(log.fileno())
+class TrialLog:
+    """The append side of a run's trial log: each trial on disk, once, before record() returns. A second result
+    for a trial already recorded (a unit rerun after its cluster actor was presumed lost) is dropped."""
+
+    def __init__(self, path: Path, recorded: Iterable[int]) -> None:
+        self.recorded = set(recorded)
+        self._file = open(path, "a")
+
+    def record(self, data: dict[str, Any]) -> bool:
+        """Appends data (with its "trial" number) and fsyncs; False, writing nothing, when that trial is in."""
+        trial = int(data["trial"])
+        if trial in self.recorded:
+            return False
+        self._file.write(json.dumps(data) + "\n")
+        self._file.flush()
+        os.fsync(self._file.fileno())
+        self.recorded.add(trial)
+        return True
+
+    def close(self) -> None:
+        self._file.close()
+
+    def __enter__(self) -> "TrialLog":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
 
 def software_versions(extra: dict[str, str] | None = None) -> dict[str, str]:

@@ -31,7 +31,7 @@ from .features import make_distance
 from .claims import paired_tests
 from .ranks import bootstrap_tau, kendall_tau
 from .report import write_reports
-from .run_files import (append_trial, pin_setup, prepare_directory, progress_bar, read_trial_log,
+from .run_files import (TrialLog, pin_setup, prepare_directory, progress_bar, read_trial_log,
                         run_parameters, software_versions, write_json)
 
 CALIBRATION_PAIRS = 16
@@ -257,12 +257,11 @@ class ScpRun:
                 results = self.executor.map_unordered("scp", asdict(p), setup, todo)
             else:
                 results = local_trials(runner, distance, p.seed, todo)
-            with open(self.directory / "experiments.jsonl", "a") as log, closing(results):
+            with TrialLog(self.directory / "experiments.jsonl", finished) as log, closing(results):
                 for result in results:
-                    trial = int(result["trial"])
-                    if trial in finished:  # a unit rerun after its actor was presumed lost: recorded once
+                    if not log.record(result):
                         continue
-                    append_trial(log, result)
+                    trial = int(result["trial"])
                     finished[trial] = [ExperimentRecord.from_json(r) for r in result["records"]]
                     if bar:
                         bar.update()

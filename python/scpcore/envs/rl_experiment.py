@@ -25,7 +25,7 @@ from .. import __version__
 from ..core import Model
 from ..errors import InvalidArgumentError
 from ..experiment import START_DISTRIBUTIONS
-from ..run_files import append_trial, prepare_directory, read_trial_log, software_versions, write_json
+from ..run_files import TrialLog, prepare_directory, read_trial_log, software_versions, write_json
 
 CONDITIONS = ("all", "scp", "random")
 SCP_CUTOFF = 1.0  # a DOF is selected when its SCP is below this: it failed to commute at least once
@@ -258,11 +258,10 @@ class RlExperiment:
             records = self.executor.map_unordered("rl", asdict(p), rl_setup(self.model), todo)
         else:
             records = self._local_runs(todo)
-        with open(log_path, "a") as log, closing(records):
+        with TrialLog(log_path, finished) as log, closing(records):
             for record in records:
-                if record["trial"] in finished:  # a unit rerun after its actor was presumed lost: recorded once
+                if not log.record(record):
                     continue
-                append_trial(log, record)
                 finished[record["trial"]] = record
                 self.progress(f"finished {record['condition']} seed {record['seed']} ({record['seconds']:.0f} s)")
         from .rl_report import summarise, write_outputs

@@ -21,7 +21,7 @@ from .. import __version__
 from ..core import Model
 from ..errors import InvalidArgumentError
 from ..experiment import DEFAULT_SETTLE_S, START_DISTRIBUTIONS
-from ..run_files import (append_trial, pin_setup, prepare_directory, progress_bar, read_trial_log,
+from ..run_files import (TrialLog, pin_setup, prepare_directory, progress_bar, read_trial_log,
                          run_parameters, software_versions, write_json)
 from .classify import METHODS, Prediction, classify
 from .report import start_views, write_outputs
@@ -237,11 +237,10 @@ class DiscoveryRun:
             todo = [t for t in range(p.trials) if t not in finished]
             bar = progress_bar(p.trials, p.trials - len(todo)) if self.progress and todo else None
             started = time.perf_counter()
-            with open(log_path, "a") as log:
+            with TrialLog(log_path, finished) as log:
                 def keep(record: TrialRecord) -> None:
-                    if record.trial in finished:  # a unit rerun after its actor was presumed lost: recorded once
+                    if not log.record(record.to_json()):
                         return
-                    append_trial(log, record.to_json())
                     finished[record.trial] = record
                     if bar:
                         bar.update()

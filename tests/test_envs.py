@@ -250,7 +250,9 @@ def test_the_quick_rl_experiment_writes_its_outputs_and_resumes_without_rerunnin
     assert all(len(dofs) == 5 for dofs in summary["conditions"]["random"].values())
     assert {c: summary["table"][c]["runs"] for c in ("all", "scp", "random")} == {"all": 2, "scp": 2, "random": 2}
     rows = (tmp_path / "rl" / "rl.csv").read_text().splitlines()
-    assert len(rows) == 7 and rows[0].startswith("condition,seed,dofs,final_success,auc")
+    assert len(rows) == 7 and rows[0].startswith("condition,seed,dofs,final_success,gain,auc")
+    for run in summary["runs"]["all"].values():  # what the run learned over its first interval
+        assert run["gain"] == pytest.approx(run["final_success"] - run["success_curve"][0])
     again = RlExperiment(tmp_path / "rl", resume=True).run()
     assert (tmp_path / "rl" / "runs.jsonl").read_text().count("\n") == 6  # nothing rerun
     assert again["table"]["all"]["auc"] == summary["table"]["all"]["auc"]

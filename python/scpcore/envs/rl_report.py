@@ -45,15 +45,19 @@ def summarise(parameters: RlParameters, conditions: dict[str, Any], runs: list[d
         per_run[run["condition"]][int(run["seed"])] = {
             "success_curve": success.tolist(), "return_curve": returns.tolist(),
             "final_success": float(np.mean(final)) if final else None,
+            "first_success": None if math.isnan(success[0]) else float(success[0]),
             "auc": float(np.nanmean(success)), "steps_to_level": steps_to_level(success, p.steps, p.success_level),
             "episodes": len(episodes.end_steps), "seconds": run.get("seconds")}
+        entry = per_run[run["condition"]][int(run["seed"])]
+        entry["gain"] = (entry["final_success"] - entry["first_success"]
+                         if entry["final_success"] is not None and entry["first_success"] is not None else None)
     table: dict[str, Any] = {}
     for condition in CONDITIONS:
         results = [per_run[condition][s] for s in sorted(per_run[condition])]
         success_rows = np.array([r["success_curve"] for r in results])
         return_rows = np.array([r["return_curve"] for r in results])
         entry: dict[str, Any] = {"runs": len(results)}
-        for metric in ("final_success", "auc"):
+        for metric in ("final_success", "gain", "auc"):
             values = [r[metric] for r in results if r[metric] is not None]
             entry[metric] = float(np.mean(values)) if values else None
             entry[f"{metric}_ci95"] = _bootstrap_mean(values)
@@ -81,6 +85,8 @@ def summarise(parameters: RlParameters, conditions: dict[str, Any], runs: list[d
             "step_edges": np.linspace(0, p.steps, p.bins + 1).tolist(),
             "definitions": {
                 "final_success": "success rate of the episodes ending in the last fifth of the run",
+                "gain": "final_success minus the success rate of the episodes ending in the first interval (what "
+                        "the run learned over its start, which is near the untrained policy's)",
                 "auc": "mean over the curve's intervals of the success rate (area under the success curve / steps)",
                 "steps_to_level": f"end of the first interval whose success rate reaches {p.success_level}; runs "
                                   "that never do are left out (count in reached_level)",
@@ -97,14 +103,18 @@ def format_table(summary: dict[str, Any]) -> str:
         return f"{value / scale:.{digits}f}{bounds}"
 
     level = summary["parameters"]["success_level"]
-    lines = [f"{'condition':<10} {'DOFs':>4}  {'final success':>20}  {'AUC':>20}  {f'kilo-steps to {level:g}':>22}"]
+    lines = [f"{'condition':<10} {'DOFs':>4}  {'final success':>20}  {'gain over first':>22}  {'AUC':>20}  "
+             f"{f'kilo-steps to {level:g}':>22}"]
     for condition in CONDITIONS:
         entry = summary["table"][condition]
         dofs = summary["conditions"][condition]
         count = len(dofs) if isinstance(dofs, list) else len(next(iter(dofs.values())))
         reached = f" ({entry['reached_level']}/{entry['runs']})"
-        lines.append(f"{condition:<10} {count:>4}  {cell(entry, 'final_success'):>20}  {cell(entry, 'auc'):>20}  "
-                     f"{cell(entry, 'steps_to_level', 1000.0, 1) + reached:>22}")
+        gain = entry["gain"], entry["gain_ci95"]
+        gain_cell = "-" if gain[0] is None else f"{gain[0]:+.2f}" + (
+            f" [{gain[1][0]:+.2f}, {gain[1][1]:+.2f}]" if gain[1][0] is not None else "")
+        lines.append(f"{condition:<10} {count:>4}  {cell(entry, 'final_success'):>20}  {gain_cell:>22}  "
+                     f"{cell(entry, 'auc'):>20}  {cell(entry, 'steps_to_level', 1000.0, 1) + reached:>22}")
     for name, comparison in summary["paired"].items():
         if comparison["mean"] is None:
             continue
@@ -122,12 +132,13 @@ def write_outputs(directory: Path, summary: dict[str, Any]) -> None:
     write_json(directory / "rl.json", summary)
     with open(directory / "rl.csv", "w", newline="") as handle:
         writer = csv.writer(handle)
-        writer.writerow(["condition", "seed", "dofs", "final_success", "auc", "steps_to_level", "episodes", "seconds"])
+        writer.writerow(["condition", "seed", "dofs", "final_success", "gain", "auc", "steps_to_level", "episodes",
+                         "seconds"])
         for condition in CONDITIONS:
             for seed, run in sorted(summary["runs"][condition].items()):
                 dofs = summary["conditions"][condition]
                 names = dofs[str(seed)] if isinstance(dofs, dict) else dofs
-                writer.writerow([condition, seed, " ".join(names), run["final_success"], run["auc"],
+                writer.writerow([condition, seed, " ".join(names), run["final_success"], run["gain"], run["auc"],
                                  run["steps_to_level"], run["episodes"], run["seconds"]])
     import matplotlib
 

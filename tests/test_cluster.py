@@ -199,6 +199,34 @@ def test_an_address_that_times_out_is_named_within_the_timeout(monkeypatch) -> N
     assert time.monotonic() - started < 5
 
 
+@pytest.mark.parametrize("answer", [None, b"HTTP/1.1 400 Bad Request\r\n\r\n"], ids=["silent", "http"])
+def test_an_address_that_accepts_but_is_not_ray_is_named_within_the_timeout(answer) -> None:
+    """Ray's own connect retries such an address for minutes (over 5 here): the check before it answers."""
+    import socket
+    import threading
+
+    server = socket.create_server(("127.0.0.1", 0))
+    port = server.getsockname()[1]
+    accepted = []
+
+    def serve() -> None:
+        connection, _ = server.accept()
+        accepted.append(connection)
+        if answer is not None:
+            connection.recv(64)
+            connection.sendall(answer)
+
+    threading.Thread(target=serve, daemon=True).start()
+    started = time.monotonic()
+    expected = "sent no gRPC answer within 1 s" if answer is None else r"answers, but not in gRPC \(HTTP/2\)"
+    with pytest.raises(ClusterError, match=rf"127\.0\.0\.1:{port}: .*{expected}"):
+        connect(f"127.0.0.1:{port}", timeout_s=1.0)
+    assert time.monotonic() - started < 5
+    server.close()
+    for connection in accepted:
+        connection.close()
+
+
 def test_another_address_while_connected_and_too_many_actors_are_refused(cluster) -> None:
     import socket
 

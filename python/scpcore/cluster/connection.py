@@ -32,6 +32,42 @@ def _host_and_port(address: str) -> tuple[str, int] | None:
     return host, int(port)
 
 
+# HTTP/2's client connection preface and an empty SETTINGS frame (RFC 9113, 3.4 and 6.5). Ray's head (GCS) and
+# client servers speak gRPC over HTTP/2, whose server must answer with a SETTINGS frame first.
+_HTTP2_PREFACE = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n" + bytes([0, 0, 0, 4, 0, 0, 0, 0, 0])
+_HTTP2_SETTINGS = 4
+
+
+def _check_endpoint(address: str, endpoint: tuple[str, int], timeout_s: float) -> None:
+    """Refuses, within timeout_s, an address where nothing answers or whatever answers does not speak gRPC: Ray's
+    own connect would retry such an address for minutes."""
+    where = f"{endpoint[0]}:{endpoint[1]}"
+    try:
+        connection = socket.create_connection(endpoint, timeout=timeout_s)
+    except OSError as error:
+        raise ClusterError(f"--ray {address}: nothing answers at {where} within {timeout_s:g} s "
+                           f"({error.strerror or error}); is the head node started (ray start --head)?") from None
+    header = b""
+    try:
+        with connection:
+            connection.settimeout(timeout_s)
+            connection.sendall(_HTTP2_PREFACE)
+            while len(header) < 9:
+                chunk = connection.recv(9 - len(header))
+                if not chunk:
+                    break
+                header += chunk
+    except socket.timeout:
+        raise ClusterError(f"--ray {address}: {where} accepted a connection but sent no gRPC answer within "
+                           f"{timeout_s:g} s; it is not a Ray head (GCS, default port 6379) or Ray Client "
+                           "(port 10001) address") from None
+    except OSError:
+        pass  # dropped mid-answer: judged by what arrived
+    if len(header) < 9 or header[3] != _HTTP2_SETTINGS:
+        raise ClusterError(f"--ray {address}: {where} answers, but not in gRPC (HTTP/2), Ray's protocol; it is not "
+                           "a Ray head (GCS, default port 6379) or Ray Client (port 10001) address")
+
+
 def _ray() -> Any:
     try:
         import ray
@@ -47,18 +83,13 @@ def connect(address: str | None = None, *, num_cpus: int | None = None,
     offers (its address and CPU count). Reuses a connection this process already holds."""
     ray = _ray()
     endpoint = _host_and_port(address) if address is not None else None
-    if endpoint is not None:
-        try:
-            socket.create_connection(endpoint, timeout=timeout_s).close()
-        except OSError as error:
-            raise ClusterError(f"--ray {address}: nothing answers at {endpoint[0]}:{endpoint[1]} within "
-                               f"{timeout_s:g} s ({error.strerror or error}); is the head node started "
-                               "(ray start --head)?") from None
     if ray.is_initialized():
         current = ray.get_runtime_context().gcs_address
         if endpoint is not None and f"{endpoint[0]}:{endpoint[1]}" != current:
             raise ClusterError(f"--ray {address}: this process is already connected to the cluster at {current}")
         return {"address": current, "cpus": int(ray.cluster_resources().get("CPU", 0))}
+    if endpoint is not None:
+        _check_endpoint(address, endpoint, timeout_s)
     # A local cluster's workers inherit this process's environment (the library and assets it found); a remote
     # cluster's use their nodes' own installs, which the actors' handshake checks against the driver's.
     options: dict[str, Any] = {"logging_level": logging.WARNING, "include_dashboard": False}

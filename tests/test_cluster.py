@@ -229,15 +229,24 @@ def test_an_address_that_accepts_but_is_not_ray_is_named_within_the_timeout(answ
 
 def test_another_address_while_connected_and_too_many_actors_are_refused(cluster) -> None:
     import socket
+    import threading
 
-    listener = socket.socket()
-    listener.bind(("127.0.0.1", 0))
-    listener.listen()
+    listener = socket.create_server(("127.0.0.1", 0))
+    accepted = []
+
+    def answer_as_grpc() -> None:  # an HTTP/2 server's first frame: an empty SETTINGS frame
+        connection, _ = listener.accept()
+        accepted.append(connection)
+        connection.sendall(bytes([0, 0, 0, 4, 0, 0, 0, 0, 0]))
+
+    threading.Thread(target=answer_as_grpc, daemon=True).start()
     try:
         with pytest.raises(ClusterError, match="already connected to the cluster at"):
             RayExecutor(f"127.0.0.1:{listener.getsockname()[1]}")
     finally:
         listener.close()
+        for connection in accepted:
+            connection.close()
     with pytest.raises(scpcore.InvalidArgumentError, match=r"--ray-actors 3 x --ray-threads 1 needs 3 CPUs; .* has 2"):
         RayExecutor(actors=3)
 

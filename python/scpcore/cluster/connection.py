@@ -83,13 +83,13 @@ def connect(address: str | None = None, *, num_cpus: int | None = None,
     offers (its address and CPU count). Reuses a connection this process already holds."""
     ray = _ray()
     endpoint = _host_and_port(address) if address is not None else None
+    if endpoint is not None:
+        _check_endpoint(address, endpoint, timeout_s)
     if ray.is_initialized():
         current = ray.get_runtime_context().gcs_address
         if endpoint is not None and f"{endpoint[0]}:{endpoint[1]}" != current:
             raise ClusterError(f"--ray {address}: this process is already connected to the cluster at {current}")
         return {"address": current, "cpus": int(ray.cluster_resources().get("CPU", 0))}
-    if endpoint is not None:
-        _check_endpoint(address, endpoint, timeout_s)
     # A local cluster's workers inherit this process's environment (the library and assets it found); a remote
     # cluster's use their nodes' own installs, which the actors' handshake checks against the driver's.
     options: dict[str, Any] = {"logging_level": logging.WARNING, "include_dashboard": False}

@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
 import signal
+import socket
 import subprocess
 import sys
+import threading
 import time
 from dataclasses import replace
 from pathlib import Path
+from typing import Iterator
 
 import pytest
 
@@ -184,8 +188,6 @@ def test_rl_runs_on_ray_record_what_they_record_in_one_process(cluster, local_ru
 
 
 def test_an_address_that_times_out_is_named_within_the_timeout(monkeypatch) -> None:
-    import socket
-
     import scpcore.cluster.connection as connection
 
     def silent(endpoint, timeout):
@@ -199,14 +201,11 @@ def test_an_address_that_times_out_is_named_within_the_timeout(monkeypatch) -> N
     assert time.monotonic() - started < 5
 
 
-@pytest.mark.parametrize("answer", [None, b"HTTP/1.1 400 Bad Request\r\n\r\n"], ids=["silent", "http"])
-def test_an_address_that_accepts_but_is_not_ray_is_named_within_the_timeout(answer) -> None:
-    """Ray's own connect retries such an address for minutes (over 5 here): the check before it answers."""
-    import socket
-    import threading
-
+@contextlib.contextmanager
+def listener_answering(answer: bytes | None) -> Iterator[int]:
+    """A TCP listener on loopback (its port) whose first connection gets answer once it sends something, or
+    nothing at all (None)."""
     server = socket.create_server(("127.0.0.1", 0))
-    port = server.getsockname()[1]
     accepted = []
 
     def serve() -> None:
@@ -217,36 +216,29 @@ def test_an_address_that_accepts_but_is_not_ray_is_named_within_the_timeout(answ
             connection.sendall(answer)
 
     threading.Thread(target=serve, daemon=True).start()
-    started = time.monotonic()
-    expected = "sent no gRPC answer within 1 s" if answer is None else r"answers, but not in gRPC \(HTTP/2\)"
-    with pytest.raises(ClusterError, match=rf"127\.0\.0\.1:{port}: .*{expected}"):
-        connect(f"127.0.0.1:{port}", timeout_s=1.0)
-    assert time.monotonic() - started < 5
-    server.close()
-    for connection in accepted:
-        connection.close()
+    try:
+        yield server.getsockname()[1]
+    finally:
+        server.close()
+        for connection in accepted:
+            connection.close()
+
+
+@pytest.mark.parametrize("answer", [None, b"HTTP/1.1 400 Bad Request\r\n\r\n"], ids=["silent", "http"])
+def test_an_address_that_accepts_but_is_not_ray_is_named_within_the_timeout(answer) -> None:
+    """Ray's own connect retries such an address for minutes (over 5 here): the check before it answers."""
+    with listener_answering(answer) as port:
+        started = time.monotonic()
+        expected = "sent no gRPC answer within 1 s" if answer is None else r"answers, but not in gRPC \(HTTP/2\)"
+        with pytest.raises(ClusterError, match=rf"127\.0\.0\.1:{port}: .*{expected}"):
+            connect(f"127.0.0.1:{port}", timeout_s=1.0)
+        assert time.monotonic() - started < 5
 
 
 def test_another_address_while_connected_and_too_many_actors_are_refused(cluster) -> None:
-    import socket
-    import threading
-
-    listener = socket.create_server(("127.0.0.1", 0))
-    accepted = []
-
-    def answer_as_grpc() -> None:  # an HTTP/2 server's first frame: an empty SETTINGS frame
-        connection, _ = listener.accept()
-        accepted.append(connection)
-        connection.sendall(bytes([0, 0, 0, 4, 0, 0, 0, 0, 0]))
-
-    threading.Thread(target=answer_as_grpc, daemon=True).start()
-    try:
+    with listener_answering(bytes([0, 0, 0, 4, 0, 0, 0, 0, 0])) as port:  # an HTTP/2 server's first frame: SETTINGS
         with pytest.raises(ClusterError, match="already connected to the cluster at"):
-            RayExecutor(f"127.0.0.1:{listener.getsockname()[1]}")
-    finally:
-        listener.close()
-        for connection in accepted:
-            connection.close()
+            RayExecutor(f"127.0.0.1:{port}")
     with pytest.raises(scpcore.InvalidArgumentError, match=r"--ray-actors 3 x --ray-threads 1 needs 3 CPUs; .* has 2"):
         RayExecutor(actors=3)
 

@@ -42,15 +42,14 @@ def summarise(parameters: RlParameters, conditions: dict[str, Any], runs: list[d
         episodes = Episodes(run["end_steps"], run["returns"], run["successes"])
         success, returns = curves(episodes, p.steps, p.bins)
         final = [s for s in success[-max(1, p.bins // 5):] if not math.isnan(s)]
+        final_success = float(np.mean(final)) if final else None
+        first_success = None if math.isnan(success[0]) else float(success[0])
         per_run[run["condition"]][int(run["seed"])] = {
             "success_curve": success.tolist(), "return_curve": returns.tolist(),
-            "final_success": float(np.mean(final)) if final else None,
-            "first_success": None if math.isnan(success[0]) else float(success[0]),
+            "final_success": final_success, "first_success": first_success,
+            "gain": None if final_success is None or first_success is None else final_success - first_success,
             "auc": float(np.nanmean(success)), "steps_to_level": steps_to_level(success, p.steps, p.success_level),
             "episodes": len(episodes.end_steps), "seconds": run.get("seconds")}
-        entry = per_run[run["condition"]][int(run["seed"])]
-        entry["gain"] = (entry["final_success"] - entry["first_success"]
-                         if entry["final_success"] is not None and entry["first_success"] is not None else None)
     table: dict[str, Any] = {}
     for condition in CONDITIONS:
         results = [per_run[condition][s] for s in sorted(per_run[condition])]
@@ -95,12 +94,12 @@ def summarise(parameters: RlParameters, conditions: dict[str, Any], runs: list[d
 
 
 def format_table(summary: dict[str, Any]) -> str:
-    def cell(entry: dict[str, Any], metric: str, scale: float = 1.0, digits: int = 2) -> str:
+    def cell(entry: dict[str, Any], metric: str, scale: float = 1.0, digits: int = 2, sign: str = "") -> str:
         value, (low, high) = entry[metric], entry[f"{metric}_ci95"]
         if value is None:
             return "-"
-        bounds = f" [{low / scale:.{digits}f}, {high / scale:.{digits}f}]" if low is not None else ""
-        return f"{value / scale:.{digits}f}{bounds}"
+        bounds = f" [{low / scale:{sign}.{digits}f}, {high / scale:{sign}.{digits}f}]" if low is not None else ""
+        return f"{value / scale:{sign}.{digits}f}{bounds}"
 
     level = summary["parameters"]["success_level"]
     lines = [f"{'condition':<10} {'DOFs':>4}  {'final success':>20}  {'gain over first':>22}  {'AUC':>20}  "
@@ -110,10 +109,8 @@ def format_table(summary: dict[str, Any]) -> str:
         dofs = summary["conditions"][condition]
         count = len(dofs) if isinstance(dofs, list) else len(next(iter(dofs.values())))
         reached = f" ({entry['reached_level']}/{entry['runs']})"
-        gain = entry["gain"], entry["gain_ci95"]
-        gain_cell = "-" if gain[0] is None else f"{gain[0]:+.2f}" + (
-            f" [{gain[1][0]:+.2f}, {gain[1][1]:+.2f}]" if gain[1][0] is not None else "")
-        lines.append(f"{condition:<10} {count:>4}  {cell(entry, 'final_success'):>20}  {gain_cell:>22}  "
+        lines.append(f"{condition:<10} {count:>4}  {cell(entry, 'final_success'):>20}  "
+                     f"{cell(entry, 'gain', sign='+'):>22}  "
                      f"{cell(entry, 'auc'):>20}  {cell(entry, 'steps_to_level', 1000.0, 1) + reached:>22}")
     for name, comparison in summary["paired"].items():
         if comparison["mean"] is None:

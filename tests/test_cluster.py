@@ -247,12 +247,12 @@ def test_another_address_while_connected_and_too_many_actors_are_refused(cluster
 def test_a_unit_that_fails_raises_its_own_error_on_the_driver(cluster) -> None:
     from dataclasses import asdict
 
-    from scpcore.cluster.jobs import ScpTrials
+    from scpcore.sc.run import ScpTrials
 
     setup = ScpTrials(asdict(PARAMETERS), 1).setup
     with RayExecutor(actors=1) as executor:
         with pytest.raises(ValueError):
-            list(executor.map_unordered("scp", asdict(PARAMETERS), setup, [-1]))  # no trial -1
+            list(executor.map_unordered(ScpTrials, asdict(PARAMETERS), setup, [-1]))  # no trial -1
 
 
 def test_bad_actor_counts_are_named() -> None:

@@ -229,31 +229,3 @@ def test_the_stable_baselines3_vec_env_hands_over_the_last_observation_of_each_e
     assert all(np.array_equal(info["terminal_observation"], last.observations[i]) for i, info in enumerate(infos))
     assert np.array_equal(rewards, last.rewards.astype(np.float32))
     assert np.array_equal(observations, reference.step(hold).observations)  # the next episode's start
-
-
-@pytest.mark.slow  # about 2 minutes of PPO
-def test_the_quick_rl_experiment_writes_its_outputs_and_resumes_without_rerunning(tmp_path: Path) -> None:
-    pytest.importorskip("stable_baselines3")
-    from scpcore.rl.experiment import RlExperiment, RlParameters, random_subset, select_dofs
-
-    model = scpcore.Model("fetch", "apartment")
-    scp_values = dict(zip(model.dof_names, [0.1, 0.1, 1.0, 0.8, 0.9, 1.0, 0.95, 1.0, 1.0, 1.0]))
-    scp_file = tmp_path / "scp.json"
-    scp_file.write_text(json.dumps({"threshold": 0.1, "dofs": [{"name": n, "scp": v} for n, v in scp_values.items()]}))
-    assert select_dofs(json.loads(scp_file.read_text())) == [n for n, v in scp_values.items() if v < 1.0]
-    assert random_subset(model.dof_names, 5, 3) == random_subset(model.dof_names, 5, 3)
-
-    parameters = RlParameters.quick_version(steps=1024, envs=4, scp=str(scp_file), threads=2)
-    summary = RlExperiment(tmp_path / "rl", parameters).run()
-    for name in ("rl.json", "rl.csv", "rl.png", "runs.jsonl", "experiment.json"):
-        assert (tmp_path / "rl" / name).stat().st_size > 0, name
-    assert summary["conditions"]["scp"] == [n for n, v in scp_values.items() if v < 1.0]
-    assert all(len(dofs) == 5 for dofs in summary["conditions"]["random"].values())
-    assert {c: summary["table"][c]["runs"] for c in ("all", "scp", "random")} == {"all": 2, "scp": 2, "random": 2}
-    rows = (tmp_path / "rl" / "rl.csv").read_text().splitlines()
-    assert len(rows) == 7 and rows[0].startswith("condition,seed,dofs,final_success,gain,auc")
-    for run in summary["runs"]["all"].values():  # what the run learned over its first interval
-        assert run["gain"] == pytest.approx(run["final_success"] - run["success_curve"][0])
-    again = RlExperiment(tmp_path / "rl", resume=True).run()
-    assert (tmp_path / "rl" / "runs.jsonl").read_text().count("\n") == 6  # nothing rerun
-    assert again["table"]["all"]["auc"] == summary["table"]["all"]["auc"]

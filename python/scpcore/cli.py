@@ -86,17 +86,20 @@ def _float_list(text: str) -> list[float]:
         raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got '{text}'") from None
 
 
-def _new_or_resumed(args: argparse.Namespace, new: Callable[[], Any], resumed: Callable[[], Any]) -> Any:
-    """--resume continues the run in --out with its stored parameters; otherwise a new run, without --force."""
-    if args.resume:
-        if not args.out:
-            raise InvalidArgumentError("--resume needs --out: the directory of the run to continue")
-        run = resumed()
-        print(f"resuming the run in {args.out} with its stored parameters", file=sys.stderr)
-        return run
-    if args.force:
+def _start_or_resume(args: argparse.Namespace, run_type: type, new_run: Callable[[], tuple[str | Path, Any]],
+                     **options: Any) -> tuple[Any, Any]:
+    """A command's run (a runs.run.ResumableRun) and what its run() returns: with --resume the run in --out with
+    its stored parameters, otherwise a new one (new_run: its directory and parameters), without --force."""
+    if args.resume and not args.out:
+        raise InvalidArgumentError("--resume needs --out: the directory of the run to continue")
+    if args.force and not args.resume:
         raise InvalidArgumentError("--force only applies to --resume")
-    return new()
+    directory, parameters = (args.out, None) if args.resume else new_run()
+    with _executor(args) as executor:
+        run = run_type(directory, parameters, resume=args.resume, force=args.force, executor=executor, **options)
+        if args.resume:
+            print(f"resuming the run in {args.out} with its stored parameters", file=sys.stderr)
+        return run, run.run()
 
 
 def _executor(args: argparse.Namespace) -> Any:
@@ -125,7 +128,7 @@ def command_run(args: argparse.Namespace) -> int:
 
     started = time.perf_counter()
 
-    def new_run(executor: Any) -> ScpRun:
+    def new_run() -> tuple[str | Path, RunParameters]:
         parameters = RunParameters(
             robot=args.robot, scene=args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed,
             fixed_base=args.fixed_base,
@@ -134,12 +137,9 @@ def command_run(args: argparse.Namespace) -> int:
             precision=args.precision, threshold=args.threshold, sweep=args.sweep,
             dofs=args.dofs.split(",") if args.dofs else None, backend=args.backend, threads=args.threads,
             starts=args.starts, control=args.control, actions=args.actions, action_scale=args.action_scale)
-        return ScpRun(args.out or default_run_directory(parameters), parameters, executor=executor)
+        return args.out or default_run_directory(parameters), parameters
 
-    with _executor(args) as executor:
-        run = _new_or_resumed(args, lambda: new_run(executor),
-                              lambda: ScpRun(args.out, resume=True, force=args.force, executor=executor))
-        result = run.run()
+    _, result = _start_or_resume(args, ScpRun, new_run)
     summary = result.summary
     weights = summary["weights"]
     described = {"imagenet": f"ImageNet weights {weights.get('path')}", "file": f"weights file {weights.get('path')}",
@@ -173,19 +173,15 @@ def command_objects(args: argparse.Namespace) -> int:
 
     started = time.perf_counter()
 
-    def new_run(executor: Any) -> DiscoveryRun:
+    def new_run() -> tuple[str | Path, DiscoveryParameters]:
         parameters = DiscoveryParameters(
             robot=args.robot, scene=args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed,
             fixed_base=args.fixed_base, trials=args.trials, length=args.length, seed=args.seed,
             dofs=args.dofs.split(",") if args.dofs else None, starts=args.starts, threads=args.threads,
             backend=args.backend)
-        out = args.out or Path("scp_runs") / f"objects_{Path(args.robot).stem}_{Path(args.scene).stem}"
-        return DiscoveryRun(out, parameters, executor=executor)
+        return args.out or Path("scp_runs") / f"objects_{Path(args.robot).stem}_{Path(args.scene).stem}", parameters
 
-    with _executor(args) as executor:
-        run = _new_or_resumed(args, lambda: new_run(executor),
-                              lambda: DiscoveryRun(args.out, resume=True, force=args.force, executor=executor))
-        discovery, summary = run.run()
+    run, (_, summary) = _start_or_resume(args, DiscoveryRun, new_run)
     p = summary["parameters"]
     print(f"{Path(p['robot']).stem} in {Path(p['scene']).stem}: {summary['trials']} trials, "
           f"{summary['experiments']} SC-experiments on {', '.join(summary['dofs'])} from {p['starts']} starts")
@@ -204,15 +200,13 @@ def command_rl(args: argparse.Namespace) -> int:
     def report(message: str) -> None:
         print(f"[{time.perf_counter() - started:6.0f} s] {message}", file=sys.stderr, flush=True)
 
-    with _executor(args) as executor:
-        if args.resume:
-            experiment = RlExperiment(out, resume=True, progress=report, executor=executor)
-        else:
-            changes = {k: v for k, v in (("seeds", args.seeds), ("steps", args.steps), ("scp", args.scp),
-                                         ("threads", args.threads)) if v is not None}
-            parameters = RlParameters.quick_version(**changes) if args.quick else RlParameters(**changes)
-            experiment = RlExperiment(out, parameters, progress=report, executor=executor)
-        summary = experiment.run()
+    def new_experiment() -> tuple[str | Path, RlParameters]:
+        changes = {k: v for k, v in (("seeds", args.seeds), ("steps", args.steps), ("scp", args.scp),
+                                     ("threads", args.threads)) if v is not None}
+        return out, RlParameters.quick_version(**changes) if args.quick else RlParameters(**changes)
+
+    args.out = str(out)  # an RL experiment has a default directory, so --resume needs no --out
+    _, summary = _start_or_resume(args, RlExperiment, new_experiment, progress=report)
     p = summary["parameters"]
     print(f"PPO on {p['robot']} {p['task']} in {p['scene']}: {p['seeds']} seeds x {p['steps']} environment steps per "
           f"condition; DOFs selected: {', '.join(summary['conditions']['scp'])} (SCP < 1 in "
@@ -359,6 +353,9 @@ def build_parser() -> argparse.ArgumentParser:
     rl.add_argument("--threads", type=int, default=None, help="engine threads (default: one per core)")
     rl.add_argument("--out", default=None, help="directory (default: scp_runs/rl or scp_runs/rl_quick)")
     rl.add_argument("--resume", action="store_true", help="continue the experiment in --out")
+    rl.add_argument("--force", action="store_true",
+                    help="with --resume: go on where the setup (version, model, torch, stable-baselines3) differs; "
+                         "recorded")
     _add_ray(rl)
     rl.set_defaults(handler=command_rl)
 

@@ -13,17 +13,19 @@ from typing import Any, Iterable, Iterator
 from .. import __version__
 from ..errors import InvalidArgumentError
 from .connection import ClusterError, VersionSkewError, _ray, connect, shutdown
-from .jobs import JOBS
 
 UNITS_IN_FLIGHT_PER_ACTOR = 2  # one computing, one waiting, so an actor never idles while the driver records
 HANDSHAKE_TIMEOUT_S = 600.0    # an actor builds its model, GL contexts and network before it answers
 
 
 class UnitWorker:
-    """One actor: a job of one kind, built once its version matches the driver's, computing units on request."""
+    """One actor: a run's job (the class its kind of run names, e.g. scpcore.sc.run.ScpTrials: built from the
+    run's parameters and a thread count, with a `setup` and a `run(unit)`), built once the actor's version matches
+    the driver's, computing units on request. The job class travels by reference (its module and name), so this
+    module knows no kind of run."""
 
-    def __init__(self, kind: str, parameters: dict[str, Any], threads: int) -> None:
-        self.kind, self.parameters, self.threads = kind, parameters, threads
+    def __init__(self, job: type, parameters: dict[str, Any], threads: int) -> None:
+        self.job_type, self.parameters, self.threads = job, parameters, threads
         self.job: Any = None
 
     def handshake(self, driver: dict[str, Any]) -> dict[str, Any]:
@@ -32,7 +34,7 @@ class UnitWorker:
         answer = {"pid": os.getpid(), "host": socket.gethostname()}
         if driver.get("scpcore_version") != __version__:  # before building anything another version may not read
             return {**answer, "differing": {"scpcore_version": [driver.get("scpcore_version"), __version__]}}
-        self.job = JOBS[self.kind](self.parameters, self.threads)
+        self.job = self.job_type(self.parameters, self.threads)
         mine = {**self.job.setup, "scpcore_version": __version__}
         differing = {k: [driver.get(k), mine.get(k)] for k in sorted(set(mine) | set(driver))
                      if driver.get(k) != mine.get(k)}
@@ -74,10 +76,10 @@ class RayExecutor:
         self.reruns = 0
         self._next_key = 0
 
-    def _launch(self, kind: str, parameters: dict[str, Any], setup: dict[str, Any]) -> tuple[int, Any, Any]:
+    def _launch(self, job: type, parameters: dict[str, Any], setup: dict[str, Any]) -> tuple[int, Any, Any]:
         """A new actor and its handshake reference (answered once it has built its job)."""
         ray = _ray()
-        actor = ray.remote(num_cpus=self.threads, max_restarts=0)(UnitWorker).remote(kind, parameters, self.threads)
+        actor = ray.remote(num_cpus=self.threads, max_restarts=0)(UnitWorker).remote(job, parameters, self.threads)
         key, self._next_key = self._next_key, self._next_key + 1
         return key, actor, actor.handshake.remote({**setup, "scpcore_version": __version__})
 
@@ -92,7 +94,7 @@ class RayExecutor:
                 + (f" (also differing: {', '.join(others)})" if others else ""))
         self.workers[key] = {"pid": answer["pid"], "host": answer["host"]}
 
-    def map_unordered(self, kind: str, parameters: dict[str, Any], setup: dict[str, Any],
+    def map_unordered(self, job: type, parameters: dict[str, Any], setup: dict[str, Any],
                       units: Iterable[Any]) -> Iterator[Any]:
         """Each unit's result, in the order they finish; a unit whose actor was lost is run again elsewhere (the
         caller, the run's only writer, records each unit once). setup: the driver's resolved setup, which every
@@ -125,12 +127,12 @@ class RayExecutor:
             busy.pop(key)
             self.workers.pop(key, None)
             if self.lost_actors <= self.max_replacements:
-                new_key, actor, ref = self._launch(kind, parameters, setup)
+                new_key, actor, ref = self._launch(job, parameters, setup)
                 starting[ref] = (new_key, actor, time.monotonic() + HANDSHAKE_TIMEOUT_S)
 
         try:
             # The first actors are awaited: a run whose actors cannot start (or differ) stops before any unit.
-            launched = [self._launch(kind, parameters, setup) for _ in range(min(self.actor_count, len(queue)))]
+            launched = [self._launch(job, parameters, setup) for _ in range(min(self.actor_count, len(queue)))]
             for key, actor, _ in launched:
                 actors[key], busy[key] = actor, 0
             for key, _, ref in launched:

@@ -12,26 +12,17 @@ from __future__ import annotations
 
 import time
 from concurrent.futures import ThreadPoolExecutor
-from contextlib import closing
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any, Callable, Iterator, Sequence
 
 from .. import __version__
 from ..engine.core import Model
 from ..engine.pool import DEFAULT_SETTLE_S
 from ..engine.starts import START_DISTRIBUTIONS
 from ..errors import InvalidArgumentError
-from ..runs.files import (
-    TrialLog,
-    pin_setup,
-    prepare_directory,
-    progress_bar,
-    read_trial_log,
-    run_parameters,
-    software_versions,
-    write_json,
-)
+from ..runs.files import progress_bar, software_versions
+from ..runs.run import ResumableRun
 from .report import start_views, write_outputs
 from .result import Discovery, summarise
 from .rollouts import DiscoveryRollouts, TrialRecord, arm_dofs
@@ -95,21 +86,19 @@ def discovery_rollouts(p: "DiscoveryParameters", model: Model, threads: int) -> 
                      threads=threads, backend=p.backend, scoring=True)
 
 
-def _run_trials(rollouts: DiscoveryRollouts, seed: int, todo: list[int],
-                on_trial: Callable[[TrialRecord], None]) -> None:
-    """Batches of trials; the engine simulates the next batch (worker threads, GIL released) while this thread
-    reads the images of the last."""
-    batches = trial_batches(todo)
+def simulated_batches(rollouts: DiscoveryRollouts, seed: int,
+                      batches: Sequence[Sequence[int]]) -> Iterator[list[TrialRecord]]:
+    """The records of each batch of trials (trial_batches); the engine simulates the next batch (worker threads,
+    GIL released) while this thread reads the images of the last."""
     if not batches:
         return
     with ThreadPoolExecutor(1) as engine:
-        pending = engine.submit(rollouts.simulate, seed, batches[0])
+        pending = engine.submit(rollouts.simulate, seed, list(batches[0]))
         for position in range(len(batches)):
             simulated = pending.result()
             if position + 1 < len(batches):
-                pending = engine.submit(rollouts.simulate, seed, batches[position + 1])
-            for record in rollouts.read(simulated):
-                on_trial(record)
+                pending = engine.submit(rollouts.simulate, seed, list(batches[position + 1]))
+            yield list(rollouts.read(simulated))
 
 
 def _check_trials(trials: Any) -> None:
@@ -131,12 +120,10 @@ def discover(model: Model, *, trials: int = DEFAULT_TRIALS, dofs: Sequence[str] 
     records: list[TrialRecord] = []
     bar = progress_bar(trials, 0) if progress else None
     try:
-        def keep(record: TrialRecord) -> None:
-            records.append(record)
+        for batch in simulated_batches(rollouts, seed, trial_batches(list(range(trials)))):
+            records.extend(batch)
             if bar:
-                bar.update()
-
-        _run_trials(rollouts, seed, list(range(trials)), keep)
+                bar.update(len(batch))
     finally:
         rollouts.close()
         if bar:
@@ -165,19 +152,31 @@ class DiscoveryParameters:
                      fixed_base=self.fixed_base or None)
 
 
-class DiscoveryRun:
+class DiscoveryTrials:
+    """How a cluster actor computes a discovery run's units: a unit is a batch of trial numbers (one engine call),
+    returned as the trial records trials.jsonl stores."""
+
+    def __init__(self, parameters: dict[str, Any], threads: int) -> None:
+        self.parameters = DiscoveryParameters(**parameters)
+        self.model = self.parameters.model()
+        self.rollouts = discovery_rollouts(self.parameters, self.model, threads)
+        self.setup = discovery_setup(self.model, self.rollouts)
+
+    def run(self, trials: tuple[int, ...]) -> list[dict[str, Any]]:
+        return [r.to_json() for r in self.rollouts.run_trials(self.parameters.seed, list(trials))]
+
+
+class DiscoveryRun(ResumableRun[DiscoveryParameters]):
+    LOG_NAME = "trials.jsonl"
+
     def __init__(self, directory: str | Path, parameters: DiscoveryParameters | None = None, *,
                  resume: bool = False, force: bool = False, progress: bool = True,
                  on_trial: Callable[[int], None] | None = None, executor: Any = None) -> None:
         """Checks everything (parameters, robot, scene, DOFs) before writing anything. executor: a
         scpcore.cluster.RayExecutor to run the trials on a Ray cluster (None: in this process)."""
-        self.directory = Path(directory)
-        self.executor = executor
-        self.progress = progress
-        self.force = force
+        super().__init__(directory, parameters, resume=resume, force=force, executor=executor, progress=progress,
+                         from_stored=lambda stored: DiscoveryParameters(**stored))
         self.on_trial = on_trial
-        self.parameters = run_parameters(self.directory, parameters, resume=resume, force=force,
-                                         log_name="trials.jsonl", from_stored=DiscoveryParameters)
         p = self.parameters
         _check_trials(p.trials)
         self.model = p.model()
@@ -185,42 +184,32 @@ class DiscoveryRun:
         self.dofs = choose_dofs(self.model, p.dofs)
         # On a cluster the actors simulate; this process's rollouts only draw the report's start views.
         self.rollouts = discovery_rollouts(p, self.model, 1 if executor else p.threads)
-        prepare_directory(self.directory)
-        if not resume:
-            write_json(self.directory / "run.json", {"parameters": asdict(p), "software": software_versions()})
+        self.create()
 
     def run(self) -> tuple[Discovery, dict[str, Any]]:
         p = self.parameters
-        log_path = self.directory / "trials.jsonl"
         rollouts = self.rollouts
         try:
             setup = discovery_setup(self.model, rollouts)
-            finished = {t: TrialRecord.from_json(d) for t, d in read_trial_log(log_path).items()}
-            pin_setup(self.directory / "run.json", setup, force=self.force, trials_done=len(finished))
+            finished = {t: TrialRecord.from_json(d) for t, d in self.finished_records().items()}
+            self.pin(setup, trials_done=len(finished))
             todo = [t for t in range(p.trials) if t not in finished]
-            bar = progress_bar(p.trials, p.trials - len(todo)) if self.progress and todo else None
             started = time.perf_counter()
-            with TrialLog(log_path, finished) as log:
-                def keep(record: TrialRecord) -> None:
-                    if not log.record(record.to_json()):
-                        return
-                    finished[record.trial] = record
-                    if bar:
-                        bar.update()
-                    if self.on_trial:
-                        self.on_trial(record.trial)
 
-                if self.executor:
-                    batches = [tuple(b) for b in trial_batches(todo)]
-                    with closing(self.executor.map_unordered("objects", asdict(p), setup, batches)) as results:
-                        for records in results:
-                            for data in records:
-                                keep(TrialRecord.from_json(data))
-                else:
-                    _run_trials(rollouts, p.seed, todo, keep)
+            def keep(data: dict[str, Any]) -> None:
+                record = TrialRecord.from_json(data)
+                finished[record.trial] = record
+                if self.on_trial:
+                    self.on_trial(record.trial)
+
+            def local(batches: list[tuple[int, ...]]) -> Iterator[list[dict[str, Any]]]:
+                for records in simulated_batches(rollouts, p.seed, batches):
+                    yield [r.to_json() for r in records]
+
+            self.execute(job=DiscoveryTrials, setup=setup, units=[tuple(b) for b in trial_batches(todo)],
+                         local=local, records_of=lambda records: records, keep=keep, finished=finished,
+                         total=p.trials, pending=len(todo))
             elapsed = time.perf_counter() - started
-            if bar:
-                bar.close()
             discovery = summarise(self.model, [finished[t] for t in sorted(finished)], scoring=True)
             views = start_views(rollouts, p.seed, list(range(min(4, p.trials))))
             summary = write_outputs(self.directory, discovery, views, {
@@ -228,8 +217,7 @@ class DiscoveryRun:
                     {"gl_backend": rollouts.renderer.backend, "gl_renderer": rollouts.renderer.gl_renderer}),
                 "resolved": setup, "dofs": [self.model.dof_names[d] for d in self.dofs],
                 "runtime": {"trials_run_now": len(todo), "seconds": round(elapsed, 2),
-                            "executor": self.executor.describe() if self.executor else
-                            {"kind": "local", "threads": rollouts.pool.num_threads}}})
+                            "executor": self.executor_description(rollouts.pool.num_threads)}})
         finally:
             rollouts.close()
         return discovery, summary

@@ -2,10 +2,12 @@
 SCP run selects (those that did not commute in every experiment: SCP below 1 at the run's threshold), and (c) a
 random subset of the same size, new for each seed (the control that separates "SCP chose the right DOFs" from
 "fewer DOFs are easier"). Every (condition, seed) run is appended to runs.jsonl as it finishes; a resumed
-experiment skips the finished ones.
+experiment skips the finished ones and must run on the setup it started on (runs.run.ResumableRun).
 
 Run directory:
-  experiment.json  parameters, the SCP source and the DOFs of each condition
+  run.json         parameters, the setup they resolved to (version, model, torch, stable-baselines3; pinned), the
+                   SCP source and the DOFs of each condition
+  scp/             the SCP run that chose the DOFs (unless --scp named one)
   runs.jsonl       one line per finished run: its episodes (end step, return, success)
   rl.json, rl.csv, rl.png   written when all runs are done
 """
@@ -14,8 +16,7 @@ from __future__ import annotations
 
 import json
 import time
-from contextlib import closing
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any, Callable, Iterator
 
@@ -25,7 +26,7 @@ from .. import __version__
 from ..engine.core import Model
 from ..engine.starts import START_DISTRIBUTIONS
 from ..errors import InvalidArgumentError
-from ..runs.files import TrialLog, prepare_directory, read_trial_log, software_versions, write_json
+from ..runs.run import ResumableRun
 from .parameters import CONDITIONS, PPO_GAMMA, PPO_STEPS_PER_ENV, SCP_CUTOFF, Episodes, RlParameters
 from .report import summarise, write_outputs
 
@@ -103,31 +104,35 @@ def train(model: Model, parameters: RlParameters, dofs: list[str], seed: int) ->
     return episodes
 
 
-class RlExperiment:
+class RlRuns:
+    """How a cluster actor computes an RL experiment's units: a unit is one (condition, seed) run (RlUnit),
+    returned as runs.jsonl stores it. The actor's threads step its vector env; the results do not depend on them."""
+
+    def __init__(self, parameters: dict[str, Any], threads: int) -> None:
+        self.parameters = replace(RlParameters.from_stored(parameters), threads=threads)
+        self.model = Model(self.parameters.robot, self.parameters.scene)
+        self.setup = rl_setup(self.model)
+
+    def run(self, unit: RlUnit) -> dict[str, Any]:
+        return run_unit(self.model, self.parameters, unit)
+
+
+class RlExperiment(ResumableRun[RlParameters]):
+    LOG_NAME = "runs.jsonl"
+
     def __init__(self, directory: str | Path, parameters: RlParameters | None = None, *, resume: bool = False,
-                 progress: Callable[[str], None] | None = None, executor: Any = None) -> None:
-        """executor: a scpcore.cluster.RayExecutor to run the PPO runs (and the SCP run choosing the DOFs) on a
-        Ray cluster, one run per actor at a time (None: in this process)."""
-        self.directory = Path(directory)
-        self.executor = executor
-        self.progress = progress or (lambda message: None)
-        file = self.directory / "experiment.json"
-        if resume:
-            if not file.is_file():
-                raise InvalidArgumentError(f"--resume: '{self.directory}' holds no RL experiment")
-            stored = json.loads(file.read_text())
-            self.parameters = RlParameters.from_stored(stored["parameters"])
-            self.conditions: dict[str, Any] = stored["conditions"]
-        else:
-            if parameters is None:
-                raise InvalidArgumentError("parameters are required for a new experiment")
-            if file.exists():
-                raise InvalidArgumentError(f"'{self.directory}' already holds an RL experiment: use --resume")
-            self.parameters = parameters
-            self.conditions = {}
+                 force: bool = False, progress: Callable[[str], None] | None = None, executor: Any = None) -> None:
+        """progress: called with a line of news at each run's start and end. force: resume even where the setup
+        (version, model, torch, stable-baselines3) differs from the experiment's start (recorded in run.json).
+        executor: a scpcore.cluster.RayExecutor to run the PPO runs (and the SCP run choosing the DOFs) on a Ray
+        cluster, one run per actor at a time (None: in this process)."""
+        super().__init__(directory, parameters, resume=resume, force=force, executor=executor, progress=False,
+                         from_stored=RlParameters.from_stored)
+        self.report = progress or (lambda message: None)
         self.parameters.validate()
         self.model = Model(self.parameters.robot, self.parameters.scene)
-        prepare_directory(self.directory)
+        self.create()
+        self.conditions: dict[str, Any] = self.stored("conditions") or {}
 
     def _choose_conditions(self) -> None:
         p = self.parameters
@@ -141,7 +146,7 @@ class RlExperiment:
             scp_directory = self.directory / "scp"
             scp_path = scp_directory / "scp.json"
             if not scp_path.is_file():
-                self.progress(f"SCP run ({p.scp_trials} trials, {p.scp_features} features) for the DOF selection")
+                self.report(f"SCP run ({p.scp_trials} trials, {p.scp_features} features) for the DOF selection")
                 resume = (scp_directory / "run.json").is_file()
                 ScpRun(scp_directory, None if resume else RunParameters(
                     robot=p.robot, scene=p.scene, trials=p.scp_trials, features=p.scp_features,
@@ -160,44 +165,40 @@ class RlExperiment:
                            "random": {str(s): random_subset(names, len(selected), s) for s in range(p.seeds)},
                            "scp_source": str(scp_path), "scp_threshold": summary["threshold"],
                            "scp_values": {d["name"]: d["scp"] for d in summary["dofs"]}}
-        write_json(self.directory / "experiment.json", {"parameters": asdict(self.parameters),
-                                                        "conditions": self.conditions,
-                                                        "software": software_versions()})
+        self.store("conditions", self.conditions)
 
     def dofs_of(self, condition: str, seed: int) -> list[str]:
         chosen = self.conditions[condition]
         return chosen[str(seed)] if condition == "random" else chosen
 
-    def _local_runs(self, todo: list["RlUnit"]) -> Iterator[dict[str, Any]]:
+    def _local_runs(self, todo: list[RlUnit]) -> Iterator[dict[str, Any]]:
         for unit in todo:
-            self.progress(f"run {unit.condition} seed {unit.seed}: {len(unit.dofs)} DOFs")
+            self.report(f"run {unit.condition} seed {unit.seed}: {len(unit.dofs)} DOFs")
             yield run_unit(self.model, self.parameters, unit)
 
     def run(self) -> dict[str, Any]:
+        p = self.parameters
+        setup = rl_setup(self.model)
+        finished = self.finished_records()
+        self.pin(setup, trials_done=len(finished))
         if not self.conditions:
             self._choose_conditions()
-        p = self.parameters
-        log_path = self.directory / "runs.jsonl"
-        finished = {int(k): v for k, v in read_trial_log(log_path).items()}
         started = time.perf_counter()
         # Seed-major, so that an interrupted experiment holds whole (all, scp, random) triples to compare.
         todo = [RlUnit(index * 1000 + seed, condition, seed, tuple(self.dofs_of(condition, seed)))
                 for seed in range(p.seeds) for index, condition in enumerate(CONDITIONS)
                 if index * 1000 + seed not in finished]
-        if self.executor:
-            self.progress(f"{len(todo)} runs on {self.executor.actor_count} Ray actors")
-            records = self.executor.map_unordered("rl", asdict(p), rl_setup(self.model), todo)
-        else:
-            records = self._local_runs(todo)
-        with TrialLog(log_path, finished) as log, closing(records):
-            for record in records:
-                if not log.record(record):
-                    continue
-                finished[record["trial"]] = record
-                self.progress(f"finished {record['condition']} seed {record['seed']} ({record['seconds']:.0f} s)")
+        if self.executor and todo:
+            self.report(f"{len(todo)} runs on {self.executor.actor_count} Ray actors")
 
+        def keep(record: dict[str, Any]) -> None:
+            finished[record["trial"]] = record
+            self.report(f"finished {record['condition']} seed {record['seed']} ({record['seconds']:.0f} s)")
+
+        self.execute(job=RlRuns, setup=setup, units=todo, local=self._local_runs, records_of=lambda record: [record],
+                     keep=keep, finished=finished, total=len(CONDITIONS) * p.seeds, pending=len(todo))
         summary = summarise(p, self.conditions, list(finished.values()))
-        summary["executor"] = self.executor.describe() if self.executor else {"kind": "local", "threads": p.threads}
+        summary["executor"] = self.executor_description(p.threads)
         summary["runtime_s_this_session"] = round(time.perf_counter() - started, 1)
         write_outputs(self.directory, summary)
         return summary

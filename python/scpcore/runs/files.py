@@ -1,5 +1,5 @@
 """The files every resumable run keeps: atomic JSON writes, an append-only log of finished trials that survives a
-kill, the pinned setup that a resume must match, the software versions and the progress bar."""
+kill, the software versions and the progress bar."""
 
 from __future__ import annotations
 
@@ -7,17 +7,14 @@ import json
 import os
 import platform
 import sys
-import time
 from pathlib import Path
-from typing import Any, Callable, Iterable, TypeVar
+from typing import Any, Iterable
 
 import numpy as np
 from tqdm import tqdm
 
 from .. import __version__
-from ..errors import InvalidArgumentError, ProvenanceError, ScpIOError
-
-Parameters = TypeVar("Parameters")
+from ..errors import ScpIOError
 
 
 def progress_bar(total: int, done: int) -> tqdm:
@@ -42,25 +39,6 @@ def prepare_directory(directory: Path) -> None:
         probe.unlink()
     except OSError as error:
         raise ScpIOError(f"cannot write to output directory '{directory}': {error.strerror or error}") from None
-
-
-def run_parameters(directory: Path, parameters: Parameters | None, *, resume: bool, force: bool, log_name: str,
-                   from_stored: Callable[..., Parameters]) -> Parameters:
-    """A run's parameters: on resume those stored in directory/run.json, else the given ones once the directory is
-    known to hold no run (no run.json, no trial log)."""
-    if force and not resume:
-        raise InvalidArgumentError("--force only applies to --resume")
-    run_file = directory / "run.json"
-    if resume:
-        if not run_file.is_file():
-            raise InvalidArgumentError(f"--resume: '{directory}' holds no run (no run.json)")
-        return from_stored(**json.loads(run_file.read_text())["parameters"])
-    if parameters is None:
-        raise InvalidArgumentError("parameters are required for a new run")
-    if run_file.exists() or (directory / log_name).exists():
-        raise InvalidArgumentError(f"'{directory}' already holds a run: use --resume to continue it, or choose "
-                                   "another --out")
-    return parameters
 
 
 def read_trial_log(path: Path) -> dict[int, dict[str, Any]]:
@@ -123,27 +101,3 @@ def software_versions(extra: dict[str, str] | None = None) -> dict[str, str]:
         pass
     versions.update(extra or {})
     return versions
-
-
-def pin_setup(run_file: Path, setup: dict[str, Any], *, force: bool, trials_done: int) -> None:
-    """Stores the resolved setup at a run's start; on resume, refuses any change of it, naming the field,
-    unless forced (then each change is recorded under "overrides")."""
-    stored = json.loads(run_file.read_text())
-    pinned = stored.get("resolved")
-    if pinned is None:
-        stored["resolved"] = setup
-        write_json(run_file, stored)
-        return
-    changed = [(key, pinned.get(key), value) for key, value in setup.items() if pinned.get(key) != value]
-    if not changed:
-        return
-    if not force:
-        key, was, now = changed[0]
-        more = f" (and {', '.join(k for k, _, _ in changed[1:])})" if len(changed) > 1 else ""
-        raise ProvenanceError(f"--resume: {key} was {was!r} when the run started, now {now!r}{more}; the "
-                              "results of one run must come from one setup. Resume on the machine and setup "
-                              "that started it, or add --force to go on and record the change in run.json")
-    stored.setdefault("overrides", []).append(
-        {"at": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "trials_done_before": trials_done,
-         "changes": [{"field": key, "was": was, "now": now} for key, was, now in changed]})
-    write_json(run_file, stored)

@@ -15,7 +15,6 @@ from __future__ import annotations
 import json
 import math
 from concurrent.futures import ThreadPoolExecutor
-from contextlib import closing
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterator
@@ -28,16 +27,8 @@ from ..engine.core import ACTION_INTERFACES, Model, SamplerOptions
 from ..engine.pool import DEFAULT_SETTLE_S
 from ..engine.starts import START_DISTRIBUTIONS
 from ..errors import InvalidArgumentError, ScpIOError
-from ..runs.files import (
-    TrialLog,
-    pin_setup,
-    prepare_directory,
-    progress_bar,
-    read_trial_log,
-    run_parameters,
-    software_versions,
-    write_json,
-)
+from ..runs.files import read_trial_log, software_versions, write_json
+from ..runs.run import ResumableRun
 from .claims import paired_tests
 from .control import claims_against_control, decompose, environmental, environmental_sweep, environmental_vs_contact
 from .estimate import DEFAULT_FRACTION, SWEEP_FRACTIONS, DofEstimate, calibrated_thresholds, estimate
@@ -303,28 +294,40 @@ def local_trials(runner: ExperimentRunner, distance: Any, seed: int,
             yield trial_record(trial, simulated, distance, runner.control)
 
 
-class ScpRun:
+class ScpTrials:
+    """How a cluster actor computes an SCP run's units: a unit is one trial (every DOF's SC-experiment from one
+    start state, with distances), returned as experiments.jsonl stores it; the same functions as in one process,
+    on the actor's own model, engine threads, GL contexts and network."""
+
+    def __init__(self, parameters: dict[str, Any], threads: int) -> None:
+        self.parameters = RunParameters(**parameters)
+        self.model = build_model(self.parameters)
+        self.distance = build_distance(self.parameters)
+        self.runner = build_runner(self.model, self.parameters, threads)
+        self.setup = resolved_setup(self.runner, self.distance)
+
+    def run(self, trial: int) -> dict[str, Any]:
+        return trial_record(trial, self.runner.run_trial(self.parameters.seed, trial), self.distance,
+                            self.runner.control)
+
+
+class ScpRun(ResumableRun[RunParameters]):
+    LOG_NAME = "experiments.jsonl"
+
     def __init__(self, directory: str | Path, parameters: RunParameters | None = None, *, resume: bool = False,
                  force: bool = False, on_trial: Callable[[int], None] | None = None, progress: bool = True,
                  executor: Any = None) -> None:
         """force: resume even where what the parameters resolve to differs from the run's start (recorded in
         run.json under "overrides"). executor: a scpcore.cluster.RayExecutor to run the trials on a Ray cluster
         (None: in this process)."""
-        self.directory = Path(directory)
-        self.executor = executor
+        super().__init__(directory, parameters, resume=resume, force=force, executor=executor, progress=progress,
+                         from_stored=lambda stored: RunParameters(**stored))
         self.on_trial = on_trial
-        self.progress = progress
-        self.force = force
-        self.parameters = run_parameters(self.directory, parameters, resume=resume, force=force,
-                                         log_name="experiments.jsonl", from_stored=RunParameters)
         self.parameters.validate()
         p = self.parameters
         # The robot, scene, DOFs and weights are checked before anything is written: a bad one leaves no run.
         self.model, self.distance = build_model(p), build_distance(p)
-        prepare_directory(self.directory)
-        if not resume:
-            write_json(self.directory / "run.json",
-                       {"parameters": asdict(self.parameters), "software": software_versions()})
+        self.create()
 
     def run(self) -> RunResult:
         p = self.parameters
@@ -333,29 +336,23 @@ class ScpRun:
         runner = build_runner(model, p, 1 if self.executor else p.threads)
         try:
             setup = resolved_setup(runner, distance)
-            finished, controls = _read_finished_trials(self.directory / "experiments.jsonl", p.control)
-            pin_setup(self.directory / "run.json", setup, force=self.force, trials_done=len(finished))
+            finished, controls = _read_finished_trials(self.log_path, p.control)
+            self.pin(setup, trials_done=len(finished))
             scale, calibration = self._calibration(runner, distance)
             todo = [t for t in range(p.trials) if t not in finished]
-            bar = progress_bar(p.trials, done=p.trials - len(todo)) if self.progress and todo else None
-            if self.executor:
-                results = self.executor.map_unordered("scp", asdict(p), setup, todo)
-            else:
-                results = local_trials(runner, distance, p.seed, todo)
-            with TrialLog(self.directory / "experiments.jsonl", finished) as log, closing(results):
-                for result in results:
-                    if not log.record(result):
-                        continue
-                    trial = int(result["trial"])
-                    finished[trial], control_records = _trial_records(result, p.control)
-                    if control_records:
-                        controls[trial] = control_records
-                    if bar:
-                        bar.update()
-                    if self.on_trial:
-                        self.on_trial(trial)
-            if bar:
-                bar.close()
+
+            def keep(result: dict[str, Any]) -> None:
+                trial = int(result["trial"])
+                finished[trial], control_records = _trial_records(result, p.control)
+                if control_records:
+                    controls[trial] = control_records
+                if self.on_trial:
+                    self.on_trial(trial)
+
+            self.execute(job=ScpTrials, setup=setup, units=todo,
+                         local=lambda units: local_trials(runner, distance, p.seed, units),
+                         records_of=lambda result: [result], keep=keep, finished=finished, total=p.trials,
+                         pending=len(todo))
             renderer_info = {"gl_backend": runner.renderer.backend, "gl_renderer": runner.renderer.gl_renderer}
         finally:
             runner.close()
@@ -370,7 +367,7 @@ class ScpRun:
             "parameters": asdict(p),
             "software": software_versions(renderer_info),
             "resolved": setup,
-            "executor": self.executor.describe() if self.executor else {"kind": "local", "threads": p.threads},
+            "executor": self.executor_description(p.threads),
             "distance": distance.describe(),
             "weights": distance.describe()["weights"],
             "calibration": {**calibration, "default_fraction": DEFAULT_FRACTION,

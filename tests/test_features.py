@@ -156,3 +156,33 @@ def test_bf16_distances_stay_within_a_few_percent_of_fp32_on_rendered_pairs(apar
     assert far.any() and (~far).any()
     np.testing.assert_allclose(reduced[far], reference[far], rtol=0.05)
     np.testing.assert_allclose(reduced[~far], reference[~far], atol=0.01)
+
+
+def test_a_distance_registered_by_name_is_offered_by_the_command_line_and_used_by_a_run(
+        monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    """A new distance is one class plus one DISTANCES entry: the command line lists it, the run parameters accept
+    it and the run's outputs say it was used."""
+    from dataclasses import dataclass
+
+    from scpcore import distances
+    from scpcore.cli import build_parser
+    from scpcore.sc.run import RunParameters, ScpRun
+
+    @dataclass
+    class MeanDistance:
+        def describe(self) -> dict:
+            return {"features": "mean", "definition": "squared difference of the mean brightness",
+                    "weights": {"kind": "none"}}
+
+        def distances(self, first: np.ndarray, second: np.ndarray) -> np.ndarray:
+            a, b = distances.pairs.check_pairs(first, second)
+            return (a.reshape(len(a), -1).mean(axis=1) / 255.0 - b.reshape(len(b), -1).mean(axis=1) / 255.0) ** 2
+
+    monkeypatch.setitem(distances.DISTANCES, "mean", lambda weights, device, precision, layer: MeanDistance())
+    assert build_parser().parse_args(["run", "--features", "mean"]).features == "mean"
+    result = ScpRun(tmp_path / "run", RunParameters(trials=2, length=2, features="mean", control="none",
+                                                    threads=1, dofs=["torso_lift_joint"])).run()
+    assert result.summary["distance"]["features"] == "mean"
+    assert result.summary["resolved"]["features"] == "mean"
+    with pytest.raises(scpcore.InvalidArgumentError, match=r"features \(--features\): expected one of .*mean"):
+        RunParameters(features="means").validate()

@@ -4,16 +4,32 @@ new distance is one module plus one entry here."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Protocol
+
+import numpy as np
 
 from ..errors import InvalidArgumentError
 from .pixel import PixelDistance
 from .vgg16 import Vgg16Distance
 
-__all__ = ["DISTANCES", "PixelDistance", "Vgg16Distance", "check_distance", "make_distance"]
+__all__ = ["DISTANCES", "ImageDistance", "PixelDistance", "Vgg16Distance", "check_distance", "make_distance"]
+
+
+class ImageDistance(Protocol):
+    """What a run asks of a distance (docs/extending.md)."""
+
+    def describe(self) -> dict[str, Any]:
+        """For the run's outputs and its pinned setup: "features" (the registry name), "weights" ({"kind": ...}:
+        "none" for no network, else with "sha256" or "seed"), and where they apply "precision" and "device"."""
+        ...
+
+    def distances(self, first: np.ndarray, second: np.ndarray) -> np.ndarray:
+        """One distance >= 0 per pair of uint8 (N, H, W, 3) images (check_pairs), 0 for identical images."""
+        ...
+
 
 # name -> builder(weights, device, precision, layer); the pixel distance has no network and ignores them.
-DISTANCES: dict[str, Callable[..., Any]] = {
+DISTANCES: dict[str, Callable[..., ImageDistance]] = {
     "vgg16": lambda weights, device, precision, layer: Vgg16Distance(weights, layer=layer, device=device,
                                                                      precision=precision),
     "pixel": lambda weights, device, precision, layer: PixelDistance(),
@@ -26,6 +42,6 @@ def check_distance(kind: str) -> None:
 
 
 def make_distance(kind: str, *, weights: str | Path | None = None, device: str = "auto",
-                  precision: str = "auto", layer: str = "pool5") -> Any:
+                  precision: str = "auto", layer: str = "pool5") -> ImageDistance:
     check_distance(kind)
     return DISTANCES[kind](weights, device, precision, layer)

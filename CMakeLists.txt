@@ -39,11 +39,15 @@ endif()
 add_library(scpcore_engine STATIC
   cpp/src/model/file_text.cpp
   cpp/src/model/urdf_loader.cpp
+  cpp/src/model/robot_loaders.cpp
   cpp/src/model/mesh_loader.cpp
   cpp/src/model/shape_geometry.cpp
   cpp/src/model/scene_randomizer.cpp
   cpp/src/model/supports.cpp
   cpp/src/envs/task.cpp
+  cpp/src/envs/task_registry.cpp
+  cpp/src/envs/tasks/reach.cpp
+  cpp/src/envs/tasks/push.cpp
   cpp/src/envs/env_pool.cpp
   cpp/src/model/scene_loader.cpp
   cpp/src/model/carried_links.cpp

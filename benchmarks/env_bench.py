@@ -25,11 +25,13 @@ STARTS = 32  # start states the pybullet peer restores from (drawn by scpcore's 
 
 
 def main() -> int:
+    from scpcore.engine import task_names
+
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--envs", type=int, default=8)
     parser.add_argument("--steps", type=int, default=200)
     parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--task", default="push", choices=["reach", "push"])
+    parser.add_argument("--task", default="push", choices=task_names())
     parser.add_argument("--max-steps", type=int, default=MAX_STEPS, help="actions per episode")
     args = parser.parse_args()
 

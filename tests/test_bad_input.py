@@ -62,6 +62,14 @@ def test_unknown_robots_scenes_and_missing_files_are_named() -> None:
         scpcore.Model("fetch", "/no/such/room.json")
 
 
+def test_a_robot_file_no_loader_reads_is_named_with_the_extensions_known(tmp_path: Path) -> None:
+    assert scpcore.assets.robot_extensions()[0] == ".urdf"
+    assert {"fetch", "jackrabbot"} <= set(scpcore.assets.bundled_robots())
+    robot = write(tmp_path / "robot.unknown_format", scpcore.assets.robot_path("fetch").read_text())
+    with pytest.raises(scpcore.InvalidArgumentError, match=r"no loader for its extension \(known: \.urdf"):
+        scpcore.Model(robot, None)
+
+
 def test_a_scene_with_a_bad_field_is_named_by_its_path(tmp_path: Path) -> None:
     scene = write(tmp_path / "bad.json", '{"schema": "scpcore-scene/1", "elements": [{"name": "x", '
                   '"category": "object", "mass": 1, "pos": [0, 0], "parts": [{"shape": "sphere", "radius": 0.1}]}]}')

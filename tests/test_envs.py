@@ -15,8 +15,9 @@ gymnasium = pytest.importorskip("gymnasium")
 import scpcore  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 from robot_files import two_joint_arm  # noqa: E402
+from scpcore.engine import task_names  # noqa: E402
 from scpcore.envs import EnvPool  # noqa: E402
-from scpcore.envs.gym import ENV_IDS, ScpEnv, ScpVectorEnv  # noqa: E402
+from scpcore.envs.gym import ENV_IDS, ROBOTS, ScpEnv, ScpVectorEnv  # noqa: E402
 from test_objects import BENCH  # noqa: E402
 
 ARM = ["shoulder_pan_joint", "shoulder_lift_joint", "upperarm_roll_joint", "elbow_flex_joint", "forearm_roll_joint",
@@ -30,6 +31,13 @@ def bench(tmp_path_factory: pytest.TempPathFactory) -> scpcore.Model:
     (directory / "scara.urdf").write_text(two_joint_arm())
     (directory / "bench.json").write_text(json.dumps(BENCH))
     return scpcore.Model(directory / "scara.urdf", directory / "bench.json", fixed_base=True)
+
+
+def test_the_tasks_and_their_gymnasium_ids_come_from_the_library() -> None:
+    assert task_names()[:2] == ["reach", "push"]
+    assert len(ENV_IDS) == len(ROBOTS) * len(task_names())
+    assert {"scpcore/FetchReach-v0", "scpcore/FetchPush-v0", "scpcore/JackRabbotReach-v0",
+            "scpcore/JackRabbotPush-v0"} <= set(ENV_IDS)
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
@@ -186,7 +194,7 @@ def test_bad_actions_and_ids_are_refused_by_name(apartment: scpcore.Model) -> No
     assert np.array_equal(vector.step(hold)[0], twin.step(hold)[0])  # the refused step moved nothing
     with pytest.raises(scpcore.InvalidArgumentError, match="unknown DOF 'elbow'"):
         ScpEnv(model=apartment, dofs=["elbow"])
-    with pytest.raises(scpcore.InvalidArgumentError, match="task: expected one of reach, push, got 'fly'"):
+    with pytest.raises(scpcore.InvalidArgumentError, match="task: expected one of reach, push.*, got 'fly'"):
         ScpEnv(model=apartment, task="fly")
     with pytest.raises(gymnasium.error.NameNotFound, match="FetchFly"):
         gymnasium.make("scpcore/FetchFly-v0")

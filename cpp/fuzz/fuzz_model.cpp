@@ -28,7 +28,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string fetch = scp::fuzz::asset("robots/fetch.urdf");
     scp_model_options options;
     scp_model_options_default(&options);
-    options.urdf_path = scene_text ? fetch.c_str() : path.c_str();
+    options.robot_path = scene_text ? fetch.c_str() : path.c_str();
     options.scene_path = scene_text ? path.c_str() : nullptr;
     // camera_link stays the default "eyes": the seed URDFs have such a link, so mutants reach the physics.
     scp_model* model = nullptr;

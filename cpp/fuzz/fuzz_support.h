@@ -24,7 +24,7 @@ inline scp_model* fetch_in_the_apartment(int32_t steps_per_action = 0, int32_t s
     scp_model_options_default(&options);
     const std::string urdf = asset("robots/fetch.urdf");
     const std::string scene = asset("scenes/apartment.json");
-    options.urdf_path = urdf.c_str();
+    options.robot_path = urdf.c_str();
     options.scene_path = scene.c_str();
     if (steps_per_action > 0) options.steps_per_action = steps_per_action;
     options.scene_content = scene_content;

@@ -13,7 +13,7 @@ scp_model* fetch_model() {
     scp_model_options options;
     scp_model_options_default(&options);
     const std::string urdf = asset("robots/fetch.urdf");
-    options.urdf_path = urdf.c_str();
+    options.robot_path = urdf.c_str();
     scp_model* model = nullptr;
     EXPECT_EQ(scp_model_create(&options, &model), SCP_OK) << scp_last_error();
     return model;
@@ -30,7 +30,7 @@ TEST(CApi, FreeingNullIsANoOp) {
 TEST(CApi, MissingFilesGiveIoErrorsNamingThePath) {
     scp_model_options options;
     scp_model_options_default(&options);
-    options.urdf_path = "/nonexistent/robot.urdf";
+    options.robot_path = "/nonexistent/robot.urdf";
     scp_model* model = reinterpret_cast<scp_model*>(0x1);
     EXPECT_EQ(scp_model_create(&options, &model), SCP_ERR_IO);
     EXPECT_EQ(model, nullptr);
@@ -111,7 +111,7 @@ TEST(CApi, ModelOptionsDefaultToTheWholeSceneAndVelocityActions) {
     EXPECT_EQ(options.scene_content, SCP_SCENE_ALL);
     EXPECT_EQ(options.action_interface, SCP_ACTIONS_VELOCITY);
     const std::string urdf = asset("robots/fetch.urdf");
-    options.urdf_path = urdf.c_str();
+    options.robot_path = urdf.c_str();
     scp_model* model = nullptr;
     options.scene_content = 3;
     EXPECT_EQ(scp_model_create(&options, &model), SCP_ERR_INVALID_ARGUMENT);
@@ -129,7 +129,7 @@ TEST(CApi, TheSceneSeedDefaultsToTheFilePlacementAndMovesObjectsWhenSet) {
         scp_model_options options;
         scp_model_options_default(&options);
         EXPECT_EQ(options.scene_seed, 0u);
-        options.urdf_path = urdf.c_str();
+        options.robot_path = urdf.c_str();
         options.scene_path = scene.c_str();
         options.scene_seed = seed;
         scp_model* model = nullptr;
@@ -153,7 +153,7 @@ TEST(CApi, BodiesReportTheirSceneTruthMassAndTheLinksEachDofMoves) {
     const std::string urdf = asset("robots/fetch.urdf"), scene = asset("scenes/apartment.json");
     scp_model_options options;
     scp_model_options_default(&options);
-    options.urdf_path = urdf.c_str();
+    options.robot_path = urdf.c_str();
     options.scene_path = scene.c_str();
     scp_model* model = nullptr;
     ASSERT_EQ(scp_model_create(&options, &model), SCP_OK) << scp_last_error();
@@ -190,4 +190,52 @@ TEST(CApi, BodiesReportTheirSceneTruthMassAndTheLinksEachDofMoves) {
     EXPECT_STREQ(scp_model_body_name(model, wheel_link), "r_wheel_link");
     EXPECT_EQ(scp_model_get_dof_links(model, 99, nullptr, 0, &count), SCP_ERR_INVALID_ARGUMENT);
     scp_model_free(model);
+}
+
+TEST(CApi, EnvOptionsNameTheirTaskFromTheTaskList) {
+    ASSERT_GE(scp_task_count(), 2);
+    EXPECT_STREQ(scp_task_name(0), "reach");
+    EXPECT_STREQ(scp_task_name(1), "push");
+    EXPECT_NE(std::string(scp_task_description(1)).find("goal"), std::string::npos);
+    EXPECT_EQ(scp_task_name(scp_task_count()), nullptr);
+    EXPECT_NE(std::string(scp_last_error()).find("task index " + std::to_string(scp_task_count())), std::string::npos);
+    EXPECT_EQ(scp_task_description(-1), nullptr);
+
+    const std::string urdf = asset("robots/fetch.urdf"), scene = asset("scenes/apartment.json");
+    scp_model_options model_options;
+    scp_model_options_default(&model_options);
+    model_options.robot_path = urdf.c_str();
+    model_options.scene_path = scene.c_str();
+    scp_model* model = nullptr;
+    ASSERT_EQ(scp_model_create(&model_options, &model), SCP_OK) << scp_last_error();
+    scp_env_options options;
+    scp_env_options_default(&options);
+    EXPECT_STREQ(options.task, "push");
+    options.num_threads = 1;
+    scp_env_pool* pool = reinterpret_cast<scp_env_pool*>(0x1);
+    options.task = "fly";
+    EXPECT_EQ(scp_env_pool_create(model, &options, 1, &pool), SCP_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(pool, nullptr);
+    EXPECT_NE(std::string(scp_last_error()).find("expected one of reach, push"), std::string::npos)
+        << scp_last_error();
+    options.task = nullptr;
+    EXPECT_EQ(scp_env_pool_create(model, &options, 1, &pool), SCP_ERR_INVALID_ARGUMENT);
+    options.task = "reach";
+    ASSERT_EQ(scp_env_pool_create(model, &options, 1, &pool), SCP_OK) << scp_last_error();
+    scp_env_pool_free(pool);
+    scp_model_free(model);
+}
+
+TEST(CApi, RobotFormatsListTheExtensionsAModelLoads) {
+    ASSERT_GE(scp_robot_format_count(), 1);
+    EXPECT_STREQ(scp_robot_format_extension(0), ".urdf");
+    EXPECT_EQ(scp_robot_format_extension(scp_robot_format_count()), nullptr);
+    EXPECT_NE(std::string(scp_last_error()).find("robot format index"), std::string::npos);
+    scp_model_options options;
+    scp_model_options_default(&options);
+    options.robot_path = "/robots/fetch.unknown_format";
+    scp_model* model = reinterpret_cast<scp_model*>(0x1);
+    EXPECT_EQ(scp_model_create(&options, &model), SCP_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(model, nullptr);
+    EXPECT_NE(std::string(scp_last_error()).find("known: .urdf"), std::string::npos) << scp_last_error();
 }

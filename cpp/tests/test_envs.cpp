@@ -1,9 +1,11 @@
 // The vector environment: N environments in one pool give the bytes of N pools of one, through auto-resets;
-// a refused step moves nothing; the push task's goal lies on the object's surface.
+// a refused step moves nothing; the registry names every task; each task's goal is where it says.
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "envs/env_pool.h"
+#include "envs/task_registry.h"
 #include "test_support.h"
 
 using scp::testing::asset;
@@ -100,6 +102,7 @@ TEST(EnvPool, ThePushGoalLiesOnTheObjectsSurfaceAtTheDrawnDistance) {
     auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
     scp::World world(model);
     scp::TaskOptions options = scp::default_task_options();
+    options.name = "push";
     scp::Task task(model, options);
     for (uint64_t seed = 0; seed < 5; ++seed) {
         task.reset(world, seed);
@@ -109,5 +112,55 @@ TEST(EnvPool, ThePushGoalLiesOnTheObjectsSurfaceAtTheDrawnDistance) {
         EXPECT_LE(distance, options.goal_max + 1e-9);
         EXPECT_EQ(task.goal().z(), object.z());
         EXPECT_EQ(model->bodies[task.object_body() - 1].kind, SCP_BODY_MOVABLE);
+    }
+}
+
+TEST(EnvPool, TheReachGoalIsWhereTheObjectStarts) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    scp::World world(model);
+    scp::TaskOptions options = scp::default_task_options();
+    options.name = "reach";
+    scp::Task task(model, options);
+    for (uint64_t seed = 0; seed < 3; ++seed) {
+        task.reset(world, seed);
+        EXPECT_EQ(task.goal(), world.body_pose(task.object_body()).translation());
+    }
+}
+
+namespace {
+
+std::string task_list() {
+    std::string names;
+    for (int i = 0; i < scp::task_count(); ++i) names += (i ? ", " : "") + std::string(scp::task_at(i)->name);
+    return names;
+}
+
+}  // namespace
+
+TEST(TaskRegistry, ListsReachAndPushByNameWithADescriptionEach) {
+    ASSERT_GE(scp::task_count(), 2);
+    EXPECT_STREQ(scp::task_at(0)->name, "reach");
+    EXPECT_STREQ(scp::task_at(1)->name, "push");
+    for (int i = 0; i < scp::task_count(); ++i) {
+        const scp::TaskDefinition* task = scp::task_at(i);
+        ASSERT_NE(task, nullptr);
+        EXPECT_GT(std::string(task->description).size(), 20u) << task->name;
+        EXPECT_EQ(&scp::find_task(task->name), task);
+    }
+    EXPECT_EQ(scp::task_at(-1), nullptr);
+    EXPECT_EQ(scp::task_at(scp::task_count()), nullptr);
+}
+
+TEST(TaskRegistry, AnUnknownTaskIsAnInvalidArgumentNamingTheKnownOnes) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    scp::TaskOptions options = scp::default_task_options();
+    options.name = "fly";
+    try {
+        scp::Task task(model, options);
+        FAIL() << "an unknown task was accepted";
+    } catch (const scp::Error& error) {
+        EXPECT_EQ(error.status(), SCP_ERR_INVALID_ARGUMENT);
+        EXPECT_NE(std::string(error.what()).find("expected one of " + task_list() + ", got 'fly'"), std::string::npos)
+            << error.what();
     }
 }

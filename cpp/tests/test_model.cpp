@@ -1,6 +1,8 @@
-// Model loading: URDF and scene parsing, DOF selection, and the messages bad files get.
+// Model loading: the robot loader by extension, URDF and scene parsing, DOF selection, and the messages bad
+// files get.
 #include <functional>
 
+#include "model/robot_loaders.h"
 #include "test_support.h"
 
 using namespace scp;
@@ -46,6 +48,23 @@ TEST(Model, ApartmentHasRoomsFurnitureAndMovableObjects) {
     EXPECT_GE(furniture, 10);
     EXPECT_GE(walls, 4);
     EXPECT_GE(model->object_elements.size(), 20u);
+}
+
+TEST(Model, TheRobotLoaderIsChosenByTheFilesExtension) {
+    ASSERT_GE(robot_loader_count(), 1);
+    EXPECT_STREQ(robot_loader_at(0)->extension, ".urdf");
+    EXPECT_EQ(robot_loader_at(robot_loader_count()), nullptr);
+    EXPECT_EQ(&robot_loader_for("/robots/fetch.urdf"), robot_loader_at(0));
+    TempFile urdf_text(".unknown_format", "<robot name=\"r\"/>\n");
+    try {
+        make_model(urdf_text.path(), "");
+        FAIL() << "a robot file of unknown extension was loaded";
+    } catch (const Error& error) {
+        EXPECT_EQ(error.status(), SCP_ERR_INVALID_ARGUMENT);
+        const std::string message = error.what();
+        EXPECT_NE(message.find(urdf_text.path()), std::string::npos) << message;
+        EXPECT_NE(message.find("(known: .urdf"), std::string::npos) << message;
+    }
 }
 
 TEST(Model, MalformedUrdfNamesFileAndLine) {

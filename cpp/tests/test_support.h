@@ -58,7 +58,7 @@ inline std::string table_scene_json() {
 
 inline std::shared_ptr<const Model> make_model(const std::string& urdf, const std::string& scene,
                                                ModelOptions options = ModelOptions()) {
-    options.urdf_path = urdf;
+    options.robot_path = urdf;
     options.scene_path = scene;
     auto model = std::make_shared<Model>(load_model(options));
     finish_model_physics(*model);

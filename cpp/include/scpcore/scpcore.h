@@ -65,8 +65,15 @@ typedef enum scp_action_interface {
                                          effort (and acceleration) limits, however far behind it falls */
 } scp_action_interface;
 
+/* The robot description formats scp_model_options.robot_path may be in, index 0 .. scp_robot_format_count() - 1,
+ * each by the extension its file name ends with (".urdf"). The strings are static; NULL (and an error message)
+ * for an index out of range. */
+int32_t scp_robot_format_count(void);
+const char* scp_robot_format_extension(int32_t index);
+
 typedef struct scp_model_options {
-    const char* urdf_path;        /* robot description; required */
+    const char* robot_path;       /* robot description file; required. The loader is chosen by its extension, see
+                                     scp_robot_format_extension */
     const char* scene_path;       /* scene JSON (schema in assets/scenes/README.md); NULL: a bare floor */
     const char* camera_link;      /* link whose +x axis the camera looks along; default "eyes" */
     const char* dofs;             /* comma-separated joint names to act on, in this order; NULL or "": every
@@ -418,11 +425,12 @@ void scp_pool_reset_stage_times(scp_pool* pool);
  * reward 0 and no end flag), or with SCP_AUTORESET_SAME_STEP by the step that ended it. Results depend only on each environment's seed and actions, not on threads. */
 typedef struct scp_env_pool scp_env_pool;
 
-typedef enum scp_task_kind {
-    SCP_TASK_REACH = 0,               /* touch the movable object nearest the gripper; reward -|gripper - object| */
-    SCP_TASK_PUSH = 1                 /* push it to a goal on its surface; reward -|object - goal| (horizontal)
-                                         - 0.1 |gripper - object|; success within success_radius_m */
-} scp_task_kind;
+/* The tasks an environment can run ("reach", "push", ...), index 0 .. scp_task_count() - 1: each one's name (what
+ * scp_env_options.task takes) and a one-line description of its goal, reward, success and failure. The strings
+ * are static; NULL (and an error message) for an index out of range. */
+int32_t scp_task_count(void);
+const char* scp_task_name(int32_t index);
+const char* scp_task_description(int32_t index);
 
 typedef enum scp_autoreset {
     SCP_AUTORESET_NEXT_STEP = 0,      /* the step after the end resets (gymnasium's vector default) */
@@ -431,7 +439,7 @@ typedef enum scp_autoreset {
 } scp_autoreset;
 
 typedef struct scp_env_options {
-    scp_task_kind task;               /* default SCP_TASK_PUSH */
+    const char* task;                 /* a name from scp_task_name(); default "push" */
     const char* dofs;                 /* comma-separated DOF names the agent acts on, the others hold still;
                                          NULL or "": every DOF */
     int32_t max_steps;                /* actions per episode before truncation; default 50 */
@@ -467,7 +475,7 @@ typedef struct scp_env_step {
     size_t observations_size;
     double* rewards;                  /* [env_count] */
     size_t rewards_size;
-    uint8_t* terminated;              /* [env_count]: success, or the pushed object fell */
+    uint8_t* terminated;              /* [env_count]: success, or the task failed (push: the object fell) */
     size_t terminated_size;
     uint8_t* truncated;               /* [env_count]: max_steps reached */
     size_t truncated_size;

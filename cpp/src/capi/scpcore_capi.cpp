@@ -11,10 +11,12 @@
 
 #include "batch/pool.h"
 #include "envs/env_pool.h"
+#include "envs/task_registry.h"
 #include "common/error.h"
 #include "common/pose_array.h"
 #include "model/kinematics.h"
 #include "model/model.h"
+#include "model/robot_loaders.h"
 #include "physics/world.h"
 #include "render/renderer.h"
 #include "scpcore/scpcore.h"
@@ -159,6 +161,14 @@ void write_counters(const scp::PhysicsCounters& counters, scp_physics_counters* 
     out->step_s = counters.step_s;
 }
 
+const scp::TaskDefinition& task_definition(int32_t index) {
+    const scp::TaskDefinition* task = scp::task_at(index);
+    if (!task)
+        scp::fail(SCP_ERR_INVALID_ARGUMENT, "task index " + std::to_string(index) + " is outside [0, " +
+                                                std::to_string(scp::task_count()) + ")");
+    return *task;
+}
+
 }  // namespace
 
 extern "C" {
@@ -183,10 +193,24 @@ const char* scp_status_name(scp_status status) {
 
 // ------------------------------------------------------------------------------------------------ model
 
+int32_t scp_robot_format_count(void) { return scp::robot_loader_count(); }
+
+const char* scp_robot_format_extension(int32_t index) {
+    const char* extension = nullptr;
+    guarded([&] {
+        const scp::RobotLoader* loader = scp::robot_loader_at(index);
+        if (!loader)
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "robot format index " + std::to_string(index) + " is outside [0, " +
+                                                    std::to_string(scp::robot_loader_count()) + ")");
+        extension = loader->extension;
+    });
+    return extension;
+}
+
 void scp_model_options_default(scp_model_options* options) {
     if (!options) return;
     const scp::ModelOptions defaults;
-    options->urdf_path = nullptr;
+    options->robot_path = nullptr;
     options->scene_path = nullptr;
     options->camera_link = "eyes";
     options->dofs = nullptr;
@@ -212,10 +236,10 @@ scp_status scp_model_create(const scp_model_options* options, scp_model** out_mo
     return guarded([&] {
         require(options, "options");
         require(out_model, "out_model");
-        if (!options->urdf_path || !*options->urdf_path)
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.urdf_path: a URDF file is required");
+        if (!options->robot_path || !*options->robot_path)
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.robot_path: a robot file is required");
         scp::ModelOptions parsed;
-        parsed.urdf_path = options->urdf_path;
+        parsed.robot_path = options->robot_path;
         parsed.scene_path = options->scene_path ? options->scene_path : "";
         parsed.camera_link = options->camera_link ? options->camera_link : "";
         parsed.dof_names = split_names(options->dofs);
@@ -761,10 +785,24 @@ void scp_pool_reset_stage_times(scp_pool* pool) {
 
 // ------------------------------------------------------------------------------------------------ environments
 
+int32_t scp_task_count(void) { return scp::task_count(); }
+
+const char* scp_task_name(int32_t index) {
+    const char* name = nullptr;
+    guarded([&] { name = task_definition(index).name; });
+    return name;
+}
+
+const char* scp_task_description(int32_t index) {
+    const char* description = nullptr;
+    guarded([&] { description = task_definition(index).description; });
+    return description;
+}
+
 void scp_env_options_default(scp_env_options* options) {
     if (!options) return;
     const scp::TaskOptions defaults = scp::default_task_options();
-    options->task = SCP_TASK_PUSH;
+    options->task = scp::find_task(defaults.name).name;
     options->dofs = nullptr;
     options->max_steps = defaults.max_steps;
     options->goal_min_m = defaults.goal_min;
@@ -789,9 +827,8 @@ scp_status scp_env_pool_create(const scp_model* model, const scp_env_options* op
         require(options, "options");
         require(out_pool, "out_pool");
         scp::EnvPoolOptions parsed;
-        if (options->task != SCP_TASK_REACH && options->task != SCP_TASK_PUSH)
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "env options.task: expected SCP_TASK_REACH or SCP_TASK_PUSH");
-        parsed.task.kind = options->task == SCP_TASK_REACH ? scp::TaskKind::Reach : scp::TaskKind::Push;
+        require(options->task, "env options.task");
+        parsed.task.name = options->task;  // checked against the registry by the tasks
         if (options->dofs && *options->dofs) {
             std::stringstream names(options->dofs);
             std::string name;

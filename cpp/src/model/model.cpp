@@ -7,9 +7,9 @@
 #include "common/fnv.h"
 #include "model/file_text.h"
 #include "model/model.h"
+#include "model/robot_loaders.h"
 #include "model/scene_loader.h"
 #include "model/scene_randomizer.h"
-#include "model/urdf_loader.h"
 
 namespace scp {
 namespace {
@@ -85,11 +85,12 @@ Model load_model(const ModelOptions& options) {
     check_options(options);
     Model model;
     model.options = options;
-    model.robot = load_urdf(options.urdf_path, options.fixed_base);
+    const RobotLoader& loader = robot_loader_for(options.robot_path);
+    model.robot = loader.load(options.robot_path, options.fixed_base);
     const bool pose_given =
         std::any_of(options.base_pose.begin(), options.base_pose.end(), [](double v) { return v != 0.0; });
     if (pose_given && !model.robot.fixed_base)
-        fail(SCP_ERR_INVALID_ARGUMENT, "base_pose: only for a fixed-base robot (" + options.urdf_path +
+        fail(SCP_ERR_INVALID_ARGUMENT, "base_pose: only for a fixed-base robot (" + options.robot_path +
                                            " is mobile; set fixed_base to weld its root)");
     Eigen::Isometry3d base_frame = Eigen::Isometry3d::Identity();
     base_frame.translation() = Eigen::Vector3d(options.base_pose[0], options.base_pose[1], options.base_pose[2]);
@@ -166,7 +167,7 @@ Model load_model(const ModelOptions& options) {
     // Same robot + same physics = same robot fingerprint: robot states move between such models (a scene and
     // its controls). Same files + same options = same model: whole states move freely, in any process.
     Fnv1a64 robot_hash;
-    robot_hash.add(read_text_file(options.urdf_path, "URDF"));
+    robot_hash.add(read_text_file(options.robot_path, loader.format));
     for (int joint : model.dof_joints) robot_hash.add_value(joint);
     robot_hash.add_value(options.physics_dt);
     robot_hash.add_value(options.steps_per_action);
@@ -181,7 +182,7 @@ Model load_model(const ModelOptions& options) {
     robot_hash.add_value(options.fixed_base);
     for (double value : options.base_pose) robot_hash.add_value(value);
     robot_hash.add_value(static_cast<int32_t>(options.action_interface));
-    for (const RobotLink& link : robot.links)  // mesh files are not in the URDF text
+    for (const RobotLink& link : robot.links)  // mesh files are not in the robot file's text
         for (const auto* shapes : {&link.visuals, &link.collisions})
             for (const Shape& shape : *shapes)
                 if (shape.mesh)

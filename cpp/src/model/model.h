@@ -123,7 +123,7 @@ struct SceneDesc {
 };
 
 struct ModelOptions {
-    std::string urdf_path;
+    std::string robot_path;  // its extension picks the loader (model/robot_loaders.h)
     std::string scene_path;
     std::string camera_link;
     std::vector<std::string> dof_names;  // empty: every non-fixed joint

@@ -15,10 +15,11 @@ from .core import (
                    Renderer,
                    SamplerOptions,
                    World,
+                   task_names,
 )
 from .pool import BatchResult, Pool, StageTimes
 from .starts import START_DISTRIBUTIONS, start_seed
 
 __all__ = ["assets", "ACTION_INTERFACES", "CONTACT_DTYPE", "SCENE_CONTENTS", "DofInfo", "Model", "PhysicsCounters",
            "Renderer", "SamplerOptions", "World", "BatchResult", "Pool", "StageTimes", "START_DISTRIBUTIONS",
-           "start_seed"]
+           "start_seed", "task_names"]

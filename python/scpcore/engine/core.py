@@ -15,7 +15,7 @@ from . import assets
 from .binding import check, ffi, lib
 
 __all__ = ["Model", "World", "Renderer", "DofInfo", "SamplerOptions", "BODY_KINDS", "JOINT_TYPES", "GL_BACKENDS",
-           "SCENE_CONTENTS", "ACTION_INTERFACES", "CONTACT_DTYPE", "PhysicsCounters"]
+           "SCENE_CONTENTS", "ACTION_INTERFACES", "CONTACT_DTYPE", "PhysicsCounters", "task_names"]
 
 BODY_KINDS = {0: "robot_link", 1: "static", 2: "movable"}
 JOINT_TYPES = {0: "revolute", 1: "continuous", 2: "prismatic"}
@@ -43,6 +43,11 @@ class DofInfo:
     max_velocity: float
     max_effort: float
     body_id: int
+
+
+def task_names() -> list[str]:
+    """The environments' tasks, as the library lists them (scp_task_name): what EnvPool's task= takes."""
+    return [ffi.string(lib.scp_task_name(i)).decode() for i in range(lib.scp_task_count())]
 
 
 def c_defaults(struct: str) -> Any:
@@ -181,7 +186,7 @@ class Model:
         options = ffi.new("scp_model_options*")
         lib.scp_model_options_default(options)
         keep = [ffi.new("char[]", str(self.robot_path).encode()), ffi.new("char[]", camera_link.encode())]
-        options.urdf_path = keep[0]
+        options.robot_path = keep[0]
         options.camera_link = keep[1]
         if self.scene_path is not None:
             keep.append(ffi.new("char[]", str(self.scene_path).encode()))

@@ -1,7 +1,7 @@
 """gymnasium classes over the engine's environments: `ScpEnv` (one environment) and `ScpVectorEnv` (N of them
-stepped in one C call on the engine's threads, next-step auto-reset). Importing this module registers the ids
-scpcore/FetchReach-v0, scpcore/FetchPush-v0, scpcore/JackRabbotReach-v0 and scpcore/JackRabbotPush-v0 (needs
-the `rl` extra: pip install ".[rl]")."""
+stepped in one C call on the engine's threads, next-step auto-reset). Importing this module registers an id
+scpcore/<Robot><Task>-v0 for each robot and each task of the library (scpcore/FetchReach-v0, scpcore/FetchPush-v0,
+scpcore/JackRabbotReach-v0, scpcore/JackRabbotPush-v0; needs the `rl` extra: pip install ".[rl]")."""
 
 from __future__ import annotations
 
@@ -12,13 +12,12 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 
-from ..engine.core import Model
+from ..engine.core import Model, task_names
 from ..engine.starts import START_DISTRIBUTIONS
 from ..errors import InvalidArgumentError
 from .pool import EnvPool
 
 ROBOTS = {"Fetch": "fetch", "JackRabbot": "jackrabbot"}
-TASK_NAMES = {"Reach": "reach", "Push": "push"}
 
 
 def _spaces(pool: EnvPool, image_observation: bool) -> tuple[spaces.Space, spaces.Box]:
@@ -152,12 +151,17 @@ class ScpVectorEnv(VectorEnv):
         self._pool.close()
 
 
+def _id_part(task: str) -> str:
+    """A task's name as it reads in a gymnasium id: "push" -> "Push", "pick_place" -> "PickPlace"."""
+    return "".join(word.capitalize() for word in task.split("_"))
+
+
 def register_environments() -> list[str]:
     """Registers every robot x task id (idempotent); returns the ids."""
     ids = []
     for robot_name, robot in ROBOTS.items():
-        for task_name, task in TASK_NAMES.items():
-            env_id = f"scpcore/{robot_name}{task_name}-v0"
+        for task in task_names():
+            env_id = f"scpcore/{robot_name}{_id_part(task)}-v0"
             if env_id not in gymnasium.registry:
                 gymnasium.register(id=env_id, entry_point="scpcore.envs.gym:ScpEnv",
                                    vector_entry_point="scpcore.envs.gym:ScpVectorEnv",

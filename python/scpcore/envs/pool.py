@@ -12,7 +12,6 @@ from ..engine.binding import check, ffi, lib
 from ..engine.core import Model, SamplerOptions, _pointer, c_defaults, renderer_options, sampler_options_struct
 from ..errors import InvalidArgumentError
 
-TASKS = {"reach": 0, "push": 1}
 AUTORESETS = {"next_step": 0, "same_step": 1}
 
 
@@ -28,8 +27,9 @@ class StepResult:
 
 
 class EnvPool:
-    """count environments of one task on one model. dofs: the DOF names the agent acts on (None: all);
-    goal_range_m: (push) the goal's distance from the object's start; success_radius_m: (push) how close counts.
+    """count environments of one task (a name from scpcore.engine.task_names()) on one model. dofs: the DOF names
+    the agent acts on (None: all); goal_range_m: (push) the goal's distance from the object's start;
+    success_radius_m: (push) how close counts.
     autoreset: "next_step" (gymnasium's vector default) or "same_step" (the ending step resets and returns the last
     observation in StepResult.final_observations, as stable-baselines3 expects)."""
 
@@ -39,8 +39,6 @@ class EnvPool:
                  height: int | None = None, num_threads: int = 0, backend: str = "auto",
                  sampler: SamplerOptions | None = None, autoreset: str = "next_step") -> None:
         self._handle = ffi.NULL
-        if task not in TASKS:
-            raise InvalidArgumentError(f"task: expected one of {', '.join(TASKS)}, got {task!r}")
         if autoreset not in AUTORESETS:
             raise InvalidArgumentError(f"autoreset: expected one of {', '.join(AUTORESETS)}, got {autoreset!r}")
         if not isinstance(count, (int, np.integer)) or isinstance(count, bool) or count < 1:
@@ -49,8 +47,8 @@ class EnvPool:
             raise InvalidArgumentError("dofs: expected a sequence of DOF names, got one string")
         self.model = model
         options = c_defaults("scp_env_options")  # a field left None keeps its C default
-        options.task = TASKS[task]
-        keep = []
+        keep = [ffi.new("char[]", str(task).encode())]  # the library checks it against its tasks
+        options.task = keep[-1]
         if dofs is not None:
             keep.append(ffi.new("char[]", ",".join(dofs).encode()))
             options.dofs = keep[-1]

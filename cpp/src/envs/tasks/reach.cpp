@@ -1,0 +1,29 @@
+// Reach: touch the task object. The goal is where the object starts.
+#include "envs/task.h"
+
+namespace scp {
+namespace {
+
+class Reach final : public TaskRules {
+public:
+    std::optional<Eigen::Vector3d> choose_goal(const World& world, int object_body, uint64_t) const override {
+        return world.body_pose(object_body).translation();
+    }
+
+    double reward(const World& world, const Episode& episode, bool* success) const override {
+        bool touching = false;
+        for (const ContactRecord& contact : world.contact_log())
+            touching = touching || contact.body_b == episode.object_body;
+        *success = touching;
+        return -(world.body_pose(episode.gripper).translation() - world.body_pose(episode.object_body).translation())
+                    .norm();
+    }
+};
+
+}  // namespace
+
+extern const TaskDefinition reach_task{
+    "reach", "touch the movable object nearest the gripper; reward -|gripper - object|; success: a contact with it",
+    [](const Model&, const TaskOptions&) -> std::unique_ptr<TaskRules> { return std::make_unique<Reach>(); }};
+
+}  // namespace scp

@@ -1,4 +1,5 @@
-"""Robot descriptions and mesh files that tests write themselves: binary STL and OBJ cubes, a fixed-base arm."""
+"""Robot descriptions, mesh files and a scene that tests write themselves: binary STL and OBJ cubes, a fixed-base
+arm, a workbench scene for it."""
 
 from __future__ import annotations
 
@@ -156,3 +157,22 @@ def two_joint_arm() -> str:
         '<origin rpy="0 0.87 0"/></joint>',
     ]
     return '<?xml version="1.0"?>\n<robot name="scara">\n' + "\n".join(links + joints) + "\n</robot>\n"
+
+
+# A workbench for two_joint_arm welded at the origin: a static block it is stopped by, a light box it can push,
+# a crate out of its reach (object discovery and the environments' tests).
+BENCH_SCENE = {
+    "schema": "scpcore-scene/1",
+    "name": "workbench",
+    "rooms": [{"name": "lab", "min": [-2, -2], "max": [4, 2]}],
+    "elements": [
+        {"name": "floor", "category": "floor", "pos": [1, 0, 0], "colour": [0.55, 0.5, 0.45],
+         "parts": [{"shape": "box", "size": [6, 4, 0.1], "offset": [0, 0, -0.05]}]},
+        {"name": "block", "category": "furniture", "pos": [0.55, -0.4, 0], "colour": [0.6, 0.3, 0.2],
+         "parts": [{"shape": "box", "size": [0.2, 0.2, 0.4], "offset": [0, 0, 0.2]}]},
+        {"name": "box", "category": "object", "mass": 0.3, "pos": [0.55, 0.4, 0.15], "colour": [0.2, 0.4, 0.8],
+         "parts": [{"shape": "box", "size": [0.14, 0.14, 0.3]}]},
+        {"name": "far_crate", "category": "object", "mass": 2.0, "pos": [2.6, 0.3, 0.15], "colour": [0.3, 0.7, 0.3],
+         "parts": [{"shape": "box", "size": [0.3, 0.3, 0.3]}]},
+    ],
+}

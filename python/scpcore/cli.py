@@ -17,7 +17,8 @@ import numpy as np
 
 from . import __version__, library_path
 from .distances import DISTANCES
-from .engine.core import ACTION_INTERFACES, Model, Renderer, SamplerOptions, World
+from .distances.vgg16 import DEVICES, PRECISIONS
+from .engine.core import ACTION_INTERFACES, GL_BACKENDS, Model, Renderer, SamplerOptions, World
 from .engine.starts import START_DISTRIBUTIONS
 from .errors import InvalidArgumentError, ScpError
 from .objects.discover import DEFAULT_TRIALS
@@ -263,9 +264,9 @@ def _add_run_settings(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--features", choices=list(DISTANCES), default=defaults.features)
     parser.add_argument("--vgg-weights", default=defaults.vgg_weights,
                         help="VGG16 state-dict file (default: torch hub cache, else a fixed-seed random network)")
-    parser.add_argument("--device", choices=["auto", "cpu", "cuda"], default=defaults.device)
-    parser.add_argument("--precision", choices=["auto", "fp32", "bf16"], default=defaults.precision)
-    parser.add_argument("--backend", choices=["auto", "egl", "osmesa"], default=defaults.backend)
+    parser.add_argument("--device", choices=list(DEVICES), default=defaults.device)
+    parser.add_argument("--precision", choices=list(PRECISIONS), default=defaults.precision)
+    parser.add_argument("--backend", choices=list(GL_BACKENDS), default=defaults.backend)
     parser.add_argument("--threads", type=int, default=defaults.threads,
                         help="engine worker threads (default: one per core); results do not depend on it")
     # Checked by RunParameters.validate, whose error names the option and its choices.
@@ -332,9 +333,9 @@ def build_parser() -> argparse.ArgumentParser:
     objects.add_argument("--dofs", default=None,
                          help="comma-separated joint names (default: the arm, every DOF that moves the gripper "
                               "and not the camera)")
-    objects.add_argument("--starts", choices=["furniture", "reach", "anywhere"], default="reach",
+    objects.add_argument("--starts", choices=list(START_DISTRIBUTIONS), default="reach",
                          help="start states (as for run; default: reach)")
-    objects.add_argument("--backend", choices=["auto", "egl", "osmesa"], default="auto")
+    objects.add_argument("--backend", choices=list(GL_BACKENDS), default="auto")
     objects.add_argument("--threads", type=int, default=0,
                          help="engine worker threads (default: one per core); results do not depend on it")
     objects.add_argument("--out", default=None,
@@ -380,7 +381,7 @@ def build_parser() -> argparse.ArgumentParser:
     view.add_argument("--width", type=int, default=128)
     view.add_argument("--height", type=int, default=128)
     view.add_argument("--fov", type=float, default=90.0, help="vertical field of view in degrees (default: 90)")
-    view.add_argument("--backend", choices=["auto", "egl", "osmesa"], default="auto")
+    view.add_argument("--backend", choices=list(GL_BACKENDS), default="auto")
     view.add_argument("--scale", type=int, default=1, help="enlarge the PNG by this factor (nearest neighbour)")
     view.set_defaults(handler=command_view)
     return parser

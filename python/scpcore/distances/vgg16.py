@@ -24,6 +24,9 @@ IMAGENET_SHA256_PREFIX = "397923af"
 FALLBACK_SEED = 0
 
 
+PRECISIONS = ("auto", "fp32", "bf16")  # auto: fp32 on every machine (see Vgg16Distance)
+DEVICES = ("auto", "cpu", "cuda")
+
 def layer_indices() -> dict[str, int]:
     """Layer name -> index in `features` (conv1_1, relu1_1, ..., pool5), torchvision numbering."""
     names: dict[str, int] = {}
@@ -161,10 +164,10 @@ class Vgg16Distance:
         indices = layer_indices()
         if layer not in indices:
             raise InvalidArgumentError(f"layer '{layer}' is not a VGG16 layer (one of {', '.join(indices)})")
-        if precision not in ("auto", "fp32", "bf16"):
-            raise InvalidArgumentError(f"precision: expected auto, fp32 or bf16, got '{precision}'")
-        if device not in ("auto", "cpu", "cuda"):
-            raise InvalidArgumentError(f"device: expected auto, cpu or cuda, got '{device}'")
+        if precision not in PRECISIONS:
+            raise InvalidArgumentError(f"precision: expected {', '.join(PRECISIONS)}, got '{precision}'")
+        if device not in DEVICES:
+            raise InvalidArgumentError(f"device: expected {', '.join(DEVICES)}, got '{device}'")
         if device == "cuda" and not torch.cuda.is_available():
             raise InvalidArgumentError("device 'cuda' requested but torch sees no CUDA device")
         if batch_size < 1:

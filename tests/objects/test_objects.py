@@ -10,25 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scpcore
-from robot_files import two_joint_arm
+from robot_files import BENCH_SCENE, two_joint_arm
 from scpcore.objects import DiscoveryParameters, DiscoveryRun, discover
 from scpcore.objects.evidence import Sensed, moved_segments
 
-BENCH = {
-    "schema": "scpcore-scene/1",
-    "name": "workbench",
-    "rooms": [{"name": "lab", "min": [-2, -2], "max": [4, 2]}],
-    "elements": [
-        {"name": "floor", "category": "floor", "pos": [1, 0, 0], "colour": [0.55, 0.5, 0.45],
-         "parts": [{"shape": "box", "size": [6, 4, 0.1], "offset": [0, 0, -0.05]}]},
-        {"name": "block", "category": "furniture", "pos": [0.55, -0.4, 0], "colour": [0.6, 0.3, 0.2],
-         "parts": [{"shape": "box", "size": [0.2, 0.2, 0.4], "offset": [0, 0, 0.2]}]},
-        {"name": "box", "category": "object", "mass": 0.3, "pos": [0.55, 0.4, 0.15], "colour": [0.2, 0.4, 0.8],
-         "parts": [{"shape": "box", "size": [0.14, 0.14, 0.3]}]},
-        {"name": "far_crate", "category": "object", "mass": 2.0, "pos": [2.6, 0.3, 0.15], "colour": [0.3, 0.7, 0.3],
-         "parts": [{"shape": "box", "size": [0.3, 0.3, 0.3]}]},
-    ],
-}
 TRIALS = 40
 
 
@@ -37,7 +22,7 @@ def bench_files(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
     directory = tmp_path_factory.mktemp("bench")
     urdf, scene = directory / "scara.urdf", directory / "workbench.json"
     urdf.write_text(two_joint_arm())
-    scene.write_text(json.dumps(BENCH))
+    scene.write_text(json.dumps(BENCH_SCENE))
     return urdf, scene
 
 
@@ -148,13 +133,13 @@ def test_what_the_robot_itself_covers_in_either_view_is_not_evidence() -> None:
 
 def write_bench(tmp_path: Path, elements: list[dict], name: str) -> Path:
     path = tmp_path / f"{name}.json"
-    path.write_text(json.dumps({**BENCH, "elements": elements}))
+    path.write_text(json.dumps({**BENCH_SCENE, "elements": elements}))
     return path
 
 
 def test_bad_input_is_refused_by_name_and_nothing_is_written(tmp_path: Path, bench_files) -> None:
     urdf = str(bench_files[0])
-    no_movables = write_bench(tmp_path, BENCH["elements"][:2], "no_movables")
+    no_movables = write_bench(tmp_path, BENCH_SCENE["elements"][:2], "no_movables")
     out = tmp_path / "out"
     cases = [
         (dict(scene=str(no_movables)), scpcore.InvalidArgumentError, "no movable objects"),
@@ -167,9 +152,9 @@ def test_bad_input_is_refused_by_name_and_nothing_is_written(tmp_path: Path, ben
         with pytest.raises(error, match=message):
             DiscoveryRun(out, parameters, progress=False)
         assert not out.exists()
-    massless = [dict(e) for e in BENCH["elements"]]
+    massless = [dict(e) for e in BENCH_SCENE["elements"]]
     del massless[2]["mass"]
-    heavy_fixture = [dict(e) for e in BENCH["elements"]] + [
+    heavy_fixture = [dict(e) for e in BENCH_SCENE["elements"]] + [
         {"name": "bolted_lamp", "category": "fixture", "mass": 1.0, "pos": [0, 1, 0],
          "parts": [{"shape": "cylinder", "radius": 0.05, "length": 0.3}]}]
     for elements, message in ((massless, r"elements\[2\]: an object needs 'mass'"),
@@ -183,7 +168,7 @@ def test_bad_input_is_refused_by_name_and_nothing_is_written(tmp_path: Path, ben
 
 
 def test_a_fixture_is_a_static_element_that_looks_like_an_object(tmp_path: Path, bench_files) -> None:
-    elements = [dict(e) for e in BENCH["elements"]] + [
+    elements = [dict(e) for e in BENCH_SCENE["elements"]] + [
         {"name": "bolted_lamp", "category": "fixture", "pos": [0.2, 0.7, 0], "colour": [0.9, 0.9, 0.5],
          "parts": [{"shape": "cylinder", "radius": 0.05, "length": 0.3, "offset": [0, 0, 0.15]}]}]
     model = scpcore.Model(bench_files[0], write_bench(tmp_path, elements, "fixture"), fixed_base=True)

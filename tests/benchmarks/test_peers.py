@@ -11,7 +11,7 @@ import scpcore
 from scpcore.engine.pool import Pool
 from scpcore.engine.starts import start_seed
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
 import peers  # noqa: E402
 
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import pycparser
 from scpcore.engine import binding as _ffi
 
-HEADER = Path(__file__).resolve().parent.parent / "cpp" / "include" / "scpcore" / "scpcore.h"
+HEADER = Path(__file__).resolve().parents[2] / "cpp" / "include" / "scpcore" / "scpcore.h"
 HELPER_TYPES = {"size_t": "unsigned long", "int32_t": "int", "uint8_t": "unsigned char", "uint64_t": "unsigned long",
                 "int64_t": "long"}
 

@@ -157,7 +157,7 @@ def test_the_new_options_refuse_bad_values_with_typed_errors(apartment: scpcore.
     pool.close()
     source = (Path(scpcore.__file__).parent / "assets" / "robots" / "fetch.urdf")
     if not source.is_file():
-        source = Path(__file__).resolve().parent.parent / "assets" / "robots" / "fetch.urdf"
+        source = Path(__file__).resolve().parents[2] / "assets" / "robots" / "fetch.urdf"
     text = source.read_text()
     broken = tmp_path / "drive.urdf"
     broken.write_text(text.replace('<drive max_acceleration="14.0"/>', '<drive max_acceleration="-2"/>'))

@@ -14,11 +14,10 @@ gymnasium = pytest.importorskip("gymnasium")
 
 import scpcore  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
-from robot_files import two_joint_arm  # noqa: E402
+from robot_files import BENCH_SCENE, two_joint_arm  # noqa: E402
 from scpcore.engine import task_names  # noqa: E402
 from scpcore.envs import EnvPool  # noqa: E402
 from scpcore.envs.gym import ENV_IDS, ROBOTS, ScpEnv, ScpVectorEnv  # noqa: E402
-from test_objects import BENCH  # noqa: E402
 
 ARM = ["shoulder_pan_joint", "shoulder_lift_joint", "upperarm_roll_joint", "elbow_flex_joint", "forearm_roll_joint",
        "wrist_flex_joint", "wrist_roll_joint"]
@@ -29,7 +28,7 @@ UPPER, FORE = 0.4, 0.35  # the bench arm's link lengths (robot_files.two_joint_a
 def bench(tmp_path_factory: pytest.TempPathFactory) -> scpcore.Model:
     directory = tmp_path_factory.mktemp("envbench")
     (directory / "scara.urdf").write_text(two_joint_arm())
-    (directory / "bench.json").write_text(json.dumps(BENCH))
+    (directory / "bench.json").write_text(json.dumps(BENCH_SCENE))
     return scpcore.Model(directory / "scara.urdf", directory / "bench.json", fixed_base=True)
 
 

@@ -58,6 +58,7 @@ add_library(scpcore_engine STATIC
   cpp/src/physics/world_state.cpp
   cpp/src/physics/model_physics.cpp
   cpp/src/physics/start_sampler.cpp
+  cpp/src/physics/direct_solver.cpp
   cpp/src/physics/friction_pruning_solver.cpp
   cpp/src/physics/solver_counters.cpp
   cpp/src/render/gl_api.cpp

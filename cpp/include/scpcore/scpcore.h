@@ -71,6 +71,15 @@ typedef enum scp_action_interface {
 int32_t scp_robot_format_count(void);
 const char* scp_robot_format_extension(int32_t index);
 
+typedef enum scp_solver_kind {
+    SCP_SOLVER_SEQUENTIAL_IMPULSE = 0, /* Bullet's projected Gauss-Seidel: solver_iterations sweeps over the rows
+                                          (with an early exit at solver_residual) */
+    SCP_SOLVER_DIRECT = 1              /* each island's rows as one mixed LCP, solved by Dantzig pivoting (Bullet's
+                                          MLCP solver; every row keeps its own CFM); where pivoting fails, that
+                                          island step falls back to sequential impulse (counted in
+                                          scp_physics_counters.solver_fallbacks) */
+} scp_solver_kind;
+
 typedef struct scp_model_options {
     const char* robot_path;       /* robot description file; required. The loader is chosen by its extension, see
                                      scp_robot_format_extension */
@@ -80,7 +89,9 @@ typedef struct scp_model_options {
                                      non-fixed joint of the URDF, in URDF order */
     double physics_dt;            /* seconds per physics step; default 1/240 */
     int32_t steps_per_action;     /* physics steps one action lasts; default 24 (0.1 s) */
-    int32_t solver_iterations;    /* sequential-impulse iterations per step, at most; default 50 */
+    int32_t solver;               /* an scp_solver_kind; default SCP_SOLVER_SEQUENTIAL_IMPULSE */
+    int32_t solver_iterations;    /* sequential-impulse iterations per step, at most (the direct solver's
+                                     fallback too); default 50 */
     double solver_residual;       /* early-exit residual of the solver; default 1e-7 (pybullet's) */
     double solver_warm_start;     /* fraction of the last step's impulse each motor, joint-limit and robot contact
                                      row starts from (Bullet's articulated warm starting), in [0, 1]. A held
@@ -273,6 +284,8 @@ typedef struct scp_physics_counters {
     double setup_s;          /* solver setup: Jacobians, effective masses, warm start */
     double iterate_s;        /* solver iterations */
     double step_s;           /* whole steps: the above, integration and the engine's own per-step work */
+    int64_t solver_fallbacks;  /* direct solver: island solves whose pivoting failed and fell back to sequential
+                                  impulse (0 under sequential impulse) */
 } scp_physics_counters;
 
 scp_status scp_world_get_physics_counters(const scp_world* world, scp_physics_counters* out_counters);

@@ -159,6 +159,7 @@ void write_counters(const scp::PhysicsCounters& counters, scp_physics_counters* 
     out->setup_s = counters.setup_s;
     out->iterate_s = counters.iterate_s;
     out->step_s = counters.step_s;
+    out->solver_fallbacks = counters.solver_fallbacks;
 }
 
 const scp::TaskDefinition& task_definition(int32_t index) {
@@ -220,6 +221,7 @@ void scp_model_options_default(scp_model_options* options) {
     options->solver_residual = defaults.solver_residual;
     options->solver_warm_start = defaults.solver_warm_start;
     options->solver_motor_sweeps = defaults.solver_motor_sweeps;
+    options->solver = defaults.solver;
     options->friction_cfm = defaults.friction_cfm;
     options->gravity = defaults.gravity;
     options->motor_effort_scale = defaults.motor_effort_scale;
@@ -245,6 +247,10 @@ scp_status scp_model_create(const scp_model_options* options, scp_model** out_mo
         parsed.dof_names = split_names(options->dofs);
         parsed.physics_dt = options->physics_dt;
         parsed.steps_per_action = options->steps_per_action;
+        if (options->solver != SCP_SOLVER_SEQUENTIAL_IMPULSE && options->solver != SCP_SOLVER_DIRECT)
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.solver: expected SCP_SOLVER_SEQUENTIAL_IMPULSE (0) or "
+                                                "SCP_SOLVER_DIRECT (1), got " + std::to_string(options->solver));
+        parsed.solver = static_cast<scp_solver_kind>(options->solver);
         parsed.solver_iterations = options->solver_iterations;
         parsed.solver_residual = options->solver_residual;
         parsed.solver_warm_start = options->solver_warm_start;

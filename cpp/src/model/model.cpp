@@ -175,6 +175,7 @@ Model load_model(const ModelOptions& options) {
     robot_hash.add_value(options.solver_residual);
     robot_hash.add_value(options.solver_warm_start);
     robot_hash.add_value(options.solver_motor_sweeps);
+    robot_hash.add_value(static_cast<int32_t>(options.solver));
     robot_hash.add_value(options.friction_cfm);
     robot_hash.add_value(options.gravity);
     robot_hash.add_value(options.motor_effort_scale);

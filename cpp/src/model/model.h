@@ -129,6 +129,7 @@ struct ModelOptions {
     std::vector<std::string> dof_names;  // empty: every non-fixed joint
     double physics_dt = 1.0 / 240.0;
     int steps_per_action = 24;
+    scp_solver_kind solver = SCP_SOLVER_SEQUENTIAL_IMPULSE;  // see scp_model_options
     int solver_iterations = 50;
     double solver_residual = 1e-7;
     double solver_warm_start = 1.0;  // see scp_model_options

@@ -16,6 +16,7 @@ struct PhysicsCounters {
     double collision_s = 0.0;    // broadphase and narrowphase
     double setup_s = 0.0;        // solver setup: Jacobians, effective masses, warm start
     double iterate_s = 0.0;      // solver iterations
+    int64_t solver_fallbacks = 0;  // direct solver: island solves that fell back to sequential impulse
     double step_s = 0.0;         // whole physics steps (collision, solver, integration, the engine's own work)
 
     PhysicsCounters& operator+=(const PhysicsCounters& other);

@@ -24,41 +24,9 @@ PhysicsCounters& PhysicsCounters::operator+=(const PhysicsCounters& other) {
     collision_s += other.collision_s;
     setup_s += other.setup_s;
     iterate_s += other.iterate_s;
+    solver_fallbacks += other.solver_fallbacks;
     step_s += other.step_s;
     return *this;
-}
-
-btScalar CountingSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodies, int body_count,
-                                                      btPersistentManifold** manifolds, int manifold_count,
-                                                      btTypedConstraint** constraints, int constraint_count,
-                                                      const btContactSolverInfo& info, btIDebugDraw* debug) {
-    const auto started = Clock::now();
-    const btScalar result = FrictionPruningSolver::solveGroupCacheFriendlySetup(
-        bodies, body_count, manifolds, manifold_count, constraints, constraint_count, info, debug);
-    if (counters) counters->setup_s += seconds_since(started);
-    return result;
-}
-
-btScalar CountingSolver::solveGroupCacheFriendlyIterations(btCollisionObject** bodies, int body_count,
-                                                           btPersistentManifold** manifolds, int manifold_count,
-                                                           btTypedConstraint** constraints, int constraint_count,
-                                                           const btContactSolverInfo& info, btIDebugDraw* debug) {
-    const auto started = Clock::now();
-    const btScalar result = FrictionPruningSolver::solveGroupCacheFriendlyIterations(
-        bodies, body_count, manifolds, manifold_count, constraints, constraint_count, info, debug);
-    if (!counters) return result;
-    counters->iterate_s += seconds_since(started);
-    ++counters->island_solves;
-    counters->iterations += m_analyticsData.m_numIterationsUsed;
-    // Rows of the multibody solver and of the rigid-body solver it extends (object-object contacts).
-    counters->contact_rows += m_multiBodyNormalContactConstraints.size() + m_tmpSolverContactConstraintPool.size();
-    counters->friction_rows += m_multiBodyFrictionContactConstraints.size() +
-                               m_multiBodyTorsionalFrictionContactConstraints.size() +
-                               m_multiBodySpinningFrictionContactConstraints.size() +
-                               m_tmpSolverContactFrictionConstraintPool.size() +
-                               m_tmpSolverContactRollingFrictionConstraintPool.size();
-    counters->joint_rows += m_multiBodyNonContactConstraints.size() + m_tmpSolverNonContactConstraintPool.size();
-    return result;
 }
 
 void CountingDynamicsWorld::performDiscreteCollisionDetection() {

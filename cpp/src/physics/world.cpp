@@ -95,8 +95,15 @@ World::Impl::Impl(std::shared_ptr<const Model> model_in)
     configuration = std::make_unique<btDefaultCollisionConfiguration>();
     dispatcher = std::make_unique<btCollisionDispatcher>(configuration.get());
     broadphase = std::make_unique<btDbvtBroadphase>();
-    solver = std::make_unique<CountingSolver>();
-    solver->counters = &counters;
+    if (model->options.solver == SCP_SOLVER_DIRECT) {
+        auto direct = std::make_unique<CountingDirectSolver>();
+        direct->counters = &counters;
+        solver = std::move(direct);
+    } else {
+        auto iterative = std::make_unique<SequentialImpulseSolver>();
+        iterative->counters = &counters;
+        solver = std::move(iterative);
+    }
     dynamics = std::make_unique<CountingDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
                                                        configuration.get());
     dynamics->counters = &counters;

@@ -41,7 +41,7 @@ struct World::Impl {
     std::unique_ptr<btDefaultCollisionConfiguration> configuration;
     std::unique_ptr<btCollisionDispatcher> dispatcher;
     std::unique_ptr<btDbvtBroadphase> broadphase;
-    std::unique_ptr<CountingSolver> solver;
+    std::unique_ptr<btMultiBodyConstraintSolver> solver;  // SequentialImpulseSolver or CountingDirectSolver
     std::unique_ptr<CountingDynamicsWorld> dynamics;
     PhysicsCounters counters;  // not part of the state
     std::unique_ptr<PairFilter> filter;

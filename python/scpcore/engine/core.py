@@ -15,7 +15,7 @@ from . import assets
 from .binding import check, ffi, lib
 
 __all__ = ["Model", "World", "Renderer", "DofInfo", "SamplerOptions", "BODY_KINDS", "JOINT_TYPES", "GL_BACKENDS",
-           "SCENE_CONTENTS", "ACTION_INTERFACES", "CONTACT_DTYPE", "PhysicsCounters", "task_names"]
+           "SCENE_CONTENTS", "ACTION_INTERFACES", "SOLVERS", "CONTACT_DTYPE", "PhysicsCounters", "task_names"]
 
 BODY_KINDS = {0: "robot_link", 1: "static", 2: "movable"}
 JOINT_TYPES = {0: "revolute", 1: "continuous", 2: "prismatic"}
@@ -23,6 +23,8 @@ GL_BACKENDS = {"auto": 0, "egl": 1, "osmesa": 2}
 # Which scene elements a model keeps (scp_scene_content): every one, the static ones (movable objects removed),
 # or the floor alone. The reduced scenes are the controls of an SC-experiment.
 SCENE_CONTENTS = {"all": 0, "static": 1, "floor": 2}
+# How each island's constraint rows are solved (scp_solver_kind).
+SOLVERS = {"sequential_impulse": 0, "direct": 1}
 # What an action commands (scp_action_interface): a velocity target, or a displacement of the commanded position.
 ACTION_INTERFACES = {"velocity": 0, "position": 1}
 # One scp_contact: a pair that touched, when it first did (physics step), whether it is support (a wheel or
@@ -92,12 +94,13 @@ class PhysicsCounters:
     setup_s: float
     iterate_s: float
     step_s: float
+    solver_fallbacks: int
 
     @classmethod
     def from_struct(cls, out: Any) -> "PhysicsCounters":
         return cls(int(out.steps), int(out.island_solves), int(out.iterations), int(out.contact_rows),
                    int(out.friction_rows), int(out.joint_rows), float(out.collision_s), float(out.setup_s),
-                   float(out.iterate_s), float(out.step_s))
+                   float(out.iterate_s), float(out.step_s), int(out.solver_fallbacks))
 
 
 def sampler_options_struct(options: SamplerOptions) -> Any:
@@ -158,6 +161,7 @@ class Model:
         dofs: Sequence[str] | None = None,
         physics_dt: float | None = None,
         steps_per_action: int | None = None,
+        solver: str = "sequential_impulse",
         solver_iterations: int | None = None,
         solver_residual: float | None = None,
         solver_warm_start: float | None = None,
@@ -179,6 +183,8 @@ class Model:
                                        f"got {scene_content!r}")
         if actions not in ACTION_INTERFACES:
             raise InvalidArgumentError(f"actions: expected one of {', '.join(ACTION_INTERFACES)}, got {actions!r}")
+        if solver not in SOLVERS:
+            raise InvalidArgumentError(f"solver: expected one of {', '.join(SOLVERS)}, got {solver!r}")
         self.scene_content = scene_content
         self.actions = actions
         self.robot_path = assets.robot_path(robot)
@@ -225,6 +231,8 @@ class Model:
                 options.base_pose[i] = float(pose[i])
         options.scene_content = SCENE_CONTENTS[scene_content]
         options.action_interface = ACTION_INTERFACES[actions]
+        options.solver = SOLVERS[solver]
+        self.solver = solver
         self.physics_dt = float(options.physics_dt)
         self.steps_per_action = int(options.steps_per_action)
         out = ffi.new("scp_model**")

@@ -108,6 +108,10 @@ typedef struct scp_model_options {
                                      4.8e6 N/m spring and 1e5 N s/m damper per contact. It makes the split of
                                      friction between two wheels on one rigid axle unique; 0: rigid (Bullet's
                                      default), where the solver may let the wheels fight. Default 1e-5 */
+    double contact_cfm;           /* constraint force mixing of every normal contact row (Bullet's m_globalCfm): a
+                                     normal contact compliance. Redundant contacts (four corners of a box on the
+                                     floor) make the direct solver's system singular, where its pivoting fails
+                                     and falls back; a small compliance makes it regular. 0: rigid. Default 0 */
     double gravity;               /* m/s^2 along -z; default 9.81 */
     double motor_effort_scale;    /* multiplies each URDF effort limit used as motor force; default 1 */
     int32_t self_collision;       /* 1: robot links collide with each other (adjacent and initially touching

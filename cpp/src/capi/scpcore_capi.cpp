@@ -223,6 +223,7 @@ void scp_model_options_default(scp_model_options* options) {
     options->solver_motor_sweeps = defaults.solver_motor_sweeps;
     options->solver = defaults.solver;
     options->friction_cfm = defaults.friction_cfm;
+    options->contact_cfm = defaults.contact_cfm;
     options->gravity = defaults.gravity;
     options->motor_effort_scale = defaults.motor_effort_scale;
     options->self_collision = defaults.self_collision ? 1 : 0;
@@ -256,6 +257,7 @@ scp_status scp_model_create(const scp_model_options* options, scp_model** out_mo
         parsed.solver_warm_start = options->solver_warm_start;
         parsed.solver_motor_sweeps = options->solver_motor_sweeps;
         parsed.friction_cfm = options->friction_cfm;
+        parsed.contact_cfm = options->contact_cfm;
         parsed.gravity = options->gravity;
         parsed.motor_effort_scale = options->motor_effort_scale;
         if (options->self_collision != 0 && options->self_collision != 1)

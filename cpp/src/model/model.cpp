@@ -34,6 +34,8 @@ void check_options(const ModelOptions& options) {
                                            std::to_string(options.solver_motor_sweeps));
     if (!(std::isfinite(options.friction_cfm) && options.friction_cfm >= 0.0 && options.friction_cfm <= 1.0))
         fail(SCP_ERR_INVALID_ARGUMENT, "friction_cfm must be a finite number in [0, 1]");
+    if (!(std::isfinite(options.contact_cfm) && options.contact_cfm >= 0.0 && options.contact_cfm <= 1.0))
+        fail(SCP_ERR_INVALID_ARGUMENT, "contact_cfm must be a finite number in [0, 1]");
     if (!(std::isfinite(options.gravity) && options.gravity >= 0.0))
         fail(SCP_ERR_INVALID_ARGUMENT, "gravity must be a finite number >= 0 (it points along -z)");
     if (!positive_finite(options.motor_effort_scale))
@@ -177,6 +179,7 @@ Model load_model(const ModelOptions& options) {
     robot_hash.add_value(options.solver_motor_sweeps);
     robot_hash.add_value(static_cast<int32_t>(options.solver));
     robot_hash.add_value(options.friction_cfm);
+    robot_hash.add_value(options.contact_cfm);
     robot_hash.add_value(options.gravity);
     robot_hash.add_value(options.motor_effort_scale);
     robot_hash.add_value(options.self_collision);

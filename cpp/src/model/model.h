@@ -135,6 +135,7 @@ struct ModelOptions {
     double solver_warm_start = 1.0;  // see scp_model_options
     int solver_motor_sweeps = 1;     // see scp_model_options
     double friction_cfm = 1e-5;  // see scp_model_options
+    double contact_cfm = 0.0;    // see scp_model_options
     double gravity = 9.81;
     double motor_effort_scale = 1.0;
     bool self_collision = true;

@@ -116,6 +116,7 @@ World::Impl::Impl(std::shared_ptr<const Model> model_in)
     // settle on any split, and a pair of opposite wheel forces it picks can use up one wheel's friction (see
     // scp_model_options.friction_cfm).
     info.m_frictionCFM = options.friction_cfm;
+    info.m_globalCfm = options.contact_cfm;
     info.m_numNonContactInnerIterations = options.solver_motor_sweeps;
     info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // randomised order would make replays diverge
     // Motors, limits and robot contacts start each step from the last step's impulses; the caches that hold

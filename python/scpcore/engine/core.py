@@ -167,6 +167,7 @@ class Model:
         solver_warm_start: float | None = None,
         solver_motor_sweeps: int | None = None,
         friction_cfm: float | None = None,
+        contact_cfm: float | None = None,
         gravity: float | None = None,
         motor_effort_scale: float | None = None,
         self_collision: bool | None = None,
@@ -210,6 +211,7 @@ class Model:
             ("solver_warm_start", solver_warm_start),
             ("solver_motor_sweeps", solver_motor_sweeps),
             ("friction_cfm", friction_cfm),
+            ("contact_cfm", contact_cfm),
             ("gravity", gravity),
             ("motor_effort_scale", motor_effort_scale),
         ):

@@ -45,10 +45,18 @@ SETTINGS = {
                                            "solver_residual": 1e-6},
     "warm, 30 iterations, residual 1e-5": {"solver_iterations": 30, "solver_warm_start": 1.0,
                                            "solver_residual": 1e-5},
+    "warm, 50 iterations, contact_cfm 1e-9": {"contact_cfm": 1e-9},
+    "direct, rigid contacts": {"solver": "direct"},
+    "direct, contact_cfm 1e-9": {"solver": "direct", "contact_cfm": 1e-9},
+    "direct, contact_cfm 1e-7": {"solver": "direct", "contact_cfm": 1e-7},
+    "direct, contact_cfm 1e-9, dt 1/120": {"solver": "direct", "contact_cfm": 1e-9, "physics_dt": 1 / 120,
+                                          "steps_per_action": 12},
+    "direct, contact_cfm 1e-9, dt 1/80": {"solver": "direct", "contact_cfm": 1e-9, "physics_dt": 1 / 80,
+                                         "steps_per_action": 8},
 }
 
 
-def play(options: dict[str, float], starts: np.ndarray, plan: dict[str, np.ndarray]) -> dict[str, object]:
+def play(options: dict[str, object], starts: np.ndarray, plan: dict[str, np.ndarray]) -> dict[str, object]:
     model = scpcore.Model("fetch", "apartment", **options)
     stamped = restamped(starts, model)
     with Pool(model, num_threads=1) as pool:
@@ -59,6 +67,7 @@ def play(options: dict[str, float], starts: np.ndarray, plan: dict[str, np.ndarr
     return {"base": result.base_poses, "objects": result.object_poses, "joints": result.joint_positions,
             "experiments_per_s": len(plan["dofs"]) / elapsed,
             "iterations_per_solve": counters.iterations / max(1, counters.island_solves),
+            "fallback_share": counters.solver_fallbacks / max(1, counters.island_solves),
             "physics_us_per_step": counters.step_s / max(1, counters.steps) * 1e6}
 
 
@@ -98,16 +107,19 @@ def main(argv: list[str] | None = None) -> int:
     report: dict[str, dict[str, object]] = {}
     print(f"scpcore {scpcore.__version__}: {n} SC-experiments x 2 branches, distance from the converged "
           "reference (cold, residual < 1e-14, at most 1000 iterations) at the end of each branch")
-    print(f"  {'setting':<56} {'iter/solve':>10} {'us/step':>8}   median / 90th percentile / max / share over 1")
+    print(f"  {'setting':<56} {'iter/solve':>10} {'us/step':>8} {'fallbacks':>9}   median / 90th percentile / max / "
+          "share over 1")
     for name, options in rows.items():
         run = play(options, starts, plan)
         figures = distances(run, reference, held)
         report[name] = {"options": options, "iterations_per_solve": run["iterations_per_solve"],
+                         "fallback_share": run["fallback_share"],
                         "physics_us_per_step": run["physics_us_per_step"],
                         **{k: {"median": float(np.median(v)), "p90": float(np.percentile(v, 90)),
                                "max": float(v.max()), "share_over_1": float((v > 1.0).mean())}
                            for k, v in figures.items()}}
-        print(f"  {name:<56} {run['iterations_per_solve']:>10.1f} {run['physics_us_per_step']:>8.0f}")
+        print(f"  {name:<56} {run['iterations_per_solve']:>10.1f} {run['physics_us_per_step']:>8.0f} "
+              f"{run['fallback_share']:>9.3f}")
         for key, values in figures.items():
             print(f"      {key:<20} {np.median(values):9.3f} / {np.percentile(values, 90):8.3f} / {values.max():8.3f} / {(values > 1.0).mean():5.3f}")
         sys.stdout.flush()

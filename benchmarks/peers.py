@@ -449,10 +449,15 @@ def sane(figures: dict[str, float]) -> bool:
     return all(figures[k] < bound for k, bound in SANITY_BOUNDS_MM.items())
 
 
-def time_peer(peer: Any, plan: dict[str, np.ndarray], features: Any = None) -> float:
+def time_peer(peer: Any, plan: dict[str, np.ndarray], features: Any = None, settle_steps: int = 0) -> float:
     """Seconds for a peer to run every SC-experiment of the plan (both branches; with features, the VGG16
-    distance of each pair too, one pair at a time as a plain loop would)."""
+    distance of each pair too, one pair at a time as a plain loop would), after holding each start the plan
+    uses still for settle_steps (the settle scpcore's sampler gives each trial's start)."""
     started = time.perf_counter()
+    if settle_steps:
+        for start in np.unique(plan["start_index"]):
+            peer.restore(int(start))
+            peer.hold(settle_steps)
     for i in range(len(plan["dofs"])):
         start, dof = int(plan["start_index"][i]), int(plan["dofs"][i])
         first = peer.branch(start, dof, plan["values"][i])
@@ -466,7 +471,8 @@ def time_peer(peer: Any, plan: dict[str, np.ndarray], features: Any = None) -> f
 PEERS = {"pybullet": PybulletPeer, "mujoco": MujocoPeer}
 
 
-def peer_process_main(connection: Any, system: str, poses: list[StartPose], plan: dict[str, np.ndarray]) -> None:
+def peer_process_main(connection: Any, system: str, poses: list[StartPose], plan: dict[str, np.ndarray],
+                      settle_steps: int) -> None:
     """One copy of a peer in its own process (pybullet and MuJoCo's Python loops hold the GIL, so all-core
     figures need processes): builds the peer, says it is ready, then times its share of the plan on each
     'run' until 'close'."""
@@ -476,14 +482,15 @@ def peer_process_main(connection: Any, system: str, poses: list[StartPose], plan
     peer.prepare(poses)
     connection.send("ready")
     while connection.recv() == "run":
-        connection.send(time_peer(peer, plan))
+        connection.send(time_peer(peer, plan, settle_steps=settle_steps))
     peer.close()
 
 
 class PeerProcesses:
     """N processes, each with its own copy of a peer and an equal share of the plan, started together."""
 
-    def __init__(self, system: str, processes: int, poses: list[StartPose], plan: dict[str, np.ndarray]) -> None:
+    def __init__(self, system: str, processes: int, poses: list[StartPose], plan: dict[str, np.ndarray],
+                 settle_steps: int = 0) -> None:
         import multiprocessing
 
         context = multiprocessing.get_context("spawn")  # no fork of a process holding GL contexts and threads
@@ -491,7 +498,8 @@ class PeerProcesses:
         for index in range(processes):
             share = {k: (v[index::processes] if k != "seeds" else v) for k, v in plan.items()}
             parent, child = context.Pipe()
-            process = context.Process(target=peer_process_main, args=(child, system, poses, share), daemon=True)
+            process = context.Process(target=peer_process_main, args=(child, system, poses, share, settle_steps),
+                                      daemon=True)
             process.start()
             self.connections.append(parent)
             self.processes.append(process)

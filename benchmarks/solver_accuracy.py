@@ -1,15 +1,23 @@
-"""How far each solver setting lands from a converged solution, and what it costs.
+"""How far each solver setting lands from a tight reference solve, and what it costs.
 
-Usage: python benchmarks/solver_accuracy.py [--experiments 60] [--json solver_accuracy.json]
+Usage: python benchmarks/solver_accuracy.py [--experiments 60] [--json solver_accuracy.json] [--only TEXT]
 
-Bullet's sequential-impulse solver stops after a fixed number of iterations, before it has converged (the
-motor rows of a long arm converge slowly), so every setting is an approximation of the same physics. This
-benchmark plays the same SC-experiments (Fetch in the apartment, the same start states and sequences) under
-each setting and under a reference that runs until its residual is below 1e-14 (at most 1000 iterations), and
-reports each setting's distance from the reference at the end of every branch: base position and yaw, arm and
-torso joint positions (the wheels are continuous and left out), object positions. A second reference
-(2000 iterations, warm started) shows how far two converged solutions already differ: the sensitivity of the
-experiments themselves, below which no setting can be judged.
+Every setting approximates the same physics: Bullet's sequential impulse stops after a fixed number of
+iterations before it has converged (the motor rows of a long arm converge slowly), the direct solver solves
+each step's rows exactly but with box friction, and a longer time step integrates more coarsely. This benchmark
+plays the same SC-experiments (Fetch in the apartment, the same start states and sequences) under each setting
+and under a reference: sequential impulse run until its residual is below 1e-14 (at most 1000 cold iterations) at
+a quarter of the default time step (1/960 s). For each setting it reports, at the end of every branch, the
+distance from the reference: base position and yaw, arm and torso joints (the wheels are continuous and left
+out), objects; then how many of the 2 x n end views decide "commutes" otherwise than the reference's (pixel
+distance, threshold 0.05 x the median distance between views of different starts: the pipeline's calibration
+rule on this plan); the base creep under the hold and swing protocols of benchmarks/creep.py (with the
+setting's own start sampling and settle); the share of island solves where the direct solve failed and Bullet
+fell back to sequential impulse; iterations per solve and physics time per step (noisy: a shared machine).
+
+Two floors come first, below which no setting can be judged: a second converged solve at 1/960 s (warm started,
+2000 iterations, residual 1e-16), which shows how far two equally valid solutions of these experiments already
+differ, and the converged solve at the default 1/240 s, which shows what the default time step alone costs.
 
 The starts are re-stamped for each setting's model (throughput.restamped) so that all play the same start.
 """
@@ -18,57 +26,69 @@ from __future__ import annotations
 
 import argparse
 import json
+import platform
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import scpcore
+from creep import creep
+from scpcore.distances import PixelDistance
 from scpcore.engine.pool import Pool
 from throughput import make_plan, restamped
 
-REFERENCE = {"solver_iterations": 1000, "solver_residual": 1e-14, "solver_warm_start": 0.0}
-SECOND_REFERENCE = {"solver_iterations": 2000, "solver_residual": 1e-16, "solver_warm_start": 1.0}
+CONVERGED = {"solver_iterations": 1000, "solver_residual": 1e-14, "solver_warm_start": 0.0}
+FINE_STEP = {"physics_dt": 1 / 960, "steps_per_action": 96}
+REFERENCE = {**CONVERGED, **FINE_STEP}
+FLOORS = {
+    "floor: second converged solve at 1/960 s": {"solver_iterations": 2000, "solver_residual": 1e-16,
+                                                 "solver_warm_start": 1.0, **FINE_STEP},
+    "floor: converged solve at 1/240 s": CONVERGED,
+}
 SETTINGS = {
-    "cold, 50 iterations (0.3 default)": {"solver_iterations": 50, "solver_warm_start": 0.0},
-    "cold, 30 iterations": {"solver_iterations": 30, "solver_warm_start": 0.0},
-    "cold, 100 iterations": {"solver_iterations": 100, "solver_warm_start": 0.0},
-    "warm 0.85, 50 iterations": {"solver_iterations": 50, "solver_warm_start": 0.85},
-    "warm, 50 iterations (default)": {"solver_iterations": 50, "solver_warm_start": 1.0},
-    "warm, 30 iterations": {"solver_iterations": 30, "solver_warm_start": 1.0},
-    "warm, 20 iterations": {"solver_iterations": 20, "solver_warm_start": 1.0},
-    "warm, 50 iterations, 4 motor sweeps": {"solver_iterations": 50, "solver_warm_start": 1.0,
-                                            "solver_motor_sweeps": 4},
-    "warm, 50 iterations, 40 motor sweeps": {"solver_iterations": 50, "solver_warm_start": 1.0,
-                                             "solver_motor_sweeps": 40},
-    "warm, 30 iterations, residual 1e-6": {"solver_iterations": 30, "solver_warm_start": 1.0,
-                                           "solver_residual": 1e-6},
-    "warm, 30 iterations, residual 1e-5": {"solver_iterations": 30, "solver_warm_start": 1.0,
-                                           "solver_residual": 1e-5},
-    "warm, 50 iterations, contact_cfm 1e-9": {"contact_cfm": 1e-9},
-    "direct, rigid contacts": {"solver": "direct"},
+    "sequential impulse, cold, 50 iterations (0.3 default)": {"solver_iterations": 50, "solver_warm_start": 0.0},
+    "sequential impulse, warm, 50 iterations (default)": {},
+    "sequential impulse, warm, 30 iterations": {"solver_iterations": 30},
+    "sequential impulse, warm, 50 iterations, dt 1/120": {"physics_dt": 1 / 120, "steps_per_action": 12},
+    "sequential impulse, warm, 50 iterations, contact_cfm 1e-9": {"contact_cfm": 1e-9},
+    "direct, rigid contacts": {"solver": "direct", "contact_cfm": 0.0},
     "direct, contact_cfm 1e-9": {"solver": "direct", "contact_cfm": 1e-9},
     "direct, contact_cfm 1e-7": {"solver": "direct", "contact_cfm": 1e-7},
+    "direct, contact_cfm 1e-9, dt 1/160": {"solver": "direct", "contact_cfm": 1e-9, "physics_dt": 1 / 160,
+                                          "steps_per_action": 16},
     "direct, contact_cfm 1e-9, dt 1/120": {"solver": "direct", "contact_cfm": 1e-9, "physics_dt": 1 / 120,
                                           "steps_per_action": 12},
     "direct, contact_cfm 1e-9, dt 1/80": {"solver": "direct", "contact_cfm": 1e-9, "physics_dt": 1 / 80,
                                          "steps_per_action": 8},
 }
+COMMUTE_FRACTION = 0.05  # of the calibration scale, as scpcore.sc.estimate.DEFAULT_FRACTION
+ERROR_KEYS = ("base_mm", "yaw_mrad", "joints_mrad_or_mm", "objects_mm")
+
+
+def cpu_model() -> str:
+    """The processor's name: the timings (not the errors) depend on it."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
 
 
 def play(options: dict[str, object], starts: np.ndarray, plan: dict[str, np.ndarray]) -> dict[str, object]:
     model = scpcore.Model("fetch", "apartment", **options)
     stamped = restamped(starts, model)
     with Pool(model, num_threads=1) as pool:
-        started = time.perf_counter()
         result = pool.run(stamped, plan["start_index"], plan["dofs"], plan["values"], plan["permutations"])
-        elapsed = time.perf_counter() - started
         counters = pool.physics_counters()
     return {"base": result.base_poses, "objects": result.object_poses, "joints": result.joint_positions,
-            "experiments_per_s": len(plan["dofs"]) / elapsed,
+            "images": result.images, "model": model,
             "iterations_per_solve": counters.iterations / max(1, counters.island_solves),
             "fallback_share": counters.solver_fallbacks / max(1, counters.island_solves),
-            "physics_us_per_step": counters.step_s / max(1, counters.steps) * 1e6}
+            "physics_us_per_step": counters.step_s / max(1, counters.steps) * 1e6,
+            "physics_ms_per_experiment": counters.step_s / len(plan["dofs"]) * 1e3}
 
 
 def yaw(poses: np.ndarray) -> np.ndarray:
@@ -86,12 +106,33 @@ def distances(run: dict[str, object], reference: dict[str, object], held_joints:
                                          axis=-1).max(axis=-1).ravel() * 1e3}
 
 
+def commute_threshold(reference: dict[str, object], start_index: np.ndarray) -> float:
+    """COMMUTE_FRACTION x the median pixel distance between the reference's first end views of experiments
+    from different starts (each experiment against the next one with another start)."""
+    first, second = [], []
+    for i in range(len(start_index)):
+        others = np.nonzero(start_index != start_index[i])[0]
+        later = others[others > i]
+        if len(later):
+            first.append(reference["images"][i, 0])
+            second.append(reference["images"][later[0], 0])
+    if not first:
+        raise SystemExit("solver_accuracy: the plan needs experiments from at least two starts")
+    return COMMUTE_FRACTION * float(np.median(PixelDistance().distances(np.stack(first), np.stack(second))))
+
+
+def commutes(run: dict[str, object], threshold: float) -> np.ndarray:
+    images = run["images"]
+    return PixelDistance().distances(images[:, 0], images[:, 1]) <= threshold
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--experiments", type=int, default=60)
     parser.add_argument("--seed", type=int, default=7)
     parser.add_argument("--json", default="solver_accuracy.json")
     parser.add_argument("--only", default="", help="run only the settings whose names contain this text")
+    parser.add_argument("--no-creep", action="store_true", help="skip the hold and swing protocols")
     args = parser.parse_args(argv)
 
     model = scpcore.Model("fetch", "apartment")
@@ -101,30 +142,50 @@ def main(argv: list[str] | None = None) -> int:
         starts = pool.sample_starts(plan["seeds"])
     held = np.array([d.type != "continuous" for d in model.dofs])
 
+    started = time.perf_counter()
     reference = play(REFERENCE, starts, plan)
-    rows = {"second reference (2000 warm iterations, residual 1e-16)": SECOND_REFERENCE, **SETTINGS}
-    rows = {name: options for name, options in rows.items() if args.only in name}
+    reference_s = time.perf_counter() - started
+    threshold = commute_threshold(reference, plan["start_index"])
+    reference_commutes = commutes(reference, threshold)
+    rows = {**FLOORS, **SETTINGS}
+    rows = {name: options for name, options in rows.items() if args.only in name or name in FLOORS}
     report: dict[str, dict[str, object]] = {}
-    print(f"scpcore {scpcore.__version__}: {n} SC-experiments x 2 branches, distance from the converged "
-          "reference (cold, residual < 1e-14, at most 1000 iterations) at the end of each branch")
-    print(f"  {'setting':<56} {'iter/solve':>10} {'us/step':>8} {'fallbacks':>9}   median / 90th percentile / max / "
-          "share over 1")
+    print(f"scpcore {scpcore.__version__} ({cpu_model()}): {n} SC-experiments x 2 "
+          f"branches from {len(starts)} starts, against the reference (sequential impulse, residual < 1e-14, at "
+          f"most 1000 cold iterations, dt 1/960 s; {reference_s:.0f} s); {reference_commutes.sum()} of {n} "
+          f"commute there (pixel threshold {threshold:.3g})")
+    print("  errors at the end of each branch: median / 90th percentile / max")
     for name, options in rows.items():
+        started = time.perf_counter()
         run = play(options, starts, plan)
         figures = distances(run, reference, held)
+        flips = int((commutes(run, threshold) != reference_commutes).sum())
+        creep_figures = {} if args.no_creep or name in FLOORS else creep(run["model"])
+        elapsed = time.perf_counter() - started
         report[name] = {"options": options, "iterations_per_solve": run["iterations_per_solve"],
-                         "fallback_share": run["fallback_share"],
-                        "physics_us_per_step": run["physics_us_per_step"],
+                        "fallback_share": run["fallback_share"], "physics_us_per_step": run["physics_us_per_step"],
+                        "physics_ms_per_experiment": run["physics_ms_per_experiment"],
+                        "commute_flips": flips, "decisions": n, "creep": creep_figures,
                         **{k: {"median": float(np.median(v)), "p90": float(np.percentile(v, 90)),
-                               "max": float(v.max()), "share_over_1": float((v > 1.0).mean())}
-                           for k, v in figures.items()}}
-        print(f"  {name:<56} {run['iterations_per_solve']:>10.1f} {run['physics_us_per_step']:>8.0f} "
-              f"{run['fallback_share']:>9.3f}")
-        for key, values in figures.items():
-            print(f"      {key:<20} {np.median(values):9.3f} / {np.percentile(values, 90):8.3f} / {values.max():8.3f} / {(values > 1.0).mean():5.3f}")
+                               "max": float(v.max())} for k, v in figures.items()}}
+        print(f"  {name}  ({elapsed:.0f} s)")
+        print(f"      {run['iterations_per_solve']:.1f} iterations/solve, fallbacks {run['fallback_share']:.3f}, "
+              f"physics {run['physics_us_per_step']:.0f} us/step = {run['physics_ms_per_experiment']:.1f} "
+              f"ms/experiment; commute decisions unlike the reference's: {flips} of {n}")
+        for key in ERROR_KEYS:
+            values = figures[key]
+            print(f"      {key:<20} {np.median(values):9.3f} / {np.percentile(values, 90):8.3f} / {values.max():8.3f}")
+        if creep_figures:
+            c = creep_figures
+            print(f"      creep over 10 s: hold {c['hold_mm']:.5f} mm {c['hold_yaw_mrad']:.4f} mrad, free swing "
+                  f"{c['swing_mm']:.5f} mm {c['swing_yaw_mrad']:.4f} mrad ({c['free_swings']} swings), "
+                  f"{'within' if c['within_bounds'] else 'OUTSIDE'} the test bounds")
         sys.stdout.flush()
-    Path(args.json).write_text(json.dumps({"experiments": n, "reference": REFERENCE, "settings": report},
-                                          indent=1))
+    Path(args.json).write_text(json.dumps({"scpcore": scpcore.__version__, "experiments": n,
+                                           "reference": REFERENCE, "commute_threshold": threshold,
+                                           "reference_commutes": int(reference_commutes.sum()),
+                                           "cpu": cpu_model(),
+                                           "settings": report}, indent=1))
     print(f"  wrote {args.json}")
     return 0
 

@@ -29,6 +29,7 @@ from typing import Any, Callable
 import numpy as np
 import scpcore
 from scpcore.distances import Vgg16Distance
+from scpcore.engine.core import SOLVERS
 from scpcore.engine.pool import Pool
 from scpcore.engine.starts import start_seed
 from scpcore.sc.experiment import sample_sequence
@@ -74,13 +75,26 @@ def main(argv: list[str] | None = None) -> int:
                         help="scpcore's solver iterations (default: the model's, 50)")
     parser.add_argument("--solver-warm-start", type=float, default=None,
                         help="scpcore's warm-start fraction (default: the model's, 1; 0 and 50 iterations: 0.3's)")
+    parser.add_argument("--solver", default=None, choices=list(SOLVERS),
+                        help="scpcore's solver (default: the model's)")
+    parser.add_argument("--contact-cfm", type=float, default=None, help="scpcore's contact_cfm (default: the model's)")
+    parser.add_argument("--physics-dt", type=float, default=None,
+                        help="scpcore's physics step in s (default: the model's; actions stay 0.1 s). The peers "
+                             "keep 1/240 s: solver_accuracy.py says what a step costs in accuracy")
+    parser.add_argument("--no-settle", action="store_true",
+                        help="leave out the settle of each trial's start (by default every system settles each "
+                             "start for the sampler's settle time, as the pipeline does once per trial)")
     parser.add_argument("--cold-solver-too", action="store_true",
                         help="also time scpcore at 1 thread with 0.3's solver (50 cold iterations) from the same "
                              "starts, to show the warm start's effect side by side")
+    parser.add_argument("--direct-too", action="store_true",
+                        help="also time scpcore at 1 thread with the direct solver (contact_cfm 1e-9), side by "
+                             "side with the default and the peers")
     args = parser.parse_args(argv)
     systems = set(args.systems.split(","))
 
     from peers import (
+        DT,
         SANITY_BOUNDS_MM,
         MujocoPeer,
         PeerProcesses,
@@ -92,9 +106,12 @@ def main(argv: list[str] | None = None) -> int:
         time_peer,
     )
 
+    steps_per_action = None if args.physics_dt is None else int(round(0.1 / args.physics_dt))
     model = scpcore.Model("fetch", "apartment", solver_iterations=args.solver_iterations,
-                          solver_warm_start=args.solver_warm_start)
+                          solver_warm_start=args.solver_warm_start, solver=args.solver or "sequential_impulse",
+                          contact_cfm=args.contact_cfm, physics_dt=args.physics_dt, steps_per_action=steps_per_action)
     plan = make_plan(model, args.experiments, args.seed)
+    settle_steps = 0 if args.no_settle else int(round(scpcore.SamplerOptions().settle_s / DT))
     baseline_rss = rss_mb()
     pools = {1: Pool(model, num_threads=1)}
     rss_one = rss_mb()
@@ -109,21 +126,33 @@ def main(argv: list[str] | None = None) -> int:
     for threads, pool in pools.items():
         def run_pool(pool=pool) -> float:
             started = time.perf_counter()
-            pool.run(starts, plan["start_index"], plan["dofs"], plan["values"], plan["permutations"])
+            # The pipeline samples and settles each trial's start with the model's solver: the same bytes again.
+            settled = pool.sample_starts(plan["seeds"]) if settle_steps else starts
+            pool.run(settled, plan["start_index"], plan["dofs"], plan["values"], plan["permutations"])
             return time.perf_counter() - started
         if "scpcore" in systems:
             runs[f"scpcore {threads} thread{'s' if threads > 1 else ''}"] = run_pool
-    cold_pool = None
-    if args.cold_solver_too and "scpcore" in systems:
-        cold_model = scpcore.Model("fetch", "apartment", solver_iterations=50, solver_warm_start=0.0)
-        cold_pool = Pool(cold_model, num_threads=1)
-        cold_starts = restamped(starts, cold_model)
+    variants: dict[str, dict[str, Any]] = {}
+    if args.cold_solver_too:
+        variants["scpcore 1 thread, 0.3 solver"] = {"solver_iterations": 50, "solver_warm_start": 0.0}
+    if args.direct_too:
+        variants["scpcore 1 thread, direct"] = {"solver": "direct", "contact_cfm": 1e-9}
+    variant_pools: dict[str, Pool] = {}
+    variant_sanity: dict[str, Any] = {}
+    for variant, options in variants.items():
+        if "scpcore" not in systems:
+            break
+        variant_model = scpcore.Model("fetch", "apartment", **options)
+        variant_pools[variant] = Pool(variant_model, num_threads=1)
+        variant_starts = restamped(starts, variant_model)
+        variant_sanity[variant] = ScpcoreProbe(variant_model, variant_starts)
 
-        def run_cold() -> float:
+        def run_variant(pool=variant_pools[variant], stamped=variant_starts) -> float:
             started = time.perf_counter()
-            cold_pool.run(cold_starts, plan["start_index"], plan["dofs"], plan["values"], plan["permutations"])
+            settled = pool.sample_starts(plan["seeds"]) if settle_steps else stamped
+            pool.run(settled, plan["start_index"], plan["dofs"], plan["values"], plan["permutations"])
             return time.perf_counter() - started
-        runs["scpcore 1 thread, 0.3 solver"] = run_cold
+        runs[variant] = run_variant
     peers: dict[str, Any] = {}
     if "pybullet" in systems or "pipeline" in systems:
         peers["pybullet"] = PybulletPeer(model)
@@ -139,17 +168,19 @@ def main(argv: list[str] | None = None) -> int:
 
         def run_peer(peer=peers[name], name=name) -> float:
             before = vars(peer.stage_s).copy()
-            elapsed = time_peer(peer, plan)
+            elapsed = time_peer(peer, plan, settle_steps=settle_steps)
             peer_stages.setdefault(name, []).append({k: v - before[k] for k, v in vars(peer.stage_s).items()})
             return elapsed
         runs[name] = run_peer
         if all_threads > 1:
-            process_groups[name] = PeerProcesses(name, all_threads, poses, plan)
+            process_groups[name] = PeerProcesses(name, all_threads, poses, plan, settle_steps)
             runs[f"{name} {all_threads} processes"] = process_groups[name].run
     # Every system is held still for 1 s from the same starts and measured the same way; a system that does not
     # keep its robot and objects in place gets no ratio.
     checked = min(len(starts), 5)
     sanity_figures = {"scpcore": sanity(ScpcoreProbe(model, starts), checked)}
+    for variant, probe in variant_sanity.items():
+        sanity_figures[variant] = sanity(probe, checked)
     for name, peer in peers.items():
         sanity_figures[name] = sanity(peer, checked)
     print(f"  sanity over 1 s of holding still from {checked} starts (bounds "
@@ -182,9 +213,10 @@ def main(argv: list[str] | None = None) -> int:
             return time.perf_counter() - started
 
         runs["scpcore pipeline (VGG16)"] = scpcore_pipeline
-        runs["pybullet + torch loop (VGG16)"] = lambda: time_peer(peers["pybullet"], plan, features)
+        runs["pybullet + torch loop (VGG16)"] = lambda: time_peer(peers["pybullet"], plan, features, settle_steps)
 
     times: dict[str, list[float]] = {name: [] for name in runs}
+    cpu_times: dict[str, list[float]] = {name: [] for name in runs}
     stage_rounds: list[dict[str, float]] = []
     counter_rounds: list[Any] = []
     rss_after: list[float] = []
@@ -192,7 +224,9 @@ def main(argv: list[str] | None = None) -> int:
         order = list(runs) if round_index % 2 == 0 else list(reversed(runs))  # alternate the order
         for name in order:
             pools[1].reset_stage_times()
+            cpu_started = time.process_time()  # this process's threads, the renderer's included
             times[name].append(runs[name]())
+            cpu_times[name].append(time.process_time() - cpu_started)
             if name == "scpcore 1 thread":
                 t = pools[1].stage_times()
                 stage_rounds.append({"restore": t.restore_s, "physics": t.physics_s, "render": t.render_s,
@@ -203,53 +237,69 @@ def main(argv: list[str] | None = None) -> int:
     n = len(plan["dofs"])
     rates = {name: n / statistics.median(values) for name, values in times.items()}
     print(f"scpcore {scpcore.__version__} on {platform.machine()}, {os.cpu_count()} cores; {n} SC-experiments per "
-          f"system, median of {args.rounds} alternating rounds (Fetch in the apartment, 128x128, l = 10)")
-    print(f"  {'system':<32} {'experiments/s':>14}")
+          f"system, median of {args.rounds} alternating rounds (Fetch in the apartment, 128x128, l = 10); scpcore "
+          f"solver {model.solver}, dt 1/{1 / model.physics_dt:.0f} s; "
+          + (f"each start settled for {settle_steps} steps of 1/240 s first" if settle_steps else "no settle"))
+    print(f"  {'system':<32} {'experiments/s':>14} {'CPU s per experiment':>21}")
     for name, rate in rates.items():
-        print(f"  {name:<32} {rate:>14.2f}")
+        cpu = "other processes" if "processes" in name else f"{statistics.median(cpu_times[name]) / n:.4f}"
+        print(f"  {name:<32} {rate:>14.2f} {cpu:>21}")
     ratios: dict[str, float] = {}
     pairs = [("scpcore 1 thread", "scpcore 1 thread, 0.3 solver"),
              ("scpcore 1 thread", "pybullet"), ("scpcore 1 thread", "mujoco"),
+             ("scpcore 1 thread, direct", "scpcore 1 thread"),
+             ("scpcore 1 thread, direct", "pybullet"), ("scpcore 1 thread, direct", "mujoco"),
              (f"scpcore {max(pools)} threads", f"pybullet {max(pools)} processes"),
              (f"scpcore {max(pools)} threads", f"mujoco {max(pools)} processes"),
              ("scpcore pipeline (VGG16)", "pybullet + torch loop (VGG16)")]
     insane = {name for name, figures in sanity_figures.items() if not sane(figures)}
     for ours, theirs in pairs:
-        system = theirs.split(" ")[0]
-        if system in insane or ("scpcore" in insane and ours.startswith("scpcore")):
-            print(f"  ratio {ours} / {theirs}: not reported ({'scpcore' if 'scpcore' in insane else system} "
-                  "fails the sanity check)")
+        # A variant has its own sanity line; every other run is checked as its system.
+        failed = [checked_as for checked_as in (run if run in sanity_figures else run.split(" ")[0]
+                                                for run in (ours, theirs)) if checked_as in insane]
+        if failed:
+            print(f"  ratio {ours} / {theirs}: not reported ({failed[0]} fails the sanity check)")
             continue
         if ours in rates and theirs in rates:
             # Each round times both systems minutes apart at most; the per-round ratios show the noise.
             per_round = sorted(t_theirs / t_ours for t_ours, t_theirs in zip(times[ours], times[theirs]))
             ratios[f"{ours} / {theirs}"] = {"of_medians": rates[ours] / rates[theirs], "per_round": per_round}
-            print(f"  ratio {ours} / {theirs}: {rates[ours] / rates[theirs]:.2f}x (per round "
-                  f"{per_round[0]:.2f}-{per_round[-1]:.2f}x)")
+            line = (f"  ratio {ours} / {theirs}: wall {rates[ours] / rates[theirs]:.2f}x (per round "
+                    f"{per_round[0]:.2f}-{per_round[-1]:.2f}x)")
+            if "processes" not in theirs:  # both in this process: its CPU time is theirs alone
+                cpu_rounds = sorted(c_theirs / c_ours for c_ours, c_theirs in zip(cpu_times[ours], cpu_times[theirs]))
+                cpu_ratio = statistics.median(cpu_times[theirs]) / statistics.median(cpu_times[ours])
+                ratios[f"{ours} / {theirs}"].update({"cpu_of_medians": cpu_ratio, "cpu_per_round": cpu_rounds})
+                line += f", CPU {cpu_ratio:.2f}x (per round {cpu_rounds[0]:.2f}-{cpu_rounds[-1]:.2f}x)"
+            print(line)
     stages = {}
     if stage_rounds:
         stages = {k: statistics.median(r[k] for r in stage_rounds) / n * 1000.0 for k in stage_rounds[0]}
         print("  scpcore per experiment (1 thread, ms): " + ", ".join(f"{k} {v:.1f}" for k, v in stages.items()))
     solver: dict[str, Any] = {}
-    if counter_rounds:
-        c = counter_rounds[len(counter_rounds) // 2]
+    counted = {"scpcore": counter_rounds[len(counter_rounds) // 2]} if counter_rounds else {}
+    counted.update({variant: pool.physics_counters() for variant, pool in variant_pools.items()})
+    for label, c in counted.items():
         rows = (c.contact_rows + c.friction_rows + c.joint_rows) / max(1, c.island_solves)
-        per_step = lambda seconds: seconds / max(1, c.steps) * 1e6
-        solver["scpcore"] = {
+        per_step = lambda seconds, c=c: seconds / max(1, c.steps) * 1e6
+        solver[label] = {
             "steps_per_experiment": c.steps / n, "iterations_per_solve": c.iterations / max(1, c.island_solves),
-            "rows_per_solve": rows, "contact_rows_per_step": c.contact_rows / c.steps,
+            "island_solves_per_step": c.island_solves / max(1, c.steps), "rows_per_solve": rows,
+            "contact_rows_per_step": c.contact_rows / c.steps,
             "friction_rows_per_step": c.friction_rows / c.steps, "joint_rows_per_step": c.joint_rows / c.steps,
             "us_per_step": per_step(c.step_s), "collision_us": per_step(c.collision_s),
             "setup_us": per_step(c.setup_s), "iterate_us": per_step(c.iterate_s),
             "other_us": per_step(c.step_s - c.collision_s - c.setup_s - c.iterate_s),
-            "ns_per_row_iteration": c.iterate_s / max(1, c.iterations * rows) * 1e9}
-        f = solver["scpcore"]
-        print(f"  scpcore physics: {f['steps_per_experiment']:.0f} steps per experiment, {f['us_per_step']:.1f} us per "
-              f"step = collision {f['collision_us']:.1f} + solver setup {f['setup_us']:.1f} + iterations "
+            "ns_per_row_iteration": c.iterate_s / max(1, c.iterations * rows) * 1e9,
+            "fallbacks_per_solve": c.solver_fallbacks / max(1, c.island_solves)}
+        f = solver[label]
+        print(f"  {label} physics: {f['steps_per_experiment']:.0f} steps per experiment, {f['us_per_step']:.1f} us per "
+              f"step = collision {f['collision_us']:.1f} + solver setup {f['setup_us']:.1f} + solve "
               f"{f['iterate_us']:.1f} + integration and the engine's own {f['other_us']:.1f}; "
-              f"{f['rows_per_solve']:.1f} rows per step (contact {f['contact_rows_per_step']:.1f}, friction "
-              f"{f['friction_rows_per_step']:.1f}, motors and limits {f['joint_rows_per_step']:.1f}), "
-              f"{f['iterations_per_solve']:.1f} iterations, {f['ns_per_row_iteration']:.0f} ns per row and iteration")
+              f"{f['island_solves_per_step']:.1f} island solves per step, {f['rows_per_solve']:.1f} rows per solve "
+              f"(per step: contact {f['contact_rows_per_step']:.1f}, friction {f['friction_rows_per_step']:.1f}, "
+              f"motors and limits {f['joint_rows_per_step']:.1f}), {f['iterations_per_solve']:.1f} iterations per "
+              f"solve, fallbacks {f['fallbacks_per_solve']:.3f} per solve")
     for name, rounds in peer_stages.items():
         middle = sorted(rounds, key=lambda r: sum(r.values()))[len(rounds) // 2]
         stages[f"{name}_ms"] = {k: v / n * 1000.0 for k, v in middle.items()}
@@ -283,7 +333,11 @@ def main(argv: list[str] | None = None) -> int:
           + ", ".join(f"{v:.0f}" for v in rss_after) + " MB; after a 1-thread pool ran "
           + ", ".join(f"{g['experiments_run']}" for g in growth) + " more experiments: "
           + ", ".join(f"{g['rss_mb']:.0f}" for g in growth) + " MB")
-    Path(args.json).write_text(json.dumps({"experiments": n, "rounds": args.rounds, "seconds": times,
+    Path(args.json).write_text(json.dumps({"experiments": n, "rounds": args.rounds, "seconds": times, "cpu_seconds": cpu_times,
+                                           "settle_steps": settle_steps, "scpcore_model": {
+                                               "solver": model.solver, "physics_dt": model.physics_dt,
+                                               "steps_per_action": model.steps_per_action,
+                                               "contact_cfm": args.contact_cfm},
                                            "experiments_per_s": rates, "ratios": ratios, "scpcore_stage_ms": stages,
                                            "sanity_mm": sanity_figures, "solver": solver,
                                            "memory": memory, "machine": platform.platform()}, indent=1))
@@ -294,8 +348,8 @@ def main(argv: list[str] | None = None) -> int:
         group.close()
     for pool in pools.values():
         pool.close()
-    if cold_pool is not None:
-        cold_pool.close()
+    for pool in variant_pools.values():
+        pool.close()
     return 0
 
 

@@ -332,6 +332,31 @@ TEST(Physics, WarmStartingConvergesInFewerIterationsThanAColdStart) {
     EXPECT_LT(warm_iterations, cold_iterations);
 }
 
+TEST(Physics, TheDirectSolverPushesTheBoxRarelyFallsBackAndReplaysBitForBit) {
+    ModelOptions options;
+    options.solver = SCP_SOLVER_DIRECT;  // its default contact_cfm: 1e-9
+    TempFile scene(".json", table_scene_json());
+    auto model = make_model(asset("robots/fetch.urdf"), scene.path(), options);
+    EXPECT_EQ(model->options.contact_cfm, 1e-9);
+    World world(model);
+    const std::vector<uint8_t> start = state_of(world);
+    const int box = body(*model, "box");
+    const Eigen::Vector3d before = world.body_pose(box).translation();
+    world.reset_physics_counters();
+    play(world, dof(*model, "shoulder_pan_joint"), 1.0, 6);
+    EXPECT_GT((world.body_pose(box).translation() - before).norm(), 0.03);
+    const PhysicsCounters counters = world.physics_counters();
+    EXPECT_GE(counters.island_solves, counters.steps);
+    // The arm pressing the box on the table is where pivoting can fail (2 fallbacks in this push, measured);
+    // iterations count only sequential impulse, here its fallbacks.
+    EXPECT_LE(counters.solver_fallbacks * 20, counters.island_solves);
+    EXPECT_LE(counters.iterations, counters.solver_fallbacks * model->options.solver_iterations);
+    const std::vector<uint8_t> end = state_of(world);
+    world.set_state(start.data(), start.size());
+    play(world, dof(*model, "shoulder_pan_joint"), 1.0, 6);
+    EXPECT_EQ(state_of(world), end);
+}
+
 TEST(Physics, TheModelKnowsItsDerivedPhysicsBeforeAnyWorldExists) {
     auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
     auto name = [&](int id) { return model->bodies[id - 1].name; };

@@ -18,7 +18,7 @@ import numpy as np
 from . import __version__, library_path
 from .distances import DISTANCES
 from .distances.vgg16 import DEVICES, PRECISIONS
-from .engine.core import ACTION_INTERFACES, GL_BACKENDS, Model, Renderer, SamplerOptions, World
+from .engine.core import ACTION_INTERFACES, GL_BACKENDS, SOLVERS, Model, Renderer, SamplerOptions, World
 from .engine.starts import START_DISTRIBUTIONS
 from .errors import InvalidArgumentError, ScpError
 from .objects.discover import DEFAULT_TRIALS
@@ -137,7 +137,8 @@ def command_run(args: argparse.Namespace) -> int:
             features=args.features, vgg_weights=args.vgg_weights, layer=args.layer, device=args.device,
             precision=args.precision, threshold=args.threshold, sweep=args.sweep,
             dofs=args.dofs.split(",") if args.dofs else None, backend=args.backend, threads=args.threads,
-            starts=args.starts, control=args.control, actions=args.actions, action_scale=args.action_scale)
+            starts=args.starts, control=args.control, actions=args.actions, action_scale=args.action_scale,
+            solver=args.solver)
         return args.out or default_run_directory(parameters), parameters
 
     _, result = _start_or_resume(args, ScpRun, new_run)
@@ -227,7 +228,7 @@ def command_compare(args: argparse.Namespace) -> int:
     base = RunParameters(trials=args.trials, length=args.length, seed=args.seed, features=args.features,
                          vgg_weights=args.vgg_weights, device=args.device, precision=args.precision,
                          backend=args.backend, threads=args.threads, control=args.control, actions=args.actions,
-                         action_scale=args.action_scale)
+                         action_scale=args.action_scale, solver=args.solver)
     out = Path(args.out)
     with _executor(args) as executor:
         comparison = compare(out, combinations, base, progress=True, executor=executor)
@@ -279,6 +280,9 @@ def _add_run_settings(parser: argparse.ArgumentParser) -> None:
                              "%(default)s)")
     parser.add_argument("--action-scale", type=float, default=defaults.action_scale,
                         help="action values uniform in [-scale, scale], scale in (0, 1] (default: %(default)s)")
+    parser.add_argument("--solver", default=defaults.solver,
+                        help=f"how each step's constraint rows are solved: {', '.join(SOLVERS)} (default: "
+                             "%(default)s; docs/physics.md measures both against a fine reference)")
 
 
 def _add_robot_and_scene(parser: argparse.ArgumentParser) -> None:

@@ -4,42 +4,16 @@ what friction holds still slides it (the base is held by friction, not welded)."
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 import scpcore
 
-SECONDS = 10.0
-IDLE_BOUND_M = 0.05e-3
-IDLE_YAW_BOUND_RAD = 0.0005
-SWING_BOUND_M = 0.1e-3
-FETCH_ARM = ["shoulder_pan_joint", "shoulder_lift_joint", "upperarm_roll_joint", "elbow_flex_joint",
-             "wrist_flex_joint"]
-
-
-def yaw(pose: np.ndarray) -> float:
-    x, y, z, w = pose[3:]
-    return float(np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))
-
-
-def hold_or_swing(world: scpcore.World, joint: str | None) -> tuple[float, float]:
-    """Base displacement (m) and yaw change (rad) over SECONDS, holding still or swinging one joint at full
-    speed, reversing every 0.5 s (an even number of reversals: the joint ends where it began)."""
-    model = world.model
-    start = world.body_pose(model.root_body_id)
-    actions = np.zeros(model.dof_count)
-    for k in range(int(round(SECONDS / 0.1))):
-        actions[:] = 0.0
-        if joint is not None:
-            actions[model.dof_index(joint)] = 1.0 if (k // 5) % 2 == 0 else -1.0
-        world.step(actions)
-    end = world.body_pose(model.root_body_id)
-    return float(np.linalg.norm(end[:2] - start[:2])), abs(yaw(end) - yaw(start))
-
-
-def touched_only_the_floor(world: scpcore.World) -> bool:
-    return bool(world.contact_log()["support"].all())
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
+from creep import (FETCH_ARM, IDLE_BOUND_M, IDLE_YAW_BOUND_RAD, SWING_BOUND_M, hold_or_swing,  # noqa: E402
+                   touched_only_the_floor)
 
 
 @pytest.mark.parametrize("robot", ["fetch", "jackrabbot"])

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 import scpcore
 from conftest import single_dof_actions
 
@@ -82,7 +83,7 @@ import json, sys
 import numpy as np
 import scpcore
 spec = json.loads(sys.argv[1])
-model = scpcore.Model("fetch", spec["scene"])
+model = scpcore.Model("fetch", spec["scene"], **spec["options"])
 world, renderer = scpcore.World(model), scpcore.Renderer(model)
 world.set_state(open(spec["state"], "rb").read())
 for value in spec["values"]:
@@ -93,8 +94,9 @@ open(spec["out"], "wb").write(world.get_state() + renderer.render(world).tobytes
 """
 
 
-def test_a_state_written_to_a_file_replays_identically_in_a_fresh_process(tmp_path: Path) -> None:
-    model = scpcore.Model("fetch", "apartment")
+@pytest.mark.parametrize("options", [{}, {"solver": "direct", "contact_cfm": 1e-9}], ids=["default", "direct"])
+def test_a_state_written_to_a_file_replays_identically_in_a_fresh_process(tmp_path: Path, options: dict) -> None:
+    model = scpcore.Model("fetch", "apartment", **options)
     world, renderer = scpcore.World(model), scpcore.Renderer(model)
     start = world.sample_start(11)
     state_file = tmp_path / "start.state"
@@ -103,7 +105,7 @@ def test_a_state_written_to_a_file_replays_identically_in_a_fresh_process(tmp_pa
     expected = b"".join(play(world, renderer, "shoulder_lift_joint", values))
     out = tmp_path / "replayed.bin"
     spec = {"scene": "apartment", "state": str(state_file), "dof": "shoulder_lift_joint", "values": values,
-            "out": str(out)}
+            "out": str(out), "options": options}
     subprocess.run([sys.executable, "-c", REPLAY_SCRIPT, json.dumps(spec)], check=True, timeout=300)
     assert out.read_bytes() == expected
 

@@ -1,18 +1,30 @@
 """The direct solver (solver="direct": each island's rows as one mixed LCP, Dantzig pivoting): batches on 1, 2 and
-4 threads give the bytes of one-by-one runs, its fallbacks are counted, and an unknown solver is refused by name."""
+4 threads give the bytes of one-by-one runs, its fallbacks are counted, the wheels' friction compliance still stops
+them fighting, the base does not creep, each island is solved on its own, and an unknown solver is refused by
+name. (A fresh process replaying a state: tests/engine/test_determinism.py.)"""
 
 from __future__ import annotations
+
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 import scpcore
 from scpcore.engine.pool import Pool
 from branches import one_by_one, plan
+from robot_files import TWO_JOINT_ARM
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
+from creep import IDLE_YAW_BOUND_RAD, SWING_BOUND_M, creep, hold_or_swing, touched_only_the_floor  # noqa: E402
+
+# The start in which the shoulder pan slid the base most while the friction rows were rigid (test_base_holds.py).
+WORST_PAN_START = 19
 
 
 @pytest.fixture(scope="module")
 def direct() -> scpcore.Model:
-    return scpcore.Model("fetch", "apartment", solver="direct", contact_cfm=1e-9)
+    return scpcore.Model("fetch", "apartment", solver="direct")  # its default contact_cfm, 1e-9
 
 
 def test_direct_batches_match_one_by_one_runs_byte_for_byte_at_one_two_and_four_threads(direct) -> None:
@@ -46,6 +58,64 @@ def test_fallbacks_are_counted_and_a_rigid_contact_falls_back_where_a_compliant_
     assert counts[0.0] > 0 and counts[1e-9] == 0
 
 
+def test_the_friction_compliance_still_stops_the_wheels_fighting_and_without_it_the_base_slides() -> None:
+    """Measured: 0.004 mm with the default friction_cfm, 1.95 mm with rigid friction rows (sequential impulse:
+    0.005 and 15.3 mm)."""
+    moved = {}
+    for friction_cfm in (None, 0.0):  # None: the model's default
+        model = scpcore.Model("fetch", "apartment", solver="direct", friction_cfm=friction_cfm)
+        world = scpcore.World(model)
+        world.sample_start(WORST_PAN_START)
+        moved[friction_cfm], _ = hold_or_swing(world, "shoulder_pan_joint")
+        assert touched_only_the_floor(world)
+    compliant, rigid = moved.values()
+    assert compliant < SWING_BOUND_M and rigid > 1e-3, moved
+
+
+def test_the_base_does_not_creep_holding_still_or_swinging_the_arm_in_free_space(direct) -> None:
+    figures = creep(direct)
+    assert figures["free_swings"] >= 6, figures
+    assert figures["within_bounds"], figures
+    assert figures["hold_yaw_mrad"] < IDLE_YAW_BOUND_RAD * 1e3
+
+
+def test_a_settle_with_every_object_awake_solves_each_island_on_its_own(direct) -> None:
+    """Bullet batches small islands into one solve; a pivoting solve costs about the cube of its rows, so the
+    direct solver takes each on its own (the apartment's settle: about 18 islands a step)."""
+    world = scpcore.World(direct)
+    world.sample_start(0)
+    counters = world.physics_counters()
+    assert counters.island_solves > 5 * counters.steps
+    default = scpcore.World(scpcore.Model("fetch", "apartment"))
+    default.sample_start(0)
+    assert default.physics_counters().island_solves == default.physics_counters().steps
+
+
+def test_the_direct_solvers_default_contact_compliance_is_1e_9_and_sequential_impulse_keeps_rigid_contacts(
+        direct) -> None:
+    # Equal fingerprints, equal physics: the default resolves to the value given explicitly.
+    assert direct.fingerprint == scpcore.Model("fetch", "apartment", solver="direct", contact_cfm=1e-9).fingerprint
+    default = scpcore.Model("fetch", "apartment")
+    assert default.fingerprint == scpcore.Model("fetch", "apartment", contact_cfm=0.0).fingerprint
+    assert default.fingerprint != scpcore.Model("fetch", "apartment", contact_cfm=1e-9).fingerprint
+
+
+@pytest.mark.parametrize("value", [-0.5, 2.0, float("nan"), float("inf")])
+def test_a_contact_cfm_outside_zero_to_one_is_refused_naming_the_option(value: float) -> None:
+    with pytest.raises(scpcore.InvalidArgumentError, match="contact_cfm"):
+        scpcore.Model("fetch", None, contact_cfm=value)
+
+
 def test_an_unknown_solver_is_refused_by_name() -> None:
     with pytest.raises(scpcore.InvalidArgumentError, match="solver: expected one of sequential_impulse, direct"):
         scpcore.Model("fetch", None, solver="pgs")
+
+
+def test_a_link_with_rolling_friction_is_refused_under_the_direct_solver_naming_the_link(tmp_path: Path) -> None:
+    urdf = TWO_JOINT_ARM.replace('<link name="short_arm">',
+                                 '<link name="short_arm"><contact><rolling_friction value="0.01"/></contact>')
+    path = tmp_path / "rolling.urdf"
+    path.write_text(urdf)
+    scpcore.Model(path, None, camera_link="eye")  # sequential impulse models it
+    with pytest.raises(scpcore.InvalidArgumentError, match="link short_arm .* rolling or spinning friction"):
+        scpcore.Model(path, None, camera_link="eye", solver="direct")

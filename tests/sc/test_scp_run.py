@@ -179,3 +179,17 @@ def test_the_command_line_run_prints_the_table(tmp_path: Path) -> None:
     assert "DOF" in result.stdout and "torso_lift" in result.stdout and "main cause" in result.stdout
     assert "2/2" in result.stderr and "trials" in result.stderr  # the progress bar, finished
     assert cli.main(["run", "--out", str(out), "--trials", "2"]) == 2  # refuses to overwrite, as an error message
+
+
+def test_a_run_on_the_direct_solver_pins_it_and_its_model_in_run_json_and_an_unknown_solver_is_refused(
+        tmp_path: Path) -> None:
+    parameters = RunParameters(**{**FAST, "trials": 2, "solver": "direct"})
+    result = ScpRun(tmp_path / "run", parameters, progress=False).run()
+    assert result.summary["parameters"]["solver"] == "direct"
+    pinned = json.loads((tmp_path / "run" / "run.json").read_text())
+    assert pinned["parameters"]["solver"] == "direct"
+    direct = scpcore.Model("fetch", "apartment", dofs=FAST["dofs"], solver="direct")
+    assert pinned["resolved"]["model_fingerprint"] == direct.fingerprint
+    assert direct.fingerprint != scpcore.Model("fetch", "apartment", dofs=FAST["dofs"]).fingerprint
+    with pytest.raises(scpcore.InvalidArgumentError, match="solver"):
+        RunParameters(**{**FAST, "solver": "pgs"}).validate()

@@ -80,6 +80,9 @@ typedef enum scp_solver_kind {
                                           scp_physics_counters.solver_fallbacks) */
 } scp_solver_kind;
 
+/* scp_model_options.contact_cfm: the solver's own default (see there). */
+#define SCP_CONTACT_CFM_SOLVER_DEFAULT (-1.0)
+
 typedef struct scp_model_options {
     const char* robot_path;       /* robot description file; required. The loader is chosen by its extension, see
                                      scp_robot_format_extension */
@@ -109,9 +112,11 @@ typedef struct scp_model_options {
                                      friction between two wheels on one rigid axle unique; 0: rigid (Bullet's
                                      default), where the solver may let the wheels fight. Default 1e-5 */
     double contact_cfm;           /* constraint force mixing of every normal contact row (Bullet's m_globalCfm): a
-                                     normal contact compliance. Redundant contacts (four corners of a box on the
-                                     floor) make the direct solver's system singular, where its pivoting fails
-                                     and falls back; a small compliance makes it regular. 0: rigid. Default 0 */
+                                     normal contact compliance; 0: rigid. Redundant contacts (four corners of a
+                                     box on the floor) make the direct solver's system singular, where its
+                                     pivoting fails and falls back; a small compliance makes it regular.
+                                     Default SCP_CONTACT_CFM_SOLVER_DEFAULT: 0 under sequential impulse, 1e-9
+                                     under the direct solver */
     double gravity;               /* m/s^2 along -z; default 9.81 */
     double motor_effort_scale;    /* multiplies each URDF effort limit used as motor force; default 1 */
     int32_t self_collision;       /* 1: robot links collide with each other (adjacent and initially touching

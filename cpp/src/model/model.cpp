@@ -34,8 +34,10 @@ void check_options(const ModelOptions& options) {
                                            std::to_string(options.solver_motor_sweeps));
     if (!(std::isfinite(options.friction_cfm) && options.friction_cfm >= 0.0 && options.friction_cfm <= 1.0))
         fail(SCP_ERR_INVALID_ARGUMENT, "friction_cfm must be a finite number in [0, 1]");
-    if (!(std::isfinite(options.contact_cfm) && options.contact_cfm >= 0.0 && options.contact_cfm <= 1.0))
-        fail(SCP_ERR_INVALID_ARGUMENT, "contact_cfm must be a finite number in [0, 1]");
+    if (!(options.contact_cfm == SCP_CONTACT_CFM_SOLVER_DEFAULT ||
+          (std::isfinite(options.contact_cfm) && options.contact_cfm >= 0.0 && options.contact_cfm <= 1.0)))
+        fail(SCP_ERR_INVALID_ARGUMENT, "contact_cfm must be a finite number in [0, 1], or -1 for the solver's default, "
+                                       "got " + std::to_string(options.contact_cfm));
     if (!(std::isfinite(options.gravity) && options.gravity >= 0.0))
         fail(SCP_ERR_INVALID_ARGUMENT, "gravity must be a finite number >= 0 (it points along -z)");
     if (!positive_finite(options.motor_effort_scale))
@@ -87,8 +89,19 @@ Model load_model(const ModelOptions& options) {
     check_options(options);
     Model model;
     model.options = options;
+    // Sequential impulse keeps rigid normals (as before the option existed); the direct solver needs a little
+    // compliance where contacts are redundant (its pivoting fails on a quarter of the island solves without).
+    if (options.contact_cfm == SCP_CONTACT_CFM_SOLVER_DEFAULT)
+        model.options.contact_cfm = options.solver == SCP_SOLVER_DIRECT ? 1e-9 : 0.0;
     const RobotLoader& loader = robot_loader_for(options.robot_path);
     model.robot = loader.load(options.robot_path, options.fixed_base);
+    // Bullet's MLCP path gathers no rolling or spinning friction rows: such a link would lose them silently.
+    if (options.solver == SCP_SOLVER_DIRECT)
+        for (const RobotLink& link : model.robot.links)
+            if (link.rolling_friction != 0.0 || link.spinning_friction != 0.0)
+                fail(SCP_ERR_INVALID_ARGUMENT, "solver direct: link " + link.name + " of " + options.robot_path +
+                                                   " has rolling or spinning friction, which the direct solver "
+                                                   "does not model; use solver sequential_impulse");
     const bool pose_given =
         std::any_of(options.base_pose.begin(), options.base_pose.end(), [](double v) { return v != 0.0; });
     if (pose_given && !model.robot.fixed_base)
@@ -177,9 +190,11 @@ Model load_model(const ModelOptions& options) {
     robot_hash.add_value(options.solver_residual);
     robot_hash.add_value(options.solver_warm_start);
     robot_hash.add_value(options.solver_motor_sweeps);
-    robot_hash.add_value(static_cast<int32_t>(options.solver));
     robot_hash.add_value(options.friction_cfm);
-    robot_hash.add_value(options.contact_cfm);
+    // Options added after results were published hash only where they change the physics from what it was
+    // without them, so those results keep their fingerprints (and stay reproducible by the same states).
+    if (options.solver != SCP_SOLVER_SEQUENTIAL_IMPULSE) robot_hash.add_value(static_cast<int32_t>(options.solver));
+    if (model.options.contact_cfm != 0.0) robot_hash.add_value(model.options.contact_cfm);
     robot_hash.add_value(options.gravity);
     robot_hash.add_value(options.motor_effort_scale);
     robot_hash.add_value(options.self_collision);

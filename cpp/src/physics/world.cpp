@@ -119,6 +119,10 @@ World::Impl::Impl(std::shared_ptr<const Model> model_in)
     info.m_globalCfm = options.contact_cfm;
     info.m_numNonContactInnerIterations = options.solver_motor_sweeps;
     info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // randomised order would make replays diverge
+    // Bullet batches islands of fewer than 128 rows into one solve. Sequential impulse is cheap per row, but a
+    // pivoting solve costs about the cube of its rows: a settle with every scene object awake (500 rows in one
+    // batch) took 20 ms a step. The direct solver takes each island on its own.
+    if (options.solver == SCP_SOLVER_DIRECT) info.m_minimumSolverBatchSize = 1;
     // Motors, limits and robot contacts start each step from the last step's impulses; the caches that hold
     // them are cleared at every restore (canonicalize_caches), so both branches of an experiment start alike.
     if (options.solver_warm_start > 0.0) {

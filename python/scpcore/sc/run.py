@@ -23,7 +23,7 @@ import numpy as np
 
 from .. import __version__
 from ..distances import check_distance, make_distance
-from ..engine.core import ACTION_INTERFACES, Model, SamplerOptions
+from ..engine.core import ACTION_INTERFACES, SOLVERS, Model, SamplerOptions
 from ..engine.pool import DEFAULT_SETTLE_S
 from ..engine.starts import START_DISTRIBUTIONS
 from ..errors import InvalidArgumentError, ScpIOError
@@ -68,6 +68,7 @@ class RunParameters:
     control: str = "empty"
     actions: str = "velocity"  # what an action commands: "velocity" targets or "position" displacements
     action_scale: float = 1.0  # action values uniform in [-action_scale, action_scale]
+    solver: str = "sequential_impulse"  # engine.core.SOLVERS: sequential_impulse or direct (docs/physics.md)
 
     def validate(self) -> None:
         if self.trials < 1:
@@ -92,6 +93,8 @@ class RunParameters:
             raise InvalidArgumentError(f"actions (--actions): expected one of {', '.join(ACTION_INTERFACES)}, "
                                        f"got {self.actions!r}")
         check_action_scale(self.action_scale)
+        if self.solver not in SOLVERS:
+            raise InvalidArgumentError(f"solver (--solver): expected one of {', '.join(SOLVERS)}, got {self.solver!r}")
 
     def sampler_options(self) -> SamplerOptions:
         return START_DISTRIBUTIONS[self.starts]
@@ -104,6 +107,7 @@ def default_run_directory(parameters: RunParameters) -> Path:
     suffix = f"_scene{parameters.scene_seed}" if parameters.scene_seed else ""
     suffix += "_reach" if parameters.starts == "reach" else ""
     suffix += "_position" if parameters.actions == "position" else ""
+    suffix += "_direct" if parameters.solver == "direct" else ""
     return Path("scp_runs") / f"{robot}_{scene}{suffix}"
 
 
@@ -250,7 +254,7 @@ def resolved_setup(runner: ExperimentRunner, distance: Any) -> dict[str, Any]:
 
 def build_model(p: RunParameters) -> Model:
     return Model(p.robot, p.scene, camera_link=p.camera_link, dofs=p.dofs, scene_seed=p.scene_seed,
-                 fixed_base=p.fixed_base or None, actions=p.actions)
+                 fixed_base=p.fixed_base or None, actions=p.actions, solver=p.solver)
 
 
 def build_distance(p: RunParameters) -> Any:

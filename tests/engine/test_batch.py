@@ -24,7 +24,9 @@ def test_batches_return_the_final_frames_body_ids_a_renderer_gives(apartment: sc
         assert np.array_equal(result.body_ids[i // 2, i % 2], ids) and np.array_equal(result.images[i // 2, i % 2], rgb)
 
 
-def test_batches_match_one_by_one_runs_byte_for_byte_at_one_two_and_four_threads(apartment: scpcore.Model) -> None:
+@pytest.mark.parametrize("solver", ["sequential_impulse", "direct"])
+def test_batches_match_one_by_one_runs_byte_for_byte_at_one_two_and_four_threads(solver: str) -> None:
+    apartment = scpcore.Model("fetch", "apartment", solver=solver)
     world = scpcore.World(apartment)
     starts = np.stack([np.frombuffer(world.sample_start(s), np.uint8) for s in (31, 32)])
     start_index, dofs, values, permutations = plan(apartment, 8)

@@ -1,7 +1,7 @@
-"""The direct solver (solver="direct": each island's rows as one mixed LCP, Dantzig pivoting): batches on 1, 2 and
-4 threads give the bytes of one-by-one runs, its fallbacks are counted, the wheels' friction compliance still stops
-them fighting, the base does not creep, each island is solved on its own, and an unknown solver is refused by
-name. (A fresh process replaying a state: tests/engine/test_determinism.py.)"""
+"""The direct solver (solver="direct": each island's rows as one mixed LCP, Dantzig pivoting): its fallbacks are
+counted, the wheels' friction compliance still stops them fighting, the base does not creep, each island is
+solved on its own, its options are checked and refused by name. (Batches on 1, 2 and 4 threads against
+one-by-one runs: test_batch.py; a fresh process replaying a state: test_determinism.py.)"""
 
 from __future__ import annotations
 
@@ -11,8 +11,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scpcore
-from scpcore.engine.pool import Pool
-from branches import one_by_one, plan
 from robot_files import TWO_JOINT_ARM
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
@@ -25,18 +23,6 @@ WORST_PAN_START = 19
 @pytest.fixture(scope="module")
 def direct() -> scpcore.Model:
     return scpcore.Model("fetch", "apartment", solver="direct")  # its default contact_cfm, 1e-9
-
-
-def test_direct_batches_match_one_by_one_runs_byte_for_byte_at_one_two_and_four_threads(direct) -> None:
-    world = scpcore.World(direct)
-    starts = np.stack([np.frombuffer(world.sample_start(s), np.uint8) for s in (31, 32)])
-    start_index, dofs, values, permutations = plan(direct, 8)
-    expected_states, expected_images = one_by_one(direct, starts, start_index, dofs, values, permutations)
-    for threads in (1, 2, 4):
-        with Pool(direct, num_threads=threads) as pool:
-            result = pool.run(starts, start_index, dofs, values, permutations, final_states=True)
-        assert np.array_equal(result.final_states, expected_states), threads
-        assert np.array_equal(result.images, expected_images), threads
 
 
 def test_fallbacks_are_counted_and_a_rigid_contact_falls_back_where_a_compliant_one_does_not() -> None:

@@ -4,9 +4,10 @@
 // step (counted: PhysicsCounters::solver_fallbacks).
 //
 // Two changes to Bullet's MLCP path:
-// - Each row keeps its own constraint force mixing, as sequential impulse applies it (friction rows: the model's
-//   friction_cfm; normal rows: the global CFM; motors and limits: none). Bullet's MLCP instead adds the global
-//   CFM divided by the time step to every row and ignores the rows' own.
+// - Each row touching the robot keeps its own constraint force mixing, as sequential impulse applies it
+//   (friction rows: the model's friction_cfm; normal rows: the global CFM; motors and limits: none). Bullet's
+//   MLCP instead adds the global CFM divided by the time step to every row and ignores the rows' own; rows
+//   between rigid objects alone (Bullet's separate rigid block) still get that.
 // - The Dantzig solve is serialised across threads: Bullet's Dantzig LCP keeps its failure flag in one
 //   process-wide variable, so two worlds solving at once on pool threads could clear each other's failure and
 //   the results would depend on thread timing.

@@ -12,10 +12,11 @@ from __future__ import annotations
 import logging
 import os
 from pathlib import Path
+from typing import Any, Callable
 
 import cffi
 
-from ..errors import STATUS_ERRORS, InternalError, LibraryNotFoundError
+from ..errors import STATUS_ERRORS, InternalError, InvalidArgumentError, LibraryNotFoundError
 
 __all__ = ["ffi", "lib", "library_path", "check"]
 
@@ -100,3 +101,36 @@ def check(status: int) -> None:
         return
     error_type = STATUS_ERRORS.get(int(status), InternalError)
     raise error_type(last_error())
+
+
+class OwnedHandle:
+    """A C object owned by this Python object: freed once, by close() (idempotent), at the end of a with-block
+    or when collected; any use after close() is an InvalidArgumentError naming the kind of object. A subclass
+    names its kind and hands over the pointer with its free function (_own) once the C call has made it."""
+
+    _kind = "object"
+    _handle: Any = ffi.NULL
+    _free: Callable[[Any], None] | None = None
+
+    def _own(self, handle: Any, free: Callable[[Any], None]) -> None:
+        self._handle, self._free = handle, free
+
+    @property
+    def handle(self) -> Any:
+        if self._handle == ffi.NULL:
+            raise InvalidArgumentError(f"{self._kind}: used after close()")
+        return self._handle
+
+    def close(self) -> None:
+        if self._handle != ffi.NULL and self._free is not None:
+            handle, self._handle = self._handle, ffi.NULL
+            self._free(handle)
+
+    def __enter__(self) -> Any:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        self.close()

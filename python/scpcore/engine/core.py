@@ -12,7 +12,7 @@ import numpy as np
 
 from ..errors import InvalidArgumentError
 from . import assets
-from .binding import check, ffi, lib
+from .binding import OwnedHandle, check, ffi, lib
 
 __all__ = ["Model", "World", "Renderer", "DofInfo", "SamplerOptions", "BODY_KINDS", "JOINT_TYPES", "GL_BACKENDS",
            "SCENE_CONTENTS", "ACTION_INTERFACES", "SOLVERS", "CONTACT_DTYPE", "PhysicsCounters", "task_names"]
@@ -143,7 +143,7 @@ def _pointer(array: np.ndarray, ctype: str) -> Any:
     return ffi.cast(ctype, ffi.from_buffer(array, require_writable=array.flags.writeable))
 
 
-class Model:
+class Model(OwnedHandle):
     """An immutable robot + scene + physics options; shareable by many worlds and renderers.
 
     robot and scene are bundled names ("fetch", "apartment") or file paths; scene=None gives a bare floor.
@@ -151,6 +151,8 @@ class Model:
     actions chooses what an action value commands ("velocity" targets or "position" displacements, see
     scp_action_interface). Model.with_scene_content gives the same robot and physics with less of the scene.
     """
+
+    _kind = "model"
 
     def __init__(
         self,
@@ -177,7 +179,6 @@ class Model:
         scene_content: str = "all",
         actions: str = "velocity",
     ) -> None:
-        self._handle = ffi.NULL
         self._arguments = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
         if scene_content not in SCENE_CONTENTS:
             raise InvalidArgumentError(f"scene_content: expected one of {', '.join(SCENE_CONTENTS)}, "
@@ -239,7 +240,7 @@ class Model:
         self.steps_per_action = int(options.steps_per_action)
         out = ffi.new("scp_model**")
         check(lib.scp_model_create(options, out))
-        self._handle = out[0]
+        self._own(out[0], lib.scp_model_free)
         info = ffi.new("scp_model_info*")
         check(lib.scp_model_get_info(self._handle, info))
         self.dof_count = int(info.dof_count)
@@ -312,12 +313,6 @@ class Model:
             body_id=int(info.body_id),
         )
 
-    @property
-    def handle(self) -> Any:
-        if self._handle == ffi.NULL:
-            raise InvalidArgumentError("model: used after close()")
-        return self._handle
-
     def with_scene_content(self, scene_content: str) -> "Model":
         """The same robot, physics and scene file with only some of its elements ("all", "static" or "floor"):
         a control world that takes this model's robot states (World.set_robot_state)."""
@@ -337,38 +332,19 @@ class Model:
         check(lib.scp_model_find_body(self.handle, name.encode(), out))
         return int(out[0])
 
-    def close(self) -> None:
-        """Release the C model (worlds and renderers built from it keep their own reference). Idempotent."""
-        if self._handle != ffi.NULL:
-            lib.scp_model_free(self._handle)
-            self._handle = ffi.NULL
-
-    def __enter__(self) -> "Model":
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-    def __del__(self) -> None:
-        self.close()
 
 
-class World:
+class World(OwnedHandle):
     """A mutable simulation of a Model. One thread at a time."""
 
+    _kind = "world"
+
     def __init__(self, model: Model) -> None:
-        self._handle = ffi.NULL
         self.model = model
         out = ffi.new("scp_world**")
         check(lib.scp_world_create(model.handle, out))
-        self._handle = out[0]
+        self._own(out[0], lib.scp_world_free)
         self._state = np.empty(model.state_size, dtype=np.uint8)
-
-    @property
-    def handle(self) -> Any:
-        if self._handle == ffi.NULL:
-            raise InvalidArgumentError("world: used after close()")
-        return self._handle
 
     def reset(self) -> None:
         check(lib.scp_world_reset(self.handle))
@@ -497,24 +473,13 @@ class World:
     def reset_physics_counters(self) -> None:
         lib.scp_world_reset_physics_counters(self.handle)
 
-    def close(self) -> None:
-        if self._handle != ffi.NULL:
-            lib.scp_world_free(self._handle)
-            self._handle = ffi.NULL
-
-    def __enter__(self) -> "World":
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-    def __del__(self) -> None:
-        self.close()
 
 
-class Renderer:
+class Renderer(OwnedHandle):
     """The robot camera's off-screen view. backend: "auto" (SCP_GL or EGL, then OSMesa), "egl" or "osmesa"; an
     option left None is scp_renderer_options_default's (128 x 128 pixels, 90 degrees vertical)."""
+
+    _kind = "renderer"
 
     def __init__(
         self,
@@ -527,13 +492,12 @@ class Renderer:
         far_clip: float | None = None,
         backend: str = "auto",
     ) -> None:
-        self._handle = ffi.NULL
         self.model = model
         options = renderer_options(c_defaults("scp_renderer_options"), width=width, height=height,
                                    fov_y_deg=fov_y_deg, near_clip=near_clip, far_clip=far_clip, backend=backend)
         out = ffi.new("scp_renderer**")
         check(lib.scp_renderer_create(model.handle, options, out))
-        self._handle = out[0]
+        self._own(out[0], lib.scp_renderer_free)
         info = ffi.new("scp_renderer_info*")
         check(lib.scp_renderer_get_info(self._handle, info))
         self.width, self.height = int(info.width), int(info.height)
@@ -541,12 +505,6 @@ class Renderer:
         self.gl_vendor = ffi.string(info.gl_vendor).decode()
         self.gl_renderer = ffi.string(info.gl_renderer).decode()
         self.gl_version = ffi.string(info.gl_version).decode()
-
-    @property
-    def handle(self) -> Any:
-        if self._handle == ffi.NULL:
-            raise InvalidArgumentError("renderer: used after close()")
-        return self._handle
 
     def render(
         self, world: World, out: np.ndarray | None = None, body_ids: np.ndarray | bool = False
@@ -576,16 +534,3 @@ class Renderer:
         )
         return (rgb, ids) if ids is not None else rgb
 
-    def close(self) -> None:
-        if self._handle != ffi.NULL:
-            lib.scp_renderer_free(self._handle)
-            self._handle = ffi.NULL
-
-    def __enter__(self) -> "Renderer":
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-    def __del__(self) -> None:
-        self.close()

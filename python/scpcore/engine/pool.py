@@ -9,7 +9,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..errors import InvalidArgumentError
-from .binding import check, ffi, lib
+from .binding import OwnedHandle, check, ffi, lib
 from .core import (
     CONTACT_DTYPE,
     Model,
@@ -65,27 +65,22 @@ def _int_array(values: Any, shape: tuple[int, ...], name: str) -> np.ndarray:
     return array
 
 
-class Pool:
+class Pool(OwnedHandle):
     """num_threads worker threads (0: one per core), each with its own world and renderer."""
+
+    _kind = "pool"
 
     def __init__(self, model: Model, *, num_threads: int = 0, width: int | None = None, height: int | None = None,
                  fov_y_deg: float | None = None, backend: str = "auto") -> None:
-        self._handle = ffi.NULL
         self.model = model
         options = c_defaults("scp_pool_options")
         options.num_threads = int(num_threads)
         renderer_options(options.renderer, width=width, height=height, fov_y_deg=fov_y_deg, backend=backend)
         out = ffi.new("scp_pool**")
         check(lib.scp_pool_create(model.handle, options, out))
-        self._handle = out[0]
+        self._own(out[0], lib.scp_pool_free)
         self.width, self.height = int(options.renderer.width), int(options.renderer.height)
         self.num_threads = int(lib.scp_pool_thread_count(self._handle))
-
-    @property
-    def handle(self) -> Any:
-        if self._handle == ffi.NULL:
-            raise InvalidArgumentError("pool: used after close()")
-        return self._handle
 
     def sample_starts(self, seeds: Sequence[int], options: SamplerOptions | None = None) -> np.ndarray:
         """(len(seeds), state_size) uint8: the start state of each seed, drawn on the worker threads."""
@@ -188,16 +183,3 @@ class Pool:
         """Resets the stage times and the physics counters."""
         lib.scp_pool_reset_stage_times(self.handle)
 
-    def close(self) -> None:
-        if self._handle != ffi.NULL:
-            lib.scp_pool_free(self._handle)
-            self._handle = ffi.NULL
-
-    def __enter__(self) -> "Pool":
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-    def __del__(self) -> None:
-        self.close()

@@ -4,11 +4,11 @@ into numpy buffers, with the GIL released. gymnasium's classes (scpcore.envs.gym
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Sequence
 
 import numpy as np
 
-from ..engine.binding import check, ffi, lib
+from ..engine.binding import OwnedHandle, check, ffi, lib
 from ..engine.core import Model, SamplerOptions, _pointer, c_defaults, renderer_options, sampler_options_struct
 from ..errors import InvalidArgumentError
 
@@ -26,19 +26,20 @@ class StepResult:
     final_observations: np.ndarray | None = None  # same-step auto-reset: rows of the episodes that ended
 
 
-class EnvPool:
+class EnvPool(OwnedHandle):
     """count environments of one task (a name from scpcore.engine.task_names()) on one model. dofs: the DOF names
     the agent acts on (None: all); goal_range_m: (push) the goal's distance from the object's start;
     success_radius_m: (push) how close counts.
     autoreset: "next_step" (gymnasium's vector default) or "same_step" (the ending step resets and returns the last
     observation in StepResult.final_observations, as stable-baselines3 expects)."""
 
+    _kind = "env pool"
+
     def __init__(self, model: Model, count: int, *, task: str = "push", dofs: Sequence[str] | None = None,
                  max_steps: int | None = None, goal_range_m: tuple[float, float] | None = None,
                  success_radius_m: float | None = None, images: bool = False, width: int | None = None,
                  height: int | None = None, num_threads: int = 0, backend: str = "auto",
                  sampler: SamplerOptions | None = None, autoreset: str = "next_step") -> None:
-        self._handle = ffi.NULL
         if autoreset not in AUTORESETS:
             raise InvalidArgumentError(f"autoreset: expected one of {', '.join(AUTORESETS)}, got {autoreset!r}")
         if not isinstance(count, (int, np.integer)) or isinstance(count, bool) or count < 1:
@@ -67,7 +68,7 @@ class EnvPool:
         self.autoreset = autoreset
         out = ffi.new("scp_env_pool**")
         check(lib.scp_env_pool_create(model.handle, options, int(count), out))
-        self._handle = out[0]
+        self._own(out[0], lib.scp_env_pool_free)
         info = ffi.new("scp_env_info*")
         check(lib.scp_env_pool_get_info(self._handle, info))
         self.count = int(info.env_count)
@@ -78,12 +79,6 @@ class EnvPool:
         self.images = bool(images)
         self.image_shape = (int(info.height), int(info.width), 3)
         self.dof_names = list(dofs) if dofs is not None else list(model.dof_names)
-
-    @property
-    def handle(self) -> Any:
-        if self._handle == ffi.NULL:
-            raise InvalidArgumentError("env pool: used after close()")
-        return self._handle
 
     def _image_buffer(self) -> np.ndarray | None:
         return np.empty((self.count,) + self.image_shape, np.uint8) if self.images else None
@@ -130,16 +125,3 @@ class EnvPool:
         result.success = result.success.astype(bool)
         return result
 
-    def close(self) -> None:
-        if self._handle != ffi.NULL:
-            lib.scp_env_pool_free(self._handle)
-            self._handle = ffi.NULL
-
-    def __enter__(self) -> "EnvPool":
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-    def __del__(self) -> None:
-        self.close()

@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(scpcore VERSION 0.8.0 LANGUAGES CXX)
+project(scpcore VERSION 0.9.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -48,7 +48,9 @@ add_library(scpcore_engine STATIC
   cpp/src/envs/task_registry.cpp
   cpp/src/envs/tasks/reach.cpp
   cpp/src/envs/tasks/push.cpp
+  cpp/src/envs/tasks/reach_point.cpp
   cpp/src/envs/env_pool.cpp
+  cpp/src/envs/start_bank.cpp
   cpp/src/model/scene_loader.cpp
   cpp/src/model/carried_links.cpp
   cpp/src/model/kinematics.cpp

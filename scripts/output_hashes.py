@@ -62,10 +62,10 @@ def main() -> int:
     print(f"objects.json       {json_hash(objects / 'objects.json')}")
     print(f"trials.jsonl       {lines_hash(objects / 'trials.jsonl')}")
 
-    from scpcore.envs.pool import EnvPool
+    from scpcore.envs.pool import EnvBatch
 
     model = scpcore.Model("fetch", "apartment")
-    pool = EnvPool(model, 4, num_threads=2)
+    pool = EnvBatch(model, 4, num_threads=2)
     observations, _ = pool.reset([11, 12, 13, 14])
     digest = hashlib.sha256(observations.tobytes())
     rng = np.random.default_rng(3)

@@ -5,7 +5,9 @@
 #include <vector>
 
 #include "envs/env_pool.h"
+#include "envs/start_bank.h"
 #include "envs/task_registry.h"
+#include "model/kinematics.h"
 #include "test_support.h"
 
 using scp::testing::asset;
@@ -163,4 +165,84 @@ TEST(TaskRegistry, AnUnknownTaskIsAnInvalidArgumentNamingTheKnownOnes) {
         EXPECT_NE(std::string(error.what()).find("expected one of " + task_list() + ", got 'fly'"), std::string::npos)
             << error.what();
     }
+}
+
+TEST(StartBank, AnEntryIsTheBytesOfTheFreshStartOfItsSeed) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    scp::TaskOptions options = scp::default_task_options();
+    scp::StartBank bank(4, 100);
+    scp::World banked(model), fresh(model);
+    scp::Task banked_task(model, options), fresh_task(model, options);
+    for (size_t index : {2u, 0u, 2u}) {
+        const scp::StartBank::Entry& entry = bank.entry(index, banked, banked_task);
+        fresh_task.reset(fresh, scp::episode_seed(100 + index, 0));
+        std::vector<uint8_t> state(fresh.state_size());
+        fresh.get_state(state.data(), state.size());
+        EXPECT_EQ(entry.state, state) << "entry " << index;
+        EXPECT_EQ(entry.episode.goal, fresh_task.goal());
+        EXPECT_EQ(entry.episode.object_body, fresh_task.object_body());
+    }
+}
+
+TEST(StartBank, ABankedPoolGivesTheSameBytesOnAnyThreadsDrawnAheadOrOnDemand) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    std::vector<std::vector<double>> runs;
+    for (int run = 0; run < 3; ++run) {
+        const int threads = run == 0 ? 1 : 2;
+        scp::EnvPoolOptions options = arm_options(*model, threads);
+        options.task.name = "reach_point";
+        options.task.reward_type = scp::RewardType::Sparse;
+        options.start_bank_size = 3;
+        options.start_bank_seed = 7;
+        scp::EnvPool pool(model, options, 4);
+        if (run == 2) pool.draw_start_bank();
+        const std::vector<uint64_t> seeds = {1, 2, 3, 4};
+        Outputs out(pool);
+        std::vector<double> record;
+        pool.reset(seeds.data(), seeds.size(), out.observations.data(), out.observations.size(), nullptr, 0);
+        record.insert(record.end(), out.observations.begin(), out.observations.end());
+        for (int k = 0; k < 12; ++k) {  // max_steps 4: every environment starts two more episodes
+            std::vector<double> actions(pool.count() * pool.action_size(), 0.5 * std::sin(k));
+            pool.step(out.spec(actions));
+            record.insert(record.end(), out.observations.begin(), out.observations.end());
+            record.insert(record.end(), out.rewards.begin(), out.rewards.end());
+        }
+        runs.push_back(record);
+    }
+    EXPECT_EQ(runs[0], runs[1]);
+    EXPECT_EQ(runs[0], runs[2]);
+}
+
+TEST(ReachPoint, TheGoalLiesInTheDrawnDistanceOfTheGripperAndClearOfTheScene) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    scp::World world(model);
+    scp::TaskOptions options = scp::default_task_options();
+    options.name = "reach_point";
+    options.reward_type = scp::RewardType::Dense;
+    scp::Task task(model, options);
+    const int gripper = model->robot_body_id(scp::deepest_link(model->robot));
+    for (uint64_t seed = 0; seed < 5; ++seed) {
+        task.reset(world, seed);
+        const double distance = (task.goal() - world.body_pose(gripper).translation()).norm();
+        EXPECT_GE(distance, options.goal_min - 1e-9);
+        EXPECT_LE(distance, options.goal_max + 1e-9);
+        // The observation's last six values: the gripper (achieved) and the goal in the start frame, whose
+        // distance is the dense reward's.
+        const scp::TaskOptions& used = task.options();  // with the acting DOFs filled in
+        std::vector<double> observation(scp::task_observation_size(used));
+        task.observe(world, observation.data(), observation.size());
+        const size_t a = scp::achieved_goal_offset(used), d = scp::desired_goal_offset(used);
+        const Eigen::Vector3d achieved(observation[a], observation[a + 1], observation[a + 2]);
+        const Eigen::Vector3d desired(observation[d], observation[d + 1], observation[d + 2]);
+        EXPECT_NEAR((achieved - desired).norm(), distance, 1e-9);
+    }
+}
+
+TEST(ReachPoint, TheContactReachRefusesAGoalConditionedReward) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    scp::TaskOptions options = scp::default_task_options();
+    options.name = "reach";
+    options.reward_type = scp::RewardType::Sparse;
+    const std::string message = scp::testing::error_message([&] { scp::Task task(model, options); });
+    EXPECT_NE(message.find("needs a task whose success is a distance between goals"), std::string::npos) << message;
 }

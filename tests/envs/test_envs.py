@@ -6,6 +6,7 @@ refused by name."""
 from __future__ import annotations
 
 import json
+import warnings
 
 import numpy as np
 import pytest
@@ -16,8 +17,9 @@ import scpcore  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 from robot_files import BENCH_SCENE, two_joint_arm  # noqa: E402
 from scpcore.engine import task_names  # noqa: E402
-from scpcore.envs import EnvPool  # noqa: E402
-from scpcore.envs.gym import ENV_IDS, ROBOTS, ScpEnv, ScpVectorEnv  # noqa: E402
+from scpcore.engine.core import goal_conditioned_task_names  # noqa: E402
+from scpcore.envs import EnvBatch  # noqa: E402
+from scpcore.envs.gym import ENV_IDS, ROBOTS, ScpEnv, ScpVectorEnv, engine_seed  # noqa: E402
 
 ARM = ["shoulder_pan_joint", "shoulder_lift_joint", "upperarm_roll_joint", "elbow_flex_joint", "forearm_roll_joint",
        "wrist_flex_joint", "wrist_roll_joint"]
@@ -33,16 +35,29 @@ def bench(tmp_path_factory: pytest.TempPathFactory) -> scpcore.Model:
 
 
 def test_the_tasks_and_their_gymnasium_ids_come_from_the_library() -> None:
-    assert task_names()[:2] == ["reach", "push"]
-    assert len(ENV_IDS) == len(ROBOTS) * len(task_names())
-    assert {"scpcore/FetchReach-v0", "scpcore/FetchPush-v0", "scpcore/JackRabbotReach-v0",
-            "scpcore/JackRabbotPush-v0"} <= set(ENV_IDS)
+    assert task_names() == ["reach", "push", "reach_point"]
+    assert goal_conditioned_task_names() == ["push", "reach_point"]
+    # Per robot: three rewards of each goal-conditioned task, the shaped one of reach.
+    assert len(ENV_IDS) == len(ROBOTS) * (1 + 3 * 2)
+    assert {"scpcore/ApartmentFetchReachShaped-v1", "scpcore/ApartmentFetchPush-v1",
+            "scpcore/ApartmentFetchPushDense-v1", "scpcore/ApartmentFetchReachPoint-v1",
+            "scpcore/ApartmentJackRabbotPushShaped-v1"} <= set(ENV_IDS)
+    assert not any(env_id.split("/")[1].startswith(("FetchReach", "FetchPush")) for env_id in ENV_IDS)
+    spec = gymnasium.spec("scpcore/ApartmentFetchReachPoint-v1")
+    assert spec.max_episode_steps == 50
+    assert spec.kwargs["start_bank_size"] == 256 and spec.kwargs["start_bank_seed"] == 0
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
-def test_every_registered_id_passes_the_gymnasium_checker(env_id: str) -> None:
+def test_every_registered_id_passes_the_gymnasium_and_stable_baselines3_checkers_without_warnings(
+        env_id: str) -> None:
+    sb3_checker = pytest.importorskip("stable_baselines3.common.env_checker")
     env = gymnasium.make(env_id, max_steps=10, render_mode="rgb_array")
-    check_env(env.unwrapped)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env.unwrapped)
+        sb3_checker.check_env(env.unwrapped)
+    assert [str(warning.message) for warning in caught] == []
     observation, _ = env.reset(seed=1)
     assert env.observation_space.contains(observation)
     assert env.render().shape == (128, 128, 3)
@@ -72,12 +87,12 @@ def test_the_vector_env_equals_its_environments_stepped_one_by_one_through_auto_
         apartment: scpcore.Model) -> None:
     count, steps, max_steps = 3, 14, 5  # every environment ends and auto-resets twice
     vector = ScpVectorEnv(count, model=apartment, dofs=ARM, max_steps=max_steps, num_threads=2)
-    singles = [EnvPool(apartment, 1, dofs=ARM, max_steps=max_steps, num_threads=1) for _ in range(count)]
+    singles = [EnvBatch(apartment, 1, dofs=ARM, max_steps=max_steps, num_threads=1) for _ in range(count)]
     rng = np.random.default_rng(1)
     actions = rng.uniform(-1, 1, (steps, count, len(ARM)))
     observations, _ = vector.reset(seed=40)
     for i, single in enumerate(singles):
-        assert np.array_equal(single.reset([40 + i])[0][0], observations[i])
+        assert np.array_equal(single.reset([engine_seed(40 + i)])[0][0], observations[i])
     ends = 0
     for k in range(steps):
         observations, rewards, terminated, truncated, info = vector.step(actions[k])
@@ -86,7 +101,8 @@ def test_the_vector_env_equals_its_environments_stepped_one_by_one_through_auto_
             alone = single.step(actions[k, i:i + 1])
             assert np.array_equal(alone.observations[0], observations[i]), (k, i)
             assert alone.rewards[0] == rewards[i] and alone.truncated[0] == truncated[i]
-            assert alone.terminated[0] == terminated[i] and alone.success[0] == info["is_success"][i]
+            assert alone.terminated[0] == terminated[i]
+            assert alone.success[0] == info.get("is_success", np.zeros(count, bool))[i]
     assert ends >= 2 * count
     vector.close()
 
@@ -152,7 +168,7 @@ def test_an_object_knocked_off_its_table_costs_the_rest_of_the_episode(apartment
     """Every push step costs, so a fall must not end the episode cheaply: the falling step's reward is the fallen
     state's cost (full distance to the goal, plus the approach term) for each action left, itself included."""
     max_steps = 30
-    pool = EnvPool(apartment, 16, task="push", max_steps=max_steps, goal_range_m=(0.05, 0.10), num_threads=2,
+    pool = EnvBatch(apartment, 16, task="push", max_steps=max_steps, goal_range_m=(0.05, 0.10), num_threads=2,
                    autoreset="same_step")
     pool.reset(list(range(16)))
     rng = np.random.default_rng(0)
@@ -174,8 +190,7 @@ def test_an_object_knocked_off_its_table_costs_the_rest_of_the_episode(apartment
 def test_bad_actions_and_ids_are_refused_by_name(apartment: scpcore.Model) -> None:
     env = ScpEnv(model=apartment, dofs=ARM)
     env.reset(seed=0)
-    for action, message in ((np.full(7, np.nan), "action 0 must be finite and in \\[-1, 1\\], got nan"),
-                            (np.full(7, 1.5), "action 0 must be finite and in \\[-1, 1\\], got 1.5"),
+    for action, message in ((np.full(7, np.nan), "action 0 must be finite, got nan"),
                             (np.zeros(6), "action: expected shape \\(7,\\), got \\(6,\\)")):
         with pytest.raises(scpcore.InvalidArgumentError, match=message):
             env.step(action)
@@ -195,16 +210,16 @@ def test_bad_actions_and_ids_are_refused_by_name(apartment: scpcore.Model) -> No
         ScpEnv(model=apartment, dofs=["elbow"])
     with pytest.raises(scpcore.InvalidArgumentError, match="task: expected one of reach, push.*, got 'fly'"):
         ScpEnv(model=apartment, task="fly")
-    with pytest.raises(gymnasium.error.NameNotFound, match="FetchFly"):
-        gymnasium.make("scpcore/FetchFly-v0")
+    with pytest.raises(gymnasium.error.NameNotFound, match="ApartmentFetchFly"):
+        gymnasium.make("scpcore/ApartmentFetchFly-v1")
 
 
 def test_same_step_auto_reset_is_next_step_auto_reset_one_call_earlier(apartment: scpcore.Model) -> None:
     """The ending step returns the new episode's first observation, and the ending one apart: what next-step
     auto-reset returns at the ending step and at the call after it."""
     kwargs = dict(dofs=ARM, max_steps=3, num_threads=1)
-    same = EnvPool(apartment, 2, autoreset="same_step", **kwargs)
-    later = EnvPool(apartment, 2, **kwargs)
+    same = EnvBatch(apartment, 2, autoreset="same_step", **kwargs)
+    later = EnvBatch(apartment, 2, **kwargs)
     same.reset([3, 4])
     later.reset([3, 4])
     hold = np.full((2, len(ARM)), 0.2)
@@ -215,7 +230,7 @@ def test_same_step_auto_reset_is_next_step_auto_reset_one_call_earlier(apartment
     assert np.array_equal(ending.final_observations, ended.observations)
     assert np.array_equal(ending.observations, later.step(hold).observations)  # the reset, one call later
     with pytest.raises(scpcore.InvalidArgumentError, match="autoreset: expected one of next_step, same_step"):
-        EnvPool(apartment, 1, autoreset="never")
+        EnvBatch(apartment, 1, autoreset="never")
 
 
 def test_the_stable_baselines3_vec_env_hands_over_the_last_observation_of_each_episode(
@@ -224,8 +239,8 @@ def test_the_stable_baselines3_vec_env_hands_over_the_last_observation_of_each_e
     from scpcore.envs.sb3 import Sb3VecEnv
 
     vector = Sb3VecEnv(apartment, 2, dofs=ARM[:2], max_steps=2, seed=9, num_threads=1)
-    reference = EnvPool(apartment, 2, dofs=ARM[:2], max_steps=2, num_threads=1)
-    assert np.array_equal(vector.reset(), reference.reset([9, 10])[0])
+    reference = EnvBatch(apartment, 2, dofs=ARM[:2], max_steps=2, num_threads=1)
+    assert np.array_equal(vector.reset(), reference.reset([engine_seed(9), engine_seed(10)])[0])
     hold = np.full((2, 2), -0.4)
     vector.step(hold)
     reference.step(hold)

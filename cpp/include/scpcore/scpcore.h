@@ -453,6 +453,9 @@ typedef struct scp_env_pool scp_env_pool;
 int32_t scp_task_count(void);
 const char* scp_task_name(int32_t index);
 const char* scp_task_description(int32_t index);
+/* 1 when the task's success is a distance between an achieved and a desired goal, so it runs with the sparse and
+ * dense rewards (scp_env_options.reward_type); 0 when not; -1 (and an error message) for an index out of range. */
+int32_t scp_task_goal_conditioned(int32_t index);
 
 typedef enum scp_autoreset {
     SCP_AUTORESET_NEXT_STEP = 0,      /* the step after the end resets (gymnasium's vector default) */
@@ -476,6 +479,14 @@ typedef struct scp_env_options {
     scp_renderer_options renderer;    /* the camera of image observations */
     int32_t images;                   /* 1: reset and step also write each environment's camera image; default 0 */
     scp_autoreset autoreset;          /* default SCP_AUTORESET_NEXT_STEP */
+    const char* reward_type;          /* "shaped" (default: the task's own reward; success ends the episode),
+                                         "sparse" (0 within success_radius_m of the goal, else -1) or "dense"
+                                         (-|achieved - desired|): goal-conditioned (gymnasium-robotics' GoalEnv),
+                                         success does not end the episode, the observation holds the two goals */
+    int32_t start_bank_size;          /* 0 (default): each episode draws a fresh start. B > 0: episodes start from
+                                         B starts, entry j the fresh start of seed start_bank_seed + j, restored
+                                         bit for bit; each episode picks one and draws its goal from its own seed */
+    uint64_t start_bank_seed;         /* default 0 */
 } scp_env_options;
 
 typedef struct scp_env_info {
@@ -487,6 +498,10 @@ typedef struct scp_env_info {
     int32_t thread_count;
     int32_t width;                    /* image size (when images) */
     int32_t height;
+    size_t goal_size;                 /* goal-conditioned (sparse, dense): 3, else 0. The observation then ends with
+                                         the achieved goal and the desired goal, in the episode's start frame */
+    size_t achieved_goal_offset;      /* where they start in the observation (0 when goal_size is 0) */
+    size_t desired_goal_offset;
 } scp_env_info;
 
 /* One step's buffers (element counts; images only when the pool was made with images). */
@@ -515,11 +530,22 @@ scp_status scp_env_pool_create(const scp_model* model, const scp_env_options* op
                                scp_env_pool** out_pool);
 void scp_env_pool_free(scp_env_pool* pool);
 scp_status scp_env_pool_get_info(const scp_env_pool* pool, scp_env_info* out_info);
-/* New episodes: seeds[env_count]; observations[env_count * observation_size]; images as in scp_env_step. */
+/* New episodes: seeds[env_count] (episode 0 of each), or seeds NULL and seeds_size 0: each environment starts the
+ * next episode of its seed, as an auto-reset would; observations[env_count * observation_size]; images as in
+ * scp_env_step. */
 scp_status scp_env_pool_reset(scp_env_pool* pool, const uint64_t* seeds, size_t seeds_size, double* observations,
                               size_t observations_size, uint8_t* images, size_t images_size);
 /* Every action is checked before any environment moves. */
 scp_status scp_env_pool_step(scp_env_pool* pool, const scp_env_step* step);
+/* Draws every start of the pool's start bank not drawn yet, on its threads (otherwise each is drawn when an episode
+ * first picks it), so that no later reset pays for one; the environments are left as they are. Refused without a
+ * bank. */
+scp_status scp_env_pool_draw_start_bank(scp_env_pool* pool);
+/* The goal-conditioned reward and success of count pairs of goals (goal_size doubles each; goals_size =
+ * count * goal_size), exactly as a step computes them (hindsight relabelling); success may be NULL. Refused for a
+ * pool with the shaped reward. */
+scp_status scp_env_pool_compute_reward(const scp_env_pool* pool, const double* achieved, const double* desired,
+                                       size_t goals_size, size_t count, double* out_rewards, uint8_t* out_success);
 
 #ifdef __cplusplus
 }

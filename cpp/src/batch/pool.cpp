@@ -328,6 +328,14 @@ void Pool::for_each(size_t count, const char* item, const std::function<void(Ren
     dispatch(count, run, item);
 }
 
+void Pool::for_each_world(size_t count, const char* item, const std::function<void(World&, size_t)>& task) {
+    std::lock_guard<std::mutex> call(call_mutex_);
+    const std::function<void(Worker&, size_t)> run = [&task](Worker& worker, size_t index) {
+        task(*worker.world, index);
+    };
+    dispatch(count, run, item);
+}
+
 StageTimes Pool::stage_times() const {
     std::lock_guard<std::mutex> call(call_mutex_);
     StageTimes total;

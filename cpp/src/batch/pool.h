@@ -96,6 +96,9 @@ public:
     // Runs task(renderer, index) for every index in [0, count) on the workers, each with its own renderer (GL
     // context); for work on worlds the caller owns (vector environments). Failures name the item: "env 3: ...".
     void for_each(size_t count, const char* item, const std::function<void(Renderer&, size_t)>& task);
+    // The same with each worker's own scratch world (left in whatever state task leaves it; the pool's own work
+    // always restores a state first).
+    void for_each_world(size_t count, const char* item, const std::function<void(World&, size_t)>& task);
     StageTimes stage_times() const;
     PhysicsCounters physics_counters() const;  // the workers' worlds, summed
     void reset_stage_times();                  // and the physics counters

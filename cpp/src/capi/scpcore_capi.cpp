@@ -807,6 +807,12 @@ const char* scp_task_description(int32_t index) {
     return description;
 }
 
+int32_t scp_task_goal_conditioned(int32_t index) {
+    int32_t goal_conditioned = -1;
+    guarded([&] { goal_conditioned = task_definition(index).goal_conditioned ? 1 : 0; });
+    return goal_conditioned;
+}
+
 void scp_env_options_default(scp_env_options* options) {
     if (!options) return;
     const scp::TaskOptions defaults = scp::default_task_options();
@@ -825,6 +831,9 @@ void scp_env_options_default(scp_env_options* options) {
     scp_renderer_options_default(&options->renderer);
     options->images = 0;
     options->autoreset = SCP_AUTORESET_NEXT_STEP;
+    options->reward_type = scp::reward_type_name(defaults.reward_type);
+    options->start_bank_size = 0;
+    options->start_bank_seed = 0;
 }
 
 scp_status scp_env_pool_create(const scp_model* model, const scp_env_options* options, size_t env_count,
@@ -868,6 +877,13 @@ scp_status scp_env_pool_create(const scp_model* model, const scp_env_options* op
                                                 "SCP_AUTORESET_SAME_STEP");
         parsed.autoreset = options->autoreset == SCP_AUTORESET_SAME_STEP ? scp::Autoreset::SameStep
                                                                          : scp::Autoreset::NextStep;
+        require(options->reward_type, "env options.reward_type");
+        parsed.task.reward_type = scp::parse_reward_type(options->reward_type);
+        if (options->start_bank_size < 0)
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "env options.start_bank_size: expected 0 (no bank) or more, got " +
+                                                    std::to_string(options->start_bank_size));
+        parsed.start_bank_size = static_cast<size_t>(options->start_bank_size);
+        parsed.start_bank_seed = options->start_bank_seed;
         *out_pool = new scp_env_pool{std::make_unique<scp::EnvPool>(model->model, parsed, env_count)};
     });
 }
@@ -885,6 +901,25 @@ scp_status scp_env_pool_get_info(const scp_env_pool* pool, scp_env_info* out_inf
         out_info->thread_count = p.thread_count();
         out_info->width = p.options().renderer.width;
         out_info->height = p.options().renderer.height;
+        const bool goals = p.options().task.reward_type != scp::RewardType::Shaped;
+        out_info->goal_size = goals ? scp::kGoalSize : 0;
+        out_info->achieved_goal_offset = goals ? scp::achieved_goal_offset(p.options().task) : 0;
+        out_info->desired_goal_offset = goals ? scp::desired_goal_offset(p.options().task) : 0;
+    });
+}
+
+scp_status scp_env_pool_draw_start_bank(scp_env_pool* pool) {
+    return guarded([&] {
+        require(pool, "pool");
+        pool->pool->draw_start_bank();
+    });
+}
+
+scp_status scp_env_pool_compute_reward(const scp_env_pool* pool, const double* achieved, const double* desired,
+                                       size_t goals_size, size_t count, double* out_rewards, uint8_t* out_success) {
+    return guarded([&] {
+        require(pool, "pool");
+        pool->pool->compute_rewards(achieved, desired, goals_size, out_rewards, out_success, count);
     });
 }
 

@@ -30,6 +30,8 @@ EnvPool::EnvPool(std::shared_ptr<const Model> model, const EnvPoolOptions& optio
     if (options_.task.dofs.empty())
         for (size_t d = 0; d < model_->dof_joints.size(); ++d) options_.task.dofs.push_back(static_cast<int>(d));
     observation_size_ = task_observation_size(options_.task);
+    if (options_.start_bank_size > 0)
+        bank_ = std::make_unique<StartBank>(options_.start_bank_size, options_.start_bank_seed);
     for (size_t e = 0; e < count; ++e) {
         Env env;
         env.world = std::make_unique<World>(model_);
@@ -53,19 +55,63 @@ void EnvPool::check_images(const uint8_t* images, size_t images_size) const {
     check_buffer(images, images_size, expected, "images");
 }
 
+void EnvPool::start_episode(Env& env) {
+    const uint64_t seed = episode_seed(env.seed, env.episode);
+    if (!bank_) {
+        env.task->reset(*env.world, seed);
+    } else {
+        const StartBank::Entry& entry = bank_->entry(bank_->index_of(seed), *env.world, *env.task);
+        env.world->set_state(entry.state.data(), entry.state.size());
+        env.task->begin(*env.world, entry.episode, seed);
+    }
+    env.ended = false;
+}
+
+void EnvPool::draw_start_bank() {
+    if (!bank_) fail(SCP_ERR_INVALID_ARGUMENT, "env: draw_start_bank needs a start bank (options.start_bank_size > 0)");
+    pool_->for_each_world(bank_->size(), "start bank entry", [&](World& world, size_t index) {
+        Task task(model_, options_.task);
+        bank_->entry(index, world, task);
+    });
+}
+
+void EnvPool::compute_rewards(const double* achieved, const double* desired, size_t goal_values, double* rewards,
+                              uint8_t* success, size_t count) const {
+    if (options_.task.reward_type == RewardType::Shaped)
+        fail(SCP_ERR_INVALID_ARGUMENT, "compute_reward: the shaped reward depends on more than the goals; make the "
+                                       "environments with reward_type 'sparse' or 'dense'");
+    const size_t expected = checked_product({count, kGoalSize}, "goals");
+    if (count > 0) {
+        check_buffer(achieved, goal_values, expected, "achieved goals");
+        check_buffer(desired, goal_values, expected, "desired goals");
+        check_buffer(rewards, count, count, "rewards");
+    }
+    goal_rewards(options_.task.reward_type, options_.task.success_radius, achieved, desired, count, rewards, success);
+}
+
 void EnvPool::reset(const uint64_t* seeds, size_t seeds_size, double* observations, size_t observations_size,
                     uint8_t* images, size_t images_size) {
-    check_buffer(seeds, seeds_size, envs_.size(), "seeds");
+    if (seeds || seeds_size) {
+        check_buffer(seeds, seeds_size, envs_.size(), "seeds");
+    } else {
+        for (size_t e = 0; e < envs_.size(); ++e)
+            if (!envs_[e].ready)
+                fail(SCP_ERR_INVALID_ARGUMENT, "env " + std::to_string(e) + ": a reset without seeds starts the next "
+                                               "episode, and there was no first one (give seeds)");
+    }
     check_buffer(observations, observations_size, checked_product({envs_.size(), observation_size_}, "observations"),
                  "observations");
     check_images(images, images_size);
     const size_t pixels = static_cast<size_t>(options_.renderer.width) * options_.renderer.height;
     pool_->for_each(envs_.size(), "env", [&](Renderer& renderer, size_t e) {
         Env& env = envs_[e];
-        env.seed = seeds[e];
-        env.episode = 0;
-        env.task->reset(*env.world, episode_seed(env.seed, 0));
-        env.ended = false;
+        if (seeds) {
+            env.seed = seeds[e];
+            env.episode = 0;
+        } else {
+            ++env.episode;
+        }
+        start_episode(env);
         env.ready = true;
         env.task->observe(*env.world, observations + e * observation_size_, observation_size_);
         if (images) renderer.render(*env.world, images + e * pixels * 3, nullptr);
@@ -101,8 +147,7 @@ void EnvPool::step(const EnvStepSpec& s) {
         TaskStep result;
         if (env.ended) {
             ++env.episode;
-            env.task->reset(*env.world, episode_seed(env.seed, env.episode));
-            env.ended = false;
+            start_episode(env);
         } else {
             result = env.task->step(*env.world, s.actions + e * actions, actions);
             env.ended = result.terminated || result.truncated;
@@ -114,8 +159,7 @@ void EnvPool::step(const EnvStepSpec& s) {
         if (env.ended && options_.autoreset == Autoreset::SameStep) {
             env.task->observe(*env.world, s.final_observations + e * observation_size_, observation_size_);
             ++env.episode;
-            env.task->reset(*env.world, episode_seed(env.seed, env.episode));
-            env.ended = false;
+            start_episode(env);
         }
         env.task->observe(*env.world, s.observations + e * observation_size_, observation_size_);
         if (s.images) renderer.render(*env.world, s.images + e * pixels * 3, nullptr);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "batch/pool.h"
+#include "envs/start_bank.h"
 #include "envs/task.h"
 #include "physics/world.h"
 
@@ -25,6 +26,11 @@ struct EnvPoolOptions {
     int num_threads = 0;
     RendererOptions renderer;
     bool images = false;  // observations include the camera image
+    // 0: every episode draws a fresh start (a sampled state and its settle). B > 0: episodes start from a bank of B
+    // starts, entry j being the fresh start of an environment seeded start_bank_seed + j, each episode picking an
+    // entry from its episode seed and drawing its goal afresh from it; a reset then costs a restore.
+    size_t start_bank_size = 0;
+    uint64_t start_bank_seed = 0;
 };
 
 // One step's buffers; sizes are element counts. images only with EnvPoolOptions::images.
@@ -60,10 +66,18 @@ public:
     const EnvPoolOptions& options() const { return options_; }
     int thread_count() const { return pool_->thread_count(); }
 
-    // seeds[count]; observations[count * observation_size]; images[count * h * w * 3] or null.
+    // seeds[count]: episode 0 of each seed; seeds null (seeds_size 0): each environment's next episode of the seed
+    // it has (what an auto-reset would start). observations[count * observation_size]; images[count*h*w*3] or null.
     void reset(const uint64_t* seeds, size_t seeds_size, double* observations, size_t observations_size,
                uint8_t* images, size_t images_size);
     void step(const EnvStepSpec& spec);
+    // Draws every entry of the start bank not drawn yet, on the pool's threads (otherwise each is drawn when an
+    // episode first picks it); the environments are left as they are. Refused without a bank.
+    void draw_start_bank();
+    // The goal-conditioned reward and success of count (achieved, desired) pairs (kGoalSize doubles each), as a
+    // step computes them; refused under the shaped reward, which depends on more than the goals.
+    void compute_rewards(const double* achieved, const double* desired, size_t goal_values, double* rewards,
+                         uint8_t* success, size_t count) const;
 
 private:
     struct Env {
@@ -76,11 +90,14 @@ private:
     };
 
     void check_images(const uint8_t* images, size_t images_size) const;
+    // Starts env's episode env.episode of env.seed: a fresh draw, or a bank entry and a fresh goal.
+    void start_episode(Env& env);
 
     std::shared_ptr<const Model> model_;
     EnvPoolOptions options_;
     size_t observation_size_ = 0;
     std::vector<Env> envs_;
+    std::unique_ptr<StartBank> bank_;
     std::unique_ptr<Pool> pool_;
 };
 

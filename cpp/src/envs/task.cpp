@@ -19,13 +19,51 @@ uint64_t draw_seed(uint64_t seed, int draw) {
 
 }  // namespace
 
+const char* reward_type_name(RewardType type) {
+    switch (type) {
+        case RewardType::Shaped: return "shaped";
+        case RewardType::Sparse: return "sparse";
+        case RewardType::Dense: return "dense";
+    }
+    return "shaped";
+}
+
+RewardType parse_reward_type(const std::string& name) {
+    for (RewardType type : {RewardType::Shaped, RewardType::Sparse, RewardType::Dense})
+        if (name == reward_type_name(type)) return type;
+    fail(SCP_ERR_INVALID_ARGUMENT, "task: reward_type: expected one of shaped, sparse, dense, got '" + name + "'");
+}
+
 TaskOptions default_task_options() {
     TaskOptions options;
     options.sampler.reach = true;
     return options;
 }
 
-size_t task_observation_size(const TaskOptions& options) { return 2 * options.dofs.size() + 19; }
+size_t task_observation_size(const TaskOptions& options) {
+    return options.reward_type == RewardType::Shaped ? 2 * options.dofs.size() + 19
+                                                     : desired_goal_offset(options) + kGoalSize;
+}
+
+size_t achieved_goal_offset(const TaskOptions& options) { return 2 * options.dofs.size() + 17; }
+
+size_t desired_goal_offset(const TaskOptions& options) { return achieved_goal_offset(options) + kGoalSize; }
+
+void goal_rewards(RewardType type, double success_radius, const double* achieved, const double* desired,
+                  size_t count, double* rewards, uint8_t* success) {
+    for (size_t i = 0; i < count; ++i) {
+        double squared = 0.0;
+        for (size_t a = 0; a < kGoalSize; ++a) {
+            const double difference = static_cast<double>(static_cast<float>(achieved[i * kGoalSize + a])) -
+                                      static_cast<double>(static_cast<float>(desired[i * kGoalSize + a]));
+            squared += difference * difference;
+        }
+        const double distance = std::sqrt(squared);
+        const bool reached = distance < success_radius;
+        rewards[i] = type == RewardType::Dense ? -distance : (reached ? 0.0 : -1.0);
+        if (success) success[i] = reached ? 1 : 0;
+    }
+}
 
 size_t first_bad_action(const double* actions, size_t count) {
     for (size_t k = 0; k < count; ++k)
@@ -53,6 +91,11 @@ Task::Task(std::shared_ptr<const Model> model, const TaskOptions& options)
         fail(SCP_ERR_INVALID_ARGUMENT, "task: success_radius, object_max_distance and fall_drop must be > 0");
     if (options_.max_start_draws < 1) fail(SCP_ERR_INVALID_ARGUMENT, "task: max_start_draws must be >= 1");
     rules_ = definition.make(m, options_);
+    if (goal_conditioned() && !definition.goal_conditioned)
+        fail(SCP_ERR_INVALID_ARGUMENT, std::string("task '") + definition.name + "': reward_type '" +
+                                           reward_type_name(options_.reward_type) +
+                                           "' needs a task whose success is a distance between goals; its is not "
+                                           "(use reward_type 'shaped', or reach_point or push)");
     episode_.gripper = m.robot_body_id(deepest_link(m.robot));
     full_actions_.assign(m.dof_joints.size(), 0.0);
 }
@@ -79,7 +122,8 @@ void Task::reset(World& world, uint64_t seed) {
         episode_.object_body = best;
         episode_.goal = *goal;
         episode_.object_start_z = world.body_pose(best).translation().z();
-        steps_ = 0;
+        episode_.start_seed = start_seed;
+        start_episode(world);
         return;
     }
     const std::string requirement = rules_->goal_requirement();
@@ -88,6 +132,30 @@ void Task::reset(World& world, uint64_t seed) {
                                        (requirement.empty() ? "" : " and " + requirement) + " in " +
                                        std::to_string(options_.max_start_draws) + " draws (seed " +
                                        std::to_string(seed) + ")");
+}
+
+void Task::start_episode(const World& world) {
+    episode_.start_base = world.body_pose(model_->robot_body_id(model_->robot.root_link));
+    steps_ = 0;
+}
+
+void Task::begin(World& world, const Episode& start, uint64_t goal_seed) {
+    episode_ = start;
+    for (int draw = 0; draw < 16; ++draw) {
+        const std::optional<Eigen::Vector3d> goal =
+            rules_->choose_goal(world, episode_.object_body, draw_seed(goal_seed, draw));
+        if (goal) {
+            episode_.goal = *goal;
+            break;
+        }
+    }
+    start_episode(world);
+}
+
+void Task::goals(const World& world, Eigen::Vector3d* achieved, Eigen::Vector3d* desired) const {
+    const Eigen::Isometry3d to_start = episode_.start_base.inverse();
+    *achieved = to_start * rules_->achieved_goal(world, episode_);
+    *desired = to_start * episode_.goal;
 }
 
 TaskStep Task::step(World& world, const double* actions, size_t count) {
@@ -105,8 +173,19 @@ TaskStep Task::step(World& world, const double* actions, size_t count) {
     world.step(full_actions_.data(), full_actions_.size());
     ++steps_;
     TaskStep result;
-    result.reward = rules_->reward(world, episode_, &result.success);
     const bool failed = rules_->failed(world, episode_);
+    if (goal_conditioned()) {
+        Eigen::Vector3d achieved, desired;
+        goals(world, &achieved, &desired);
+        uint8_t reached = 0;
+        goal_rewards(options_.reward_type, options_.success_radius, achieved.data(), desired.data(), 1,
+                     &result.reward, &reached);
+        result.success = reached != 0;
+        result.terminated = failed;  // reaching the goal does not end the episode (the GoalEnv convention)
+        result.truncated = !result.terminated && steps_ >= options_.max_steps;
+        return result;
+    }
+    result.reward = rules_->reward(world, episode_, &result.success);
     result.terminated = result.success || failed;
     // Every step costs, so ending an episode early would itself pay: a failure is charged for the rest of the
     // episode at the failed state's cost, never cheaper than staying failed until truncation.
@@ -140,6 +219,21 @@ void Task::observe(const World& world, double* out, size_t count) const {
     out[i++] = rotation.y();
     out[i++] = rotation.z();
     out[i++] = rotation.w();
+    if (goal_conditioned()) {
+        const Eigen::Vector3d to_object = hand - object_position;
+        for (int a = 0; a < 3; ++a) out[i++] = to_object[a];
+        const Eigen::Isometry3d base = episode_.start_base.inverse() * to_base.inverse();
+        const double yaw = std::atan2(base.linear()(1, 0), base.linear()(0, 0));
+        out[i++] = base.translation().x();
+        out[i++] = base.translation().y();
+        out[i++] = std::cos(yaw);
+        out[i++] = std::sin(yaw);
+        Eigen::Vector3d achieved, desired;
+        goals(world, &achieved, &desired);
+        for (const Eigen::Vector3d& v : {achieved, desired})
+            for (int a = 0; a < 3; ++a) out[i++] = v[a];
+        return;
+    }
     for (const Eigen::Vector3d& v : {goal, Eigen::Vector3d(hand - object_position), Eigen::Vector3d(object_position - goal)})
         for (int a = 0; a < 3; ++a) out[i++] = v[a];
 }

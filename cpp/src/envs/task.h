@@ -19,6 +19,12 @@
 
 namespace scp {
 
+// What an episode's reward is. Shaped: the task's own reward (a function of the whole world; success ends the
+// episode). Sparse and dense: goal-conditioned, a function of the achieved and desired goals alone, as
+// gymnasium-robotics' GoalEnv: sparse 0 at the goal and -1 elsewhere, dense -|achieved - desired|; success
+// (the two goals within success_radius) does not end the episode, a failure does.
+enum class RewardType { Shaped, Sparse, Dense };
+
 struct TaskOptions {
     std::string name = "push";      // a task of the registry (envs/task_registry.h)
     std::vector<int> dofs;          // the DOFs the agent acts on (model DOF indices); the others hold still
@@ -30,14 +36,33 @@ struct TaskOptions {
     double fall_drop = 0.1;         // push: the episode ends (failed) when the object drops this far, m
     SamplerOptions sampler;         // start states; reach starts by default (set by default_task_options)
     int max_start_draws = 64;       // start states drawn per reset before giving up
+    RewardType reward_type = RewardType::Shaped;
 };
+
+// The name of a reward type ("shaped", "sparse", "dense") and back; an unknown name is SCP_ERR_INVALID_ARGUMENT.
+const char* reward_type_name(RewardType type);
+RewardType parse_reward_type(const std::string& name);
 
 TaskOptions default_task_options();
 
-// Observation layout, doubles, every position in the robot base frame (x forward, z up):
-//   q[k], qdot[k] of the acting DOFs, gripper (3), object position (3), object orientation as a quaternion
+// Observation layout, doubles, positions in the current robot base frame (x forward, z up).
+// Shaped: q[k], qdot[k] of the acting DOFs, gripper (3), object position (3), object orientation as a quaternion
 //   (x, y, z, w; 4), goal (3; reach: the object's start position), gripper - object (3), object - goal (3).
+// Sparse or dense (goal-conditioned): nothing that depends on the goal, so that a relabelled goal (hindsight
+//   experience replay) leaves the observation true: q[k], qdot[k], gripper (3), object position (3) and
+//   quaternion (4), gripper - object (3), the base's pose in the episode's start frame (x, y, cos yaw, sin yaw),
+//   then the achieved goal (3) and the desired goal (3), both in the episode's start frame (the base frame when
+//   the episode began), so that goals of different steps compare even when the base drives.
 size_t task_observation_size(const TaskOptions& options);
+constexpr size_t kGoalSize = 3;
+// Where the two goals start in a goal-conditioned observation.
+size_t achieved_goal_offset(const TaskOptions& options);
+size_t desired_goal_offset(const TaskOptions& options);
+
+// The goal-conditioned reward of each pair (achieved[i], desired[i]) and whether it counts as success; goals are
+// rounded to float first, so goals read back from a float32 observation give the step's reward to the bit.
+void goal_rewards(RewardType type, double success_radius, const double* achieved, const double* desired,
+                  size_t count, double* rewards, uint8_t* success);
 
 // Index of the first action that is not finite or lies outside [-1, 1]; count when all are good.
 size_t first_bad_action(const double* actions, size_t count);
@@ -48,6 +73,8 @@ struct Episode {
     int object_body = 0;
     Eigen::Vector3d goal = Eigen::Vector3d::Zero();
     double object_start_z = 0.0;
+    uint64_t start_seed = 0;        // the draw that gave the start state (what choose_goal was given)
+    Eigen::Isometry3d start_base = Eigen::Isometry3d::Identity();  // the robot base when the episode began
 };
 
 // What differs between tasks. One instance per environment, made with its model and options; every call is a
@@ -60,22 +87,29 @@ public:
                                                        uint64_t start_seed) const = 0;
     // What choose_goal needs of a start besides the object, for the message when no draw has it ("" if nothing).
     virtual std::string goal_requirement() const { return ""; }
-    // This step's reward; *success when the task is done (which ends the episode).
+    // This step's shaped reward; *success when the task is done (which ends the episode).
     virtual double reward(const World& world, const Episode& episode, bool* success) const = 0;
-    // Whether the episode failed: it ends, and that step's reward is charged for each step left.
+    // What the agent moves toward the goal (world frame; tasks whose definition is goal_conditioned).
+    virtual Eigen::Vector3d achieved_goal(const World& world, const Episode& episode) const {
+        return world.body_pose(episode.gripper).translation();
+    }
+    // Whether the episode failed: it ends; under the shaped reward that step's reward is charged for each step left.
     virtual bool failed(const World& world, const Episode& episode) const { return false; }
 };
 
 struct TaskDefinition {
     const char* name;         // what TaskOptions::name and scp_env_options.task call it
     const char* description;  // one line: the goal, reward, success and failure
+    // Success is the achieved goal within success_radius of the goal, so the task runs with the sparse and dense
+    // rewards too (reach's success is a contact: it cannot).
+    bool goal_conditioned;
     // The rules of one environment; the model outlives them.
     std::unique_ptr<TaskRules> (*make)(const Model& model, const TaskOptions& options);
 };
 
 struct TaskStep {
     double reward = 0.0;
-    bool terminated = false;  // success, or the task's failure (push: the object fell)
+    bool terminated = false;  // the task's failure (push: the object fell), or (shaped) success
     bool truncated = false;   // max_steps reached
     bool success = false;
 };
@@ -87,15 +121,25 @@ public:
     // A new episode: a start state drawn from seed (redrawn until a movable object lies within reach and the
     // task finds a goal for it), then the goal.
     void reset(World& world, uint64_t seed);
+    // A new episode from a start state reset() drew before (the world already holds it; its episode as reset()
+    // left it), with a goal drawn afresh from goal_seed (the start's own goal if no other draw finds one).
+    void begin(World& world, const Episode& start, uint64_t goal_seed);
+    const Episode& episode() const { return episode_; }
     // One action on the acting DOFs (each in [-1, 1]); the reward and the end flags of this step.
     TaskStep step(World& world, const double* actions, size_t count);
     void observe(const World& world, double* out, size_t count) const;
+    const TaskOptions& options() const { return options_; }
 
     int object_body() const { return episode_.object_body; }
     const Eigen::Vector3d& goal() const { return episode_.goal; }
     int steps() const { return steps_; }
 
 private:
+    bool goal_conditioned() const { return options_.reward_type != RewardType::Shaped; }
+    // Achieved and desired goal in the episode's start frame, as the observation holds them.
+    void goals(const World& world, Eigen::Vector3d* achieved, Eigen::Vector3d* desired) const;
+    void start_episode(const World& world);
+
     std::shared_ptr<const Model> model_;
     TaskOptions options_;
     std::unique_ptr<TaskRules> rules_;

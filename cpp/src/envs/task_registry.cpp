@@ -11,10 +11,11 @@ namespace scp {
 // itself would silently be missing. A listed task whose file is not built is a link error.
 extern const TaskDefinition reach_task;
 extern const TaskDefinition push_task;
+extern const TaskDefinition reach_point_task;
 
 namespace {
 
-const TaskDefinition* const kTasks[] = {&reach_task, &push_task};
+const TaskDefinition* const kTasks[] = {&reach_task, &push_task, &reach_point_task};
 
 }  // namespace
 

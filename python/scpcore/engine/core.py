@@ -48,8 +48,13 @@ class DofInfo:
 
 
 def task_names() -> list[str]:
-    """The environments' tasks, as the library lists them (scp_task_name): what EnvPool's task= takes."""
+    """The environments' tasks, as the library lists them (scp_task_name): what EnvBatch's task= takes."""
     return [ffi.string(lib.scp_task_name(i)).decode() for i in range(lib.scp_task_count())]
+
+
+def goal_conditioned_task_names() -> list[str]:
+    """The tasks that run with the sparse and dense (goal-conditioned) rewards (scp_task_goal_conditioned)."""
+    return [name for i, name in enumerate(task_names()) if lib.scp_task_goal_conditioned(i) == 1]
 
 
 def c_defaults(struct: str) -> Any:

@@ -1,7 +1,23 @@
-"""gymnasium classes over the engine's environments: `ScpEnv` (one environment) and `ScpVectorEnv` (N of them
-stepped in one C call on the engine's threads, next-step auto-reset). Importing this module registers an id
-scpcore/<Robot><Task>-v0 for each robot and each task of the library (scpcore/FetchReach-v0, scpcore/FetchPush-v0,
-scpcore/JackRabbotReach-v0, scpcore/JackRabbotPush-v0; needs the `rl` extra: pip install ".[rl]")."""
+"""gymnasium classes over the engine's environments (needs the `rl` extra: pip install ".[rl]").
+
+- `ScpGoalEnv` / `ScpGoalVectorEnv`: goal-conditioned, in gymnasium-robotics' GoalEnv conventions: Dict observations
+  (observation, achieved_goal, desired_goal; float32), `compute_reward(achieved, desired, info)` vectorised,
+  reward_type "sparse" (0 at the goal, -1 elsewhere) or "dense" (-distance), success does not end an episode,
+  info["is_success"] and info["is_failure"] (push: the object fell, which ends it).
+- `ScpEnv` / `ScpVectorEnv`: a flat observation vector and the task's shaped reward (success ends the episode).
+
+Actions are float32 in [-1, 1], clipped to the space as gymnasium-robotics does. The vector classes step N
+environments in one C call on the engine's threads and are, bit for bit, gymnasium's SyncVectorEnv over the single
+class with the same seed (environment i of reset(seed=s) is the single env's reset(seed=s + i), and an auto-reset
+starts the episode that the single env's reset() starts).
+
+Importing the module registers, for each robot (Fetch, JackRabbot) in the apartment, with max_episode_steps 50 and a
+bank of 256 starts (start_bank_seed 0):
+  scpcore/Apartment<Robot><Task>-v1       goal-conditioned, sparse   (tasks reach_point, push)
+  scpcore/Apartment<Robot><Task>Dense-v1  goal-conditioned, dense
+  scpcore/Apartment<Robot><Task>Shaped-v1 flat, shaped               (tasks reach, reach_point, push)
+e.g. scpcore/ApartmentFetchReachPoint-v1. The names say the scene, so that they never read as gymnasium-robotics'
+FetchReach/FetchPush, tasks with other dynamics (a mocap-driven gripper on a table)."""
 
 from __future__ import annotations
 
@@ -12,20 +28,18 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 
-from ..engine.core import Model, task_names
+from ..engine.core import Model, goal_conditioned_task_names, task_names
 from ..engine.starts import START_DISTRIBUTIONS
 from ..errors import InvalidArgumentError
-from .pool import EnvPool
+from .pool import EnvBatch
 
 ROBOTS = {"Fetch": "fetch", "JackRabbot": "jackrabbot"}
-
-
-def _spaces(pool: EnvPool, image_observation: bool) -> tuple[spaces.Space, spaces.Box]:
-    state = spaces.Box(-np.inf, np.inf, (pool.observation_size,), np.float64)
-    action = spaces.Box(-1.0, 1.0, (pool.action_size,), np.float64)
-    if not image_observation:
-        return state, action
-    return spaces.Dict({"state": state, "image": spaces.Box(0, 255, pool.image_shape, np.uint8)}), action
+MAX_EPISODE_STEPS = 50
+START_BANK_SIZE = 256  # the registered ids' bank: 256 starts, entry j the fresh start of seed j
+# Every observation entry is a position (m, inside a building), a velocity (m/s, rad/s, bounded by the drives), an
+# angle, a cosine or sine, or a quaternion component: all far below this in magnitude. A finite bound, because
+# gymnasium's and stable-baselines3's checkers warn about infinite ones.
+OBSERVATION_BOUND = 1.0e4
 
 
 def _sampler(starts: str) -> Any:
@@ -34,113 +48,254 @@ def _sampler(starts: str) -> Any:
     return START_DISTRIBUTIONS[starts]
 
 
-def _pool(count: int, robot: str, scene: str, model: Model | None, render_mode: str | None,
-          image_observation: bool, starts: str, **options: Any) -> EnvPool:
-    """The engine pool behind either class: images when they are observed or rendered."""
-    if render_mode not in (None, "rgb_array"):
-        raise InvalidArgumentError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
-    return EnvPool(model or Model(robot, scene), count, images=image_observation or render_mode == "rgb_array",
-                   sampler=_sampler(starts), **options)
-
-
 def _seed_of(rng: np.random.Generator) -> int:
     return int(rng.integers(0, 2**63))
 
 
-class ScpEnv(gymnasium.Env):
-    """One task environment on one world. Observations: the documented state vector (scp_env_info), or with
-    image_observation a dict of it and the camera image. Actions in [-1, 1] on `dofs` (default: every DOF).
-    starts: the start-state distribution ("reach", default; "anywhere" for a fixed-base arm). model: a Model to
-    use instead of robot and scene (a user URDF and scene, fixed base)."""
+def engine_seed(seed: int) -> int:
+    """The engine seed behind gymnasium's reset(seed=seed): drawn from np_random(seed), as Env.reset seeds it."""
+    return _seed_of(gymnasium.utils.seeding.np_random(int(seed))[0])
+
+
+def make_batch(count: int, robot: str, scene: str, model: Model | None, render_mode: str | None,
+               image_observation: bool, starts: str, **options: Any) -> EnvBatch:
+    """The engine batch behind every class here: images when they are observed or rendered."""
+    if render_mode not in (None, "rgb_array"):
+        raise InvalidArgumentError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
+    return EnvBatch(model or Model(robot, scene), count, images=image_observation or render_mode == "rgb_array",
+                    sampler=_sampler(starts), **options)
+
+
+def action_space(batch: EnvBatch) -> spaces.Box:
+    return spaces.Box(-1.0, 1.0, (batch.action_size,), np.float32)
+
+
+def flat_observation_space(batch: EnvBatch) -> spaces.Box:
+    return spaces.Box(-OBSERVATION_BOUND, OBSERVATION_BOUND, (batch.observation_size,), np.float64)
+
+
+def goal_observation_space(batch: EnvBatch) -> spaces.Dict:
+    size = batch.observation_slice.stop
+
+    def box(n: int) -> spaces.Box:
+        return spaces.Box(-OBSERVATION_BOUND, OBSERVATION_BOUND, (n,), np.float32)
+
+    return spaces.Dict({"observation": box(size), "achieved_goal": box(batch.goal_size),
+                        "desired_goal": box(batch.goal_size)})
+
+
+def goal_observations(batch: EnvBatch, state: np.ndarray) -> dict[str, np.ndarray]:
+    """The engine's observation rows split as GoalEnv's Dict, float32 (what the reward was computed from)."""
+    state32 = state.astype(np.float32)
+    return {"observation": state32[..., batch.observation_slice],
+            "achieved_goal": state32[..., batch.achieved_goal_slice],
+            "desired_goal": state32[..., batch.desired_goal_slice]}
+
+
+def clipped(actions: Any, shape: tuple[int, ...]) -> np.ndarray:
+    array = np.asarray(actions, dtype=np.float64)
+    if array.shape != shape:
+        raise InvalidArgumentError(f"{'action' if len(shape) == 1 else 'actions'}: expected shape {shape}, got "
+                                   f"{array.shape}")
+    bad = np.argwhere(~np.isfinite(array))
+    if len(bad):
+        where = f"env {bad[0][0]}: action {bad[0][1]}" if array.ndim == 2 else f"action {bad[0][0]}"
+        raise InvalidArgumentError(f"{where} must be finite, got {array[tuple(bad[0])]}")
+    return np.clip(array, -1.0, 1.0)
+
+
+def failures(batch: EnvBatch, terminated: np.ndarray, success: np.ndarray) -> np.ndarray:
+    """Episodes that ended failed: under the goal-conditioned rewards every termination; under the shaped one a
+    termination without success."""
+    return terminated.copy() if batch.goal_size else terminated & ~success
+
+
+class _SingleEnv(gymnasium.Env):
+    """What the two single-environment classes share: the engine batch of one, seeding, stepping, rendering."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
-    def __init__(self, robot: str = "fetch", scene: str = "apartment", task: str = "push",
-                 dofs: Sequence[str] | None = None, max_steps: int | None = None, image_observation: bool = False,
-                 render_mode: str | None = None, width: int | None = None, height: int | None = None,
-                 backend: str = "auto", starts: str = "reach", goal_range_m: tuple[float, float] | None = None,
-                 success_radius_m: float | None = None, model: Model | None = None) -> None:
+    def __init__(self, robot: str, scene: str, task: str, dofs: Sequence[str] | None, max_steps: int | None,
+                 image_observation: bool, render_mode: str | None, width: int | None, height: int | None,
+                 backend: str, starts: str, goal_range_m: tuple[float, float] | None, success_radius_m: float | None,
+                 model: Model | None, reward_type: str, start_bank_size: int, start_bank_seed: int) -> None:
         self.render_mode = render_mode
         self.image_observation = image_observation
-        self._pool = _pool(1, robot, scene, model, render_mode, image_observation, starts, task=task, dofs=dofs,
-                           max_steps=max_steps, width=width, height=height, num_threads=1, backend=backend,
-                           goal_range_m=goal_range_m, success_radius_m=success_radius_m)
-        self.model = self._pool.model
-        self.observation_space, self.action_space = _spaces(self._pool, image_observation)
+        self._batch = make_batch(1, robot, scene, model, render_mode, image_observation, starts, task=task,
+                                 dofs=dofs, max_steps=max_steps, width=width, height=height, num_threads=1,
+                                 backend=backend, goal_range_m=goal_range_m, success_radius_m=success_radius_m,
+                                 reward_type=reward_type, start_bank_size=start_bank_size,
+                                 start_bank_seed=start_bank_seed)
+        self.model = self._batch.model
+        self.action_space = action_space(self._batch)
         self._image: np.ndarray | None = None
+        self._started = False
 
     def _observation(self, state: np.ndarray, images: np.ndarray | None) -> Any:
-        self._image = images[0] if images is not None else None
-        if self.image_observation:
-            return {"state": state[0], "image": images[0]}
-        return state[0]
+        raise NotImplementedError
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict]:
+        """seed: a new episode sequence, its engine seed drawn from np_random(seed); None: the next episode of the
+        sequence (the first reset without a seed draws one at random)."""
         super().reset(seed=seed)
-        state, images = self._pool.reset([_seed_of(self.np_random)])
-        return self._observation(state, images), {"is_success": False}
+        if seed is None and self._started:
+            state, images = self._batch.reset(None)
+        else:
+            state, images = self._batch.reset([_seed_of(self.np_random)])
+        self._started = True
+        self._image = images[0] if images is not None else None
+        return self._observation(state, images), {}
 
     def step(self, action: Any) -> tuple[Any, float, bool, bool, dict]:
-        array = np.asarray(action, dtype=np.float64)
-        if array.shape != (self._pool.action_size,):
-            raise InvalidArgumentError(f"action: expected shape ({self._pool.action_size},), got {array.shape}")
-        result = self._pool.step(array[None])
+        result = self._batch.step(clipped(action, (self._batch.action_size,))[None])
+        self._image = result.images[0] if result.images is not None else None
+        info = {"is_success": bool(result.success[0]),
+                "is_failure": bool(failures(self._batch, result.terminated, result.success)[0])}
         return (self._observation(result.observations, result.images), float(result.rewards[0]),
-                bool(result.terminated[0]), bool(result.truncated[0]), {"is_success": bool(result.success[0])})
+                bool(result.terminated[0]), bool(result.truncated[0]), info)
 
     def render(self) -> np.ndarray | None:
         return self._image.copy() if self.render_mode == "rgb_array" and self._image is not None else None
 
     def close(self) -> None:
-        self._pool.close()
+        self._batch.close()
 
 
-class ScpVectorEnv(VectorEnv):
-    """num_envs environments stepped in one C call on num_threads engine threads (0: all cores), with
-    gymnasium's next-step auto-reset; sub-environment i is bit for bit ScpEnv with the same seed and actions."""
+class ScpEnv(_SingleEnv):
+    """One task environment with the flat observation vector (scp_env_info) and the task's shaped reward, or with
+    image_observation a dict of it ("state") and the camera image. Actions in [-1, 1] on `dofs` (default: every
+    DOF). starts: the start-state distribution ("reach", default; "anywhere" for a fixed-base arm). model: a Model
+    to use instead of robot and scene (a user URDF and scene, fixed base). start_bank_size: 0, a fresh start per
+    episode; B, a bank of B starts (entry j the fresh start of seed start_bank_seed + j), restored."""
+
+    def __init__(self, robot: str = "fetch", scene: str = "apartment", task: str = "push",
+                 dofs: Sequence[str] | None = None, max_steps: int | None = None, image_observation: bool = False,
+                 render_mode: str | None = None, width: int | None = None, height: int | None = None,
+                 backend: str = "auto", starts: str = "reach", goal_range_m: tuple[float, float] | None = None,
+                 success_radius_m: float | None = None, model: Model | None = None, start_bank_size: int = 0,
+                 start_bank_seed: int = 0) -> None:
+        super().__init__(robot, scene, task, dofs, max_steps, image_observation, render_mode, width, height, backend,
+                         starts, goal_range_m, success_radius_m, model, "shaped", start_bank_size, start_bank_seed)
+        state = flat_observation_space(self._batch)
+        self.observation_space = (spaces.Dict({"state": state, "image": spaces.Box(0, 255, self._batch.image_shape,
+                                                                                   np.uint8)})
+                                  if image_observation else state)
+
+    def _observation(self, state: np.ndarray, images: np.ndarray | None) -> Any:
+        if self.image_observation:
+            assert images is not None
+            return {"state": state[0], "image": images[0]}
+        return state[0]
+
+
+class ScpGoalEnv(_SingleEnv):
+    """One goal-conditioned task environment (tasks: scpcore.engine.goal_conditioned_task_names()) in
+    gymnasium-robotics' GoalEnv conventions. Goals are in the episode's start frame (the robot base when the episode
+    began); the observation holds no goal, so a relabelled goal leaves it true. Other arguments as ScpEnv."""
+
+    def __init__(self, robot: str = "fetch", scene: str = "apartment", task: str = "reach_point",
+                 reward_type: str = "sparse", dofs: Sequence[str] | None = None, max_steps: int | None = None,
+                 render_mode: str | None = None, width: int | None = None, height: int | None = None,
+                 backend: str = "auto", starts: str = "reach", goal_range_m: tuple[float, float] | None = None,
+                 success_radius_m: float | None = None, model: Model | None = None, start_bank_size: int = 0,
+                 start_bank_seed: int = 0) -> None:
+        if reward_type not in ("sparse", "dense"):
+            raise InvalidArgumentError(f"reward_type: expected 'sparse' or 'dense', got {reward_type!r}")
+        super().__init__(robot, scene, task, dofs, max_steps, False, render_mode, width, height, backend, starts,
+                         goal_range_m, success_radius_m, model, reward_type, start_bank_size, start_bank_seed)
+        self.reward_type = reward_type
+        self.observation_space = goal_observation_space(self._batch)
+
+    def _observation(self, state: np.ndarray, images: np.ndarray | None) -> Any:
+        return {key: value[0] for key, value in goal_observations(self._batch, state).items()}
+
+    def compute_reward(self, achieved_goal: np.ndarray, desired_goal: np.ndarray, info: Any) -> Any:
+        """The reward of goals of shape (..., 3), as step gave it for the goals of its observation (info is not
+        needed: the reward depends on the goals alone)."""
+        rewards, _ = self._batch.compute_reward(achieved_goal, desired_goal)
+        return rewards if rewards.ndim else float(rewards)
+
+    def compute_terminated(self, achieved_goal: np.ndarray, desired_goal: np.ndarray, info: Any) -> Any:
+        """Reaching a goal never ends an episode; only a failure does, which is not a function of the goals (push:
+        the object fell): step reports it in info["is_failure"], which this reads back (one info or a sequence)."""
+        if isinstance(info, dict) or info is None:
+            return bool((info or {}).get("is_failure", False))
+        return np.array([bool(i.get("is_failure", False)) for i in info])
+
+    def compute_truncated(self, achieved_goal: np.ndarray, desired_goal: np.ndarray, info: Any) -> Any:
+        """Truncation depends on the step count, not on the goals: the engine and TimeLimit report it."""
+        return np.zeros(np.shape(achieved_goal)[:-1], bool) if np.ndim(achieved_goal) > 1 else False
+
+
+class _VectorEnv(VectorEnv):
+    """What the two vector classes share: one engine batch, gymnasium's seeding, masks and next-step auto-reset."""
 
     metadata = {"render_modes": ["rgb_array"], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
-    def __init__(self, num_envs: int, robot: str = "fetch", scene: str = "apartment", task: str = "push",
-                 dofs: Sequence[str] | None = None, max_steps: int | None = None, image_observation: bool = False,
-                 render_mode: str | None = None, width: int | None = None, height: int | None = None,
-                 backend: str = "auto", num_threads: int = 0, starts: str = "reach",
-                 goal_range_m: tuple[float, float] | None = None, success_radius_m: float | None = None,
-                 model: Model | None = None) -> None:
+    def __init__(self, num_envs: int, robot: str, scene: str, task: str, dofs: Sequence[str] | None,
+                 max_steps: int | None, image_observation: bool, render_mode: str | None, width: int | None,
+                 height: int | None, backend: str, num_threads: int, starts: str,
+                 goal_range_m: tuple[float, float] | None, success_radius_m: float | None, model: Model | None,
+                 reward_type: str, start_bank_size: int, start_bank_seed: int) -> None:
         self.num_envs = int(num_envs)
         self.render_mode = render_mode
         self.image_observation = image_observation
-        self._pool = _pool(self.num_envs, robot, scene, model, render_mode, image_observation, starts, task=task,
-                           dofs=dofs, max_steps=max_steps, width=width, height=height, num_threads=num_threads,
-                           backend=backend, goal_range_m=goal_range_m, success_radius_m=success_radius_m)
-        self.model = self._pool.model
-        self.single_observation_space, self.single_action_space = _spaces(self._pool, image_observation)
-        self.observation_space = gymnasium.vector.utils.batch_space(self.single_observation_space, self.num_envs)
+        self._batch = make_batch(self.num_envs, robot, scene, model, render_mode, image_observation, starts,
+                                 task=task, dofs=dofs, max_steps=max_steps, width=width, height=height,
+                                 num_threads=num_threads, backend=backend, goal_range_m=goal_range_m,
+                                 success_radius_m=success_radius_m, reward_type=reward_type,
+                                 start_bank_size=start_bank_size, start_bank_seed=start_bank_seed)
+        self.model = self._batch.model
+        self.single_action_space = action_space(self._batch)
         self.action_space = gymnasium.vector.utils.batch_space(self.single_action_space, self.num_envs)
         self._images: np.ndarray | None = None
+        self._started = False
+        self._resetting = np.zeros(self.num_envs, bool)  # ended last step: this step starts their next episode
+
+    def _set_observation_space(self, single: spaces.Space) -> None:
+        self.single_observation_space = single
+        self.observation_space = gymnasium.vector.utils.batch_space(single, self.num_envs)
 
     def _observation(self, state: np.ndarray, images: np.ndarray | None) -> Any:
-        self._images = images
-        return {"state": state, "image": images} if self.image_observation else state
+        raise NotImplementedError
 
     def reset(self, *, seed: int | Sequence[int] | None = None,
               options: dict[str, Any] | None = None) -> tuple[Any, dict]:
-        """seed: one integer (environment i gets seed + i, as gymnasium's vector envs do), one per environment,
-        or None (drawn from the vector env's generator)."""
-        if seed is None:
-            seeds = [_seed_of(self.np_random) for _ in range(self.num_envs)]
-        elif isinstance(seed, (int, np.integer)):
-            self._np_random, _ = gymnasium.utils.seeding.np_random(int(seed))
-            seeds = [int(seed) + i for i in range(self.num_envs)]
+        """seed: one integer (environment i as the single env's reset(seed=seed + i), as gymnasium's vector envs
+        do), one per environment, or None (each environment's next episode; the first time, seeds drawn from
+        the vector env's generator)."""
+        if seed is None and self._started:
+            state, images = self._batch.reset(None)
         else:
-            seeds = [int(s) for s in seed]
-        state, images = self._pool.reset(seeds)
-        return self._observation(state, images), {"is_success": np.zeros(self.num_envs, bool)}
+            if seed is None:
+                seeds = [_seed_of(self.np_random) for _ in range(self.num_envs)]
+            else:
+                if isinstance(seed, (int, np.integer)):
+                    self._np_random, _ = gymnasium.utils.seeding.np_random(int(seed))
+                    seed = [int(seed) + i for i in range(self.num_envs)]
+                if len(seed) != self.num_envs:
+                    raise InvalidArgumentError(f"seed: expected {self.num_envs} seeds, got {len(seed)}")
+                seeds = [engine_seed(s) for s in seed]
+            state, images = self._batch.reset(seeds)
+        self._started = True
+        self._resetting[:] = False
+        self._images = images
+        return self._observation(state, images), {}
 
     def step(self, actions: Any) -> tuple[Any, np.ndarray, np.ndarray, np.ndarray, dict]:
-        result = self._pool.step(np.asarray(actions, dtype=np.float64))
+        result = self._batch.step(clipped(actions, (self.num_envs, self._batch.action_size)))
+        self._images = result.images
+        reported = ~self._resetting  # an environment that auto-reset in this step reports nothing (gymnasium)
+        info = ({"is_success": result.success, "_is_success": reported.copy(),
+                 "is_failure": failures(self._batch, result.terminated, result.success), "_is_failure": reported}
+                if reported.any() else {})
+        self._resetting = result.terminated | result.truncated
         return (self._observation(result.observations, result.images), result.rewards, result.terminated,
-                result.truncated, {"is_success": result.success})
+                result.truncated, info)
+
+    def draw_start_bank(self) -> None:
+        """Draws the whole start bank now, on the engine's threads (else each start when an episode picks it)."""
+        self._batch.draw_start_bank()
 
     def render(self) -> tuple[np.ndarray, ...] | None:
         if self.render_mode != "rgb_array" or self._images is None:
@@ -148,25 +303,85 @@ class ScpVectorEnv(VectorEnv):
         return tuple(image.copy() for image in self._images)
 
     def close_extras(self, **kwargs: Any) -> None:
-        self._pool.close()
+        self._batch.close()
+
+
+class ScpVectorEnv(_VectorEnv):
+    """num_envs ScpEnv stepped in one C call on num_threads engine threads (0: all cores)."""
+
+    def __init__(self, num_envs: int, robot: str = "fetch", scene: str = "apartment", task: str = "push",
+                 dofs: Sequence[str] | None = None, max_steps: int | None = None, image_observation: bool = False,
+                 render_mode: str | None = None, width: int | None = None, height: int | None = None,
+                 backend: str = "auto", num_threads: int = 0, starts: str = "reach",
+                 goal_range_m: tuple[float, float] | None = None, success_radius_m: float | None = None,
+                 model: Model | None = None, start_bank_size: int = 0, start_bank_seed: int = 0) -> None:
+        super().__init__(num_envs, robot, scene, task, dofs, max_steps, image_observation, render_mode, width, height,
+                         backend, num_threads, starts, goal_range_m, success_radius_m, model, "shaped",
+                         start_bank_size, start_bank_seed)
+        state = flat_observation_space(self._batch)
+        self._set_observation_space(spaces.Dict({"state": state, "image": spaces.Box(0, 255, self._batch.image_shape,
+                                                                                     np.uint8)})
+                                    if image_observation else state)
+
+    def _observation(self, state: np.ndarray, images: np.ndarray | None) -> Any:
+        return {"state": state, "image": images} if self.image_observation else state
+
+
+class ScpGoalVectorEnv(_VectorEnv):
+    """num_envs ScpGoalEnv stepped in one C call on num_threads engine threads (0: all cores)."""
+
+    def __init__(self, num_envs: int, robot: str = "fetch", scene: str = "apartment", task: str = "reach_point",
+                 reward_type: str = "sparse", dofs: Sequence[str] | None = None, max_steps: int | None = None,
+                 render_mode: str | None = None, width: int | None = None, height: int | None = None,
+                 backend: str = "auto", num_threads: int = 0, starts: str = "reach",
+                 goal_range_m: tuple[float, float] | None = None, success_radius_m: float | None = None,
+                 model: Model | None = None, start_bank_size: int = 0, start_bank_seed: int = 0) -> None:
+        if reward_type not in ("sparse", "dense"):
+            raise InvalidArgumentError(f"reward_type: expected 'sparse' or 'dense', got {reward_type!r}")
+        super().__init__(num_envs, robot, scene, task, dofs, max_steps, False, render_mode, width, height, backend,
+                         num_threads, starts, goal_range_m, success_radius_m, model, reward_type, start_bank_size,
+                         start_bank_seed)
+        self.reward_type = reward_type
+        self._set_observation_space(goal_observation_space(self._batch))
+
+    def _observation(self, state: np.ndarray, images: np.ndarray | None) -> Any:
+        return goal_observations(self._batch, state)
+
+    def compute_reward(self, achieved_goal: np.ndarray, desired_goal: np.ndarray, info: Any) -> np.ndarray:
+        """The reward of goals of shape (..., 3), as the environments' steps give it."""
+        return self._batch.compute_reward(achieved_goal, desired_goal)[0]
 
 
 def _id_part(task: str) -> str:
-    """A task's name as it reads in a gymnasium id: "push" -> "Push", "pick_place" -> "PickPlace"."""
+    """A task's name as it reads in a gymnasium id: "push" -> "Push", "reach_point" -> "ReachPoint"."""
     return "".join(word.capitalize() for word in task.split("_"))
 
 
+def env_id(robot_name: str, task: str, reward_type: str) -> str:
+    suffix = {"sparse": "", "dense": "Dense", "shaped": "Shaped"}[reward_type]
+    return f"scpcore/Apartment{robot_name}{_id_part(task)}{suffix}-v1"
+
+
 def register_environments() -> list[str]:
-    """Registers every robot x task id (idempotent); returns the ids."""
+    """Registers every robot x task x reward id (idempotent); returns the ids."""
     ids = []
+    goal_tasks = set(goal_conditioned_task_names())
     for robot_name, robot in ROBOTS.items():
         for task in task_names():
-            env_id = f"scpcore/{robot_name}{_id_part(task)}-v0"
-            if env_id not in gymnasium.registry:
-                gymnasium.register(id=env_id, entry_point="scpcore.envs.gym:ScpEnv",
-                                   vector_entry_point="scpcore.envs.gym:ScpVectorEnv",
-                                   kwargs={"robot": robot, "scene": "apartment", "task": task})
-            ids.append(env_id)
+            for reward_type in (("sparse", "dense", "shaped") if task in goal_tasks else ("shaped",)):
+                name = env_id(robot_name, task, reward_type)
+                goal = reward_type != "shaped"
+                kwargs: dict[str, Any] = {"robot": robot, "scene": "apartment", "task": task,
+                                          "max_steps": MAX_EPISODE_STEPS, "start_bank_size": START_BANK_SIZE,
+                                          "start_bank_seed": 0}
+                if goal:
+                    kwargs["reward_type"] = reward_type
+                if name not in gymnasium.registry:
+                    gymnasium.register(id=name, max_episode_steps=MAX_EPISODE_STEPS, kwargs=kwargs,
+                                       entry_point=f"scpcore.envs.gym:{'ScpGoalEnv' if goal else 'ScpEnv'}",
+                                       vector_entry_point=(f"scpcore.envs.gym:"
+                                                           f"{'ScpGoalVectorEnv' if goal else 'ScpVectorEnv'}"))
+                ids.append(name)
     return ids
 
 

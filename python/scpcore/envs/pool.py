@@ -1,5 +1,7 @@
 """The engine's vector environment (scp_env_pool): N task environments stepped in one C call on worker threads,
-into numpy buffers, with the GIL released. gymnasium's classes (scpcore.envs.gym) sit on top of it."""
+into numpy buffers, with the GIL released. gymnasium's classes (scpcore.envs.gym) and stable-baselines3's VecEnv
+(scpcore.envs.sb3) sit on top of it. (The class was EnvPool before 0.9, a name sail-sg/envpool's users know for
+another API.)"""
 
 from __future__ import annotations
 
@@ -13,6 +15,7 @@ from ..engine.core import Model, SamplerOptions, _pointer, c_defaults, renderer_
 from ..errors import InvalidArgumentError
 
 AUTORESETS = {"next_step": 0, "same_step": 1}
+REWARD_TYPES = ("shaped", "sparse", "dense")
 
 
 @dataclass
@@ -26,20 +29,28 @@ class StepResult:
     final_observations: np.ndarray | None = None  # same-step auto-reset: rows of the episodes that ended
 
 
-class EnvPool(OwnedHandle):
+class EnvBatch(OwnedHandle):
     """count environments of one task (a name from scpcore.engine.task_names()) on one model. dofs: the DOF names
-    the agent acts on (None: all); goal_range_m: (push) the goal's distance from the object's start;
-    success_radius_m: (push) how close counts.
+    the agent acts on (None: all); goal_range_m: the goal's distance from the object's (push) or the gripper's
+    (reach_point) start; success_radius_m: how close counts.
     autoreset: "next_step" (gymnasium's vector default) or "same_step" (the ending step resets and returns the last
-    observation in StepResult.final_observations, as stable-baselines3 expects)."""
+    observation in StepResult.final_observations, as stable-baselines3 expects).
+    reward_type: "shaped" (the task's own reward; success ends the episode), "sparse" or "dense" (goal-conditioned:
+    the observation ends with the achieved and the desired goal, at achieved_goal_slice and desired_goal_slice, and
+    compute_reward gives the reward of any pair of goals).
+    start_bank_size: 0, a fresh start per episode; B > 0, episodes start from B starts drawn once (entry j: the fresh
+    start of seed start_bank_seed + j) and restored, so that a reset costs a restore."""
 
-    _kind = "env pool"
+    _kind = "env batch"
 
     def __init__(self, model: Model, count: int, *, task: str = "push", dofs: Sequence[str] | None = None,
                  max_steps: int | None = None, goal_range_m: tuple[float, float] | None = None,
                  success_radius_m: float | None = None, images: bool = False, width: int | None = None,
                  height: int | None = None, num_threads: int = 0, backend: str = "auto",
-                 sampler: SamplerOptions | None = None, autoreset: str = "next_step") -> None:
+                 sampler: SamplerOptions | None = None, autoreset: str = "next_step", reward_type: str = "shaped",
+                 start_bank_size: int = 0, start_bank_seed: int = 0) -> None:
+        if reward_type not in REWARD_TYPES:
+            raise InvalidArgumentError(f"reward_type: expected one of {', '.join(REWARD_TYPES)}, got {reward_type!r}")
         if autoreset not in AUTORESETS:
             raise InvalidArgumentError(f"autoreset: expected one of {', '.join(AUTORESETS)}, got {autoreset!r}")
         if not isinstance(count, (int, np.integer)) or isinstance(count, bool) or count < 1:
@@ -65,7 +76,14 @@ class EnvPool(OwnedHandle):
         renderer_options(options.renderer, width=width, height=height, backend=backend)
         options.images = 1 if images else 0
         options.autoreset = AUTORESETS[autoreset]
+        keep.append(ffi.new("char[]", reward_type.encode()))
+        options.reward_type = keep[-1]
+        options.start_bank_size = int(start_bank_size)
+        options.start_bank_seed = int(start_bank_seed)
         self.autoreset = autoreset
+        self.reward_type = reward_type
+        self.start_bank_size = int(start_bank_size)
+        self.start_bank_seed = int(start_bank_seed)
         out = ffi.new("scp_env_pool**")
         check(lib.scp_env_pool_create(model.handle, options, int(count), out))
         self._own(out[0], lib.scp_env_pool_free)
@@ -79,19 +97,30 @@ class EnvPool(OwnedHandle):
         self.images = bool(images)
         self.image_shape = (int(info.height), int(info.width), 3)
         self.dof_names = list(dofs) if dofs is not None else list(model.dof_names)
+        self.goal_size = int(info.goal_size)
+        achieved, desired = int(info.achieved_goal_offset), int(info.desired_goal_offset)
+        self.achieved_goal_slice = slice(achieved, achieved + self.goal_size)
+        self.desired_goal_slice = slice(desired, desired + self.goal_size)
+        # The part of a goal-conditioned observation that is not a goal (gymnasium-robotics' "observation").
+        self.observation_slice = slice(0, achieved if self.goal_size else self.observation_size)
 
     def _image_buffer(self) -> np.ndarray | None:
         return np.empty((self.count,) + self.image_shape, np.uint8) if self.images else None
 
-    def reset(self, seeds: Sequence[int]) -> tuple[np.ndarray, np.ndarray | None]:
-        """New episodes from per-environment seeds: (observations, images)."""
-        seed_array = np.ascontiguousarray(seeds, dtype=np.uint64)
-        if seed_array.shape != (self.count,):
-            raise InvalidArgumentError(f"seeds: expected {self.count} seeds, got shape {seed_array.shape}")
+    def reset(self, seeds: Sequence[int] | None) -> tuple[np.ndarray, np.ndarray | None]:
+        """New episodes: (observations, images). seeds: one per environment (episode 0 of each), or None: each
+        environment's next episode of the seed it has, as an auto-reset would start it."""
+        if seeds is None:
+            seed_pointer, seed_count = ffi.NULL, 0
+        else:
+            seed_array = np.ascontiguousarray(seeds, dtype=np.uint64)
+            if seed_array.shape != (self.count,):
+                raise InvalidArgumentError(f"seeds: expected {self.count} seeds, got shape {seed_array.shape}")
+            seed_pointer, seed_count = ffi.cast("const uint64_t*", ffi.from_buffer(seed_array)), seed_array.size
         observations = np.empty((self.count, self.observation_size))
         images = self._image_buffer()
-        check(lib.scp_env_pool_reset(self.handle, ffi.cast("const uint64_t*", ffi.from_buffer(seed_array)),
-                                     seed_array.size, _pointer(observations, "double*"), observations.size,
+        check(lib.scp_env_pool_reset(self.handle, seed_pointer, seed_count, _pointer(observations, "double*"),
+                                     observations.size,
                                      _pointer(images, "uint8_t*") if images is not None else ffi.NULL,
                                      images.size if images is not None else 0))
         return observations, images
@@ -125,3 +154,28 @@ class EnvPool(OwnedHandle):
         result.success = result.success.astype(bool)
         return result
 
+
+    def draw_start_bank(self) -> None:
+        """Draws every bank start not drawn yet, on the batch's threads, so that no later reset pays for one
+        (otherwise each is drawn when an episode first picks it)."""
+        check(lib.scp_env_pool_draw_start_bank(self.handle))
+
+    def compute_reward(self, achieved_goal: np.ndarray, desired_goal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The goal-conditioned reward and success of goal pairs of shape (..., goal_size), as a step computes them:
+        (rewards, success) of shape (...). Goal-conditioned batches only (reward_type sparse or dense)."""
+        achieved = np.ascontiguousarray(achieved_goal, dtype=np.float64)
+        desired = np.ascontiguousarray(desired_goal, dtype=np.float64)
+        if self.goal_size == 0:
+            raise InvalidArgumentError("compute_reward: the shaped reward depends on more than the goals; make the "
+                                       "batch with reward_type 'sparse' or 'dense'")
+        if achieved.shape != desired.shape or achieved.ndim == 0 or achieved.shape[-1] != self.goal_size:
+            raise InvalidArgumentError(f"compute_reward: expected achieved and desired goals of one shape (..., "
+                                       f"{self.goal_size}), got {achieved.shape} and {desired.shape}")
+        batch = achieved.shape[:-1]
+        count = int(np.prod(batch, dtype=np.int64))
+        rewards = np.empty(count)
+        success = np.empty(count, np.uint8)
+        check(lib.scp_env_pool_compute_reward(self.handle, _pointer(achieved, "const double*"),
+                                              _pointer(desired, "const double*"), achieved.size, count,
+                                              _pointer(rewards, "double*"), _pointer(success, "uint8_t*")))
+        return rewards.reshape(batch), success.astype(bool).reshape(batch)

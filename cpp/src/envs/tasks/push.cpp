@@ -60,6 +60,10 @@ public:
         return -(object - episode.goal).norm() - kApproachWeight * (hand - object).norm();
     }
 
+    Eigen::Vector3d achieved_goal(const World& world, const Episode& episode) const override {
+        return world.body_pose(episode.object_body).translation();
+    }
+
     bool failed(const World& world, const Episode& episode) const override {
         return world.body_pose(episode.object_body).translation().z() < episode.object_start_z - options_.fall_drop;
     }
@@ -76,7 +80,9 @@ extern const TaskDefinition push_task{
     "push",
     "push the movable object nearest the gripper to a goal on the surface it stands on; reward -|object - goal| "
     "- 0.1 |gripper - object|; success: its centre within success_radius_m of the goal horizontally; fails when "
-    "it drops fall_drop_m",
+    "it drops fall_drop_m (sparse and dense: the object's goal-conditioned reward, success within success_radius_m "
+    "in 3-D)",
+    true,
     [](const Model& model, const TaskOptions& options) -> std::unique_ptr<TaskRules> {
         return std::make_unique<Push>(model, options);
     }};

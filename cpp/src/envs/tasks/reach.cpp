@@ -24,6 +24,7 @@ public:
 
 extern const TaskDefinition reach_task{
     "reach", "touch the movable object nearest the gripper; reward -|gripper - object|; success: a contact with it",
+    false,
     [](const Model&, const TaskOptions&) -> std::unique_ptr<TaskRules> { return std::make_unique<Reach>(); }};
 
 }  // namespace scp

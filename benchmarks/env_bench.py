@@ -8,8 +8,9 @@ checked as in the SC benchmark (peers.sanity: 1 s of holding still from the star
 
     python benchmarks/env_bench.py [--envs 8] [--steps 200] [--rounds 3] [--task push] [--max-steps 30]
 
---max-steps longer than --steps measures stepping alone: no episode ends, so no environment resets (scpcore draws
-a fresh reach start per reset, pybullet restores one of its pre-drawn starts)."""
+--max-steps longer than --steps measures stepping alone: no episode ends, so no environment resets. scpcore runs
+twice: with a fresh reach start per reset (a sampled state and its settle), and with a start bank of as many starts
+as the pybullet env restores from (STARTS), drawn before the clock starts as pybullet's are."""
 
 from __future__ import annotations
 
@@ -62,10 +63,18 @@ def main() -> int:
         print(f"  {name:<10} " + ", ".join(f"{k} {v:.3f} mm" for k, v in values.items()) +
               ("" if sane(values) else "  FAILS"))
 
+    def banked(threads: int) -> ScpVectorEnv:
+        env = ScpVectorEnv(args.envs, model=model, num_threads=threads, start_bank_size=STARTS, **task)
+        env.draw_start_bank()
+        return env
+
     systems = {
-        "scpcore vector, 1 thread": (lambda: ScpVectorEnv(args.envs, model=model, num_threads=1, **task), 1),
-        f"scpcore vector, {cores} threads": (lambda: ScpVectorEnv(args.envs, model=model, num_threads=cores,
-                                                                  **task), cores),
+        "scpcore vector, 1 thread, fresh starts": (lambda: ScpVectorEnv(args.envs, model=model, num_threads=1,
+                                                                        **task), 1),
+        f"scpcore vector, {cores} threads, fresh starts": (lambda: ScpVectorEnv(
+            args.envs, model=model, num_threads=cores, **task), cores),
+        f"scpcore vector, 1 thread, bank of {STARTS}": (lambda: banked(1), 1),
+        f"scpcore vector, {cores} threads, bank of {STARTS}": (lambda: banked(cores), cores),
         "gymnasium SyncVectorEnv over ScpEnv": (lambda: gymnasium.vector.SyncVectorEnv(
             [lambda: ScpEnv(model=model, **task) for _ in range(args.envs)], autoreset_mode=autoreset), 1),
     }
@@ -94,7 +103,7 @@ def main() -> int:
     for name, (_make, used) in systems.items():
         median = float(np.median(rates[name]))
         ratio = f"  {per_core[name] / pybullet_per_core:5.2f}x pybullet per core" if pybullet_per_core else ""
-        print(f"  {name:<40} {median:8.1f} env steps/s  {per_core[name]:8.1f} per core{ratio}  "
+        print(f"  {name:<46} {median:8.1f} env steps/s  {per_core[name]:8.1f} per core{ratio}  "
               f"(rounds {', '.join(f'{r:.0f}' for r in rates[name])})")
     if pybullet_per_core:
         print("  (the ratio is to pybullet's better per-core figure)")

@@ -204,15 +204,16 @@ def command_rl(args: argparse.Namespace) -> int:
 
     def new_experiment() -> tuple[str | Path, RlParameters]:
         changes = {k: v for k, v in (("seeds", args.seeds), ("steps", args.steps), ("scp", args.scp),
-                                     ("threads", args.threads)) if v is not None}
+                                     ("threads", args.threads), ("k", args.k)) if v is not None}
         return out, RlParameters.quick_version(**changes) if args.quick else RlParameters(**changes)
 
     args.out = str(out)  # an RL experiment has a default directory, so --resume needs no --out
     _, summary = _start_or_resume(args, RlExperiment, new_experiment, progress=report)
-    p = summary["parameters"]
-    print(f"PPO on {p['robot']} {p['task']} in {p['scene']}: {p['seeds']} seeds x {p['steps']} environment steps per "
-          f"condition; DOFs selected: {', '.join(summary['conditions']['scp'])} (SCP < 1 in "
-          f"{summary['conditions']['scp_source']})")
+    p, chosen = summary["parameters"], summary["conditions"]
+    print(f"SAC + HER on {p['robot']} {p['task']} ({p['reward_type']}) in {p['scene']}: {p['seeds']} seeds x "
+          f"{p['steps']} environment steps per condition, k = {p['k']}; lowest SCP: {', '.join(chosen['scp_low'])}; "
+          f"highest: {', '.join(chosen['scp_high'])}; fastest gripper: {', '.join(chosen['kinematic'])} "
+          f"(SCP from {chosen['scp_source']})")
     print(format_table(summary))
     print(f"wrote {out}/rl.json, rl.csv, rl.png in {time.perf_counter() - started:.0f} s")
     return 0
@@ -350,12 +351,16 @@ def build_parser() -> argparse.ArgumentParser:
     _add_ray(objects)
     objects.set_defaults(handler=command_objects)
 
-    rl = commands.add_parser("rl", help="PPO with all DOFs, the SCP-selected ones and random subsets (needs .[rl])")
-    rl.add_argument("--quick", action="store_true", help="a small version in minutes (2 seeds, 4,096 steps per run)")
-    rl.add_argument("--scp", default=None, help="scp.json to select DOFs from (default: run an SCP run first)")
-    rl.add_argument("--seeds", type=int, default=None, help="seeds per condition (default: 5; quick: 2)")
-    rl.add_argument("--steps", type=int, default=None, help="environment steps per run (default: 60,000)")
-    rl.add_argument("--threads", type=int, default=None, help="engine threads (default: one per core)")
+    rl = commands.add_parser("rl", help="SAC + HER with all DOFs, the k lowest- and highest-SCP ones, the k that move "
+                                        "the gripper fastest and k random ones (the pre-registered experiment in "
+                                        "README; needs .[rl])")
+    rl.add_argument("--quick", action="store_true", help="a small version in minutes (2 seeds, 600 steps per run)")
+    rl.add_argument("--scp", default=None, help="scp.json to rank DOFs by (default: a 200-trial SCP run on reach "
+                                                "starts first)")
+    rl.add_argument("--seeds", type=int, default=None, help="seeds per condition (default: 8; quick: 2)")
+    rl.add_argument("--steps", type=int, default=None, help="environment steps per run (default: 20,000)")
+    rl.add_argument("--k", type=int, default=None, help="DOFs per subset condition (default: 4)")
+    rl.add_argument("--threads", type=int, default=None, help="engine threads per run (default: 1)")
     rl.add_argument("--out", default=None, help="directory (default: scp_runs/rl or scp_runs/rl_quick)")
     rl.add_argument("--resume", action="store_true", help="continue the experiment in --out")
     rl.add_argument("--force", action="store_true",

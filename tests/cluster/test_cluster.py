@@ -172,7 +172,7 @@ def test_rl_runs_on_ray_record_what_they_record_in_one_process(cluster, local_ru
     pytest.importorskip("stable_baselines3")
     from scpcore.rl.experiment import RlExperiment, RlParameters
 
-    parameters = RlParameters(steps=512, envs=2, seeds=2, max_steps=10, bins=4, scp=str(local_run / "scp.json"))
+    parameters = RlParameters.quick_version(steps=300, eval_starts=4, kinematic_starts=2, scp=str(local_run / "scp.json"))
     RlExperiment(tmp_path / "local", parameters).run()
     with RayExecutor(actors=2) as executor:
         RlExperiment(tmp_path / "ray", parameters, executor=executor).run()
@@ -184,7 +184,7 @@ def test_rl_runs_on_ray_record_what_they_record_in_one_process(cluster, local_ru
             record.pop("seconds")
         return records
 
-    assert len(runs(tmp_path / "ray")) == 6
+    assert len(runs(tmp_path / "ray")) == 10
     assert runs(tmp_path / "ray") == runs(tmp_path / "local")
 
 

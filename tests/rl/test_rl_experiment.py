@@ -1,32 +1,94 @@
-"""The SCP-guided RL experiment (scpcore.rl) as a resumable run: its outputs, a resume that reruns nothing, and the
-setup it pins (a resume on another setup is refused by name, as for the other runs)."""
+"""The SCP-guided RL experiment (scpcore.rl): how each condition picks its DOFs, the pre-registered statistics, and
+the experiment as a resumable run (its outputs, a resume that reruns nothing, a resume on another setup refused by
+name)."""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import scpcore
 
 pytest.importorskip("stable_baselines3")
 
-from scpcore.rl.experiment import RlExperiment, RlParameters, random_subset, rl_setup, select_dofs  # noqa: E402
+from scpcore.rl.experiment import RlExperiment, RlParameters, rl_setup  # noqa: E402
+from scpcore.rl.report import holm, summarise, tost_p, verdicts  # noqa: E402
+from scpcore.rl.selection import choose_conditions, gripper_speeds, random_subset, ranked  # noqa: E402
+
+SCP_VALUES = [0.1, 0.2, 1.0, 0.8, 0.9, 1.0, 0.95, 1.0, 1.0, 1.0]
 
 
 def scp_file(directory: Path, model: scpcore.Model) -> tuple[Path, dict[str, float]]:
-    """A hand-written scp.json: five DOFs below SCP 1."""
-    scp_values = dict(zip(model.dof_names, [0.1, 0.1, 1.0, 0.8, 0.9, 1.0, 0.95, 1.0, 1.0, 1.0]))
+    """A hand-written scp.json."""
+    scp_values = dict(zip(model.dof_names, SCP_VALUES))
     path = directory / "scp.json"
     path.write_text(json.dumps({"threshold": 0.1, "dofs": [{"name": n, "scp": v} for n, v in scp_values.items()]}))
     return path, scp_values
 
 
+def test_each_condition_takes_its_k_dofs_by_its_own_rule_with_ties_broken_by_one_fixed_order() -> None:
+    names = [f"d{i}" for i in range(10)]
+    values = dict(zip(names, SCP_VALUES))
+    assert ranked(values, names, 3, lowest=True) == ["d0", "d1", "d3"]
+    highest = ranked(values, names, 3, lowest=False)  # five DOFs tie at 1.0: the fixed order picks three
+    assert len(highest) == 3 and all(values[n] == 1.0 for n in highest)
+    assert ranked(values, names, 3, lowest=False) == highest
+    speeds = dict(zip(names, [0.0, 0.5, 0.1, 0.9, 0.2, 0.8, 0.3, 0.7, 0.4, 0.6]))
+    chosen = choose_conditions(names, values, speeds, 3, seeds=4)
+    assert chosen["kinematic"] == ["d3", "d5", "d7"] and chosen["all"] == names
+    assert len({tuple(v) for v in chosen["random"].values()}) > 1  # a new subset per seed
+    assert random_subset(names, 3, 2) == random_subset(names, 3, 2) == chosen["random"]["2"]
+
+
+def test_the_gripper_speed_ranks_the_arm_above_the_wrist_roll(apartment: scpcore.Model) -> None:
+    """The kinematic heuristic measured with the engine: rolling the wrist about the gripper's own axis barely
+    moves the gripper link's origin; the shoulder swings it."""
+    speeds = gripper_speeds(apartment, starts=3, first_seed=20, threads=2)
+    assert set(speeds) == set(apartment.dof_names)
+    assert speeds["shoulder_pan_joint"] > 5 * speeds["wrist_roll_joint"]
+    assert speeds["shoulder_pan_joint"] > 0.1  # m/s
+
+
+def test_holm_and_tost_as_defined() -> None:
+    assert holm([0.01, 0.04, None, 0.03]) == pytest.approx([0.03, 0.06, None, 0.06])
+    rng = np.random.default_rng(0)
+    same = rng.normal(0.0, 0.01, 8)
+    assert tost_p(same, 0.05) < 0.05  # differences of about 0 +- 0.01: equivalent within 0.05
+    assert tost_p(same + 0.2, 0.05) > 0.5
+
+
+def record(condition: str, seed: int, success: list[float]) -> dict:
+    return {"trial": seed, "condition": condition, "seed": seed, "dofs": ["d0"], "checkpoints": [1, 2],
+            "eval_success": success, "auc": float(np.mean(success)), "seconds": 1.0}
+
+
+def test_a_failed_gate_leaves_every_contrast_unread_and_a_passed_one_reads_the_tests() -> None:
+    conditions = {c: ["d0"] for c in ("all", "scp_low", "scp_high", "kinematic")} | {"random": {"0": ["d0"]}}
+    p = RlParameters(seeds=8)
+    rng = np.random.default_rng(1)
+    runs = []
+    for seed in range(8):
+        runs.append(record("all", seed, [0.5, 0.9]))
+        runs.append(record("scp_low", seed, list(0.5 + 0.3 + rng.normal(0, 0.02, 2))))
+        runs.append(record("scp_high", seed, list(0.5 + rng.normal(0, 0.02, 2))))
+        runs.append(record("kinematic", seed, list(0.8 + rng.normal(0, 0.005, 2))))
+        runs.append(record("random", seed, list(rng.uniform(0, 1, 2))))
+    summary = summarise(p, conditions, runs)
+    assert summary["gate"]["passed"] and summary["gate"]["final_success"] == pytest.approx(0.9)
+    assert summary["verdicts"]["scp_low - scp_high"] == "better"
+    assert summary["verdicts"]["scp_low - kinematic"] == "equivalent"
+    assert summary["contrasts"]["scp_low - all"]["wilcoxon_p"] == pytest.approx(2 / 256)  # 8 of 8, exact
+    failed = dict(summary["gate"], passed=False)
+    assert set(verdicts(failed, summary["contrasts"]).values()) == {"inconclusive (the gate failed)"}
+
+
 def test_a_resumed_experiment_on_another_setup_is_refused_by_name_before_any_run(tmp_path: Path) -> None:
     model = scpcore.Model("fetch", "apartment")
     path, _ = scp_file(tmp_path, model)
-    parameters = RlParameters.quick_version(steps=1024, envs=4, scp=str(path), threads=1)
+    parameters = RlParameters.quick_version(scp=str(path))
     experiment = RlExperiment(tmp_path / "rl", parameters)
     experiment.pin(rl_setup(model), trials_done=0)
     stored = json.loads((tmp_path / "rl" / "run.json").read_text())
@@ -35,30 +97,32 @@ def test_a_resumed_experiment_on_another_setup_is_refused_by_name_before_any_run
     (tmp_path / "rl" / "run.json").write_text(json.dumps(stored))
     with pytest.raises(scpcore.ProvenanceError, match=r"torch was '0.0.1' when the run started"):
         RlExperiment(tmp_path / "rl", resume=True).run()
-    assert not (tmp_path / "rl" / "runs.jsonl").exists()  # refused before the first PPO run
+    assert not (tmp_path / "rl" / "runs.jsonl").exists()  # refused before the first run
     with pytest.raises(scpcore.InvalidArgumentError, match="already holds a run"):
         RlExperiment(tmp_path / "rl", parameters)
+    with pytest.raises(scpcore.InvalidArgumentError, match="k: expected 1 <= k < 10"):
+        RlExperiment(tmp_path / "other", RlParameters.quick_version(k=10))
 
 
-@pytest.mark.slow  # about 2 minutes of PPO
+@pytest.mark.slow  # about 2 minutes of SAC
 def test_the_quick_rl_experiment_writes_its_outputs_and_resumes_without_rerunning(tmp_path: Path) -> None:
     model = scpcore.Model("fetch", "apartment")
     path, scp_values = scp_file(tmp_path, model)
-    assert select_dofs(json.loads(path.read_text())) == [n for n, v in scp_values.items() if v < 1.0]
-    assert random_subset(model.dof_names, 5, 3) == random_subset(model.dof_names, 5, 3)
-
-    parameters = RlParameters.quick_version(steps=1024, envs=4, scp=str(path), threads=2)
+    parameters = RlParameters.quick_version(scp=str(path), threads=2)
     summary = RlExperiment(tmp_path / "rl", parameters).run()
     for name in ("rl.json", "rl.csv", "rl.png", "runs.jsonl", "run.json"):
         assert (tmp_path / "rl" / name).stat().st_size > 0, name
-    assert summary["conditions"]["scp"] == [n for n, v in scp_values.items() if v < 1.0]
-    assert all(len(dofs) == 5 for dofs in summary["conditions"]["random"].values())
-    assert {c: summary["table"][c]["runs"] for c in ("all", "scp", "random")} == {"all": 2, "scp": 2, "random": 2}
+    names = list(model.dof_names)
+    assert summary["conditions"]["scp_low"] == [names[0], names[1], names[3], names[4]]
+    assert {c: summary["table"][c]["runs"] for c in summary["table"]} == {
+        "all": 2, "scp_low": 2, "scp_high": 2, "kinematic": 2, "random": 2}
+    assert summary["checkpoints"] == [120, 240, 360, 480, 600]
+    for run in summary["runs"]["all"].values():
+        assert run["auc"] == pytest.approx(np.mean(run["eval_success"]))
+        assert all(0.0 <= s <= 1.0 for s in run["eval_success"]) and len(run["eval_distance_m"]) == 5
     rows = (tmp_path / "rl" / "rl.csv").read_text().splitlines()
-    assert len(rows) == 7 and rows[0].startswith("condition,seed,dofs,final_success,gain,auc")
-    for run in summary["runs"]["all"].values():  # what the run learned over its first interval
-        assert run["gain"] == pytest.approx(run["final_success"] - run["success_curve"][0])
+    assert len(rows) == 11 and rows[0].startswith("condition,seed,dofs,auc,final_success,success_at_120")
     again = RlExperiment(tmp_path / "rl", resume=True).run()
-    assert (tmp_path / "rl" / "runs.jsonl").read_text().count("\n") == 6  # nothing rerun
+    assert (tmp_path / "rl" / "runs.jsonl").read_text().count("\n") == 10  # nothing rerun
     assert again["table"]["all"]["auc"] == summary["table"]["all"]["auc"]
     assert json.loads((tmp_path / "rl" / "run.json").read_text())["resolved"] == rl_setup(model)

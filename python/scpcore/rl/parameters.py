@@ -1,60 +1,73 @@
-"""What an SCP-guided RL experiment is: its conditions, its parameters and what one PPO run records (its
-episodes)."""
+"""What an SCP-guided RL experiment is: its conditions, its parameters (the learner's among them) and the
+pre-registered decision rule's constants."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 from ..errors import InvalidArgumentError
 
-CONDITIONS = ("all", "scp", "random")
-SCP_CUTOFF = 1.0  # a DOF is selected when its SCP is below this: it failed to commute at least once
-PPO_STEPS_PER_ENV = 256  # rollout length per environment between PPO updates
-PPO_GAMMA = 0.99  # PPO's default discount; VecNormalize scales rewards by the same discounted return
+# (a) every DOF, (b) the k lowest-SCP DOFs, (c) the k highest-SCP DOFs, (d) the k DOFs that move the gripper fastest
+# in free space (forward kinematics' answer), (e) k DOFs at random, new for each seed.
+CONDITIONS = ("all", "scp_low", "scp_high", "kinematic", "random")
+# The contrasts tested, each (condition, reference): SCP's choice against each alternative.
+CONTRASTS = (("scp_low", "all"), ("scp_low", "scp_high"), ("scp_low", "kinematic"), ("scp_low", "random"))
 
 
 @dataclass
 class RlParameters:
     robot: str = "fetch"
     scene: str = "apartment"
-    task: str = "push"
-    goal_range_m: tuple[float, float] = (0.05, 0.10)
-    max_steps: int = 30
-    envs: int = 8
-    steps: int = 60_000           # environment steps per run
-    seeds: int = 5
-    threads: int = 0
-    success_level: float = 0.10   # steps to reach this success rate (fixed before any run)
-    bins: int = 20                # learning-curve points
-    scp: str | None = None        # scp.json to select from; None: run one (scp/ in the directory)
-    scp_trials: int = 30
+    task: str = "reach_point"      # a goal-conditioned task (scpcore.engine.core.goal_conditioned_task_names)
+    reward_type: str = "sparse"
+    k: int = 4                     # DOFs in conditions (b)-(e)
+    steps: int = 20_000            # environment steps per run (the zoo's FetchReach budget)
+    checkpoints: int = 5           # deterministic evaluations, every steps / checkpoints
+    seeds: int = 8
+    eval_starts: int = 100         # held-out fresh starts, seeds eval_seed + j
+    eval_seed: int = 1_000_000
+    start_bank_size: int = 256     # training starts: the registered ids' bank (entry j: the fresh start of seed j)
+    threads: int = 1               # engine threads per run
+    scp: str | None = None         # scp.json to rank DOFs by; None: run one (scp/ in the directory)
+    scp_trials: int = 200
     scp_features: str = "vgg16"
+    kinematic_starts: int = 20     # task starts the gripper speeds are averaged over
+    gate_success: float = 0.8      # condition (a)'s mean final success for the comparison to count
+    equivalence_margin: float = 0.05  # TOST margin on the AUC difference
+    # The learner: SAC + HER with rl-baselines3-zoo's FetchReach settings.
+    learning_rate: float = 1e-3
+    gamma: float = 0.95
+    batch_size: int = 256
+    learning_starts: int = 1000
+    buffer_size: int = 1_000_000
+    net_arch: tuple[int, ...] = (64, 64)
+    n_sampled_goal: int = 4
     quick: bool = False
 
     @classmethod
     def quick_version(cls, **changes: Any) -> "RlParameters":
-        """Minutes, for CI: two seeds, 4,096 steps per run, a 10-trial pixel-distance SCP run."""
-        return cls(**{**dict(steps=4096, seeds=2, envs=4, scp_trials=10, scp_features="pixel", bins=8, quick=True),
+        """Minutes, for CI: 2 seeds, 600 steps per run, 10 evaluation starts, a 10-trial pixel-distance SCP run."""
+        return cls(**{**dict(steps=600, seeds=2, eval_starts=10, scp_trials=10, scp_features="pixel",
+                             kinematic_starts=4, batch_size=64, learning_starts=100, start_bank_size=16, quick=True),
                       **changes})
 
     @classmethod
     def from_stored(cls, data: dict[str, Any]) -> "RlParameters":
-        """The parameters as experiment.json (or a cluster actor) receives them, JSON lists back to tuples."""
-        return cls(**{**data, "goal_range_m": tuple(data["goal_range_m"])})
+        """The parameters as run.json (or a cluster actor) receives them, JSON lists back to tuples."""
+        return cls(**{**data, "net_arch": tuple(data["net_arch"])})
 
-    def validate(self) -> None:
+    def validate(self, dof_count: int) -> None:
         if self.seeds < 2:
             raise InvalidArgumentError(f"seeds: at least 2 per condition, got {self.seeds}")
-        if self.envs < 1 or self.steps < PPO_STEPS_PER_ENV * self.envs:
-            raise InvalidArgumentError(f"steps: at least {PPO_STEPS_PER_ENV} x envs for one PPO update, got "
-                                       f"{self.steps} with {self.envs} envs")
-        if not 0.0 < self.success_level < 1.0:
-            raise InvalidArgumentError(f"success_level: expected a rate in (0, 1), got {self.success_level}")
-
-
-@dataclass
-class Episodes:
-    end_steps: list[int] = field(default_factory=list)
-    returns: list[float] = field(default_factory=list)
-    successes: list[bool] = field(default_factory=list)
+        if not 1 <= self.k < dof_count:
+            raise InvalidArgumentError(f"k: expected 1 <= k < {dof_count} (the robot's DOFs), got {self.k}")
+        if self.checkpoints < 1 or self.steps < self.checkpoints:
+            raise InvalidArgumentError(f"checkpoints: expected 1 <= checkpoints <= steps, got {self.checkpoints}")
+        if self.learning_starts < 51 or self.learning_starts >= self.steps // self.checkpoints * self.checkpoints:
+            raise InvalidArgumentError(f"learning_starts: expected more than an episode (50 steps) and fewer than "
+                                       f"steps, got {self.learning_starts}")
+        if self.reward_type not in ("sparse", "dense"):
+            raise InvalidArgumentError(f"reward_type: expected 'sparse' or 'dense', got {self.reward_type!r}")
+        if self.eval_starts < 1 or self.kinematic_starts < 1:
+            raise InvalidArgumentError("eval_starts and kinematic_starts: at least 1")

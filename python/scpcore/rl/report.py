@@ -1,146 +1,155 @@
-"""Outputs of the RL experiment: learning curves (success rate and return against environment steps, mean over
-seeds with a 95 % t interval), per run area under the success curve and steps to the success level, condition
-means with 95 % bootstrap intervals over seeds, the paired comparisons scp - all and scp - random by seed; rl.json,
-rl.csv, rl.png and the printed table."""
+"""Outputs of the RL experiment: per condition the evaluation success at each checkpoint (mean over seeds, 95 % t
+interval), the AUC (mean success over the checkpoints) and the final success; the gate (condition "all" reaching
+gate_success); per contrast the paired AUC difference by seed with its 95 % t interval, a paired t test and an exact
+Wilcoxon signed-rank test (each Holm-corrected over the contrasts) and a TOST equivalence test at
++-equivalence_margin; rl.json, rl.csv, rl.png and the printed table."""
 
 from __future__ import annotations
 
 import csv
-import math
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from scipy import stats
 
-from .parameters import CONDITIONS, Episodes, RlParameters
-
-BOOTSTRAP_RESAMPLES = 2000
+from .parameters import CONDITIONS, CONTRASTS, RlParameters
 
 
-
-def curves(episodes: Episodes, steps: int, bins: int) -> tuple[np.ndarray, np.ndarray]:
-    """Success rate and mean return of the episodes ending in each of `bins` equal step intervals (NaN where none
-    ended)."""
-    edges = np.linspace(0, steps, bins + 1)
-    ends = np.asarray(episodes.end_steps)
-    success = np.full(bins, np.nan)
-    returns = np.full(bins, np.nan)
-    for b in range(bins):
-        inside = (ends > edges[b]) & (ends <= edges[b + 1])
-        if inside.any():
-            success[b] = float(np.mean(np.asarray(episodes.successes)[inside]))
-            returns[b] = float(np.mean(np.asarray(episodes.returns)[inside]))
-    return success, returns
-
-
-def steps_to_level(success: np.ndarray, steps: int, level: float) -> float | None:
-    """The end of the first curve interval whose success rate reaches level; None if none does."""
-    reached = np.flatnonzero(np.nan_to_num(success, nan=0.0) >= level)
-    return float((reached[0] + 1) * steps / len(success)) if reached.size else None
-
-def _bootstrap_mean(values: list[float], seed: int = 0) -> list[float | None]:
-    data = np.asarray([v for v in values if v is not None and not math.isnan(v)])
-    if data.size < 2:
+def t_interval(values: np.ndarray) -> list[float | None]:
+    if values.size < 2:
         return [None, None]
-    rng = np.random.default_rng(seed)
-    means = data[rng.integers(0, data.size, (BOOTSTRAP_RESAMPLES, data.size))].mean(axis=1)
-    return [float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5))]
+    half = float(stats.t.ppf(0.975, values.size - 1) * values.std(ddof=1) / np.sqrt(values.size))
+    return [float(values.mean()) - half, float(values.mean()) + half]
 
 
-def _t_band(rows: np.ndarray) -> tuple[list[float], list[float], list[float]]:
-    mean = np.nanmean(rows, axis=0)
-    count = np.sum(~np.isnan(rows), axis=0)
-    spread = np.nanstd(rows, axis=0, ddof=1) if rows.shape[0] > 1 else np.zeros(rows.shape[1])
-    half = stats.t.ppf(0.975, np.maximum(count - 1, 1)) * spread / np.sqrt(np.maximum(count, 1))
-    return mean.tolist(), (mean - half).tolist(), (mean + half).tolist()
+def holm(p_values: list[float | None]) -> list[float | None]:
+    """Holm's step-down adjustment of the p values given (None stays None)."""
+    present = [(p, i) for i, p in enumerate(p_values) if p is not None]
+    adjusted: list[float | None] = [None] * len(p_values)
+    running = 0.0
+    for rank, (p, i) in enumerate(sorted(present)):
+        running = max(running, min(1.0, (len(present) - rank) * p))
+        adjusted[i] = running
+    return adjusted
+
+
+def tost_p(differences: np.ndarray, margin: float) -> float | None:
+    """Two one-sided paired t tests against -margin and +margin: the larger p (equivalence when below 0.05)."""
+    if differences.size < 2 or differences.std(ddof=1) == 0:
+        return None if differences.size < 2 else float(abs(differences.mean()) >= margin)
+    lower = stats.ttest_1samp(differences, -margin, alternative="greater").pvalue
+    upper = stats.ttest_1samp(differences, margin, alternative="less").pvalue
+    return float(max(lower, upper))
+
+
+def contrast(per_run: dict[str, dict[int, dict[str, Any]]], condition: str, reference: str,
+             margin: float) -> dict[str, Any]:
+    seeds = sorted(set(per_run[condition]) & set(per_run[reference]))
+    differences = np.array([per_run[condition][s]["auc"] - per_run[reference][s]["auc"] for s in seeds])
+    entry: dict[str, Any] = {"seeds": seeds, "auc_differences": differences.tolist(),
+                             "mean": float(differences.mean()) if seeds else None,
+                             "ci95": t_interval(differences), "t_p": None, "wilcoxon_p": None,
+                             "tost_p": tost_p(differences, margin)}
+    if differences.size >= 2 and differences.std(ddof=1) > 0:
+        entry["t_p"] = float(stats.ttest_1samp(differences, 0.0).pvalue)
+    if differences.size >= 2 and np.any(differences != 0):
+        entry["wilcoxon_p"] = float(stats.wilcoxon(differences, method="exact" if np.all(differences != 0)
+                                                   else "auto").pvalue)
+    return entry
 
 
 def summarise(parameters: RlParameters, conditions: dict[str, Any], runs: list[dict[str, Any]]) -> dict[str, Any]:
     p = parameters
     per_run: dict[str, dict[int, dict[str, Any]]] = {c: {} for c in CONDITIONS}
     for run in runs:
-        episodes = Episodes(run["end_steps"], run["returns"], run["successes"])
-        success, returns = curves(episodes, p.steps, p.bins)
-        final = [s for s in success[-max(1, p.bins // 5):] if not math.isnan(s)]
-        final_success = float(np.mean(final)) if final else None
-        first_success = None if math.isnan(success[0]) else float(success[0])
-        per_run[run["condition"]][int(run["seed"])] = {
-            "success_curve": success.tolist(), "return_curve": returns.tolist(),
-            "final_success": final_success, "first_success": first_success,
-            "gain": None if final_success is None or first_success is None else final_success - first_success,
-            "auc": float(np.nanmean(success)), "steps_to_level": steps_to_level(success, p.steps, p.success_level),
-            "episodes": len(episodes.end_steps), "seconds": run.get("seconds")}
+        per_run[run["condition"]][int(run["seed"])] = run
     table: dict[str, Any] = {}
+    checkpoints: list[int] = []
     for condition in CONDITIONS:
         results = [per_run[condition][s] for s in sorted(per_run[condition])]
-        success_rows = np.array([r["success_curve"] for r in results])
-        return_rows = np.array([r["return_curve"] for r in results])
         entry: dict[str, Any] = {"runs": len(results)}
-        for metric in ("final_success", "gain", "auc"):
-            values = [r[metric] for r in results if r[metric] is not None]
-            entry[metric] = float(np.mean(values)) if values else None
-            entry[f"{metric}_ci95"] = _bootstrap_mean(values)
-        reached = [r["steps_to_level"] for r in results if r["steps_to_level"] is not None]
-        entry["steps_to_level"] = float(np.mean(reached)) if reached else None
-        entry["steps_to_level_ci95"] = _bootstrap_mean(reached)
-        entry["reached_level"] = len(reached)
-        if len(results):
-            entry["success_curve"] = dict(zip(("mean", "low", "high"), _t_band(success_rows)))
-            entry["return_curve"] = dict(zip(("mean", "low", "high"), _t_band(return_rows)))
+        if results:
+            checkpoints = results[0]["checkpoints"]
+            curves = np.array([r["eval_success"] for r in results])
+            auc = curves.mean(axis=1)
+            final = curves[:, -1]
+            low, high = zip(*(t_interval(curves[:, c]) for c in range(curves.shape[1])))
+            entry.update({"auc": float(auc.mean()), "auc_ci95": t_interval(auc), "final_success": float(final.mean()),
+                          "final_success_ci95": t_interval(final),
+                          "success_curve": {"mean": curves.mean(axis=0).tolist(), "low": list(low),
+                                            "high": list(high)}})
         table[condition] = entry
-    paired = {}
-    for other in ("all", "random"):
-        seeds = sorted(set(per_run["scp"]) & set(per_run[other]))
-        differences = [per_run["scp"][s]["auc"] - per_run[other][s]["auc"] for s in seeds]
-        better = sum(d > 0 for d in differences)
-        worse = sum(d < 0 for d in differences)
-        sign_p = float(stats.binomtest(better, better + worse, 0.5).pvalue) if better + worse else None
-        paired[f"scp - {other}"] = {"seeds": seeds, "auc_differences": differences,
-                                    "mean": float(np.mean(differences)) if differences else None,
-                                    "ci95": _bootstrap_mean(differences), "scp_better": better, "scp_worse": worse,
-                                    "sign_test_p": sign_p}
-    return {"parameters": {**vars(p), "goal_range_m": list(p.goal_range_m)}, "conditions": conditions,
-            "table": table, "paired": paired, "runs": {c: per_run[c] for c in CONDITIONS},
-            "step_edges": np.linspace(0, p.steps, p.bins + 1).tolist(),
+    contrasts = {f"{a} - {b}": contrast(per_run, a, b, p.equivalence_margin) for a, b in CONTRASTS}
+    for test in ("t_p", "wilcoxon_p"):
+        for entry, adjusted in zip(contrasts.values(), holm([c[test] for c in contrasts.values()])):
+            entry[f"{test}_holm"] = adjusted
+    gate_value = table["all"].get("final_success")
+    gate = {"condition": "all", "final_success": gate_value, "required": p.gate_success,
+            "passed": gate_value is not None and gate_value >= p.gate_success}
+    return {"parameters": {**vars(p), "net_arch": list(p.net_arch)}, "conditions": conditions, "gate": gate,
+            "checkpoints": checkpoints, "table": table, "contrasts": contrasts,
+            "runs": {c: per_run[c] for c in CONDITIONS},
+            "verdicts": verdicts(gate, contrasts),
             "definitions": {
-                "final_success": "success rate of the episodes ending in the last fifth of the run",
-                "gain": "final_success minus the success rate of the episodes ending in the first interval (what "
-                        "the run learned over its start, which is near the untrained policy's)",
-                "auc": "mean over the curve's intervals of the success rate (area under the success curve / steps)",
-                "steps_to_level": f"end of the first interval whose success rate reaches {p.success_level}; runs "
-                                  "that never do are left out (count in reached_level)",
-                "intervals": "curves: mean over seeds with 95 % t interval; table and paired: percentile bootstrap "
-                             "over seeds, 2000 resamples; sign test over seeds for the paired AUC differences"}}
+                "eval_success": f"deterministic policy, one episode from each of {p.eval_starts} held-out fresh "
+                                f"starts (seeds {p.eval_seed} + j), success at the episode's last step",
+                "auc": "mean of eval_success over the checkpoints",
+                "final_success": "eval_success at the last checkpoint",
+                "gate": f"condition 'all' must reach a mean final success of {p.gate_success}; below it the "
+                        "experiment cannot answer and no contrast is read",
+                "contrasts": "paired by seed: AUC differences, mean and 95 % t interval; two-sided paired t test and "
+                             "exact Wilcoxon signed-rank test, each Holm-corrected over the contrasts; TOST "
+                             f"equivalence at +-{p.equivalence_margin} AUC (equivalent when its p < 0.05)"}}
+
+
+def verdicts(gate: dict[str, Any], contrasts: dict[str, Any]) -> dict[str, str]:
+    """The pre-registered reading of each contrast: a difference needs both Holm-corrected tests below 0.05, an
+    equivalence the TOST below 0.05; neither is undecided. Nothing is read when the gate failed."""
+    out = {}
+    for name, entry in contrasts.items():
+        if not gate["passed"]:
+            out[name] = "inconclusive (the gate failed)"
+        elif (entry["t_p_holm"] is not None and entry["t_p_holm"] < 0.05 and entry["wilcoxon_p_holm"] is not None
+              and entry["wilcoxon_p_holm"] < 0.05):
+            out[name] = "better" if entry["mean"] > 0 else "worse"
+        elif entry["tost_p"] is not None and entry["tost_p"] < 0.05:
+            out[name] = "equivalent"
+        else:
+            out[name] = "undecided"
+    return out
+
+
+def _format_p(value: float | None) -> str:
+    return "-" if value is None else f"{value:.3g}"
 
 
 def format_table(summary: dict[str, Any]) -> str:
-    def cell(entry: dict[str, Any], metric: str, scale: float = 1.0, digits: int = 2, sign: str = "") -> str:
-        value, (low, high) = entry[metric], entry[f"{metric}_ci95"]
-        if value is None:
+    def interval(entry: dict[str, Any], metric: str) -> str:
+        if metric not in entry:
             return "-"
-        bounds = f" [{low / scale:{sign}.{digits}f}, {high / scale:{sign}.{digits}f}]" if low is not None else ""
-        return f"{value / scale:{sign}.{digits}f}{bounds}"
+        low, high = entry[f"{metric}_ci95"]
+        return f"{entry[metric]:.2f}" + (f" [{low:.2f}, {high:.2f}]" if low is not None else "")
 
-    level = summary["parameters"]["success_level"]
-    lines = [f"{'condition':<10} {'DOFs':>4}  {'final success':>20}  {'gain over first':>22}  {'AUC':>20}  "
-             f"{f'kilo-steps to {level:g}':>22}"]
+    lines = [f"{'condition':<10} {'DOFs':>4} {'runs':>4}  {'AUC':>20}  {'final success':>20}"]
     for condition in CONDITIONS:
         entry = summary["table"][condition]
         dofs = summary["conditions"][condition]
         count = len(dofs) if isinstance(dofs, list) else len(next(iter(dofs.values())))
-        reached = f" ({entry['reached_level']}/{entry['runs']})"
-        lines.append(f"{condition:<10} {count:>4}  {cell(entry, 'final_success'):>20}  "
-                     f"{cell(entry, 'gain', sign='+'):>22}  "
-                     f"{cell(entry, 'auc'):>20}  {cell(entry, 'steps_to_level', 1000.0, 1) + reached:>22}")
-    for name, comparison in summary["paired"].items():
-        if comparison["mean"] is None:
+        lines.append(f"{condition:<10} {count:>4} {entry['runs']:>4}  {interval(entry, 'auc'):>20}  "
+                     f"{interval(entry, 'final_success'):>20}")
+    gate = summary["gate"]
+    value = "-" if gate["final_success"] is None else f"{gate['final_success']:.2f}"
+    lines.append(f"gate: 'all' final success {value} (needs {gate['required']}): "
+                 f"{'passed' if gate['passed'] else 'FAILED, the contrasts are not read'}")
+    for name, entry in summary["contrasts"].items():
+        if entry["mean"] is None:
             continue
-        low, high = comparison["ci95"]
+        low, high = entry["ci95"]
         bounds = f" [{low:+.3f}, {high:+.3f}]" if low is not None else ""
-        p = comparison["sign_test_p"]
-        lines.append(f"paired AUC {name}: {comparison['mean']:+.3f}{bounds}, scp better in {comparison['scp_better']} "
-                     f"of {len(comparison['seeds'])} seeds (sign test p = {'-' if p is None else f'{p:.3g}'})")
+        lines.append(f"AUC {name}: {entry['mean']:+.3f}{bounds} over {len(entry['seeds'])} seeds; t p (Holm) "
+                     f"{_format_p(entry['t_p_holm'])}, Wilcoxon p (Holm) {_format_p(entry['wilcoxon_p_holm'])}, TOST "
+                     f"p {_format_p(entry['tost_p'])}: {summary['verdicts'][name]}")
     return "\n".join(lines)
 
 
@@ -150,40 +159,35 @@ def write_outputs(directory: Path, summary: dict[str, Any]) -> None:
     write_json(directory / "rl.json", summary)
     with open(directory / "rl.csv", "w", newline="") as handle:
         writer = csv.writer(handle)
-        writer.writerow(["condition", "seed", "dofs", "final_success", "gain", "auc", "steps_to_level", "episodes",
-                         "seconds"])
+        writer.writerow(["condition", "seed", "dofs", "auc", "final_success", *[f"success_at_{c}" for c in
+                                                                                 summary["checkpoints"]], "seconds"])
         for condition in CONDITIONS:
             for seed, run in sorted(summary["runs"][condition].items()):
-                dofs = summary["conditions"][condition]
-                names = dofs[str(seed)] if isinstance(dofs, dict) else dofs
-                writer.writerow([condition, seed, " ".join(names), run["final_success"], run["gain"], run["auc"],
-                                 run["steps_to_level"], run["episodes"], run["seconds"]])
+                writer.writerow([condition, seed, " ".join(run["dofs"]), run["auc"], run["eval_success"][-1],
+                                 *run["eval_success"], run["seconds"]])
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    edges = np.asarray(summary["step_edges"])
-    centres = 0.5 * (edges[1:] + edges[:-1])
-    figure, axes = plt.subplots(1, 2, figsize=(11, 4))
+    figure, axis = plt.subplots(figsize=(7, 4.2))
+    steps = np.asarray(summary["checkpoints"])
     for condition in CONDITIONS:
         entry = summary["table"][condition]
         if "success_curve" not in entry:
             continue
-        for axis, key in zip(axes, ("success_curve", "return_curve")):
-            curve = entry[key]
-            low, high = np.asarray(curve["low"]), np.asarray(curve["high"])
-            if key == "success_curve":  # a rate: the band is cut to [0, 1]
-                low, high = np.clip(low, 0.0, 1.0), np.clip(high, 0.0, 1.0)
-            axis.plot(centres, curve["mean"], label=f"{condition} ({entry['runs']} seeds)")
-            axis.fill_between(centres, low, high, alpha=0.2)
-    axes[0].set_ylabel("success rate")
-    axes[1].set_ylabel("episode return")
-    for axis in axes:
-        axis.set_xlabel("environment steps")
-        axis.legend(fontsize=8)
-    figure.suptitle(f"PPO, {summary['parameters']['task']}: all DOFs, SCP-selected, random subsets (95 % t bands)",
-                    fontsize=10)
+        curve = entry["success_curve"]
+        low = np.clip(np.asarray([np.nan if v is None else v for v in curve["low"]], float), 0.0, 1.0)
+        high = np.clip(np.asarray([np.nan if v is None else v for v in curve["high"]], float), 0.0, 1.0)
+        axis.plot(steps, curve["mean"], marker="o", label=f"{condition} ({entry['runs']} seeds)")
+        axis.fill_between(steps, low, high, alpha=0.2)
+    axis.set_xlabel("environment steps")
+    axis.set_ylabel("evaluation success (held-out starts)")
+    axis.set_ylim(-0.02, 1.02)
+    axis.legend(fontsize=8)
+    p = summary["parameters"]
+    axis.set_title(f"SAC + HER, {p['robot']} {p['task']} ({p['reward_type']}), k = {p['k']} (95 % t bands)",
+                   fontsize=10)
     figure.tight_layout()
     figure.savefig(directory / "rl.png", dpi=110)
     plt.close(figure)

@@ -222,6 +222,8 @@ def main(argv: list[str] | None = None) -> int:
     rss_after: list[float] = []
     for round_index in range(args.rounds):
         order = list(runs) if round_index % 2 == 0 else list(reversed(runs))  # alternate the order
+        for variant_pool in variant_pools.values():  # their counters then hold the last round's experiments alone
+            variant_pool.reset_stage_times()
         for name in order:
             pools[1].reset_stage_times()
             cpu_started = time.process_time()  # this process's threads, the renderer's included

@@ -43,3 +43,37 @@ def test_bench_runs_the_engine_side_and_writes_its_figures(tmp_path: Path, capsy
     figures = json.loads(out.read_text())
     assert figures["experiments"] == 2 and figures["experiments_per_s"]["scpcore 1 thread"] > 0
     assert set(figures["scpcore_stage_ms"]) >= {"restore", "physics", "render"}
+
+
+def test_a_bad_value_is_refused_in_one_line_before_any_work(tmp_path: Path, capsys) -> None:
+    out = tmp_path / "run"
+    assert cli.main(["run", "--threshold", "inf", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "threshold (--threshold): expected a finite number >= 0, got inf" in err
+    assert not out.exists()
+
+
+def test_a_missing_optional_extra_is_named_in_one_line(monkeypatch, capsys) -> None:
+    def needs_mujoco(arguments: list[str]) -> int:
+        raise ModuleNotFoundError("No module named 'mujoco'", name="mujoco")
+
+    monkeypatch.setattr(cli, "command_bench", needs_mujoco)
+    assert cli.main(["bench"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "optional extra 'bench' (module mujoco is not installed)" in err
+    assert "pip install '.[bench]'" in err
+
+
+def test_rl_with_a_missing_scp_file_is_refused_and_writes_nothing(tmp_path: Path, capsys) -> None:
+    out = tmp_path / "rl"
+    assert cli.main(["rl", "--quick", "--scp", str(tmp_path / "missing.json"), "--out", str(out)]) == 2
+    assert "scp (--scp): no scp.json at" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_compare_checks_every_runs_scene_before_running_the_first(tmp_path: Path, capsys) -> None:
+    out = tmp_path / "compare"
+    assert cli.main(["compare", "--runs", "fetch:apartment", f"fetch:{tmp_path / 'missing.json'}", "--trials", "2",
+                     "--features", "pixel", "--out", str(out)]) == 2
+    assert "missing.json" in capsys.readouterr().err
+    assert not (out / "fetch_apartment").exists()

@@ -7,7 +7,10 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import os
+import signal
 import sys
+import threading
 import time
 from collections import Counter
 from pathlib import Path
@@ -18,8 +21,8 @@ import numpy as np
 from . import __version__, library_path
 from .distances import DISTANCES
 from .distances.vgg16 import DEVICES, PRECISIONS
-from .engine.core import ACTION_INTERFACES, GL_BACKENDS, SOLVERS, Model, Renderer, SamplerOptions, World
-from .engine.starts import START_DISTRIBUTIONS
+from .engine.core import ACTION_INTERFACES, GL_BACKENDS, SOLVERS, Model, Renderer, World
+from .engine.starts import START_DISTRIBUTIONS, sample_trial_start, sampler_options
 from .errors import InvalidArgumentError, ScpError
 from .objects.discover import DEFAULT_TRIALS
 from .sc.experiment import CONTROLS
@@ -49,9 +52,14 @@ def _format_range(dof) -> str:
 def command_view(args: argparse.Namespace) -> int:
     started = time.perf_counter()
     model = Model(args.robot, args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed,
-                  fixed_base=args.fixed_base or None)
+                  fixed_base=args.fixed_base or None, camera_offset=args.camera_offset,
+                  dofs=args.dofs.split(",") if args.dofs else None)
+    sampler = sampler_options(args.starts, start_attempts=args.start_attempts,
+                              joint_limit_margin_s=args.joint_limit_margin)
+    for warning in model.warnings:
+        print(f"warning: {warning}", file=sys.stderr)
     world = World(model)
-    state = world.sample_start(args.seed, SamplerOptions())
+    state = sample_trial_start(world, sampler, args.seed, 0)
     renderer = Renderer(model, width=args.width, height=args.height, fov_y_deg=args.fov, backend=args.backend)
     rgb, ids = renderer.render(world, body_ids=True)
 
@@ -87,6 +95,10 @@ def _float_list(text: str) -> list[float]:
         raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got '{text}'") from None
 
 
+# The run a command is computing, for the Ctrl-C handler.
+_active_run: Any = None
+
+
 def _start_or_resume(args: argparse.Namespace, run_type: type, new_run: Callable[[], tuple[str | Path, Any]],
                      **options: Any) -> tuple[Any, Any]:
     """A command's run (a runs.run.ResumableRun) and what its run() returns: with --resume the run in --out with
@@ -95,11 +107,16 @@ def _start_or_resume(args: argparse.Namespace, run_type: type, new_run: Callable
         raise InvalidArgumentError("--resume needs --out: the directory of the run to continue")
     if args.force and not args.resume:
         raise InvalidArgumentError("--force only applies to --resume")
+    global _active_run
     directory, parameters = (args.out, None) if args.resume else new_run()
     with _executor(args) as executor:
         run = run_type(directory, parameters, resume=args.resume, force=args.force, executor=executor, **options)
+        _active_run = run
         if args.resume:
             print(f"resuming the run in {args.out} with its stored parameters", file=sys.stderr)
+        model = getattr(run, "model", None)
+        for warning in model.warnings if model is not None else []:
+            print(f"warning: {warning}", file=sys.stderr)
         return run, run.run()
 
 
@@ -138,7 +155,8 @@ def command_run(args: argparse.Namespace) -> int:
             precision=args.precision, threshold=args.threshold, sweep=args.sweep,
             dofs=args.dofs.split(",") if args.dofs else None, backend=args.backend, threads=args.threads,
             starts=args.starts, control=args.control, actions=args.actions, action_scale=args.action_scale,
-            solver=args.solver)
+            solver=args.solver, camera_offset=args.camera_offset, start_attempts=args.start_attempts,
+            joint_limit_margin_s=args.joint_limit_margin)
         return args.out or default_run_directory(parameters), parameters
 
     _, result = _start_or_resume(args, ScpRun, new_run)
@@ -165,6 +183,8 @@ def command_run(args: argparse.Namespace) -> int:
     for claim, per_threshold in stability["claims"].items():
         held = sum(entry["holds"] for entry in per_threshold)
         print(f"  {claim}: holds at {held} of {len(per_threshold)} sweep thresholds")
+    for warning in summary["warnings"]:
+        print(f"warning: {warning}")
     print(f"wrote {result.directory}/scp.json, scp.csv, scp.png, sweep.png in {time.perf_counter() - started:.0f} s")
     return 0
 
@@ -181,7 +201,8 @@ def command_objects(args: argparse.Namespace) -> int:
             fixed_base=args.fixed_base, trials=args.trials, length=args.length, seed=args.seed,
             dofs=args.dofs.split(",") if args.dofs else None, starts=args.starts, threads=args.threads,
             backend=args.backend, self_model_gain_error=args.self_model_gain_error, rgb_only=args.rgb_only,
-            distractors=args.distractors)
+            distractors=args.distractors, camera_offset=args.camera_offset, start_attempts=args.start_attempts,
+            joint_limit_margin_s=args.joint_limit_margin)
         return args.out or Path("scp_runs") / f"objects_{Path(args.robot).stem}_{Path(args.scene).stem}", parameters
 
     run, (_, summary) = _start_or_resume(args, DiscoveryRun, new_run)
@@ -299,6 +320,18 @@ def _add_robot_and_scene(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fixed-base", action="store_true",
                         help="weld the robot's root link to the world (pybullet's useFixedBase), for an arm URDF "
                              "without a 'world' link; start states mount it on a furniture top near an edge")
+    parser.add_argument("--camera-offset", type=_float_list, default=None, metavar="X,Y,Z,ROLL,PITCH,YAW",
+                        help="the camera's pose in the camera link's frame, metres and radians (roll, pitch, yaw "
+                             "about x, y, z), for a link whose origin is inside the robot (default: the link's "
+                             "origin and axes)")
+
+
+def _add_start_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--start-attempts", type=int, default=None,
+                        help="placements the start sampler tries per start state before it gives up (default: 5000)")
+    parser.add_argument("--joint-limit-margin", type=float, default=None, metavar="SECONDS",
+                        help="start each DOF at least this many seconds of full-speed travel from its limits; a "
+                             "DOF with less range starts at mid-range (default: 0.5)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -326,6 +359,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="start states: beside furniture, facing it (default); reach: the gripper 0.05-0.30 m "
                           "from an object, a fixture or a furniture top edge; anywhere: on free floor in a room "
                           "(a fixed base stays at its base pose)")
+    _add_start_options(run)
     _add_ray(run)
     run.set_defaults(handler=command_run)
 
@@ -358,6 +392,7 @@ def build_parser() -> argparse.ArgumentParser:
     objects.add_argument("--resume", action="store_true", help="continue the interrupted run in --out")
     objects.add_argument("--force", action="store_true",
                          help="with --resume: go on where the setup (model, version, renderer) differs; recorded")
+    _add_start_options(objects)
     _add_ray(objects)
     objects.set_defaults(handler=command_objects)
 
@@ -395,7 +430,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     view = commands.add_parser("view", help="render the robot camera's view of a sampled start state to a PNG")
     _add_robot_and_scene(view)
-    view.add_argument("--seed", type=int, default=0, help="start-state seed (default: 0)")
+    view.add_argument("--seed", type=int, default=0, help="run seed whose trial 0 start state is shown (default: 0)")
+    view.add_argument("--dofs", default=None, help="comma-separated joint names (default: every DOF)")
+    view.add_argument("--starts", choices=list(START_DISTRIBUTIONS), default="furniture",
+                      help="start-state distribution (as for run; default: furniture)")
+    _add_start_options(view)
     view.add_argument("--out", default=None, help="PNG to write (default: ROBOT_view.png, e.g. fetch_view.png)")
     view.add_argument("--width", type=int, default=128)
     view.add_argument("--height", type=int, default=128)
@@ -406,20 +445,63 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+# The optional extras (pyproject.toml) by the top-level modules they bring.
+EXTRA_OF_MODULE = {"pybullet": "bench", "mujoco": "bench", "gymnasium": "rl", "stable_baselines3": "rl",
+                   "sb3_contrib": "rl", "ray": "ray"}
+
+
+def _interrupted(args: argparse.Namespace) -> None:
+    """Ctrl-C during a run: stops at once (a simulation in progress on the engine's threads is not waited for;
+    every finished unit is on disk already), with one line saying how to go on."""
+    run = _active_run
+    if args.command == "compare":
+        message = "interrupted; run the same command again to go on (finished runs are reused)"
+    elif run is not None and run.discard_if_unstarted():
+        message = "interrupted before the first trial finished; nothing was kept"
+    elif run is not None:
+        unit = "runs" if args.command == "rl" else "trials"
+        message = (f"interrupted with {run.units_done()} {unit} on disk; continue with: scp-bench {args.command} "
+                   f"--resume --out {run.directory}")
+    else:
+        message = "interrupted"
+    print(f"\nscp-bench: {message}", file=sys.stderr, flush=True)
+    os._exit(130)
+
+
+def _missing_extra(error: ModuleNotFoundError) -> str | None:
+    module = (error.name or "").split(".")[0]
+    extra = EXTRA_OF_MODULE.get(module)
+    if extra is None:
+        return None
+    return (f"this needs the optional extra '{extra}' (module {module} is not installed): pip install "
+            f"'scpcore[{extra}]', or from a clone: pip install '.[{extra}]' after torch==2.13.0")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     arguments = list(sys.argv[1:] if argv is None else argv)
-    if arguments[:1] == ["bench"]:  # its options belong to benchmarks/throughput.py
-        try:
-            return command_bench(arguments[1:])
-        except ScpError as error:
-            print(f"scp-bench: error: {error}", file=sys.stderr)
-            return 2
-    args = build_parser().parse_args(arguments)
+    previous_handler = signal.getsignal(signal.SIGINT)
     try:
+        if arguments[:1] == ["bench"]:  # its options belong to benchmarks/throughput.py
+            return command_bench(arguments[1:])
+        args = build_parser().parse_args(arguments)
+        if args.command in ("run", "objects", "rl", "compare") and threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGINT, lambda signum, frame: _interrupted(args))
         return int(args.handler(args))
     except ScpError as error:
         print(f"scp-bench: error: {error}", file=sys.stderr)
         return 2
+    except ModuleNotFoundError as error:
+        message = _missing_extra(error)
+        if message is None:
+            raise
+        print(f"scp-bench: error: {message}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("\nscp-bench: interrupted", file=sys.stderr)
+        return 130
+    finally:
+        if threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGINT, previous_handler)
 
 
 if __name__ == "__main__":

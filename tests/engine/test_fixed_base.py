@@ -30,7 +30,7 @@ def swing(world: scpcore.World, dof: int, value: float, actions: int) -> None:
 
 def test_an_arm_whose_root_has_no_mass_is_refused_as_mobile_and_loads_with_a_fixed_base(tmp_path: Path) -> None:
     urdf = write_arm(tmp_path, "iiwa_like", root_inertial=False)
-    with pytest.raises(scpcore.ParseError, match="positive mass .*fixed_base"):
+    with pytest.raises(scpcore.ParseError, match="positive mass, on it or on a link fixed to it .*fixed_base"):
         scpcore.Model(urdf, "apartment")
     model = scpcore.Model(urdf, "apartment", fixed_base=True)
     assert model.fixed_base and model.dof_count == 7

@@ -161,7 +161,10 @@ def test_a_run_with_a_bad_robot_scene_dof_or_weights_file_writes_nothing(tmp_pat
 
 @pytest.mark.parametrize("change, message", [
     ({"trials": 0}, "trials"), ({"length": 1}, "length"), ({"features": "sift"}, "features"),
-    ({"sweep": [1.0]}, "sweep"),
+    ({"sweep": [1.0]}, "sweep"), ({"threshold": float("inf")}, r"threshold \(--threshold\): expected a finite"),
+    ({"threshold": float("nan")}, "threshold"), ({"sweep": [0.1, float("inf")]}, r"sweep \(--sweep\)"),
+    ({"start_attempts": 0}, r"--start-attempts"), ({"joint_limit_margin_s": -1.0}, "--joint-limit-margin"),
+    ({"starts": "nowhere"}, r"starts \(--starts\)"),
 ])
 def test_bad_run_parameters_are_named(tmp_path: Path, change: dict, message: str) -> None:
     with pytest.raises(scpcore.InvalidArgumentError, match=message):

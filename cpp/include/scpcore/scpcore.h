@@ -133,6 +133,10 @@ typedef struct scp_model_options {
                                      value can be checked); default SCP_SCENE_ALL */
     int32_t action_interface;     /* an scp_action_interface; default SCP_ACTIONS_VELOCITY (velocity targets, as
                                      in the simulator the paper used) */
+    double camera_offset[6];      /* the camera's pose in camera_link's frame: x, y, z (m), then roll, pitch, yaw
+                                     (rad, applied about x, then y, then z); it looks along its own +x with +z up.
+                                     For links whose origin is inside the robot. Default 0: the link's origin and
+                                     axes */
 } scp_model_options;
 
 typedef enum scp_joint_type {
@@ -175,6 +179,8 @@ typedef struct scp_model_info {
     uint64_t robot_fingerprint;   /* hash of the robot file, DOFs and physics options, not the scene: models with
                                      equal robot fingerprints take each other's robot states
                                      (scp_world_set_robot_state) */
+    int32_t warning_count;        /* lines in scp_model_warning: defaults filled in for what the robot file leaves
+                                     out, and movable joints left out of the DOFs */
 } scp_model_info;
 
 void scp_model_options_default(scp_model_options* options);
@@ -182,6 +188,10 @@ scp_status scp_model_create(const scp_model_options* options, scp_model** out_mo
 void scp_model_free(scp_model* model);
 scp_status scp_model_get_info(const scp_model* model, scp_model_info* out_info);
 
+/* Warning i (0 <= i < warning_count), e.g. "robot.urdf:31: continuous joint 'wheel' has no <limit>; using
+ * velocity 10 rad/s and effort 100 N m": each default the loader filled in, naming its file line and link or
+ * joint. Lives as long as the model; NULL (and an error message) for an index out of range. */
+const char* scp_model_warning(const scp_model* model, int32_t index);
 /* Names live as long as the model. NULL (and an error message) for an index out of range. */
 const char* scp_model_dof_name(const scp_model* model, int32_t dof_index);
 const char* scp_model_body_name(const scp_model* model, int32_t body_id);

@@ -232,6 +232,7 @@ void scp_model_options_default(scp_model_options* options) {
     for (int i = 0; i < 4; ++i) options->base_pose[i] = defaults.base_pose[i];
     options->scene_content = defaults.scene_content;
     options->action_interface = defaults.action_interface;
+    for (int i = 0; i < 6; ++i) options->camera_offset[i] = defaults.camera_offset[i];
 }
 
 scp_status scp_model_create(const scp_model_options* options, scp_model** out_model) {
@@ -278,6 +279,7 @@ scp_status scp_model_create(const scp_model_options* options, scp_model** out_mo
                                                 "SCP_ACTIONS_POSITION (1), got " +
                                                     std::to_string(options->action_interface));
         parsed.action_interface = static_cast<scp_action_interface>(options->action_interface);
+        for (int i = 0; i < 6; ++i) parsed.camera_offset[i] = options->camera_offset[i];
         auto model = std::make_shared<scp::Model>(scp::load_model(parsed));
         scp::finish_model_physics(*model);
         *out_model = new scp_model{std::move(model)};
@@ -303,6 +305,7 @@ scp_status scp_model_get_info(const scp_model* model, scp_model_info* out_info) 
         out_info->fingerprint = m.fingerprint;
         out_info->gripper_body_id = m.robot_body_id(scp::deepest_link(m.robot));
         out_info->robot_fingerprint = m.robot_fingerprint;
+        out_info->warning_count = static_cast<int32_t>(m.warnings.size());
     });
 }
 
@@ -314,6 +317,18 @@ const char* scp_model_dof_name(const scp_model* model, int32_t dof_index) {
         name = m.robot.joints[m.dof_joints[dof_index]].name.c_str();
     });
     return name;
+}
+
+const char* scp_model_warning(const scp_model* model, int32_t index) {
+    const char* text = nullptr;
+    guarded([&] {
+        const scp::Model& m = model_of(model);
+        if (index < 0 || index >= static_cast<int32_t>(m.warnings.size()))
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "warning index " + std::to_string(index) + " out of range [0, " +
+                                                    std::to_string(m.warnings.size()) + ")");
+        text = m.warnings[index].c_str();
+    });
+    return text;
 }
 
 const char* scp_model_body_name(const scp_model* model, int32_t body_id) {

@@ -42,6 +42,10 @@ void check_options(const ModelOptions& options) {
         fail(SCP_ERR_INVALID_ARGUMENT, "gravity must be a finite number >= 0 (it points along -z)");
     if (!positive_finite(options.motor_effort_scale))
         fail(SCP_ERR_INVALID_ARGUMENT, "motor_effort_scale must be a positive finite number");
+    for (int i = 0; i < 6; ++i)
+        if (!(std::isfinite(options.camera_offset[i]) && std::fabs(options.camera_offset[i]) <= (i < 3 ? 100.0 : 10.0)))
+            fail(SCP_ERR_INVALID_ARGUMENT, "camera_offset: x, y, z must be finite and within 100 m, roll, pitch, yaw "
+                                           "finite and within 10 rad");
     for (int i = 0; i < 3; ++i)
         if (!(std::isfinite(options.base_pose[i]) && std::fabs(options.base_pose[i]) <= 1e4))
             fail(SCP_ERR_INVALID_ARGUMENT, "base_pose: x, y and z must be finite and within 1e4 m");
@@ -64,6 +68,16 @@ std::string joint_list(const RobotDesc& robot) {
     for (const RobotJoint& joint : robot.joints)
         if (joint.type != JointType::Fixed) list += (list.empty() ? "" : ", ") + joint.name;
     return list;
+}
+
+// Why a movable joint cannot be a DOF (actions scale its velocity limit and its effort limit drives it), or "".
+// Such joints are still simulated: held by their motor within that effort, locked where lower == upper.
+std::string undrivable_reason(const RobotJoint& joint) {
+    if (joint.has_limits && joint.lower == joint.upper)
+        return "its <limit> has lower == upper, which locks it (as pybullet reads it)";
+    if (!(joint.max_velocity > 0.0)) return "its <limit velocity> is 0 (actions are scaled by it)";
+    if (!(joint.max_effort > 0.0)) return "its <limit effort> is 0 (its motor could not move it)";
+    return "";
 }
 
 // Without a scene file: a 20 m x 20 m floor whose top is at z = 0.
@@ -121,11 +135,30 @@ Model load_model(const ModelOptions& options) {
     keep_scene_content(model.scene, options.scene_content);
 
     const RobotDesc& robot = model.robot;
+    model.warnings = robot.warnings;
+    const RobotLink& root = robot.links[robot.root_link];
+    // A ROS base_footprint root weighs nothing and rides with base_link on a fixed joint: the multibody base is
+    // what they weigh together.
+    if (!robot.fixed_base && !(model.carried.combined_mass[robot.root_link] > 0.0))
+        fail(SCP_ERR_PARSE, robot.source_path + ":" + std::to_string(root.line) + ": root link '" + root.name +
+                                "' of a mobile robot needs an <inertial> with positive mass, on it or on a link fixed "
+                                "to it (or load an arm with fixed_base, pybullet's useFixedBase, to weld it to the "
+                                "world)");
     std::map<std::string, int> joint_by_name;
     for (size_t j = 0; j < robot.joints.size(); ++j) joint_by_name[robot.joints[j].name] = static_cast<int>(j);
+    auto at = [&](const RobotJoint& joint) {
+        return robot.source_path + ":" + std::to_string(joint.line) + ": joint '" + joint.name + "'";
+    };
     if (options.dof_names.empty()) {
-        for (size_t j = 0; j < robot.joints.size(); ++j)
-            if (robot.joints[j].type != JointType::Fixed) model.dof_joints.push_back(static_cast<int>(j));
+        for (size_t j = 0; j < robot.joints.size(); ++j) {
+            const RobotJoint& joint = robot.joints[j];
+            if (joint.type == JointType::Fixed) continue;
+            const std::string why = undrivable_reason(joint);
+            if (why.empty())
+                model.dof_joints.push_back(static_cast<int>(j));
+            else
+                model.warnings.push_back(at(joint) + " is not a DOF: " + why);
+        }
     } else {
         for (const std::string& name : options.dof_names) {
             auto found = joint_by_name.find(name);
@@ -134,20 +167,22 @@ Model load_model(const ModelOptions& options) {
                                                    " (movable joints: " + joint_list(robot) + ")");
             for (int existing : model.dof_joints)
                 if (existing == found->second) fail(SCP_ERR_INVALID_ARGUMENT, "DOF '" + name + "' is listed twice");
+            const std::string why = undrivable_reason(robot.joints[found->second]);
+            if (!why.empty())
+                fail(SCP_ERR_INVALID_ARGUMENT, "DOF '" + name + "': " + at(robot.joints[found->second]) +
+                                                   " cannot be a DOF: " + why);
             model.dof_joints.push_back(found->second);
         }
     }
     if (model.dof_joints.empty())
-        fail(SCP_ERR_INVALID_ARGUMENT, robot.source_path + ": the robot has no actuated (non-fixed) joint");
+        fail(SCP_ERR_INVALID_ARGUMENT, robot.source_path + ": the robot has no actuated joint that can be driven (movable "
+                                                           "joints: " + joint_list(robot) + ")");
     for (const RobotJoint& joint : robot.joints) {
         if (joint.type == JointType::Fixed) continue;
-        const std::string at = robot.source_path + ":" + std::to_string(joint.line) + ": joint '" + joint.name + "'";
-        if (!(joint.max_velocity > 0.0))
-            fail(SCP_ERR_PARSE, at + " needs <limit velocity=\"..\"> > 0: actions are scaled by it");
-        if (!(joint.max_effort > 0.0)) fail(SCP_ERR_PARSE, at + " needs <limit effort=\"..\"> > 0 to drive its motor");
-        if (!(robot.links[joint.child_link].mass > 0.0))
-            fail(SCP_ERR_PARSE, at + " moves link '" + robot.links[joint.child_link].name +
-                                    "', which needs an <inertial> with positive mass");
+        // Bullet needs mass on every moving multibody link; a massless link may ride on one through fixed joints.
+        if (!(model.carried.combined_mass[joint.child_link] > 0.0))
+            fail(SCP_ERR_PARSE, at(joint) + " moves link '" + robot.links[joint.child_link].name +
+                                    "', which needs an <inertial> with positive mass (on it or on a link fixed to it)");
     }
 
     for (size_t i = 0; i < robot.links.size(); ++i)
@@ -182,6 +217,12 @@ Model load_model(const ModelOptions& options) {
                                            " (links: " + links + ")");
     }
     model.camera_body_id = model.robot_body_id(model.camera_link);
+    const auto& offset = options.camera_offset;
+    model.camera_offset.translation() = Eigen::Vector3d(offset[0], offset[1], offset[2]);
+    model.camera_offset.linear() = (Eigen::AngleAxisd(offset[5], Eigen::Vector3d::UnitZ()) *
+                                    Eigen::AngleAxisd(offset[4], Eigen::Vector3d::UnitY()) *
+                                    Eigen::AngleAxisd(offset[3], Eigen::Vector3d::UnitX()))
+                                       .toRotationMatrix();
 
     // Same robot + same physics = same robot fingerprint: robot states move between such models (a scene and
     // its controls). Same files + same options = same model: whole states move freely, in any process.

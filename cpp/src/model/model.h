@@ -93,6 +93,8 @@ struct RobotDesc {
     Eigen::Isometry3d fixed_base_origin = Eigen::Isometry3d::Identity();  // root frame in the scene at reset
     bool world_joint = false;        // the URDF bolts the root to "world" itself: it stays where the URDF puts it
     std::vector<int> topological_links;  // root first, every parent before its children
+    // Defaults the loader filled in for what the file leaves out, each naming its link or joint and line.
+    std::vector<std::string> warnings;
 };
 
 // The category is the scene's ground truth for object discovery: Object is movable (it has a mass); the others
@@ -144,6 +146,7 @@ struct ModelOptions {
     std::string robot_path;  // its extension picks the loader (model/robot_loaders.h)
     std::string scene_path;
     std::string camera_link;
+    std::array<double, 6> camera_offset{};  // x, y, z (m), roll, pitch, yaw (rad) in the camera link's frame
     std::vector<std::string> dof_names;  // empty: every non-fixed joint
     double physics_dt = 1.0 / 240.0;
     int steps_per_action = 24;
@@ -180,6 +183,9 @@ struct Model {
     std::vector<int> object_body_ids;
     int camera_link = -1;
     int camera_body_id = 0;
+    Eigen::Isometry3d camera_offset = Eigen::Isometry3d::Identity();  // camera pose in the camera link's frame
+    // What the model filled in or left out of the robot file, one line each (the loader's and the DOF choice's).
+    std::vector<std::string> warnings;
     uint64_t fingerprint = 0;
     // The robot file, DOFs and physics options without the scene: equal values take each other's robot states.
     uint64_t robot_fingerprint = 0;

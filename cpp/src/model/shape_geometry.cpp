@@ -51,4 +51,51 @@ Eigen::AlignedBox3d shape_bounds(const Eigen::Isometry3d& frame, const Shape& sh
     return Eigen::AlignedBox3d(centre - half, centre + half);
 }
 
+namespace {
+
+// Inertia of a solid shape of this mass about its own centre, in its own frame.
+Eigen::Matrix3d central_inertia(const Shape& shape, double mass, Eigen::Vector3d& centre) {
+    centre = Eigen::Vector3d::Zero();
+    Eigen::Vector3d size = shape.size;  // full extents of the box the inertia is taken of
+    switch (shape.type) {
+        case ShapeType::Box: break;
+        case ShapeType::Sphere:
+            return Eigen::Matrix3d::Identity() * (0.4 * mass * shape.radius * shape.radius);
+        case ShapeType::Cylinder: {
+            const double r2 = shape.radius * shape.radius, h2 = shape.length * shape.length;
+            const double side = mass * (3.0 * r2 + h2) / 12.0;
+            return Eigen::Vector3d(side, side, 0.5 * mass * r2).asDiagonal();
+        }
+        case ShapeType::Mesh: {
+            Eigen::AlignedBox3d box;
+            for (const Eigen::Vector3d& v : shape.mesh->vertices) box.extend(v);
+            centre = box.center();
+            size = box.sizes();
+            break;
+        }
+    }
+    const Eigen::Vector3d s2 = size.cwiseProduct(size);
+    return Eigen::Vector3d(s2.y() + s2.z(), s2.x() + s2.z(), s2.x() + s2.y()).asDiagonal() * (mass / 12.0);
+}
+
+}  // namespace
+
+Eigen::Matrix3d shapes_inertia(const std::vector<Shape>& shapes, double mass, const Eigen::Vector3d& point) {
+    double volume = 0.0;
+    for (const Shape& shape : shapes) volume += part_volume(shape);
+    Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+    if (!(volume > 0.0)) return inertia;
+    for (const Shape& shape : shapes) {
+        const double part_mass = mass * part_volume(shape) / volume;
+        Eigen::Vector3d local_centre;
+        const Eigen::Matrix3d local = central_inertia(shape, part_mass, local_centre);
+        const Eigen::Matrix3d rotation = shape.origin.linear();
+        // Rotated into the owner's frame, then moved to the point (parallel axes).
+        const Eigen::Vector3d offset = shape.origin * local_centre - point;
+        inertia += rotation * local * rotation.transpose() +
+                   part_mass * (offset.squaredNorm() * Eigen::Matrix3d::Identity() - offset * offset.transpose());
+    }
+    return inertia;
+}
+
 }  // namespace scp

@@ -17,6 +17,7 @@
 #include "common/error.h"
 #include "model/file_text.h"
 #include "model/mesh_loader.h"
+#include "model/shape_geometry.h"
 
 namespace scp {
 namespace {
@@ -44,6 +45,12 @@ struct ElementLines {
 };
 
 std::string where(const std::string& path, int line) { return path + ":" + std::to_string(line); }
+
+std::string number(double value) {
+    std::ostringstream text;
+    text << value;
+    return text.str();
+}
 
 // The line of the first link or joint whose name the message quotes, else the <robot> line.
 int line_for_message(const std::string& message, const ElementLines& lines) {
@@ -112,6 +119,24 @@ void check_joint_tree(const TiXmlElement* robot_element, const std::string& path
             link = up->second.parent;
         }
     }
+}
+
+// A URDF written as a xacro template keeps $(...) or ${...} expressions that only xacro expands; urdfdom would
+// report the first one it fails to read as a number, at the line of whatever element it was parsing.
+void check_no_xacro_expressions(const TiXmlElement* element, const std::string& path) {
+    for (const TiXmlAttribute* attribute = element->FirstAttribute(); attribute; attribute = attribute->Next()) {
+        const std::string value = attribute->ValueStr();
+        const size_t start = std::min(value.find("$("), value.find("${"));
+        if (start == std::string::npos) continue;
+        const char* name = element->Attribute("name");
+        fail(SCP_ERR_PARSE, where(path, element->Row()) + ": <" + element->ValueStr() +
+                                (name ? std::string(" name='") + name + "'" : std::string()) + "> attribute '" +
+                                attribute->NameTStr() + "' holds the xacro expression '" + value.substr(start) +
+                                "'; this file is a xacro template: expand it first (xacro " + path +
+                                " > robot.urdf) and load the result");
+    }
+    for (const TiXmlElement* child = element->FirstChildElement(); child; child = child->NextSiblingElement())
+        check_no_xacro_expressions(child, path);
 }
 
 Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
@@ -215,11 +240,45 @@ void set_inertial(RobotLink& link, const urdf::InertialSharedPtr& inertial, cons
     Eigen::Matrix3d axes = solver.eigenvectors();
     if (axes.determinant() < 0.0) axes.col(2) = -axes.col(2);
     link.principal_inertia = solver.eigenvalues();
-    if (link.mass > 0.0 && !(link.principal_inertia.minCoeff() > 0.0))
-        fail(SCP_ERR_PARSE, where(path, link.line) + ": link '" + link.name +
-                                "': inertia must be positive definite for a link with mass");
     link.inertial_frame = to_isometry(inertial->origin);
     link.inertial_frame.linear() = link.inertial_frame.linear() * axes;
+    if (!inertia.allFinite())
+        fail(SCP_ERR_PARSE, where(path, link.line) + ": link '" + link.name + "': inertia must be finite");
+    // Not positive definite (exporters write zeros for marker and sensor links): set_inertia_from_geometry
+    // replaces it.
+    if (link.mass > 0.0 && !(link.principal_inertia.minCoeff() > 0.0)) link.principal_inertia.setZero();
+}
+
+// A link with a mass and an inertia that is not positive definite (all zero, or zero about an axis) gets the
+// inertia of its collision shapes (else its visual shapes, else a 1 cm ball) filled with that mass, about the
+// URDF's centre of mass: what pybullet computes for every link unless told to use the file's.
+void set_inertia_from_geometry(RobotLink& link, const std::string& path, std::vector<std::string>& warnings) {
+    if (!(link.mass > 0.0) || !link.principal_inertia.isZero(0.0)) return;
+    const Eigen::Vector3d centre = link.inertial_frame.translation();
+    std::string source = "collision shapes";
+    Eigen::Matrix3d inertia = shapes_inertia(link.collisions, link.mass, centre);
+    if (inertia.isZero(0.0)) {
+        source = "visual shapes";
+        inertia = shapes_inertia(link.visuals, link.mass, centre);
+    }
+    if (inertia.isZero(0.0) || !(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertia).eigenvalues().minCoeff() > 0.0)) {
+        source = "a ball of 1 cm radius (the link has no shape with volume)";
+        inertia = Eigen::Matrix3d::Identity() * (0.4 * link.mass * 1e-4);
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(inertia);
+    Eigen::Matrix3d axes = solver.eigenvectors();
+    if (axes.determinant() < 0.0) axes.col(2) = -axes.col(2);
+    link.principal_inertia = solver.eigenvalues();
+    link.inertial_frame.linear() = axes;
+    warnings.push_back(where(path, link.line) + ": link '" + link.name + "' has mass " + number(link.mass) +
+                       " kg and an inertia that is not positive definite; using the inertia of its " + source);
+}
+
+// pybullet's reading of <limit lower upper>: both bounds absent (or lower > upper) is no limit; lower == upper
+// locks the joint there.
+bool joint_has_bounds(const TiXmlElement* joint_element) {
+    const TiXmlElement* limit = joint_element ? joint_element->FirstChildElement("limit") : nullptr;
+    return limit && (limit->Attribute("lower") || limit->Attribute("upper"));
 }
 
 }  // namespace
@@ -250,6 +309,7 @@ RobotDesc load_urdf(const std::string& path, bool weld_root) {
         }
     }
 
+    check_no_xacro_expressions(robot_element, path);
     check_joint_tree(robot_element, path);
 
     urdf::ModelInterfaceSharedPtr parsed;
@@ -295,6 +355,7 @@ RobotDesc load_urdf(const std::string& path, bool weld_root) {
         for (const auto& collision : source->collision_array) {
             link.collisions.push_back(to_shape(collision->geometry, collision->origin, path, line, name));
         }
+        set_inertia_from_geometry(link, path, robot.warnings);
         const TiXmlElement* element = lines.link_elements[name];
         link.friction = read_contact_value(element, "lateral_friction", link.friction);
         link.rolling_friction = read_contact_value(element, "rolling_friction", link.rolling_friction);
@@ -349,8 +410,16 @@ RobotDesc load_urdf(const std::string& path, bool weld_root) {
             joint.upper = source->limits->upper;
             joint.max_velocity = source->limits->velocity;
             joint.max_effort = source->limits->effort;
-            // A revolute joint with lower >= upper (or no bounds given) is treated as unlimited, as pybullet does.
-            joint.has_limits = joint.type != JointType::Continuous && joint.lower < joint.upper;
+            // As pybullet reads it: no bounds or lower > upper is no limit, lower == upper locks the joint.
+            joint.has_limits = joint.type != JointType::Continuous && joint_has_bounds(lines.joint_elements[name]) &&
+                               joint.lower <= joint.upper;
+        } else if (joint.type == JointType::Continuous) {
+            // URDF makes <limit> optional for a continuous joint (wheels are often written so).
+            joint.max_velocity = kDefaultContinuousVelocity;
+            joint.max_effort = kDefaultContinuousEffort;
+            robot.warnings.push_back(where(path, line) + ": continuous joint '" + name +
+                                     "' has no <limit>; using velocity " + number(kDefaultContinuousVelocity) +
+                                     " rad/s and effort " + number(kDefaultContinuousEffort) + " N m");
         }
         joint.max_acceleration = read_drive_acceleration(lines.joint_elements[name], path, name);
         if (joint.max_acceleration > 0.0 && joint.type == JointType::Fixed)
@@ -376,11 +445,6 @@ RobotDesc load_urdf(const std::string& path, bool weld_root) {
         for (const RobotJoint& joint : robot.joints)
             if (joint.parent_link == parent) robot.topological_links.push_back(joint.child_link);
     }
-    const RobotLink& root = robot.links[robot.root_link];
-    if (!robot.fixed_base && !(root.mass > 0.0))
-        fail(SCP_ERR_PARSE, where(path, root.line) + ": root link '" + root.name +
-                                "' of a mobile robot needs an <inertial> with positive mass (or load an arm with "
-                                "fixed_base, pybullet's useFixedBase, to weld it to the world)");
     return robot;
 }
 

@@ -32,6 +32,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <sstream>
 #include <string>
 
 #include "common/error.h"
@@ -129,6 +131,49 @@ Rect floor_plan_box(const btCollisionObject& object) {
     return {Eigen::Vector2d(low.x(), low.y()), Eigen::Vector2d(high.x(), high.y())};
 }
 
+// Why no start was found, and which sampler option would change that: what rejected the attempts (placements
+// outside a room or off the reach distance; collisions, the most frequent pair named) and the DOFs the
+// joint-limit margin pins at mid-range (a range shorter than twice the margin).
+std::string sampling_failure(const Model& m, const SamplerOptions& options, uint64_t seed,
+                             const std::map<std::pair<int, int>, int>& rejected_by_pair) {
+    std::ostringstream text;
+    text << "sampler: no collision-free start state in " << options.max_attempts << " attempts (start seed " << seed
+         << ")";
+    int collided = 0;
+    std::pair<std::pair<int, int>, int> most{{0, 0}, 0};
+    for (const auto& [pair, count] : rejected_by_pair) {
+        collided += count;
+        if (count > most.second) most = {pair, count};
+    }
+    const int missed = options.max_attempts - collided;
+    text << ": " << missed << " placed the robot outside the rooms" << (options.reach ? " or off the reach distance" : "")
+         << ", " << collided << " collided";
+    if (collided > 0) {
+        const auto [a, b] = most.first;
+        const bool self = b <= static_cast<int>(m.robot.links.size());
+        text << ", most often '" << m.bodies[a - 1].name << "' with '" << m.bodies[b - 1].name << "' (" << most.second
+             << (self ? ", a self-collision" : "") << ")";
+    }
+    std::string pinned;
+    int pinned_count = 0;
+    for (int joint_index : m.dof_joints) {
+        const RobotJoint& joint = m.robot.joints[joint_index];
+        if (joint.has_limits && joint.upper - joint.lower < 2.0 * options.joint_limit_margin_s * joint.max_velocity) {
+            pinned += (pinned.empty() ? "'" : ", '") + joint.name + "'";
+            ++pinned_count;
+        }
+    }
+    if (pinned_count > 0)
+        text << (pinned_count == 1 ? "; DOF " : "; DOFs ") << pinned
+             << (pinned_count == 1 ? " has" : " have") << " less range than twice the joint-limit margin "
+             << "(joint_limit_margin_s = " << options.joint_limit_margin_s << " s of travel) and "
+             << (pinned_count == 1 ? "starts" : "all start") << " at mid-range";
+    text << ". Try " << (pinned.empty() ? "" : "joint_limit_margin_s 0, ") << "more max_attempts"
+         << (options.near_furniture || options.reach ? ", other start distributions" : "")
+         << (collided > 0 ? " or fewer DOFs" : "");
+    return text.str();
+}
+
 }  // namespace
 
 void World::sample_start(uint64_t seed, const SamplerOptions& options) {
@@ -161,7 +206,8 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
     }
     const int robot_bodies = static_cast<int>(robot.links.size());
 
-    auto robot_collides = [&]() {
+    // The first penetrating pair a rejected placement had (body ids, a < b), or {0, 0} when it had none.
+    auto robot_collision = [&]() -> std::pair<int, int> {
         btDispatcher* dispatcher = w.dynamics->getDispatcher();
         for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
             const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(i);
@@ -172,11 +218,11 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
             int a = manifold->getBody0()->getUserIndex(), b = manifold->getBody1()->getUserIndex();
             if (a > b) std::swap(a, b);
             if (a > robot_bodies) continue;  // scene-only contact
-            if (b <= robot_bodies) return true;  // self-collision
-            if (!m.is_support_contact(a, b)) return true;
+            if (b <= robot_bodies || !m.is_support_contact(a, b)) return {a, b};
         }
-        return false;
+        return {0, 0};
     };
+    std::map<std::pair<int, int>, int> rejected_by_pair;
 
     auto sample_joints = [&]() {
         std::vector<double> joints = zero_joint_positions(robot);
@@ -325,7 +371,11 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
         w.set_robot_configuration(root, joints);
         w.canonicalize_caches();
         w.dynamics->performDiscreteCollisionDetection();
-        if (robot_collides()) continue;
+        const std::pair<int, int> collision = robot_collision();
+        if (collision.first != 0) {
+            ++rejected_by_pair[collision];
+            continue;
+        }
 
         w.step_physics(settle_steps);
         // Objects that have come to rest go to sleep now, as Bullet would put them after gDeactivationTime of
@@ -345,8 +395,7 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
         w.canonicalize_caches();
         return;
     }
-    fail(SCP_ERR_INVALID_ARGUMENT, "sampler: no collision-free start state in " + std::to_string(options.max_attempts) +
-                                       " attempts (seed " + std::to_string(seed) + "); try more attempts or a wider gap");
+    fail(SCP_ERR_INVALID_ARGUMENT, sampling_failure(m, options, seed, rejected_by_pair));
 }
 
 }  // namespace scp

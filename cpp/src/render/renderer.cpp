@@ -314,7 +314,7 @@ void Renderer::render(const World& world, uint8_t* rgb, int32_t* body_ids) {
     const int width = options_.width, height = options_.height;
 
     for (size_t id = 1; id <= model_->bodies.size(); ++id) body_poses_[id] = world.body_pose(static_cast<int>(id));
-    const Eigen::Isometry3d& camera = body_poses_[model_->camera_body_id];
+    const Eigen::Isometry3d camera = body_poses_[model_->camera_body_id] * model_->camera_offset;
     const Eigen::Matrix4f view_projection =
         perspective(options_.fov_y_deg, static_cast<double>(width) / height, options_.near_clip, options_.far_clip) *
         look_along(camera.translation(), camera.linear().col(0), Eigen::Vector3d::UnitZ());

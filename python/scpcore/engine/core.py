@@ -183,6 +183,7 @@ class Model(OwnedHandle):
         base_pose: Sequence[float] | None = None,
         scene_content: str = "all",
         actions: str = "velocity",
+        camera_offset: Sequence[float] | None = None,
     ) -> None:
         self._arguments = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
         if scene_content not in SCENE_CONTENTS:
@@ -237,6 +238,13 @@ class Model(OwnedHandle):
                 raise InvalidArgumentError(f"base_pose: expected (x, y, z, yaw), got {base_pose!r}")
             for i in range(4):
                 options.base_pose[i] = float(pose[i])
+        if camera_offset is not None:
+            offset = np.asarray(camera_offset, dtype=np.float64)
+            if offset.shape != (6,):
+                raise InvalidArgumentError(f"camera_offset: expected (x, y, z, roll, pitch, yaw), got {camera_offset!r}")
+            for i in range(6):
+                options.camera_offset[i] = float(offset[i])
+        self.camera_offset = tuple(float(options.camera_offset[i]) for i in range(6))
         options.scene_content = SCENE_CONTENTS[scene_content]
         options.action_interface = ACTION_INTERFACES[actions]
         options.solver = SOLVERS[solver]
@@ -261,6 +269,9 @@ class Model(OwnedHandle):
         self.gripper_body_id = int(info.gripper_body_id)  # the deepest link: an arm's gripper
         self.fingerprint = f"{int(info.fingerprint):016x}"  # robot, scene and physics options, hashed
         self.robot_fingerprint = f"{int(info.robot_fingerprint):016x}"  # the same without the scene
+        # What the engine filled in for what the robot file leaves out, and movable joints it left out of the DOFs.
+        self.warnings = [ffi.string(lib.scp_model_warning(self._handle, i)).decode()
+                         for i in range(int(info.warning_count))]
         self.dof_names = [ffi.string(lib.scp_model_dof_name(self._handle, d)).decode() for d in range(self.dof_count)]
         self.body_names = [""] + [
             ffi.string(lib.scp_model_body_name(self._handle, b)).decode() for b in range(1, self.body_count + 1)

@@ -17,9 +17,9 @@ from pathlib import Path
 from typing import Any, Callable, Iterator, Sequence
 
 from .. import __version__
-from ..engine.core import Model
+from ..engine.core import Model, SamplerOptions
 from ..engine.pool import DEFAULT_SETTLE_S
-from ..engine.starts import START_DISTRIBUTIONS
+from ..engine.starts import sampler_options
 from ..errors import InvalidArgumentError
 from ..runs.files import progress_bar, software_versions
 from ..runs.run import ResumableRun
@@ -57,15 +57,13 @@ def check_scene(model: Model) -> None:
                                    "object discovery needs some to score 'movable'")
 
 
-def _rollouts(model: Model, dofs: list[int], *, length: int, starts: str, settle_s: float, threads: int,
-              backend: str, scoring: bool, sensing: Sensing) -> DiscoveryRollouts:
-    if starts not in START_DISTRIBUTIONS:
-        raise InvalidArgumentError(f"starts: expected one of {', '.join(START_DISTRIBUTIONS)}, got '{starts}'")
+def _rollouts(model: Model, dofs: list[int], *, length: int, sampler: SamplerOptions, settle_s: float,
+              threads: int, backend: str, scoring: bool, sensing: Sensing) -> DiscoveryRollouts:
     if not (isinstance(length, int) and length >= 2):
         raise InvalidArgumentError(f"length: expected an integer >= 2 (a permutation needs two actions), got {length!r}")
     if not (isinstance(settle_s, (int, float)) and 0 <= settle_s <= 60):
         raise InvalidArgumentError(f"settle_s: expected seconds in [0, 60], got {settle_s!r}")
-    return DiscoveryRollouts(model, dofs=dofs, length=length, sampler=START_DISTRIBUTIONS[starts],
+    return DiscoveryRollouts(model, dofs=dofs, length=length, sampler=sampler,
                              settle_steps=int(round(settle_s / model.physics_dt)), num_threads=threads,
                              backend=backend, scoring=scoring, sensing=sensing)
 
@@ -83,7 +81,8 @@ def discovery_setup(model: Model, rollouts: DiscoveryRollouts) -> dict[str, Any]
 
 
 def discovery_rollouts(p: "DiscoveryParameters", model: Model, threads: int) -> DiscoveryRollouts:
-    return _rollouts(model, choose_dofs(model, p.dofs), length=p.length, starts=p.starts, settle_s=p.settle_s,
+    sampler = sampler_options(p.starts, start_attempts=p.start_attempts, joint_limit_margin_s=p.joint_limit_margin_s)
+    return _rollouts(model, choose_dofs(model, p.dofs), length=p.length, sampler=sampler, settle_s=p.settle_s,
                      threads=threads, backend=p.backend, scoring=True,
                      sensing=Sensing(p.self_model_gain_error, p.rgb_only))
 
@@ -128,7 +127,8 @@ def discover(model: Model, *, trials: int = DEFAULT_TRIALS, dofs: Sequence[str] 
     _check_trials(trials)
     check_scene(model)
     chosen = choose_dofs(model, dofs)
-    rollouts = _rollouts(model, chosen, length=length, starts=starts, settle_s=settle_s, threads=threads,
+    rollouts = _rollouts(model, chosen, length=length, sampler=sampler_options(starts), settle_s=settle_s,
+                         threads=threads,
                          backend=backend, scoring=scoring, sensing=Sensing(self_model_gain_error, rgb_only))
     records: list[TrialRecord] = []
     bar = progress_bar(trials, 0) if progress else None
@@ -162,13 +162,16 @@ class DiscoveryParameters:
     self_model_gain_error: float = 0.0  # condition F1 (discover's argument of that name)
     rgb_only: bool = False  # condition F3
     distractors: bool = False  # condition F2: the scene's variant with scheduled distractors (objects.distractors)
+    camera_offset: list[float] | None = None  # the camera's pose in its link's frame (Model's camera_offset)
+    start_attempts: int | None = None  # the sampler's max_attempts (None: the start distribution's)
+    joint_limit_margin_s: float | None = None  # the sampler's joint-limit margin (None: the distribution's)
 
     def model(self) -> Model:
         if not isinstance(self.distractors, bool):
             raise InvalidArgumentError(f"distractors: expected True or False, got {self.distractors!r}")
         scene = distractor_scene(self.scene) if self.distractors else self.scene
         return Model(self.robot, scene, camera_link=self.camera_link, scene_seed=self.scene_seed,
-                     fixed_base=self.fixed_base or None)
+                     fixed_base=self.fixed_base or None, camera_offset=self.camera_offset)
 
 
 class DiscoveryTrials:
@@ -205,7 +208,7 @@ class DiscoveryRun(ResumableRun[DiscoveryParameters]):
         self.rollouts = discovery_rollouts(p, self.model, 1 if executor else p.threads)
         self.create()
 
-    def run(self) -> tuple[Discovery, dict[str, Any]]:
+    def _run(self) -> tuple[Discovery, dict[str, Any]]:
         p = self.parameters
         rollouts = self.rollouts
         try:

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
-from ..engine.starts import start_seed
+from ..engine.starts import sample_trial_starts
 from ..runs.files import write_json
 from .classify import METHODS
 from .scoring import NOT_MOVED
@@ -28,7 +28,7 @@ def start_views(rollouts: "DiscoveryRollouts", seed: int, trials: Sequence[int])
     """The camera's RGB and segment ids at the start states of the given trials."""
     if not trials:
         return []
-    states = rollouts.pool.sample_starts([start_seed(seed, t) for t in trials], rollouts.sampler)
+    states = sample_trial_starts(rollouts.pool, rollouts.sampler, seed, trials)
     return [(sensed.rgb, sensed.ids) for sensed in (rollouts.start_view(state)[0] for state in states)]
 
 

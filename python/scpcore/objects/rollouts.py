@@ -12,7 +12,7 @@ import numpy as np
 
 from ..engine.core import Model, Renderer, SamplerOptions, World
 from ..engine.pool import BatchResult, Pool
-from ..engine.starts import start_seed
+from ..engine.starts import sample_trial_starts
 from ..errors import InvalidArgumentError
 from ..sc.experiment import angle_between, sample_sequence
 from .rgb_evidence import rgb_regions
@@ -136,7 +136,7 @@ class DiscoveryRollouts:
 
     def simulate(self, run_seed: int, trials: Sequence[int]) -> "SimulatedTrials":
         """The engine's part: start states and both branches of every experiment, with their images."""
-        starts = self.pool.sample_starts([start_seed(run_seed, t) for t in trials], self.sampler)
+        starts = sample_trial_starts(self.pool, self.sampler, run_seed, trials)
         plans = [sample_sequence(run_seed, t, d, self.length) for t in trials for d in self.dofs]
         values = np.stack([v for v, _ in plans])
         permutations = np.stack([p for _, p in plans])

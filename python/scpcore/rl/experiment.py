@@ -85,6 +85,8 @@ class RlExperiment(ResumableRun[RlParameters]):
         self.report = progress or (lambda message: None)
         self.model = Model(self.parameters.robot, self.parameters.scene)
         self.parameters.validate(len(self.model.dof_names))
+        if self.parameters.scp is not None:
+            self._given_scp(Path(self.parameters.scp))  # refused before anything is written
         self.create()
         self.conditions: dict[str, Any] = self.stored("conditions") or {}
 
@@ -92,8 +94,7 @@ class RlExperiment(ResumableRun[RlParameters]):
         p = self.parameters
         if p.scp is not None:
             scp_path = Path(p.scp)
-            if not scp_path.is_file():
-                raise InvalidArgumentError(f"scp: no scp.json at '{scp_path}'")
+            return str(scp_path), *self._given_scp(scp_path)
         else:
             from ..sc.run import RunParameters, ScpRun
 
@@ -107,12 +108,22 @@ class RlExperiment(ResumableRun[RlParameters]):
                     robot=p.robot, scene=p.scene, trials=p.scp_trials, features=p.scp_features, starts="reach",
                     threads=0, control="none"),  # the ranking reads the scene's SCP only
                     resume=resume, progress=False, executor=self.executor).run()
-        summary = json.loads(scp_path.read_text())
+        return str(scp_path), *self._given_scp(scp_path)
+
+    def _given_scp(self, scp_path: Path) -> tuple[dict[str, float], float]:
+        """The SCP per DOF and the threshold of an scp.json, checked against this robot's DOFs."""
+        if not scp_path.is_file():
+            raise InvalidArgumentError(f"scp (--scp): no scp.json at '{scp_path}'")
+        try:
+            summary = json.loads(scp_path.read_text())
+            dofs, threshold = summary["dofs"], float(summary["threshold"])
+        except (ValueError, KeyError, TypeError):
+            raise InvalidArgumentError(f"scp (--scp): '{scp_path}' is not an scp.json of scp-bench run") from None
         names = list(self.model.dof_names)
-        if [d["name"] for d in summary["dofs"]] != names:
-            raise InvalidArgumentError(f"scp: '{scp_path}' is for DOFs {[d['name'] for d in summary['dofs']]}, not "
+        if [d["name"] for d in dofs] != names:
+            raise InvalidArgumentError(f"scp (--scp): '{scp_path}' is for DOFs {[d['name'] for d in dofs]}, not "
                                        f"this robot's {names}")
-        return str(scp_path), {d["name"]: float(d["scp"]) for d in summary["dofs"]}, float(summary["threshold"])
+        return {d["name"]: float(d["scp"]) for d in dofs}, threshold
 
     def _choose_conditions(self) -> None:
         p = self.parameters
@@ -133,7 +144,7 @@ class RlExperiment(ResumableRun[RlParameters]):
             self.report(f"run {unit.condition} seed {unit.seed}: {', '.join(unit.dofs)}")
             yield run_unit(self.model, self.parameters, unit)
 
-    def run(self) -> dict[str, Any]:
+    def _run(self) -> dict[str, Any]:
         p = self.parameters
         setup = rl_setup(self.model)
         finished = self.finished_records()

@@ -6,6 +6,7 @@ this module is the only place that decides what a directory holds and when a res
 from __future__ import annotations
 
 import json
+import shutil
 import time
 from contextlib import closing
 from dataclasses import asdict
@@ -63,9 +64,47 @@ class ResumableRun(Generic[Parameters]):
 
     def create(self) -> None:
         """The directory, and for a new run its run.json (parameters and software versions)."""
+        existed = self.directory.is_dir()
+        before = {entry.name for entry in self.directory.iterdir()} if existed else set()
         prepare_directory(self.directory)
         if not self.resume:
+            self._written_into = (existed, before)
             write_json(self.run_file, {"parameters": asdict(self.parameters), "software": software_versions()})
+
+    def run(self) -> Any:
+        """Computes the run's units (those not yet on disk) and writes its results; what the kind of run returns.
+        A new run that fails or is interrupted before its first unit is on disk leaves nothing behind."""
+        try:
+            return self._run()
+        except BaseException:
+            self.discard_if_unstarted()
+            raise
+
+    def _run(self) -> Any:
+        raise NotImplementedError
+
+    def units_done(self) -> int:
+        """Whole lines in the log: the units on disk (read without trimming, safe at any moment)."""
+        return self.log_path.read_bytes().count(b"\n") if self.log_path.is_file() else 0
+
+    def discard_if_unstarted(self) -> bool:
+        """For a new run none of whose units is on disk: removes what it wrote (its directory too, if it made
+        it), so that the same command starts it afresh. True if it did."""
+        written = getattr(self, "_written_into", None)
+        if written is None or self.units_done() > 0:
+            return False
+        existed, before = written
+        for entry in self.directory.iterdir():
+            if entry.name in before:
+                continue
+            if entry.is_dir() and not entry.is_symlink():
+                shutil.rmtree(entry)
+            else:
+                entry.unlink()
+        if not existed and not any(self.directory.iterdir()):
+            self.directory.rmdir()
+        self._written_into = None
+        return True
 
     def stored(self, key: str) -> Any:
         """A field of run.json (None where absent)."""

@@ -15,7 +15,7 @@ import numpy as np
 from ..errors import InvalidArgumentError
 from .experiment import ExperimentRecord
 from .ranks import bootstrap_tau_independent
-from .run import RunParameters, ScpRun, commute_matrix
+from .run import RunParameters, ScpRun, build_model, commute_matrix
 
 MIN_SHARED_DOFS = 3  # fewer shared DOFs make a rank correlation meaningless
 TAU_RESAMPLES = 2000
@@ -102,16 +102,23 @@ def rank_agreements(runs: Sequence[RunScp]) -> list[RankAgreement]:
     return agreements
 
 
+def _check_stored_parameters(directory: Path, parameters: RunParameters) -> None:
+    """Refuses a directory that holds a run with other parameters (none: nothing to check)."""
+    run_file = directory / "run.json"
+    if not run_file.exists():
+        return
+    stored = json.loads(run_file.read_text())["parameters"]
+    wanted = asdict(parameters)
+    differing = sorted(k for k in wanted if stored.get(k, wanted[k]) != wanted[k])
+    if differing:
+        raise InvalidArgumentError(f"'{directory}' holds a run with other parameters ({', '.join(differing)}); "
+                                   "choose another --out")
+
+
 def _run_one(label: str, directory: Path, parameters: RunParameters, progress: bool, executor: Any) -> RunScp:
     """Runs (or resumes, or reuses when finished) the run in directory; refuses one with other parameters."""
-    run_file = directory / "run.json"
-    if run_file.exists():
-        stored = json.loads(run_file.read_text())["parameters"]
-        wanted = asdict(parameters)
-        differing = sorted(k for k in wanted if stored.get(k, wanted[k]) != wanted[k])
-        if differing:
-            raise InvalidArgumentError(f"'{directory}' holds a run with other parameters ({', '.join(differing)}); "
-                                       "choose another --out")
+    if (directory / "run.json").exists():
+        _check_stored_parameters(directory, parameters)
         if not (directory / "scp.json").exists():
             ScpRun(directory, resume=True, progress=progress, executor=executor).run()
     else:
@@ -136,11 +143,15 @@ def compare(directory: str | Path, combinations: Sequence[Combination], base: Ru
     if len(set(labels)) != len(labels):
         raise InvalidArgumentError(f"a run is listed twice: {labels}")
     directory = Path(directory)
-    runs = []
-    for combination in combinations:
+    planned = []
+    for combination in combinations:  # every run's parameters, robot and scene checked before the first runs
         parameters = replace(base, robot=combination.robot, scene=combination.scene,
                              scene_seed=combination.scene_seed)
         parameters.validate()
-        runs.append(_run_one(combination.label, directory / combination.directory_name, parameters, progress,
-                                 executor))
+        build_model(parameters)
+        run_directory = directory / combination.directory_name
+        _check_stored_parameters(run_directory, parameters)
+        planned.append((combination.label, run_directory, parameters))
+    runs = [_run_one(label, run_directory, parameters, progress, executor)
+            for label, run_directory, parameters in planned]
     return Comparison(runs, rank_agreements(runs))

@@ -8,7 +8,7 @@ import os
 from pathlib import Path
 
 from .compare import Comparison
-from .report import short_name
+from .names import short_name
 
 
 def _dof_groups(comparison: Comparison) -> list[tuple[list[str], list[int]]]:
@@ -85,11 +85,16 @@ def _plot(path: Path, comparison: Comparison) -> None:
             matrix[i, j] = matrix[j, i] = agreement.tau
     np.fill_diagonal(matrix, 1.0)
     ax = axes[-1]
-    image = ax.imshow(matrix, vmin=-1, vmax=1, cmap="RdBu")
+    colours = plt.get_cmap("RdBu")
+    image = ax.imshow(matrix, vmin=-1, vmax=1, cmap=colours)
     for i in range(len(labels)):
         for j in range(len(labels)):
-            ax.text(j, i, "-" if np.isnan(matrix[i, j]) else f"{matrix[i, j]:.2f}", ha="center", va="center",
-                    fontsize=8)
+            value = matrix[i, j]
+            # Dark cells (tau near +-1) get white labels, light ones black, by the cell colour's luminance.
+            red, green, blue, _ = colours(0.5 if np.isnan(value) else (value + 1) / 2)
+            dark = 0.2126 * red + 0.7152 * green + 0.0722 * blue < 0.5
+            ax.text(j, i, "-" if np.isnan(value) else f"{value:.2f}", ha="center", va="center", fontsize=8,
+                    color="white" if dark else "black")
     ax.set_xticks(range(len(labels)), labels, rotation=45, ha="right", fontsize=7)
     ax.set_yticks(range(len(labels)), labels, fontsize=7)
     ax.set_title("Kendall tau-b of the SCP ranks", fontsize=9)

@@ -25,6 +25,7 @@ from scipy import stats
 from ..errors import InvalidArgumentError
 from .claims import ALWAYS_COMMUTES, arm_dofs, paired_tests
 from .estimate import wilson_interval
+from .names import name_width, short_name
 from .ranks import bootstrap_tau, kendall_tau
 
 TAU_RESAMPLES = 2000
@@ -158,15 +159,15 @@ def format_decomposition(rows: Sequence[dict[str, Any]], control_name: str) -> s
         low, high = rate["ci95"]
         return f"{rate['rate']:.2f} [{low:.2f},{high:.2f}]"
 
-    short = lambda n: n[:-6] if n.endswith("_joint") else n  # noqa: E731
+    w = name_width([row["dof"] for row in rows])
     lines = [f"decomposition against the {control_name} control (the same starts, sequences and permutations); "
              "environmental: commutes in the control, not in the scene; reverse: the other way; intrinsic: does "
              "not commute in the control; 95 % Wilson intervals; McNemar: exact, two-sided",
-             f"{'DOF':<16} {'SCP scene':>17} {'SCP control':>17} {'environmental':>17} {'reverse':>17} "
+             f"{'DOF':<{w}} {'SCP scene':>17} {'SCP control':>17} {'environmental':>17} {'reverse':>17} "
              f"{'intrinsic':>17} {'McNemar p':>10}  environmental given control"]
     for row in rows:
         given = row["environmental_given_control"]
-        lines.append(f"{short(row['dof']):<16} {cell(row['scp_scene']):>17} {cell(row['scp_control']):>17} "
+        lines.append(f"{short_name(row['dof']):<{w}} {cell(row['scp_scene']):>17} {cell(row['scp_control']):>17} "
                      f"{cell(row['environmental']):>17} {cell(row['reverse']):>17} {cell(row['intrinsic']):>17} "
                      f"{row['mcnemar']['p']:>10.2g}  {given['count']}/{given['of']}"
                      + (f" {cell(given)}" if given["of"] else ""))

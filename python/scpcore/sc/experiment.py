@@ -14,7 +14,7 @@ import numpy as np
 
 from ..engine.core import Model, Renderer, SamplerOptions, World
 from ..engine.pool import DEFAULT_SETTLE_S, BatchResult, Pool
-from ..engine.starts import start_seed
+from ..engine.starts import sample_trial_start, sample_trial_starts
 from ..errors import InvalidArgumentError
 
 # Tolerances of the state-space reference (the simulator's view of "did anything end differently").
@@ -103,6 +103,9 @@ class ExperimentRecord:
     contacts: list[list[ContactEntry]] = field(default_factory=lambda: [[], []])  # per branch
     contacts_dropped: int = 0  # pairs left out of the log (buffer full), both branches together
     distance: float = float("nan")
+    # Fraction of the camera's pixels whose colour differs between the start view and the first branch's final
+    # view: whether the DOF's actions showed at all (None where not measured: control worlds, single runs).
+    view_change: float | None = None
 
     @property
     def state_commutes(self) -> bool:
@@ -185,6 +188,11 @@ def make_record(model: Model, trial: int, dof: int, values: np.ndarray, permutat
     )
 
 
+def changed_pixel_fraction(before: np.ndarray, after: np.ndarray) -> float:
+    """Fraction of pixels whose colour differs (in any channel) between two (H, W, 3) views."""
+    return float(np.any(before != after, axis=2).mean())
+
+
 @dataclass
 class SimulatedTrial:
     """Every DOF's SC-experiment from one start state: the records (distances not yet set) and the final image
@@ -232,10 +240,14 @@ class ExperimentRunner:
             self.control_pool = Pool(self.control_model, num_threads=num_threads, **camera)
 
     def start(self, run_seed: int, trial: int) -> bytes:
-        return self.world.sample_start(start_seed(run_seed, trial), self.sampler)
+        return sample_trial_start(self.world, self.sampler, run_seed, trial)
 
     def start_image(self, run_seed: int, trial: int) -> np.ndarray:
         self.start(run_seed, trial)
+        return self.renderer.render(self.world)
+
+    def _view(self, state: np.ndarray) -> np.ndarray:
+        self.world.set_state(state)
         return self.renderer.render(self.world)
 
     def control_start(self, start: bytes) -> bytes:
@@ -258,10 +270,12 @@ class ExperimentRunner:
         permutation = np.asarray(permutation)
         if sorted(permutation.tolist()) != list(range(len(values))):
             raise InvalidArgumentError(f"permutation: expected a permutation of 0..{len(values) - 1}")
-        result = self.pool.run(np.frombuffer(start, dtype=np.uint8)[None], np.zeros(1, np.int64), np.array([dof]),
-                               values[None], permutation[None], settle_steps=self.settle_steps)
-        return (self._record(self.model, result, 0, trial, dof, values, permutation), result.images[0, 0],
-                result.images[0, 1])
+        start_state = np.frombuffer(start, dtype=np.uint8)
+        result = self.pool.run(start_state[None], np.zeros(1, np.int64), np.array([dof]), values[None],
+                               permutation[None], settle_steps=self.settle_steps)
+        record = self._record(self.model, result, 0, trial, dof, values, permutation)
+        record.view_change = changed_pixel_fraction(self._view(start_state), result.images[0, 0])
+        return record, result.images[0, 0], result.images[0, 1]
 
     @staticmethod
     def _record(model: Model, result: BatchResult, experiment: int, trial: int, dof: int, values: np.ndarray,
@@ -279,7 +293,7 @@ class ExperimentRunner:
         """Every DOF from each trial's start state (the paired design), as one batch on the worker threads (and,
         with a control, one more batch in the control world)."""
         dofs = self.model.dof_count
-        starts = self.pool.sample_starts([start_seed(run_seed, t) for t in trials], self.sampler)
+        starts = sample_trial_starts(self.pool, self.sampler, run_seed, trials)
         plans = [sample_sequence(run_seed, t, d, self.length, self.action_scale) for t in trials for d in range(dofs)]
         values = np.stack([v for v, _ in plans])
         permutations = np.stack([p for _, p in plans])
@@ -299,11 +313,16 @@ class ExperimentRunner:
                 values: np.ndarray, permutations: np.ndarray, trials: Sequence[int]) -> list[SimulatedTrial]:
         dofs = model.dof_count
         result = pool.run(starts, start_index, dof_index, values, permutations, settle_steps=self.settle_steps)
+        # The start views, from this runner's world and renderer (of the scene's model only).
+        start_views = [self._view(start) for start in starts] if model is self.model else None
         output = []
         for i, trial in enumerate(trials):
             rows = range(i * dofs, (i + 1) * dofs)
             records = [self._record(model, result, row, trial, int(dof_index[row]), values[row], permutations[row])
                        for row in rows]
+            if start_views is not None:
+                for record, row in zip(records, rows):
+                    record.view_change = changed_pixel_fraction(start_views[i], result.images[row, 0])
             output.append(SimulatedTrial(trial, records, result.images[rows.start:rows.stop, 0],
                                          result.images[rows.start:rows.stop, 1]))
         return output

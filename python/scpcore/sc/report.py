@@ -11,11 +11,7 @@ from typing import Any, Sequence
 
 from .control import format_decomposition
 from .estimate import DofEstimate
-
-
-def short_name(dof: str) -> str:
-    return dof[:-6] if dof.endswith("_joint") else dof
-
+from .names import name_width, short_name
 
 CAUSE_ORDER = ("moved object", "blocked by static", "self-collision", "joint limit", "effort saturation",
                "base moved", "none found")
@@ -23,18 +19,19 @@ CAUSE_ORDER = ("moved object", "blocked by static", "self-collision", "joint lim
 
 def format_table(estimates: Sequence[DofEstimate], threshold: float,
                  agreement: dict[str, Any] | None = None) -> str:
+    w = name_width([e.name for e in estimates])
     lines = [f"SCP at threshold t = {threshold:.4g} (95 % Wilson interval); state SCP: no object, base or joint "
              "ended differently in the simulator; contact: experiments in which the robot touched the scene",
-             f"{'DOF':<16} {'SCP':>6} {'95% interval':>15} {'state SCP':>10} {'contact':>8}  {'n':>4}  main cause"]
+             f"{'DOF':<{w}} {'SCP':>6} {'95% interval':>15} {'state SCP':>10} {'contact':>8}  {'n':>4}  main cause"]
     for e in estimates:
         low, high = e.interval
-        lines.append(f"{short_name(e.name):<16} {e.scp:>6.3f} {f'[{low:.3f}, {high:.3f}]':>15} {e.state_scp:>10.3f} "
+        lines.append(f"{short_name(e.name):<{w}} {e.scp:>6.3f} {f'[{low:.3f}, {high:.3f}]':>15} {e.state_scp:>10.3f} "
                      f"{e.contact_fraction:>8.3f}  {e.trials:>4}  {e.main_cause}")
     lines.append("")
     lines.append("causes of the experiments that did not commute (ExperimentRecord.cause, in this precedence)")
-    lines.append(f"{'DOF':<16} " + " ".join(f"{c:>{max(len(c), 5)}}" for c in CAUSE_ORDER))
+    lines.append(f"{'DOF':<{w}} " + " ".join(f"{c:>{max(len(c), 5)}}" for c in CAUSE_ORDER))
     for e in estimates:
-        lines.append(f"{short_name(e.name):<16} " + " ".join(f"{e.causes.get(c, 0):>{max(len(c), 5)}}"
+        lines.append(f"{short_name(e.name):<{w}} " + " ".join(f"{e.causes.get(c, 0):>{max(len(c), 5)}}"
                                                               for c in CAUSE_ORDER))
     if agreement is not None:
         tau, (low, high) = agreement["tau"], agreement["ci95"]
@@ -127,8 +124,15 @@ def _plots(directory: Path, summary: dict[str, Any], estimates: Sequence[DofEsti
     plt.close(figure)
 
     figure, axes = plt.subplots(figsize=(7, 4.5))
-    for e, name in zip(estimates, names):
-        axes.plot(sweep, e.sweep, marker="o", markersize=3, label=name)
+    # DOFs at equal SCPs (all at 1.0 at high thresholds) draw over each other: each gets its own line style and
+    # a hollow marker, larger for the earlier DOFs, so that every one stays visible underneath the others.
+    markers, styles = "osD^vP*Xh<>p", ("-", "--", "-.", ":")
+    for index, (e, name) in enumerate(zip(estimates, names)):
+        axes.plot(sweep, e.sweep, marker=markers[index % len(markers)], linestyle=styles[index % len(styles)],
+                  markersize=max(3.0, 9.0 - 0.5 * index), markerfacecolor="none", linewidth=1.2, label=name)
+    axes.axvline(threshold, color="0.35", linewidth=1.0, linestyle=(0, (4, 3)))
+    axes.annotate(f"default t = {threshold:.3g}", (threshold, 0.02), xytext=(4, 0), textcoords="offset points",
+                  fontsize=7, color="0.25", rotation=90, va="bottom")
     axes.set_xscale("log")
     axes.set_xlabel("threshold t")
     axes.set_ylabel("SCP")

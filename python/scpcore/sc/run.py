@@ -25,12 +25,13 @@ from .. import __version__
 from ..distances import check_distance, make_distance
 from ..engine.core import ACTION_INTERFACES, SOLVERS, Model, SamplerOptions
 from ..engine.pool import DEFAULT_SETTLE_S
-from ..engine.starts import START_DISTRIBUTIONS
+from ..engine.starts import StartSamplingError, sampler_options
 from ..errors import InvalidArgumentError, ScpIOError
 from ..runs.files import read_trial_log, software_versions, write_json
 from ..runs.run import ResumableRun
 from .claims import paired_tests
 from .control import claims_against_control, decompose, environmental, environmental_sweep, environmental_vs_contact
+from .diagnostics import result_warnings
 from .estimate import DEFAULT_FRACTION, SWEEP_FRACTIONS, DofEstimate, calibrated_thresholds, estimate
 from .experiment import CONTROLS, ExperimentRecord, ExperimentRunner, SimulatedTrial, check_action_scale, check_control
 from .ranks import bootstrap_tau, kendall_tau
@@ -69,6 +70,9 @@ class RunParameters:
     actions: str = "velocity"  # what an action commands: "velocity" targets or "position" displacements
     action_scale: float = 1.0  # action values uniform in [-action_scale, action_scale]
     solver: str = "sequential_impulse"  # engine.core.SOLVERS: sequential_impulse or direct (docs/physics.md)
+    camera_offset: list[float] | None = None  # the camera's pose in its link's frame (Model's camera_offset)
+    start_attempts: int | None = None  # the sampler's max_attempts (None: the start distribution's)
+    joint_limit_margin_s: float | None = None  # the sampler's joint-limit margin (None: the distribution's)
 
     def validate(self) -> None:
         if self.trials < 1:
@@ -80,12 +84,13 @@ class RunParameters:
         if not 0 <= self.scene_seed < 2**64:
             raise InvalidArgumentError(f"scene_seed must lie in [0, 2**64), got {self.scene_seed}")
         check_distance(self.features)
-        if self.threshold is not None and not self.threshold >= 0:
-            raise InvalidArgumentError(f"threshold must be >= 0, got {self.threshold}")
-        if self.sweep is not None and (len(self.sweep) < 2 or any(not t >= 0 for t in self.sweep)):
-            raise InvalidArgumentError("sweep: give at least two thresholds >= 0")
-        if self.starts not in START_DISTRIBUTIONS:
-            raise InvalidArgumentError(f"starts: expected one of {', '.join(START_DISTRIBUTIONS)}, got '{self.starts}'")
+        if self.threshold is not None and not (math.isfinite(self.threshold) and self.threshold >= 0):
+            raise InvalidArgumentError(f"threshold (--threshold): expected a finite number >= 0, got {self.threshold}")
+        if self.sweep is not None and (len(self.sweep) < 2 or
+                                       any(not (math.isfinite(t) and t >= 0) for t in self.sweep)):
+            raise InvalidArgumentError(f"sweep (--sweep): expected at least two finite thresholds >= 0, got "
+                                       f"{self.sweep}")
+        self.sampler_options()  # checks starts, start_attempts and joint_limit_margin_s
         if not (isinstance(self.settle_s, (int, float)) and 0 <= self.settle_s <= 60):
             raise InvalidArgumentError(f"settle_s: expected seconds in [0, 60], got {self.settle_s!r}")
         check_control(self.control)
@@ -97,7 +102,8 @@ class RunParameters:
             raise InvalidArgumentError(f"solver (--solver): expected one of {', '.join(SOLVERS)}, got {self.solver!r}")
 
     def sampler_options(self) -> SamplerOptions:
-        return START_DISTRIBUTIONS[self.starts]
+        return sampler_options(self.starts, start_attempts=self.start_attempts,
+                               joint_limit_margin_s=self.joint_limit_margin_s)
 
 
 def default_run_directory(parameters: RunParameters) -> Path:
@@ -254,7 +260,7 @@ def resolved_setup(runner: ExperimentRunner, distance: Any) -> dict[str, Any]:
 
 def build_model(p: RunParameters) -> Model:
     return Model(p.robot, p.scene, camera_link=p.camera_link, dofs=p.dofs, scene_seed=p.scene_seed,
-                 fixed_base=p.fixed_base or None, actions=p.actions, solver=p.solver)
+                 fixed_base=p.fixed_base or None, actions=p.actions, solver=p.solver, camera_offset=p.camera_offset)
 
 
 def build_distance(p: RunParameters) -> Any:
@@ -333,7 +339,7 @@ class ScpRun(ResumableRun[RunParameters]):
         self.model, self.distance = build_model(p), build_distance(p)
         self.create()
 
-    def run(self) -> RunResult:
+    def _run(self) -> RunResult:
         p = self.parameters
         model, distance = self.model, self.distance
         # On a cluster the actors simulate; this process's runner only draws the calibration views.
@@ -393,6 +399,8 @@ class ScpRun(ResumableRun[RunParameters]):
             "control": control_section(finished, controls, model.dof_names, threshold, sweep, p.control,
                                        setup.get("control_model_fingerprint")),
             "experiments": [r.to_json() for r in records],
+            "model_warnings": model.warnings,
+            "warnings": result_warnings(records, estimates),
         }
         write_reports(self.directory, summary, estimates, threshold, sweep)
         return RunResult(self.directory, estimates, threshold, sweep, summary)
@@ -404,8 +412,12 @@ class ScpRun(ResumableRun[RunParameters]):
             data = json.loads(path.read_text())
             return float(data["scale"]), data
         calibration_seed = int(np.random.SeedSequence([self.parameters.seed, 2**32]).generate_state(1)[0])
-        first = np.stack([runner.start_image(calibration_seed, i) for i in range(CALIBRATION_PAIRS)])
-        second = np.stack([runner.start_image(calibration_seed, CALIBRATION_PAIRS + i) for i in range(CALIBRATION_PAIRS)])
+        try:
+            views = [runner.start_image(calibration_seed, i) for i in range(2 * CALIBRATION_PAIRS)]
+        except StartSamplingError as error:  # its seeds are the calibration's, derived from the run seed
+            cause = str(error).rsplit(" [", 1)[0]
+            raise StartSamplingError(f"{cause} [a calibration view of run seed {self.parameters.seed}]") from None
+        first, second = np.stack(views[:CALIBRATION_PAIRS]), np.stack(views[CALIBRATION_PAIRS:])
         distances = distance.distances(first, second)
         scale = float(np.median(distances))
         data = {"scale": scale, "pairs": CALIBRATION_PAIRS, "seed": calibration_seed, "distances": distances.tolist(),

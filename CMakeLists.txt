@@ -21,6 +21,8 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 pkg_check_modules(EIGEN REQUIRED IMPORTED_TARGET eigen3)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+# Debian's packaged stb (libstb-dev): stb_image decodes textures.
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # Headers only: libEGL and libOSMesa are opened with dlopen at run time (render/*_context.cpp).
 pkg_check_modules(EGL REQUIRED egl)
 pkg_check_modules(OSMESA REQUIRED osmesa)
@@ -41,6 +43,7 @@ add_library(scpcore_engine STATIC
   cpp/src/model/urdf_loader.cpp
   cpp/src/model/robot_loaders.cpp
   cpp/src/model/mesh_loader.cpp
+  cpp/src/model/texture_loader.cpp
   cpp/src/model/shape_geometry.cpp
   cpp/src/model/scene_randomizer.cpp
   cpp/src/model/supports.cpp
@@ -78,7 +81,7 @@ target_compile_definitions(scpcore_engine PUBLIC SCPCORE_VERSION="${PROJECT_VERS
 target_include_directories(scpcore_engine SYSTEM PRIVATE ${EGL_INCLUDE_DIRS} ${OSMESA_INCLUDE_DIRS})
 target_compile_options(scpcore_engine PRIVATE ${SCPCORE_WARNINGS})
 target_link_libraries(scpcore_engine PUBLIC PkgConfig::BULLET PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::EIGEN PkgConfig::ASSIMP
-  nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
+  PkgConfig::STB nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
 
 add_library(scpcore SHARED cpp/src/capi/scpcore_capi.cpp)
 target_compile_options(scpcore PRIVATE ${SCPCORE_WARNINGS})

@@ -8,6 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 python3 -m venv build/wheel-tools
 tools=build/wheel-tools/bin
+export PATH="$PWD/$tools:$PATH"  # auditwheel runs patchelf from PATH
 "$tools/python" -m pip install --quiet --upgrade pip
 "$tools/python" -m pip install --quiet build auditwheel patchelf scikit-build-core
 rm -rf dist/raw dist/wheelhouse

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The test command: installs everything (scripts/bootstrap.sh), builds and runs the C++ unit tests (ctest),
-# then runs the Python test suite (all but the tests marked slow) against the installed package.
+# then runs the Python test suite (all but the tests marked slow) against the package installed in .venv.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SCPCORE_EXTRAS=test,rl,ray bash scripts/bootstrap.sh
@@ -11,4 +11,4 @@ ctest --test-dir build/ctest --output-on-failure
 # long-running tests (marked slow) are left to CI (.ci/run), or SCPCORE_TESTS=all runs them here too.
 marker=(-m "not slow")
 [[ "${SCPCORE_TESTS:-}" == all ]] && marker=()
-cd tests && python3 -m pytest -q -p no:cacheprovider "${marker[@]}" .
+cd tests && ../.venv/bin/python -m pytest -q -p no:cacheprovider "${marker[@]}" .

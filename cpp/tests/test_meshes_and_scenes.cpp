@@ -51,6 +51,23 @@ TEST(Meshes, ObjWithQuadsIsTriangulatedAndItsVolumeIsExact) {
     EXPECT_TRUE(bounds.max().isApprox(Eigen::Vector3d(1.5, 0.5, 0.5)));
 }
 
+TEST(Meshes, AnObjMaterialGivesItsColourAndAFileWithoutOneNone) {
+    TempFile obj(".obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    const auto plain = load_mesh(obj.path(), Eigen::Vector3d::Ones());
+    EXPECT_FALSE(plain->has_own_colours);
+    EXPECT_TRUE(plain->colours.empty());
+    ASSERT_EQ(plain->parts.size(), 1u);
+    EXPECT_EQ(plain->parts[0].texture, -1);
+    // The material file sits beside the mesh (both temporary files share a folder), named by mtllib.
+    TempFile mtl(".mtl", "newmtl leaf\nKd 0.1 0.8 0.2\n");
+    const std::string mtl_name = mtl.path().substr(mtl.path().find_last_of('/') + 1);
+    TempFile coloured(".obj", "mtllib " + mtl_name + "\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl leaf\nf 1 2 3\n");
+    const auto leaf = load_mesh(coloured.path(), Eigen::Vector3d::Ones());
+    EXPECT_TRUE(leaf->has_own_colours);
+    ASSERT_EQ(leaf->colours.size(), leaf->vertices.size());
+    EXPECT_FLOAT_EQ(leaf->colours[0][1], 0.8f);
+}
+
 TEST(Meshes, UnreadableAndMissingFilesGetTypedErrors) {
     TempFile junk(".stl", "not a mesh at all");
     try {

@@ -447,7 +447,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 # The optional extras (pyproject.toml) by the top-level modules they bring.
 EXTRA_OF_MODULE = {"pybullet": "bench", "mujoco": "bench", "gymnasium": "rl", "stable_baselines3": "rl",
-                   "sb3_contrib": "rl", "ray": "ray"}
+                   "sb3_contrib": "rl", "tensorboard": "rl", "ray": "ray"}
 
 
 def _interrupted(args: argparse.Namespace) -> None:

@@ -136,8 +136,11 @@ def test_the_quick_rl_experiment_writes_its_outputs_and_resumes_without_rerunnin
     path, scp_values = scp_file(tmp_path, model)
     parameters = RlParameters.quick_version(scp=str(path), threads=2)
     summary = RlExperiment(tmp_path / "rl", parameters).run()
-    for name in ("rl.json", "rl.csv", "rl.png", "runs.jsonl", "run.json"):
+    for name in ("rl.json", "rl.csv", "rl.png", "runs.jsonl", "run.json", "index.html"):
         assert (tmp_path / "rl" / name).stat().st_size > 0, name
+    # Each run's TensorBoard events, with the checkpoints' evaluation among them.
+    events = sorted((tmp_path / "rl" / "tensorboard").glob("*_seed*/events.out.tfevents.*"))
+    assert len(events) == 10 and all(b"eval/success" in e.read_bytes() for e in events)
     names = list(model.dof_names)
     assert summary["conditions"]["scp_low"] == [names[0], names[1], names[3], names[4]]
     assert {c: summary["table"][c]["runs"] for c in summary["table"]} == {

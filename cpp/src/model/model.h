@@ -21,11 +21,34 @@ using Colour = std::array<float, 3>;
 
 enum class ShapeType { Box, Cylinder, Sphere, Mesh };
 
-// Triangles read from a mesh file, in the frame of the shape that uses it (URDF scale applied).
+// A decoded RGBA image, rows bottom-up (OpenGL's texture order: v = 0 is the image's last row).
+struct Texture {
+    std::string source;  // its file, or "MESH_FILE#N" for the Nth texture embedded in a mesh file
+    int width = 0;
+    int height = 0;
+    std::vector<uint8_t> rgba;
+};
+
+// Triangles read from a mesh file, in the frame of the shape that uses it (URDF scale applied), with their
+// appearance where the file has one.
 struct TriangleMesh {
     std::string path;
     std::vector<Eigen::Vector3d> vertices;
     std::vector<std::array<uint32_t, 3>> triangles;
+    // One per vertex, or empty: texture coordinates (first UV channel) and diffuse colours (the material's, or
+    // the file's vertex colours).
+    std::vector<std::array<float, 2>> uvs;
+    std::vector<Colour> colours;
+    // Consecutive runs of triangles (one per sub-mesh, in order, covering all) and the texture each is drawn
+    // with (an index into textures, -1 for none).
+    struct Part {
+        uint32_t first_triangle = 0;
+        uint32_t triangle_count = 0;
+        int texture = -1;
+    };
+    std::vector<Part> parts;
+    std::vector<std::shared_ptr<const Texture>> textures;
+    bool has_own_colours = false;  // some sub-mesh has a material of its own or vertex colours
 };
 
 // A shape in its owner's frame. Box: full extents in size; cylinder: axis along local z; mesh: its triangles
@@ -38,6 +61,11 @@ struct Shape {
     Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
     Colour colour{0.7f, 0.7f, 0.7f};
     std::shared_ptr<const TriangleMesh> mesh;  // ShapeType::Mesh only
+    // A diffuse texture (URDF <material><texture>, a scene part's "texture"): on a mesh with texture
+    // coordinates by them, on a primitive projected onto each face along its normal, one image per
+    // texture_size metres.
+    std::shared_ptr<const Texture> texture;
+    double texture_size = 1.0;
 };
 
 enum class JointType { Fixed, Revolute, Continuous, Prismatic };

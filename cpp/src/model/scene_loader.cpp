@@ -5,10 +5,13 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 
 #include "common/error.h"
 #include "model/file_text.h"
+#include "model/mesh_loader.h"
+#include "model/texture_loader.h"
 
 namespace scp {
 namespace {
@@ -80,11 +83,44 @@ Eigen::Matrix3d rotation_rpy(const Eigen::Vector3d& rpy) {
         .toRotationMatrix();
 }
 
-Shape read_part(const Validator& check, const json& part, const std::string& field, const Colour& fallback) {
-    check.only_fields(part, field, {"shape", "size", "radius", "length", "offset", "rpy_deg", "colour"});
-    if (!part.contains("shape")) check.error(field, "missing field 'shape' (box, cylinder or sphere)");
+// What a part takes from its element where it says nothing itself, and where its files are.
+struct PartContext {
+    Colour colour{0.7f, 0.7f, 0.7f};
+    std::shared_ptr<const Texture> texture;
+    double texture_size = 1.0;
+    std::filesystem::path folder;  // the scene file's: relative mesh and texture paths start there
+    TextureCache* textures = nullptr;
+};
+
+std::string scene_relative(const std::filesystem::path& folder, const std::string& file) {
+    const std::filesystem::path given(file);
+    return (given.is_absolute() ? given : folder / given).lexically_normal().string();
+}
+
+// A part's or an element's "texture" (an image file) and "texture_size" (m per image), over the fallback's.
+void read_texture(const Validator& check, const json& item, const std::string& field, const PartContext& context,
+                  std::shared_ptr<const Texture>& texture, double& texture_size) {
+    texture = context.texture;
+    texture_size = context.texture_size;
+    if (item.contains("texture")) {
+        const std::string file = check.text(item["texture"], field + ".texture");
+        try {
+            texture = context.textures->get(scene_relative(context.folder, file));
+        } catch (const Error& error) {
+            check.error(field + ".texture", error.what());
+        }
+    }
+    if (item.contains("texture_size")) texture_size = check.positive(item["texture_size"], field + ".texture_size");
+}
+
+Shape read_part(const Validator& check, const json& part, const std::string& field, const PartContext& context) {
+    check.only_fields(part, field, {"shape", "size", "radius", "length", "offset", "rpy_deg", "colour", "file", "scale",
+                                    "texture", "texture_size"});
+    if (!part.contains("shape")) check.error(field, "missing field 'shape' (box, cylinder, sphere or mesh)");
     Shape shape;
     const std::string kind = check.text(part["shape"], field + ".shape");
+    if (kind != "mesh" && (part.contains("file") || part.contains("scale")))
+        check.error(field, "'file' and 'scale' are for a mesh part");
     if (kind == "box") {
         shape.type = ShapeType::Box;
         if (!part.contains("size")) check.error(field, "a box needs 'size': [x, y, z] full extents in m");
@@ -98,13 +134,25 @@ Shape read_part(const Validator& check, const json& part, const std::string& fie
             if (!part.contains("length")) check.error(field, "a cylinder needs 'length' in m");
             shape.length = check.positive(part["length"], field + ".length");
         }
+    } else if (kind == "mesh") {
+        shape.type = ShapeType::Mesh;
+        if (!part.contains("file")) check.error(field, "a mesh needs 'file': a mesh file Assimp reads (OBJ, STL, DAE, ...)");
+        Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+        if (part.contains("scale")) scale = check.vector<3>(part["scale"], field + ".scale");
+        if (!(scale.minCoeff() > 0.0)) check.error(field + ".scale", "factors must be positive");
+        try {
+            shape.mesh = load_mesh(scene_relative(context.folder, check.text(part["file"], field + ".file")), scale);
+        } catch (const Error& error) {
+            check.error(field + ".file", error.what());
+        }
     } else {
-        check.error(field + ".shape", "expected box, cylinder or sphere, got '" + kind + "'");
+        check.error(field + ".shape", "expected box, cylinder, sphere or mesh, got '" + kind + "'");
     }
     if (part.contains("offset")) shape.origin.translation() = check.vector<3>(part["offset"], field + ".offset");
     if (part.contains("rpy_deg"))
         shape.origin.linear() = rotation_rpy(check.vector<3>(part["rpy_deg"], field + ".rpy_deg") * kDegree);
-    shape.colour = part.contains("colour") ? check.colour(part["colour"], field + ".colour") : fallback;
+    shape.colour = part.contains("colour") ? check.colour(part["colour"], field + ".colour") : context.colour;
+    read_texture(check, part, field, context, shape.texture, shape.texture_size);
     return shape;
 }
 
@@ -205,6 +253,8 @@ SceneDesc load_scene(const std::string& path) {
         check.error("schema", std::string("expected \"") + kSchema + "\"");
     SceneDesc scene;
     scene.source_path = path;
+    const std::filesystem::path folder = std::filesystem::absolute(std::filesystem::path(path)).parent_path();
+    TextureCache textures;
     scene.name = root.contains("name") ? check.text(root["name"], "name") : path;
 
     if (root.contains("rooms")) {
@@ -229,8 +279,8 @@ SceneDesc load_scene(const std::string& path) {
     for (size_t i = 0; i < root["elements"].size(); ++i) {
         const std::string field = "elements[" + std::to_string(i) + "]";
         const json& item = root["elements"][i];
-        check.only_fields(item, field,
-                          {"name", "category", "pos", "yaw_deg", "mass", "friction", "colour", "parts", "schedule"});
+        check.only_fields(item, field, {"name", "category", "pos", "yaw_deg", "mass", "friction", "colour", "texture",
+                                        "texture_size", "parts", "schedule"});
         for (const char* key : {"name", "category", "pos", "parts"})
             if (!item.contains(key)) check.error(field, std::string("missing field '") + key + "'");
         SceneElement element;
@@ -252,12 +302,15 @@ SceneDesc load_scene(const std::string& path) {
             element.friction = check.number(item["friction"], field + ".friction");
             if (element.friction < 0.0) check.error(field + ".friction", "expected >= 0");
         }
-        const Colour colour = item.contains("colour") ? check.colour(item["colour"], field + ".colour")
-                                                      : Colour{0.7f, 0.7f, 0.7f};
+        PartContext context;
+        context.folder = folder;
+        context.textures = &textures;
+        if (item.contains("colour")) context.colour = check.colour(item["colour"], field + ".colour");
+        read_texture(check, item, field, context, context.texture, context.texture_size);
         const json& parts = item["parts"];
         if (!parts.is_array() || parts.empty()) check.error(field + ".parts", "expected a non-empty array");
         for (size_t p = 0; p < parts.size(); ++p)
-            element.parts.push_back(read_part(check, parts[p], field + ".parts[" + std::to_string(p) + "]", colour));
+            element.parts.push_back(read_part(check, parts[p], field + ".parts[" + std::to_string(p) + "]", context));
         if (item.contains("schedule")) {
             // Only what stays put by ground truth may change on its own: a scheduled object would be both
             // driven and free, and floors and walls bound the rooms the sampler places the robot in.

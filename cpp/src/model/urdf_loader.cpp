@@ -18,6 +18,7 @@
 #include "model/file_text.h"
 #include "model/mesh_loader.h"
 #include "model/shape_geometry.h"
+#include "model/texture_loader.h"
 
 namespace scp {
 namespace {
@@ -349,6 +350,15 @@ RobotDesc load_urdf(const std::string& path, bool weld_root) {
             Shape shape = to_shape(visual->geometry, visual->origin, path, line, name);
             if (visual->material) {
                 shape.colour = {visual->material->color.r, visual->material->color.g, visual->material->color.b};
+                if (!visual->material->texture_filename.empty()) {
+                    const std::string& file = visual->material->texture_filename;
+                    try {
+                        shape.texture = load_texture(resolve_mesh_path(file, path));
+                    } catch (const Error& error) {
+                        fail(error.status(), where(path, line) + ": link '" + name + "': texture '" + file + "': " +
+                                                 error.what());
+                    }
+                }
             }
             link.visuals.push_back(shape);
         }

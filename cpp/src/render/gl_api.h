@@ -63,7 +63,14 @@ namespace scp {
     X(PFNGLREADPIXELSPROC, ReadPixels)                                                                      \
     X(PFNGLPIXELSTOREIPROC, PixelStorei)                                                                    \
     X(PFNGLDRAWELEMENTSPROC, DrawElements)                                                                  \
-    X(PFNGLFINISHPROC, Finish)
+    X(PFNGLFINISHPROC, Finish)                                                                              \
+    X(PFNGLGENTEXTURESPROC, GenTextures)                                                                    \
+    X(PFNGLBINDTEXTUREPROC, BindTexture)                                                                    \
+    X(PFNGLDELETETEXTURESPROC, DeleteTextures)                                                              \
+    X(PFNGLTEXIMAGE2DPROC, TexImage2D)                                                                      \
+    X(PFNGLTEXPARAMETERIPROC, TexParameteri)                                                                \
+    X(PFNGLGENERATEMIPMAPPROC, GenerateMipmap)                                                              \
+    X(PFNGLACTIVETEXTUREPROC, ActiveTexture)
 
 struct GlApi {
 #define SCP_GL_DECLARE(type, name) type name = nullptr;

@@ -5,11 +5,15 @@
 namespace scp {
 namespace {
 
+// A primitive's vertex: no texture coordinates (a texture on a primitive is projected in the shader) and white,
+// so that the part's colour alone shows.
 void add_vertex(PrimitiveMesh& mesh, float x, float y, float z, float nx, float ny, float nz) {
-    mesh.vertices.insert(mesh.vertices.end(), {x, y, z, nx, ny, nz});
+    mesh.vertices.insert(mesh.vertices.end(), {x, y, z, nx, ny, nz, 0.0f, 0.0f, 1.0f, 1.0f, 1.0f});
 }
 
-uint32_t vertex_count(const PrimitiveMesh& mesh) { return static_cast<uint32_t>(mesh.vertices.size() / 6); }
+uint32_t vertex_count(const PrimitiveMesh& mesh) {
+    return static_cast<uint32_t>(mesh.vertices.size() / PrimitiveMesh::kFloatsPerVertex);
+}
 
 }  // namespace
 
@@ -82,10 +86,11 @@ PrimitiveMesh make_sphere_mesh(int segments, int rings) {
     return mesh;
 }
 
-PrimitiveMesh make_flat_mesh(const TriangleMesh& source) {
+PrimitiveMesh make_flat_mesh(const TriangleMesh& source, const TriangleMesh::Part& part) {
     PrimitiveMesh mesh;
-    mesh.vertices.reserve(source.triangles.size() * 18);
-    for (const auto& triangle : source.triangles) {
+    mesh.vertices.reserve(static_cast<size_t>(part.triangle_count) * 3 * PrimitiveMesh::kFloatsPerVertex);
+    for (uint32_t t = part.first_triangle; t < part.first_triangle + part.triangle_count; ++t) {
+        const auto& triangle = source.triangles[t];
         const Eigen::Vector3d& a = source.vertices[triangle[0]];
         const Eigen::Vector3d& b = source.vertices[triangle[1]];
         const Eigen::Vector3d& c = source.vertices[triangle[2]];
@@ -93,9 +98,14 @@ PrimitiveMesh make_flat_mesh(const TriangleMesh& source) {
         if (!(cross.norm() > 0.0)) continue;  // degenerate: no area, no normal
         const Eigen::Vector3f n = cross.normalized().cast<float>();
         const uint32_t first = vertex_count(mesh);
-        for (const Eigen::Vector3d* p : {&a, &b, &c})
-            add_vertex(mesh, static_cast<float>(p->x()), static_cast<float>(p->y()), static_cast<float>(p->z()), n.x(),
-                       n.y(), n.z());
+        for (uint32_t index : triangle) {
+            const Eigen::Vector3d& p = source.vertices[index];
+            const std::array<float, 2> uv = source.uvs.empty() ? std::array<float, 2>{0.0f, 0.0f} : source.uvs[index];
+            const Colour colour = source.colours.empty() ? Colour{1.0f, 1.0f, 1.0f} : source.colours[index];
+            mesh.vertices.insert(mesh.vertices.end(),
+                                 {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), n.x(),
+                                  n.y(), n.z(), uv[0], uv[1], colour[0], colour[1], colour[2]});
+        }
         mesh.indices.insert(mesh.indices.end(), {first, first + 1, first + 2});
     }
     return mesh;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <map>
 
 #include "common/error.h"
 #include "model/schedule.h"
@@ -14,6 +15,8 @@ namespace {
 const char* kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
+layout(location = 2) in vec2 uv;
+layout(location = 3) in vec3 colour;
 uniform mat4 u_model;
 uniform mat4 u_view_projection;
 uniform mat3 u_normal_matrix;
@@ -21,24 +24,37 @@ uniform vec3 u_scale;
 out vec3 v_world_normal;
 out vec3 v_local_normal;
 out vec3 v_local_position;
+out vec2 v_uv;
+flat out vec3 v_colour;
 void main() {
     v_world_normal = u_normal_matrix * normal;
     v_local_normal = normal;
     v_local_position = position * u_scale;
+    v_uv = uv;
+    v_colour = colour;
     gl_Position = u_view_projection * (u_model * vec4(position, 1.0));
 }
 )";
 
-// The checker uses the two local coordinates across the face (dropping the one along its normal), so a face
-// lying exactly on a cell boundary does not flicker.
+// Untextured parts (mode 0) are their colour under a metric checker, which uses the two local coordinates
+// across the face (dropping the one along its normal), so a face lying exactly on a cell boundary does not
+// flicker. Textured ones are their colour times the texture: a mesh's by its texture coordinates (mode 2), a
+// primitive's projected across each face like the checker, one image per u_texture_size metres (mode 1).
+// The vertex colour is flat (a triangle takes its first vertex's): interpolating a constant is not exact, and
+// untextured parts must keep the colours they had before meshes carried colours.
 const char* kFragmentShader = R"(#version 330 core
 in vec3 v_world_normal;
 in vec3 v_local_normal;
 in vec3 v_local_position;
+in vec2 v_uv;
+flat in vec3 v_colour;
 uniform vec3 u_colour;
 uniform int u_body_id;
 uniform float u_pattern_size;
 uniform vec3 u_light_direction;
+uniform int u_texture_mode;
+uniform float u_texture_size;
+uniform sampler2D u_texture;
 layout(location = 0) out vec4 out_colour;
 layout(location = 1) out int out_body_id;
 void main() {
@@ -47,9 +63,16 @@ void main() {
     vec3 a = abs(v_local_normal);
     vec2 across = a.x >= a.y && a.x >= a.z ? v_local_position.yz
                 : (a.y >= a.z ? v_local_position.xz : v_local_position.xy);
-    vec2 cell = floor(across / u_pattern_size);
-    float checker = mod(cell.x + cell.y, 2.0);
-    vec3 colour = u_colour * (0.5 + 0.5 * lambert) * (0.8 + 0.2 * checker);
+    vec3 base = u_colour * v_colour;
+    vec3 colour;
+    if (u_texture_mode == 0) {
+        vec2 cell = floor(across / u_pattern_size);
+        float checker = mod(cell.x + cell.y, 2.0);
+        colour = base * (0.5 + 0.5 * lambert) * (0.8 + 0.2 * checker);
+    } else {
+        vec2 coordinates = u_texture_mode == 1 ? across / u_texture_size : v_uv;
+        colour = base * texture(u_texture, coordinates).rgb * (0.5 + 0.5 * lambert);
+    }
     out_colour = vec4(colour, 1.0);
     out_body_id = u_body_id;
 }
@@ -161,13 +184,21 @@ Renderer::~Renderer() {
 
 std::vector<PrimitiveMesh> Renderer::build_instances() {
     std::vector<PrimitiveMesh> meshes = {make_box_mesh(), make_cylinder_mesh(24), make_sphere_mesh(24, 12)};
-    auto add = [this, &meshes](int body_id, const Shape& shape, float pattern, const Schedule* colour_schedule) {
+    std::map<const Texture*, int> texture_index;
+    auto texture_of = [this, &texture_index](const std::shared_ptr<const Texture>& texture) {
+        auto found = texture_index.find(texture.get());
+        if (found != texture_index.end()) return found->second;
+        texture_sources_.push_back(texture);
+        return texture_index[texture.get()] = static_cast<int>(texture_sources_.size()) - 1;
+    };
+    auto add = [&](int body_id, const Shape& shape, float pattern, const Schedule* colour_schedule) {
         Instance instance;
         instance.body_id = body_id;
         instance.colour_schedule = colour_schedule;
         instance.in_body = shape.origin;
         instance.colour = Eigen::Vector3f(shape.colour[0], shape.colour[1], shape.colour[2]);
         instance.pattern_size = pattern;
+        instance.texture_size = static_cast<float>(shape.texture_size);
         switch (shape.type) {
             case ShapeType::Box:
                 instance.mesh = 0;
@@ -181,11 +212,31 @@ std::vector<PrimitiveMesh> Renderer::build_instances() {
                 instance.mesh = 2;
                 instance.scale = Eigen::Vector3f::Constant(static_cast<float>(shape.radius));
                 break;
-            case ShapeType::Mesh:
-                instance.mesh = static_cast<int>(meshes.size());
-                meshes.push_back(make_flat_mesh(*shape.mesh));
+            case ShapeType::Mesh: {
+                // A mesh with colours of its own shows them (as RViz shows a COLLADA file's); one without takes
+                // the URDF's or scene's colour. Each part is drawn with its own texture, else the shape's.
+                const TriangleMesh& mesh = *shape.mesh;
+                if (mesh.has_own_colours) instance.colour = Eigen::Vector3f::Ones();
                 instance.scale = Eigen::Vector3f::Ones();
-                break;
+                for (const TriangleMesh::Part& part : mesh.parts) {
+                    Instance drawn = instance;
+                    drawn.mesh = static_cast<int>(meshes.size());
+                    meshes.push_back(make_flat_mesh(mesh, part));
+                    if (part.texture >= 0) {
+                        drawn.texture = texture_of(mesh.textures[part.texture]);
+                        drawn.texture_mode = 2;
+                    } else if (shape.texture && !mesh.uvs.empty()) {
+                        drawn.texture = texture_of(shape.texture);
+                        drawn.texture_mode = 2;
+                    }
+                    instances_.push_back(drawn);
+                }
+                return;
+            }
+        }
+        if (shape.texture) {
+            instance.texture = texture_of(shape.texture);
+            instance.texture_mode = 1;
         }
         instances_.push_back(instance);
     };
@@ -245,6 +296,27 @@ void Renderer::create_gl_objects(const std::vector<PrimitiveMesh>& sources) {
     uniform_body_id_ = gl_.GetUniformLocation(program_, "u_body_id");
     uniform_pattern_ = gl_.GetUniformLocation(program_, "u_pattern_size");
     uniform_light_ = gl_.GetUniformLocation(program_, "u_light_direction");
+    uniform_texture_mode_ = gl_.GetUniformLocation(program_, "u_texture_mode");
+    uniform_texture_size_ = gl_.GetUniformLocation(program_, "u_texture_size");
+    gl_.UseProgram(program_);
+    gl_.Uniform1i(gl_.GetUniformLocation(program_, "u_texture"), 0);  // texture unit 0
+
+    // Each texture once, with mipmaps so that a distant textured wall averages rather than aliases.
+    textures_.assign(texture_sources_.size(), 0);
+    for (size_t t = 0; t < texture_sources_.size(); ++t) {
+        const Texture& image = *texture_sources_[t];
+        gl_.GenTextures(1, &textures_[t]);
+        gl_.BindTexture(GL_TEXTURE_2D, textures_[t]);
+        gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                       image.rgba.data());
+        gl_.GenerateMipmap(GL_TEXTURE_2D);
+        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    }
+    gl_.BindTexture(GL_TEXTURE_2D, 0);
 
     meshes_.assign(sources.size(), Mesh{});
     for (size_t m = 0; m < sources.size(); ++m) {
@@ -259,11 +331,15 @@ void Renderer::create_gl_objects(const std::vector<PrimitiveMesh>& sources) {
         gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh.index_buffer);
         gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, sources[m].indices.size() * sizeof(uint32_t),
                        sources[m].indices.data(), GL_STATIC_DRAW);
-        gl_.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-        gl_.EnableVertexAttribArray(0);
-        gl_.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                                reinterpret_cast<void*>(3 * sizeof(float)));
-        gl_.EnableVertexAttribArray(1);
+        const GLsizei stride = PrimitiveMesh::kFloatsPerVertex * sizeof(float);
+        const int sizes[4] = {3, 3, 2, 3};  // position, normal, uv, colour
+        size_t offset = 0;
+        for (GLuint attribute = 0; attribute < 4; ++attribute) {
+            gl_.VertexAttribPointer(attribute, sizes[attribute], GL_FLOAT, GL_FALSE, stride,
+                                    reinterpret_cast<void*>(offset * sizeof(float)));
+            gl_.EnableVertexAttribArray(attribute);
+            offset += sizes[attribute];
+        }
         mesh.index_count = static_cast<int>(sources[m].indices.size());
     }
     gl_.BindVertexArray(0);
@@ -297,6 +373,9 @@ void Renderer::destroy_gl_objects() {
     }
     for (unsigned* buffer : {&colour_buffer_, &id_buffer_, &depth_buffer_})
         if (*buffer) gl_.DeleteRenderbuffers(1, buffer);
+    for (unsigned& texture : textures_)
+        if (texture) gl_.DeleteTextures(1, &texture);
+    textures_.clear();
     if (framebuffer_) gl_.DeleteFramebuffers(1, &framebuffer_);
     if (program_) gl_.DeleteProgram(program_);
     colour_buffer_ = id_buffer_ = depth_buffer_ = framebuffer_ = program_ = 0;
@@ -358,6 +437,12 @@ void Renderer::render(const World& world, uint8_t* rgb, int32_t* body_ids) {
         }
         gl_.Uniform1i(uniform_body_id_, instance.body_id);
         gl_.Uniform1f(uniform_pattern_, instance.pattern_size);
+        gl_.Uniform1i(uniform_texture_mode_, instance.texture_mode);
+        if (instance.texture_mode != 0) {
+            gl_.Uniform1f(uniform_texture_size_, instance.texture_size);
+            gl_.ActiveTexture(GL_TEXTURE0);
+            gl_.BindTexture(GL_TEXTURE_2D, textures_[instance.texture]);
+        }
         gl_.DrawElements(GL_TRIANGLES, meshes_[instance.mesh].index_count, GL_UNSIGNED_INT, nullptr);
     }
     gl_.BindVertexArray(0);

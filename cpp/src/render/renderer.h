@@ -58,6 +58,9 @@ private:
         Eigen::Vector3f colour;
         float pattern_size;            // checker cell edge, m
         const Schedule* colour_schedule;  // the element's colour schedule, or null
+        int texture = -1;              // index into textures_
+        int texture_mode = 0;          // 0: checker, 1: texture projected across faces, 2: by texture coordinates
+        float texture_size = 1.0f;     // m per image (mode 1)
     };
 
     // Fills instances_ and returns the meshes they index (primitives first), to be uploaded once.
@@ -74,9 +77,12 @@ private:
     std::string vendor_, renderer_, version_;
     std::vector<Instance> instances_;
     std::vector<Mesh> meshes_;
+    std::vector<std::shared_ptr<const Texture>> texture_sources_;  // each distinct texture once
+    std::vector<unsigned> textures_;                                // their GL names
     unsigned program_ = 0, framebuffer_ = 0, colour_buffer_ = 0, id_buffer_ = 0, depth_buffer_ = 0;
     int uniform_model_ = -1, uniform_view_projection_ = -1, uniform_normal_ = -1, uniform_scale_ = -1,
-        uniform_colour_ = -1, uniform_body_id_ = -1, uniform_pattern_ = -1, uniform_light_ = -1;
+        uniform_colour_ = -1, uniform_body_id_ = -1, uniform_pattern_ = -1, uniform_light_ = -1,
+        uniform_texture_mode_ = -1, uniform_texture_size_ = -1;
     std::vector<uint8_t> rgb_rows_;
     std::vector<int32_t> id_rows_;
     std::vector<Eigen::Isometry3d> body_poses_;

@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any, Sequence
 import numpy as np
 
 from ..engine.starts import sample_trial_starts
+from ..runs import page
 from ..runs.files import write_json
 from .classify import METHODS
 from .scoring import NOT_MOVED
@@ -155,4 +156,10 @@ def write_outputs(directory: Path, discovery: "Discovery", views: list[tuple[np.
     write_json(directory / "objects.json", summary)
     write_csv(directory / "objects.csv", objects)
     write_png(directory / "objects.png", discovery, views)
+    p = summary.get("parameters", {})
+    page.write_page(directory, f"Object discovery: {Path(str(p.get('robot', 'robot'))).stem} in "
+                               f"{Path(str(p.get('scene', 'scene'))).stem}, {summary['trials']} trials",
+                    [("Result", page.preformatted(format_summary(summary))),
+                     ("Figure", page.figure("objects.png", "start views with each segment's call outlined")),
+                     ("Provenance", page.provenance(summary))])
     return summary

@@ -52,9 +52,11 @@ def rl_setup(model: Model) -> dict[str, Any]:
             "stable_baselines3": stable_baselines3.__version__, "sb3_contrib": sb3_contrib.__version__}
 
 
-def run_unit(model: Model, parameters: RlParameters, unit: RlUnit) -> dict[str, Any]:
-    """One run as runs.jsonl stores it, in this process or on a cluster actor."""
-    record = train_and_evaluate(model, parameters, list(unit.dofs), unit.seed)
+def run_unit(model: Model, parameters: RlParameters, unit: RlUnit, tensorboard: Path | None = None) -> dict[str, Any]:
+    """One run as runs.jsonl stores it, in this process or on a cluster actor; tensorboard: the folder for its
+    TensorBoard events (None on cluster actors, whose files would stay on their machines)."""
+    logged = (tensorboard, f"{unit.condition}_seed{unit.seed}") if tensorboard is not None else None
+    record = train_and_evaluate(model, parameters, list(unit.dofs), unit.seed, tensorboard=logged)
     return {"trial": unit.key, "condition": unit.condition, "seed": unit.seed, "dofs": list(unit.dofs), **record}
 
 
@@ -142,7 +144,7 @@ class RlExperiment(ResumableRun[RlParameters]):
     def _local_runs(self, todo: list[RlUnit]) -> Iterator[dict[str, Any]]:
         for unit in todo:
             self.report(f"run {unit.condition} seed {unit.seed}: {', '.join(unit.dofs)}")
-            yield run_unit(self.model, self.parameters, unit)
+            yield run_unit(self.model, self.parameters, unit, tensorboard=self.directory / "tensorboard")
 
     def _run(self) -> dict[str, Any]:
         p = self.parameters

@@ -6,6 +6,7 @@ sampled goals), evaluated with the deterministic policy on held-out fresh starts
 from __future__ import annotations
 
 import time
+from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
@@ -42,9 +43,12 @@ def learner_class(algorithm: str) -> Any:
 
 
 def train_and_evaluate(model: Model, parameters: RlParameters, dofs: list[str], seed: int,
-                       on_checkpoint: Callable[[dict[str, Any]], None] | None = None) -> dict[str, Any]:
+                       on_checkpoint: Callable[[dict[str, Any]], None] | None = None,
+                       tensorboard: tuple[Path, str] | None = None) -> dict[str, Any]:
     """One (DOF set, seed) run: its checkpoints' evaluation success and distance, and its training episodes';
-    on_checkpoint, if given, sees each checkpoint's figures as they come."""
+    on_checkpoint, if given, sees each checkpoint's figures as they come. tensorboard: (folder, run name) for
+    SB3's TensorBoard events (its training statistics, and eval/success and eval/distance_m at each
+    checkpoint); they change nothing the run computes."""
     import torch
     from stable_baselines3 import HerReplayBuffer
     from stable_baselines3.common.vec_env import VecNormalize
@@ -64,6 +68,11 @@ def train_and_evaluate(model: Model, parameters: RlParameters, dofs: list[str], 
         policy_kwargs=dict(net_arch=list(p.net_arch), n_critics=p.n_critics), replay_buffer_class=HerReplayBuffer,
         replay_buffer_kwargs=dict(n_sampled_goal=p.n_sampled_goal, goal_selection_strategy="future"),
         seed=seed, device="cpu", verbose=0)
+    if tensorboard:
+        from stable_baselines3.common.logger import configure
+
+        # One event file per run, in folder/run name, for the whole run (SB3 would start one per learn call).
+        learner.set_logger(configure(str(tensorboard[0] / tensorboard[1]), ["tensorboard"]))
     evaluation = EnvBatch(model, p.eval_starts, task=p.task, reward_type=p.reward_type, dofs=dofs,
                           max_steps=EPISODE_STEPS, num_threads=p.threads, sampler=START_DISTRIBUTIONS["reach"])
     eval_seeds = [engine_seed(p.eval_seed + j) for j in range(p.eval_starts)]
@@ -72,6 +81,10 @@ def train_and_evaluate(model: Model, parameters: RlParameters, dofs: list[str], 
     for c in range(1, p.checkpoints + 1):
         learner.learn(interval, reset_num_timesteps=False)
         rate, median = evaluate(learner, env.normalize_obs, evaluation, eval_seeds)
+        if tensorboard:
+            learner.logger.record("eval/success", rate)
+            learner.logger.record("eval/distance_m", median)
+            learner.logger.dump(c * interval)
         checkpoints.append(c * interval)
         success.append(rate)
         distance.append(median)

@@ -191,3 +191,10 @@ def write_outputs(directory: Path, summary: dict[str, Any]) -> None:
     figure.tight_layout()
     figure.savefig(directory / "rl.png", dpi=110)
     plt.close(figure)
+    from ..runs import page
+
+    p = summary["parameters"]
+    page.write_page(directory, f"SCP-guided RL: {p['robot']} {p['task']} in {p['scene']}",
+                    [("Result", page.preformatted(format_table(summary))),
+                     ("Figure", page.figure("rl.png", "learning curves and final success per condition")),
+                     ("Provenance", page.provenance(summary))])

@@ -7,6 +7,7 @@ import json
 import os
 from pathlib import Path
 
+from ..runs import page
 from .compare import Comparison
 from .names import short_name
 
@@ -112,3 +113,8 @@ def write_comparison(directory: Path, comparison: Comparison) -> None:
     os.replace(temporary, directory / "compare.json")
     _write_csv(directory / "compare.csv", comparison)
     _plot(directory / "compare.png", comparison)
+    page.write_page(directory, f"SCP across {len(comparison.runs)} runs",
+                    [("Result", page.preformatted(format_comparison(comparison))),
+                     ("Figure", page.figure("compare.png", "SCP per DOF per run, and the rank agreement of each pair")),
+                     ("Runs", "".join(f'<p><a href="{page.escape(Path(run.directory).name)}/index.html">'
+                                      f"{page.escape(run.label)}</a></p>" for run in comparison.runs))])

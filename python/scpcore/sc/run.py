@@ -33,7 +33,9 @@ from .claims import paired_tests
 from .control import claims_against_control, decompose, environmental, environmental_sweep, environmental_vs_contact
 from .diagnostics import result_warnings
 from .estimate import DEFAULT_FRACTION, SWEEP_FRACTIONS, DofEstimate, calibrated_thresholds, estimate
+from .examples import replay_examples
 from .experiment import CONTROLS, ExperimentRecord, ExperimentRunner, SimulatedTrial, check_action_scale, check_control
+from .page import write_scp_page
 from .ranks import bootstrap_tau, kendall_tau
 from .report import write_reports
 
@@ -364,13 +366,14 @@ class ScpRun(ResumableRun[RunParameters]):
                          records_of=lambda result: [result], keep=keep, finished=finished, total=p.trials,
                          pending=len(todo))
             renderer_info = {"gl_backend": runner.renderer.backend, "gl_renderer": runner.renderer.gl_renderer}
+            default_threshold, default_sweep = calibrated_thresholds(scale)
+            threshold = p.threshold if p.threshold is not None else default_threshold
+            sweep = sorted(p.sweep) if p.sweep is not None else default_sweep
+            records = [r for t in sorted(finished) for r in finished[t]]
+            examples = replay_examples(self.directory, runner, distance, p.seed, records, threshold)
         finally:
             runner.close()
 
-        default_threshold, default_sweep = calibrated_thresholds(scale)
-        threshold = p.threshold if p.threshold is not None else default_threshold
-        sweep = sorted(p.sweep) if p.sweep is not None else default_sweep
-        records = [r for t in sorted(finished) for r in finished[t]]
         estimates = estimate(records, model.dof_names, threshold, sweep)
         commutes = commute_matrix(finished, model.dof_count, threshold)
         summary = {
@@ -403,6 +406,7 @@ class ScpRun(ResumableRun[RunParameters]):
             "warnings": result_warnings(records, estimates),
         }
         write_reports(self.directory, summary, estimates, threshold, sweep)
+        write_scp_page(self.directory, summary, estimates, threshold, examples)
         return RunResult(self.directory, estimates, threshold, sweep, summary)
 
     def _calibration(self, runner: ExperimentRunner, distance: Any) -> tuple[float, dict[str, Any]]:

@@ -164,6 +164,38 @@ def plot(results: dict[str, Any], path: Path) -> None:
     plt.close(figure)
 
 
+def views(path: Path, seeds: tuple[int, ...] = (1, 2, 5, 7)) -> None:
+    """Fetch's camera at the same start states in the flat (top) and the textured (bottom) apartment, 256 x 256."""
+    import scpcore
+    from PIL import Image
+
+    rows = []
+    for scene in SCENES:
+        model = scpcore.Model("fetch", scene)
+        world = scpcore.World(model)
+        with scpcore.Renderer(model, width=256, height=256) as renderer:
+            row = []
+            for seed in seeds:
+                world.sample_start(seed)
+                row.append(renderer.render(world))
+        rows.append(np.concatenate(row, axis=1))
+    Image.fromarray(np.concatenate(rows, axis=0)).save(path)
+
+
+def screenshot(page: Path, path: Path) -> None:
+    """A run's index.html as Debian's headless Chromium draws it (skipped without chromium)."""
+    import shutil
+    import subprocess
+
+    browser = shutil.which("chromium")
+    if browser is None:
+        print(f"no chromium: {path} not drawn")
+        return
+    subprocess.run([browser, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+                    f"--screenshot={path.resolve()}", "--window-size=1280,3600", page.resolve().as_uri()],
+                   check=True, capture_output=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", default=f"results/textures_{__version__}")
@@ -176,6 +208,8 @@ def main() -> None:
     (out / "textures.json").write_text(json.dumps(results, indent=1))
     (out / "textures.md").write_text(markdown(results))
     plot(results, out / "textures.png")
+    views(out / "views.png")
+    screenshot(out / "fetch_apartment_textured" / "index.html", out / "index_fetch_apartment_textured.png")
     print(markdown(results))
 
 

@@ -14,6 +14,7 @@ namespace {
 
 // Big enough for any texture a robot or room uses; a larger one is more likely a mistake than a need.
 constexpr int kMaxTextureEdge = 8192;
+constexpr std::uintmax_t kMaxTextureFileBytes = 256u << 20;
 
 std::shared_ptr<const Texture> from_stb(stbi_uc* pixels, int width, int height, const std::string& source) {
     if (!pixels) fail(SCP_ERR_PARSE, "texture '" + source + "': not an image stb_image reads (" +
@@ -41,6 +42,9 @@ std::shared_ptr<const Texture> load_texture(const std::string& path) {
     std::error_code ignored;
     if (!std::filesystem::is_regular_file(path, ignored))  // not a device or a folder, which could never end
         fail(SCP_ERR_IO, "texture '" + path + "' is not a file");
+    const auto size = std::filesystem::file_size(path, ignored);
+    if (ignored || size > kMaxTextureFileBytes)
+        fail(SCP_ERR_IO, "texture '" + path + "': larger than " + std::to_string(kMaxTextureFileBytes >> 20) + " MiB");
     const std::string bytes = read_text_file(path, "texture");
     return decode_texture(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), path);
 }

@@ -139,7 +139,7 @@ def test_the_view_command_takes_dofs_and_names_the_trial_it_could_not_start(tmp_
 
 def test_an_interrupted_run_stops_with_one_line_naming_the_resume_command(tmp_path: Path) -> None:
     out = tmp_path / "run"
-    process = subprocess.Popen([sys.executable, "-m", "scpcore.cli", "run", "--trials", "40", "--features", "pixel",
+    process = subprocess.Popen([sys.executable, "-m", "scpcore.cli", "run", "--trials", "12", "--features", "pixel",
                                 "--control", "none", "--out", str(out)], stderr=subprocess.PIPE, text=True)
     log = out / "experiments.jsonl"
     for _ in range(600):  # up to 60 s for a first trial on a loaded machine
@@ -157,4 +157,8 @@ def test_an_interrupted_run_stops_with_one_line_naming_the_resume_command(tmp_pa
     assert last.startswith("scp-bench: interrupted with ") and "Traceback" not in err
     assert last.endswith(f"continue with: scp-bench run --resume --out {out}")
     kept = log.read_bytes().count(b"\n")
-    assert 1 <= kept < 40
+    assert 1 <= kept < 12
+    from scpcore.cli import main
+
+    assert main(["run", "--resume", "--out", str(out)]) == 0  # the command it named goes on from there
+    assert log.read_bytes().count(b"\n") == 12

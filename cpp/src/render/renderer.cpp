@@ -36,13 +36,39 @@ void main() {
 }
 )";
 
-// Untextured parts (mode 0) are their colour under a metric checker, which uses the two local coordinates
-// across the face (dropping the one along its normal), so a face lying exactly on a cell boundary does not
-// flicker. Textured ones are their colour times the texture: a mesh's by its texture coordinates (mode 2), a
-// primitive's projected across each face like the checker, one image per u_texture_size metres (mode 1).
-// The vertex colour is flat (a triangle takes its first vertex's): interpolating a constant is not exact, and
-// untextured parts must keep the colours they had before meshes carried colours.
-const char* kFragmentShader = R"(#version 330 core
+// Two programs share the vertex shader. Untextured parts are their colour under a metric checker, which uses
+// the two local coordinates across the face (dropping the one along its normal), so a face lying exactly on a
+// cell boundary does not flicker. The vertex colour (a mesh's own, else white) is flat (a triangle takes its
+// first vertex's): interpolating a constant is not exact, and untextured parts keep the exact colours they had
+// before meshes carried colours.
+const char* kCheckerFragmentShader = R"(#version 330 core
+in vec3 v_world_normal;
+in vec3 v_local_normal;
+in vec3 v_local_position;
+flat in vec3 v_colour;
+uniform vec3 u_colour;
+uniform int u_body_id;
+uniform float u_pattern_size;
+uniform vec3 u_light_direction;
+layout(location = 0) out vec4 out_colour;
+layout(location = 1) out int out_body_id;
+void main() {
+    vec3 n = normalize(v_world_normal);
+    float lambert = max(dot(n, -u_light_direction), 0.0);
+    vec3 a = abs(v_local_normal);
+    vec2 across = a.x >= a.y && a.x >= a.z ? v_local_position.yz
+                : (a.y >= a.z ? v_local_position.xz : v_local_position.xy);
+    vec2 cell = floor(across / u_pattern_size);
+    float checker = mod(cell.x + cell.y, 2.0);
+    vec3 colour = u_colour * v_colour * (0.5 + 0.5 * lambert) * (0.8 + 0.2 * checker);
+    out_colour = vec4(colour, 1.0);
+    out_body_id = u_body_id;
+}
+)";
+
+// Textured parts are their colour times the texture: a mesh's by its texture coordinates (u_projected 0), a
+// primitive's projected across each face like the checker, one image per u_texture_size metres (1).
+const char* kTexturedFragmentShader = R"(#version 330 core
 in vec3 v_world_normal;
 in vec3 v_local_normal;
 in vec3 v_local_position;
@@ -50,9 +76,8 @@ in vec2 v_uv;
 flat in vec3 v_colour;
 uniform vec3 u_colour;
 uniform int u_body_id;
-uniform float u_pattern_size;
 uniform vec3 u_light_direction;
-uniform int u_texture_mode;
+uniform int u_projected;
 uniform float u_texture_size;
 uniform sampler2D u_texture;
 layout(location = 0) out vec4 out_colour;
@@ -63,16 +88,8 @@ void main() {
     vec3 a = abs(v_local_normal);
     vec2 across = a.x >= a.y && a.x >= a.z ? v_local_position.yz
                 : (a.y >= a.z ? v_local_position.xz : v_local_position.xy);
-    vec3 base = u_colour * v_colour;
-    vec3 colour;
-    if (u_texture_mode == 0) {
-        vec2 cell = floor(across / u_pattern_size);
-        float checker = mod(cell.x + cell.y, 2.0);
-        colour = base * (0.5 + 0.5 * lambert) * (0.8 + 0.2 * checker);
-    } else {
-        vec2 coordinates = u_texture_mode == 1 ? across / u_texture_size : v_uv;
-        colour = base * texture(u_texture, coordinates).rgb * (0.5 + 0.5 * lambert);
-    }
+    vec2 coordinates = u_projected == 1 ? across / u_texture_size : v_uv;
+    vec3 colour = u_colour * v_colour * texture(u_texture, coordinates).rgb * (0.5 + 0.5 * lambert);
     out_colour = vec4(colour, 1.0);
     out_body_id = u_body_id;
 }
@@ -252,7 +269,7 @@ std::vector<PrimitiveMesh> Renderer::build_instances() {
     return meshes;
 }
 
-unsigned Renderer::compile_program() {
+unsigned Renderer::compile_program(const char* fragment_source) {
     auto compile = [this](GLenum type, const char* source) {
         const GLuint shader = gl_.CreateShader(type);
         gl_.ShaderSource(shader, 1, &source, nullptr);
@@ -268,7 +285,7 @@ unsigned Renderer::compile_program() {
         return shader;
     };
     const GLuint vertex = compile(GL_VERTEX_SHADER, kVertexShader);
-    const GLuint fragment = compile(GL_FRAGMENT_SHADER, kFragmentShader);
+    const GLuint fragment = compile(GL_FRAGMENT_SHADER, fragment_source);
     const GLuint program = gl_.CreateProgram();
     gl_.AttachShader(program, vertex);
     gl_.AttachShader(program, fragment);
@@ -287,19 +304,23 @@ unsigned Renderer::compile_program() {
 }
 
 void Renderer::create_gl_objects(const std::vector<PrimitiveMesh>& sources) {
-    program_ = compile_program();
-    uniform_model_ = gl_.GetUniformLocation(program_, "u_model");
-    uniform_view_projection_ = gl_.GetUniformLocation(program_, "u_view_projection");
-    uniform_normal_ = gl_.GetUniformLocation(program_, "u_normal_matrix");
-    uniform_scale_ = gl_.GetUniformLocation(program_, "u_scale");
-    uniform_colour_ = gl_.GetUniformLocation(program_, "u_colour");
-    uniform_body_id_ = gl_.GetUniformLocation(program_, "u_body_id");
-    uniform_pattern_ = gl_.GetUniformLocation(program_, "u_pattern_size");
-    uniform_light_ = gl_.GetUniformLocation(program_, "u_light_direction");
-    uniform_texture_mode_ = gl_.GetUniformLocation(program_, "u_texture_mode");
-    uniform_texture_size_ = gl_.GetUniformLocation(program_, "u_texture_size");
-    gl_.UseProgram(program_);
-    gl_.Uniform1i(gl_.GetUniformLocation(program_, "u_texture"), 0);  // texture unit 0
+    const char* fragment_shaders[2] = {kCheckerFragmentShader, kTexturedFragmentShader};
+    for (int p = 0; p < 2; ++p) {
+        Program& program = programs_[p];
+        program.id = compile_program(fragment_shaders[p]);
+        program.model = gl_.GetUniformLocation(program.id, "u_model");
+        program.view_projection = gl_.GetUniformLocation(program.id, "u_view_projection");
+        program.normal = gl_.GetUniformLocation(program.id, "u_normal_matrix");
+        program.scale = gl_.GetUniformLocation(program.id, "u_scale");
+        program.colour = gl_.GetUniformLocation(program.id, "u_colour");
+        program.body_id = gl_.GetUniformLocation(program.id, "u_body_id");
+        program.pattern = gl_.GetUniformLocation(program.id, "u_pattern_size");
+        program.light = gl_.GetUniformLocation(program.id, "u_light_direction");
+        program.projected = gl_.GetUniformLocation(program.id, "u_projected");
+        program.texture_size = gl_.GetUniformLocation(program.id, "u_texture_size");
+    }
+    gl_.UseProgram(programs_[1].id);
+    gl_.Uniform1i(gl_.GetUniformLocation(programs_[1].id, "u_texture"), 0);  // texture unit 0
 
     // Each texture once, with mipmaps so that a distant textured wall averages rather than aliases.
     textures_.assign(texture_sources_.size(), 0);
@@ -377,8 +398,11 @@ void Renderer::destroy_gl_objects() {
         if (texture) gl_.DeleteTextures(1, &texture);
     textures_.clear();
     if (framebuffer_) gl_.DeleteFramebuffers(1, &framebuffer_);
-    if (program_) gl_.DeleteProgram(program_);
-    colour_buffer_ = id_buffer_ = depth_buffer_ = framebuffer_ = program_ = 0;
+    for (Program& program : programs_) {
+        if (program.id) gl_.DeleteProgram(program.id);
+        program = Program{};
+    }
+    colour_buffer_ = id_buffer_ = depth_buffer_ = framebuffer_ = 0;
 }
 
 void Renderer::check_gl(const char* what) {
@@ -406,44 +430,54 @@ void Renderer::render(const World& world, uint8_t* rgb, int32_t* body_ids) {
     const GLint no_body[4] = {0, 0, 0, 0};
     gl_.ClearBufferiv(GL_COLOR, 1, no_body);
     gl_.Clear(GL_DEPTH_BUFFER_BIT);
-    gl_.UseProgram(program_);
-    gl_.UniformMatrix4fv(uniform_view_projection_, 1, GL_FALSE, view_projection.data());
     const Eigen::Vector3f light = Eigen::Vector3f(-0.45f, -0.3f, -0.84f).normalized();
-    gl_.Uniform3fv(uniform_light_, 1, light.data());
-
+    // Untextured parts first, in the order of the model (as before textures existed, so that a scene without
+    // any renders the same bytes), then the textured ones.
     int bound_mesh = -1;
-    for (const Instance& instance : instances_) {
-        const Eigen::Isometry3d pose = body_poses_[instance.body_id] * instance.in_body;
-        Eigen::Matrix4f model_matrix = pose.matrix().cast<float>();
-        model_matrix.block<3, 3>(0, 0) = model_matrix.block<3, 3>(0, 0) * instance.scale.asDiagonal();
-        const Eigen::Matrix3f normal_matrix =
-            pose.linear().cast<float>() * instance.scale.cwiseInverse().asDiagonal();
-        if (instance.mesh != bound_mesh) {
-            gl_.BindVertexArray(meshes_[instance.mesh].vertex_array);
-            bound_mesh = instance.mesh;
+    for (int pass = 0; pass < 2; ++pass) {
+        const Program& program = programs_[pass];
+        bool used = false;
+        for (const Instance& instance : instances_) {
+            if ((instance.texture_mode != 0) != (pass == 1)) continue;
+            if (!used) {
+                gl_.UseProgram(program.id);
+                gl_.UniformMatrix4fv(program.view_projection, 1, GL_FALSE, view_projection.data());
+                gl_.Uniform3fv(program.light, 1, light.data());
+                used = true;
+            }
+            const Eigen::Isometry3d pose = body_poses_[instance.body_id] * instance.in_body;
+            Eigen::Matrix4f model_matrix = pose.matrix().cast<float>();
+            model_matrix.block<3, 3>(0, 0) = model_matrix.block<3, 3>(0, 0) * instance.scale.asDiagonal();
+            const Eigen::Matrix3f normal_matrix =
+                pose.linear().cast<float>() * instance.scale.cwiseInverse().asDiagonal();
+            if (instance.mesh != bound_mesh) {
+                gl_.BindVertexArray(meshes_[instance.mesh].vertex_array);
+                bound_mesh = instance.mesh;
+            }
+            gl_.UniformMatrix4fv(program.model, 1, GL_FALSE, model_matrix.data());
+            gl_.UniformMatrix3fv(program.normal, 1, GL_FALSE, normal_matrix.data());
+            gl_.Uniform3fv(program.scale, 1, instance.scale.data());
+            if (instance.colour_schedule) {
+                // Each part goes from its own colour to the schedule's and back (model/schedule.h).
+                const float w = static_cast<float>(schedule_colour_weight(*instance.colour_schedule, world.time()));
+                const Eigen::Vector3f target(instance.colour_schedule->colour[0], instance.colour_schedule->colour[1],
+                                             instance.colour_schedule->colour[2]);
+                const Eigen::Vector3f colour = (1.0f - w) * instance.colour + w * target;
+                gl_.Uniform3fv(program.colour, 1, colour.data());
+            } else {
+                gl_.Uniform3fv(program.colour, 1, instance.colour.data());
+            }
+            gl_.Uniform1i(program.body_id, instance.body_id);
+            if (pass == 0) {
+                gl_.Uniform1f(program.pattern, instance.pattern_size);
+            } else {
+                gl_.Uniform1i(program.projected, instance.texture_mode == 1 ? 1 : 0);
+                gl_.Uniform1f(program.texture_size, instance.texture_size);
+                gl_.ActiveTexture(GL_TEXTURE0);
+                gl_.BindTexture(GL_TEXTURE_2D, textures_[instance.texture]);
+            }
+            gl_.DrawElements(GL_TRIANGLES, meshes_[instance.mesh].index_count, GL_UNSIGNED_INT, nullptr);
         }
-        gl_.UniformMatrix4fv(uniform_model_, 1, GL_FALSE, model_matrix.data());
-        gl_.UniformMatrix3fv(uniform_normal_, 1, GL_FALSE, normal_matrix.data());
-        gl_.Uniform3fv(uniform_scale_, 1, instance.scale.data());
-        if (instance.colour_schedule) {
-            // Each part goes from its own colour to the schedule's and back (model/schedule.h).
-            const float w = static_cast<float>(schedule_colour_weight(*instance.colour_schedule, world.time()));
-            const Eigen::Vector3f target(instance.colour_schedule->colour[0], instance.colour_schedule->colour[1],
-                                         instance.colour_schedule->colour[2]);
-            const Eigen::Vector3f colour = (1.0f - w) * instance.colour + w * target;
-            gl_.Uniform3fv(uniform_colour_, 1, colour.data());
-        } else {
-            gl_.Uniform3fv(uniform_colour_, 1, instance.colour.data());
-        }
-        gl_.Uniform1i(uniform_body_id_, instance.body_id);
-        gl_.Uniform1f(uniform_pattern_, instance.pattern_size);
-        gl_.Uniform1i(uniform_texture_mode_, instance.texture_mode);
-        if (instance.texture_mode != 0) {
-            gl_.Uniform1f(uniform_texture_size_, instance.texture_size);
-            gl_.ActiveTexture(GL_TEXTURE0);
-            gl_.BindTexture(GL_TEXTURE_2D, textures_[instance.texture]);
-        }
-        gl_.DrawElements(GL_TRIANGLES, meshes_[instance.mesh].index_count, GL_UNSIGNED_INT, nullptr);
     }
     gl_.BindVertexArray(0);
 

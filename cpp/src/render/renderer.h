@@ -67,7 +67,7 @@ private:
     std::vector<PrimitiveMesh> build_instances();
     void create_gl_objects(const std::vector<PrimitiveMesh>& sources);
     void destroy_gl_objects();
-    unsigned compile_program();
+    unsigned compile_program(const char* fragment_source);
     void check_gl(const char* what);
 
     std::shared_ptr<const Model> model_;
@@ -79,10 +79,13 @@ private:
     std::vector<Mesh> meshes_;
     std::vector<std::shared_ptr<const Texture>> texture_sources_;  // each distinct texture once
     std::vector<unsigned> textures_;                                // their GL names
-    unsigned program_ = 0, framebuffer_ = 0, colour_buffer_ = 0, id_buffer_ = 0, depth_buffer_ = 0;
-    int uniform_model_ = -1, uniform_view_projection_ = -1, uniform_normal_ = -1, uniform_scale_ = -1,
-        uniform_colour_ = -1, uniform_body_id_ = -1, uniform_pattern_ = -1, uniform_light_ = -1,
-        uniform_texture_mode_ = -1, uniform_texture_size_ = -1;
+    struct Program {  // a linked program and its uniforms' locations (-1: the program has none of that name)
+        unsigned id = 0;
+        int model = -1, view_projection = -1, normal = -1, scale = -1, colour = -1, body_id = -1, pattern = -1,
+            light = -1, projected = -1, texture_size = -1;
+    };
+    Program programs_[2];  // 0: untextured parts (checker), 1: textured parts
+    unsigned framebuffer_ = 0, colour_buffer_ = 0, id_buffer_ = 0, depth_buffer_ = 0;
     std::vector<uint8_t> rgb_rows_;
     std::vector<int32_t> id_rows_;
     std::vector<Eigen::Isometry3d> body_poses_;

@@ -93,10 +93,12 @@ def test_husky_refuses_its_xacro_template_at_the_expression_and_loads_once_expan
     with pytest.raises(scpcore.ParseError, match=r"husky.urdf:97: <origin> attribute 'rpy' holds the xacro "
                                                  r"expression '\$\(optenv HUSKY_IMU_RPY.*run|expand it first"):
         scpcore.Model(husky, None, camera_link="base_link")
-    if shutil.which("xacro") is None:
+    beside = Path(sys.executable).parent / "xacro"  # installed into this environment, which may not be on PATH
+    xacro = str(beside) if beside.exists() else shutil.which("xacro")
+    if xacro is None:
         pytest.skip("xacro is not installed")
     expanded = tmp_path / "husky.urdf"
-    expanded.write_text(subprocess.run(["xacro", str(husky)], check=True, capture_output=True, text=True).stdout)
+    expanded.write_text(subprocess.run([xacro, str(husky)], check=True, capture_output=True, text=True).stdout)
     (tmp_path / "meshes").symlink_to(husky.parent / "meshes")
     model = scpcore.Model(expanded, "apartment", camera_link="base_link", camera_offset=(0.5, 0, 0.4, 0, 0, 0))
     assert model.dof_names == ["front_left_wheel", "front_right_wheel", "rear_left_wheel", "rear_right_wheel"]

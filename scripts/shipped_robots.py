@@ -58,7 +58,12 @@ def main() -> None:
             row = control[dof["name"]]
             lines.append(f"| {dof['name']} | {dof['scp']:.2f} [{dof['ci95'][0]:.2f}, {dof['ci95'][1]:.2f}] | "
                          f"{row['environmental']['rate']:.2f} | {row['intrinsic']['rate']:.2f} | {dof['main_cause']} |")
-        lines += [""] + [f"- model warning: {w}" for w in summary["model_warnings"]] + \
+        agreement = summary["scp_vs_contact"]
+        tau = "undefined" if agreement["tau"] is None else \
+            f"{agreement['tau']:+.3f} [{agreement['ci95'][0]:+.3f}, {agreement['ci95'][1]:+.3f}]"
+        lines += ["", f"- Kendall tau-b (SCP, fraction of experiments without scene contact): {tau}",
+                  f"- threshold {summary['threshold']:.4g}, weights {summary['weights']['kind']}"]
+        lines += [f"- model warning: {w}" for w in summary["model_warnings"]] + \
                  [f"- result warning: {w}" for w in summary["warnings"]] + [""]
     (OUT / "shipped_robots.md").write_text("\n".join(lines))
     print("\n".join(lines))

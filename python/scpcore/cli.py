@@ -185,7 +185,8 @@ def command_run(args: argparse.Namespace) -> int:
         print(f"  {claim}: holds at {held} of {len(per_threshold)} sweep thresholds")
     for warning in summary["warnings"]:
         print(f"warning: {warning}")
-    print(f"wrote {result.directory}/scp.json, scp.csv, scp.png, sweep.png in {time.perf_counter() - started:.0f} s")
+    print(f"wrote {result.directory}/scp.json, scp.csv, scp.png, sweep.png and index.html (the run's page) in "
+          f"{time.perf_counter() - started:.0f} s")
     return 0
 
 
@@ -210,7 +211,8 @@ def command_objects(args: argparse.Namespace) -> int:
     print(f"{Path(p['robot']).stem} in {Path(p['scene']).stem}: {summary['trials']} trials, "
           f"{summary['experiments']} SC-experiments on {', '.join(summary['dofs'])} from {p['starts']} starts")
     print(format_summary(summary))
-    print(f"wrote {run.directory}/objects.json, objects.csv, objects.png in {time.perf_counter() - started:.0f} s")
+    print(f"wrote {run.directory}/objects.json, objects.csv, objects.png and index.html in "
+          f"{time.perf_counter() - started:.0f} s")
     return 0
 
 
@@ -237,7 +239,7 @@ def command_rl(args: argparse.Namespace) -> int:
           f"highest: {', '.join(chosen['scp_high'])}; fastest gripper: {', '.join(chosen['kinematic'])} "
           f"(SCP from {chosen['scp_source']})")
     print(format_table(summary))
-    print(f"wrote {out}/rl.json, rl.csv, rl.png in {time.perf_counter() - started:.0f} s")
+    print(f"wrote {out}/rl.json, rl.csv, rl.png and index.html in {time.perf_counter() - started:.0f} s")
     return 0
 
 
@@ -257,7 +259,7 @@ def command_compare(args: argparse.Namespace) -> int:
         comparison = compare(out, combinations, base, progress=True, executor=executor)
     write_comparison(out, comparison)
     print(format_comparison(comparison))
-    print(f"wrote {out}/compare.json, compare.csv, compare.png (runs in {out}/<run>/) in "
+    print(f"wrote {out}/compare.json, compare.csv, compare.png, index.html (runs in {out}/<run>/) in "
           f"{time.perf_counter() - started:.0f} s")
     return 0
 

@@ -66,6 +66,7 @@ def test_a_run_writes_its_outputs_and_every_distance(tmp_path: Path) -> None:
     assert len(experiments) == FAST["trials"] * 2
     summary = result.summary
     assert summary["weights"] == {"kind": "none"} and summary["software"]["scpcore"] == scpcore.__version__
+    assert summary["software"]["cpu"] and "torch_cpu_capability" in summary["software"]
     assert len(summary["sweep"]) == 11 and summary["sweep"][-1] / summary["sweep"][0] == pytest.approx(100.0)
     stability = summary["sweep_stability"]
     assert len(stability["tau_vs_default"]) == 11 and stability["thresholds"] == summary["sweep"]

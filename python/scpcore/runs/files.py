@@ -90,13 +90,33 @@ class TrialLog:
         self.close()
 
 
+# The instruction-set extensions that change which kernels numpy and torch pick (and so the last bits of a
+# VGG16 distance): machines of one class differ in them.
+_CPU_FLAGS = ("avx2", "avx512f", "avx512_bf16", "avx512_fp16", "amx_tile", "amx_bf16")
+
+
+def cpu_description() -> str:
+    """The CPU's model name and which of _CPU_FLAGS it has, e.g. "Intel(R) Xeon(R) ... (avx2 avx512f)"."""
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return platform.processor() or platform.machine()
+    first_processor = text.split("\n\n", 1)[0]
+    fields = {key.strip(): value.strip() for key, _, value in
+              (line.partition(":") for line in first_processor.splitlines())}
+    name = fields.get("model name") or platform.machine()
+    flags = set(fields.get("flags", "").split())
+    return f"{name} ({' '.join(f for f in _CPU_FLAGS if f in flags) or 'none of ' + ' '.join(_CPU_FLAGS)})"
+
+
 def software_versions(extra: dict[str, str] | None = None) -> dict[str, str]:
     versions = {"scpcore": __version__, "numpy": np.__version__, "python": platform.python_version(),
-                "platform": platform.platform()}
+                "platform": platform.platform(), "cpu": cpu_description()}
     try:
         import torch
 
         versions["torch"] = torch.__version__
+        versions["torch_cpu_capability"] = torch.backends.cpu.get_cpu_capability()
     except ImportError:
         pass
     versions.update(extra or {})

@@ -8,6 +8,7 @@ Run directory:
   calibration.json   distance scale from views of unrelated start states (sets the default thresholds)
   experiments.jsonl  one line per finished trial, with every experiment's record and distance
   scp.json, scp.csv, scp.png, sweep.png   written when all trials are done
+  index.html, examples/                  the run's page (tables, figures, replayed example experiments)
 """
 
 from __future__ import annotations

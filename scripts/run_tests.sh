@@ -11,4 +11,4 @@ ctest --test-dir build/ctest --output-on-failure
 # long-running tests (marked slow) are left to CI (.ci/run), or SCPCORE_TESTS=all runs them here too.
 marker=(-m "not slow")
 [[ "${SCPCORE_TESTS:-}" == all ]] && marker=()
-cd tests && ../.venv/bin/python -m pytest -q -p no:cacheprovider "${marker[@]}" .
+cd tests && ../.venv/bin/python -m pytest -q -p no:cacheprovider --durations=10 "${marker[@]}" .

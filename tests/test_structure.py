@@ -67,10 +67,48 @@ def test_no_module_imports_one_that_imports_it_back() -> None:
     assert len(graph) > 40  # the walk saw the whole package
 
 
+# Each module is imported in a child forked from an interpreter that has imported the third-party packages the
+# package uses and nothing of scpcore: what "on its own" asks (no module relies on another of scpcore having been
+# imported first) without paying torch's import once per module.
+_IMPORT_EACH = """
+import importlib, os, sys
+for package in ("numpy", "cffi", "torch", "scipy.stats", "matplotlib.pyplot", "PIL.Image", "tqdm", "gymnasium",
+                "stable_baselines3", "sb3_contrib", "ray"):
+    try:
+        importlib.import_module(package)
+    except ImportError:
+        pass
+assert not any(m == "scpcore" or m.startswith("scpcore.") for m in sys.modules)
+running = {}
+
+
+def reap():
+    pid, status = os.wait()
+    name = running.pop(pid)
+    if status != 0:
+        print(f"{name}: exit status {status}", flush=True)
+
+
+for name in sys.argv[1:]:
+    if len(running) >= (os.cpu_count() or 1):
+        reap()
+    pid = os.fork()
+    if pid == 0:
+        try:
+            importlib.import_module(name)
+        except BaseException as error:
+            print(f"{name}: {type(error).__name__}: {error}", flush=True)
+            os._exit(1)
+        os._exit(0)
+    running[pid] = name
+while running:
+    reap()
+"""
+
+
 def test_every_module_imports_on_its_own() -> None:
-    failures = []
-    for name in modules():
-        result = subprocess.run([sys.executable, "-c", f"import {name}"], capture_output=True, text=True)
-        if result.returncode != 0:
-            failures.append(f"{name}: {result.stderr.strip().splitlines()[-1]}")
-    assert not failures, "\n".join(failures)
+    names = sorted(modules())
+    result = subprocess.run([sys.executable, "-c", _IMPORT_EACH, *names], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert not result.stdout.strip(), result.stdout
+    assert len(names) > 40

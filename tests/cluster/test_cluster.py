@@ -60,6 +60,7 @@ def trials_by_number(directory: Path, log: str = "experiments.jsonl") -> dict[in
     return {json.loads(line)["trial"]: line for line in (directory / log).read_text().splitlines()}
 
 
+@pytest.mark.slow  # a local Ray cluster: about 50 s to start, then 40 s
 def test_a_run_on_ray_records_what_the_same_run_records_in_one_process(cluster, local_run, tmp_path) -> None:
     with RayExecutor(actors=2) as executor:
         ScpRun(tmp_path / "ray", PARAMETERS, progress=False, executor=executor).run()
@@ -67,6 +68,7 @@ def test_a_run_on_ray_records_what_the_same_run_records_in_one_process(cluster, 
     assert trials_by_number(tmp_path / "ray") == trials_by_number(local_run)  # byte for byte, in any order
 
 
+@pytest.mark.slow  # Ray, 35 s
 def test_killing_an_actor_mid_run_loses_and_duplicates_no_trial(cluster, local_run, tmp_path) -> None:
     executor = RayExecutor(actors=2)
     killed: list[int] = []
@@ -83,6 +85,7 @@ def test_killing_an_actor_mid_run_loses_and_duplicates_no_trial(cluster, local_r
     assert results(tmp_path / "ray") == results(local_run)
 
 
+@pytest.mark.slow  # Ray, 50 s
 def test_a_run_that_loses_every_actor_stops_with_its_finished_trials_kept(cluster, local_run, tmp_path) -> None:
     executor = RayExecutor(actors=1, max_replacements=0)
 
@@ -98,6 +101,7 @@ def test_a_run_that_loses_every_actor_stops_with_its_finished_trials_kept(cluste
     assert results(tmp_path / "ray") == results(local_run)
 
 
+@pytest.mark.slow  # Ray, 55 s
 def test_a_driver_killed_mid_run_resumes_on_ray_to_the_same_result(cluster, local_run, tmp_path) -> None:
     out = tmp_path / "run"
     command = [sys.executable, "-m", "scpcore.cli", "run", "--trials", str(TRIALS), "--features", "pixel",
@@ -123,6 +127,7 @@ def test_a_driver_killed_mid_run_resumes_on_ray_to_the_same_result(cluster, loca
     assert results(out) == results(local_run)
 
 
+@pytest.mark.slow  # needs the Ray cluster
 def test_actors_of_another_scpcore_version_are_refused(cluster, tmp_path, monkeypatch) -> None:
     import scpcore.cluster.executor as executor_module
 
@@ -153,6 +158,7 @@ def test_an_unreachable_address_is_named_within_the_timeout() -> None:
     assert time.monotonic() - started < 15
 
 
+@pytest.mark.slow  # Ray, 75 s
 def test_object_discovery_on_ray_records_what_it_records_in_one_process(cluster, tmp_path) -> None:
     from scpcore.objects import DiscoveryParameters, DiscoveryRun
 
@@ -236,6 +242,7 @@ def test_an_address_that_accepts_but_is_not_ray_is_named_within_the_timeout(answ
         assert time.monotonic() - started < 5
 
 
+@pytest.mark.slow  # needs the Ray cluster
 def test_another_address_while_connected_and_too_many_actors_are_refused(cluster) -> None:
     with listener_answering(bytes([0, 0, 0, 4, 0, 0, 0, 0, 0])) as port:  # an HTTP/2 server's first frame: SETTINGS
         with pytest.raises(ClusterError, match="already connected to the cluster at"):
@@ -244,6 +251,7 @@ def test_another_address_while_connected_and_too_many_actors_are_refused(cluster
         RayExecutor(actors=3)
 
 
+@pytest.mark.slow  # needs the Ray cluster
 def test_a_unit_that_fails_raises_its_own_error_on_the_driver(cluster) -> None:
     from dataclasses import asdict
 

@@ -79,6 +79,7 @@ def test_every_urdf_of_the_stretch_package_loads_with_its_defaults_named() -> No
         assert all(any(f"joint '{j}' is not a DOF" in w for w in model.warnings) for j in left_out), urdf.name
 
 
+@pytest.mark.slow  # a Stretch run of 249 meshes, 45 s
 def test_stretch_runs_an_scp_run_from_the_package_as_shipped(tmp_path: Path) -> None:
     urdf = next(u for u in stretch_urdfs() if u.name == "stretch_description_SE3_eoa_wrist_dw3_tool_sg3.urdf")
     result = ScpRun(tmp_path / "run", RunParameters(
@@ -110,6 +111,7 @@ def test_husky_refuses_its_xacro_template_at_the_expression_and_loads_once_expan
     assert len(result.estimates) == 4
 
 
+@pytest.mark.slow  # 5000 refused draws and a run at margin 0, 17 s
 def test_r2d2s_pinned_gripper_refusal_names_the_margin_option_and_the_run_seed_and_leaves_no_run(
         tmp_path: Path) -> None:
     r2d2 = pybullet_data_path() / "r2d2.urdf"
@@ -139,6 +141,7 @@ def test_the_view_command_takes_dofs_and_names_the_trial_it_could_not_start(tmp_
     assert "1 DOFs" in capsys.readouterr().out
 
 
+@pytest.mark.slow  # two runs in subprocesses, 40 s
 def test_an_interrupted_run_stops_with_one_line_naming_the_resume_command(tmp_path: Path) -> None:
     out = tmp_path / "run"
     process = subprocess.Popen([sys.executable, "-m", "scpcore.cli", "run", "--trials", "12", "--features", "pixel",

@@ -154,6 +154,7 @@ def test_a_scripted_sweep_pushes_the_box_onto_its_goal(bench: scpcore.Model, see
     assert reward > first_reward
 
 
+@pytest.mark.slow  # 25 s
 def test_an_object_knocked_off_its_table_costs_the_rest_of_the_episode(apartment: scpcore.Model) -> None:
     """Every push step costs, so a fall must not end the episode cheaply: the falling step's reward is the fallen
     state's cost (full distance to the goal, plus the approach term) for each action left, itself included."""

@@ -48,6 +48,7 @@ def test_the_light_box_is_movable_the_static_block_immovable_and_the_unreached_c
     assert found["block"]["interaction"]["predicted"] == "immovable"
 
 
+@pytest.mark.slow  # three discoveries, 25 s
 def test_the_classification_is_the_same_at_one_two_and_four_threads(bench: scpcore.Model, reference) -> None:
     expected = [t.to_json() for t in reference.trials]
     for threads in (1, 4):
@@ -73,6 +74,7 @@ class Interrupted(Exception):
     pass
 
 
+@pytest.mark.slow  # two discoveries, 14 s
 def test_a_resumed_run_classifies_as_an_uninterrupted_one(tmp_path: Path, bench_files, reference) -> None:
     parameters = DiscoveryParameters(robot=str(bench_files[0]), scene=str(bench_files[1]), trials=TRIALS,
                                      starts="anywhere", threads=2, fixed_base=True)
@@ -175,6 +177,7 @@ def write_bench(tmp_path: Path, elements: list[dict], name: str) -> Path:
     return path
 
 
+@pytest.mark.slow  # two discoveries, 12 s
 def test_a_self_model_gain_error_changes_what_the_robot_reads_not_what_happened(bench: scpcore.Model,
                                                                                 reference) -> None:
     biased = discover(bench, trials=TRIALS, starts="anywhere", threads=2, self_model_gain_error=0.05)

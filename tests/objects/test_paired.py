@@ -74,6 +74,7 @@ def test_mcnemar_is_the_exact_binomial_on_discordant_objects() -> None:
     assert result["p"] == pytest.approx(2 * sum(math.comb(9, k) for k in range(3)) / 2 ** 9)
 
 
+@pytest.mark.slow  # two discoveries, 12 s
 def test_two_discoveries_pair_their_touched_objects_and_reproduce_each_methods_pooled_f1(tmp_path) -> None:
     from robot_files import BENCH_SCENE, two_joint_arm
     from scpcore.objects import discover

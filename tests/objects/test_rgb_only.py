@@ -57,6 +57,7 @@ def test_a_region_mostly_of_the_robot_is_no_object_and_a_turned_view_gives_no_re
     assert turned.count == 0 and turned.view_changed
 
 
+@pytest.mark.slow  # 25 s
 def test_rgb_only_readings_find_the_pushed_box_and_make_no_immovable_call(bench: scpcore.Model) -> None:
     found = discover(bench, trials=30, starts="anywhere", threads=2, rgb_only=True)
     objects = {o["name"]: o for o in found.objects()}

@@ -115,6 +115,7 @@ def test_learner_options_out_of_range_are_refused_by_name() -> None:
             RlParameters(**changes).validate(10)
 
 
+@pytest.mark.slow  # TQC training, 20 s
 def test_tqc_with_hindsight_replay_trains_and_reports_each_checkpoint_as_it_comes() -> None:
     model = scpcore.Model("fetch", "apartment")
     parameters = RlParameters(algorithm="tqc", n_critics=1, steps=300, checkpoints=2, learning_starts=100,

@@ -49,6 +49,7 @@ def test_run_specifications_parse_and_bad_ones_are_named() -> None:
             Combination.parse(bad)
 
 
+@pytest.mark.slow  # four runs, 85 s
 def test_compare_runs_each_combination_and_reports_rank_agreement(tmp_path: Path, capsys) -> None:
     out = tmp_path / "cmp"
     arguments = ["compare", "--runs", "fetch:apartment", "fetch:apartment:5", "jackrabbot:apartment",

@@ -141,6 +141,7 @@ def test_the_claims_are_tested_on_the_scp_and_on_its_environmental_part() -> Non
     assert claims["environmental"][0]["pairs"][-1]["trials_lower_only"] == trials
 
 
+@pytest.mark.slow  # 25 s
 def test_a_run_stores_the_decomposition_and_reads_it_back_on_resume(tmp_path: Path) -> None:
     parameters = RunParameters(features="pixel", trials=3, length=4, seed=3, control="empty",
                                dofs=["r_wheel_joint", "shoulder_pan_joint", "wrist_flex_joint"])

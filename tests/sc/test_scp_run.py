@@ -91,6 +91,7 @@ def test_a_trial_log_records_each_trial_once_across_reopening(tmp_path: Path) ->
     assert path.read_text().count("\n") == 3
 
 
+@pytest.mark.slow  # a killed and a whole run, 45 s
 def test_resume_after_a_kill_gives_the_uninterrupted_result(tmp_path: Path) -> None:
     reference = tmp_path / "reference"
     ScpRun(reference, RunParameters(**FAST), progress=False).run()

@@ -30,8 +30,10 @@ def husky_urdf() -> Path:
     text = subprocess.run([str(xacro) if xacro.exists() else "xacro", str(source)], check=True, capture_output=True,
                           text=True).stdout
     (folder / "husky.urdf").write_text(text)
-    if not (folder / "meshes").exists():
-        (folder / "meshes").symlink_to(source.parent / "meshes")
+    link = folder / "meshes"
+    if link.is_symlink():  # an earlier run's, perhaps into another environment
+        link.unlink()
+    link.symlink_to(source.parent / "meshes")
     return folder / "husky.urdf"
 
 

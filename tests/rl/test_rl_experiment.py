@@ -131,7 +131,7 @@ def test_tqc_with_hindsight_replay_trains_and_reports_each_checkpoint_as_it_come
     assert all(0.0 < d < 2.0 for d in record["eval_distance_m"])
 
 
-@pytest.mark.slow  # about 2 minutes of SAC
+@pytest.mark.slow  # SAC for 10 runs: 8 minutes on a 2-core Xeon without AMX
 def test_the_quick_rl_experiment_writes_its_outputs_and_resumes_without_rerunning(tmp_path: Path) -> None:
     model = scpcore.Model("fetch", "apartment")
     path, scp_values = scp_file(tmp_path, model)

@@ -1,5 +1,5 @@
-"""The package's structure: every module imports on its own, in an interpreter that holds no scpcore module (third-
-party packages preloaded), and no module imports another that imports it back (function-local and type-checking
+"""The package's structure: every module imports on its own, in an interpreter that holds no scpcore module
+(third-party packages preloaded), and no module imports another that imports it back (function-local and type-checking
 imports count too: they hide a cycle, they do not remove it). Importing a name from a package's own __init__ (its
 version, its re-exports) is not an edge."""
 

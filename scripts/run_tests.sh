@@ -7,8 +7,9 @@ SCPCORE_EXTRAS=test,rl,ray bash scripts/bootstrap.sh
 cmake -S . -B build/ctest -G Ninja -DSCPCORE_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build/ctest
 ctest --test-dir build/ctest --output-on-failure
-# Run from the tests folder so the installed package (not the source tree) is imported. The slow statistical and
-# long-running tests (marked slow) are left to CI (.ci/run), or SCPCORE_TESTS=all runs them here too.
-marker=(-m "not slow")
+# Run from the tests folder so the installed package (not the source tree) is imported. The long-running tests and
+# the replays of the reference runs (marked slow) are left to CI (.ci/run); the full reruns of the studies the
+# references stand for (marked study) run only with SCPCORE_TESTS=all, which runs everything here.
+marker=(-m "not slow and not study")
 [[ "${SCPCORE_TESTS:-}" == all ]] && marker=()
 cd tests && ../.venv/bin/python -m pytest -q -p no:cacheprovider --durations=10 "${marker[@]}" .

@@ -3,7 +3,7 @@ OpenGL engine driven through a C ABI."""
 
 from __future__ import annotations
 
-__version__ = "0.11.0"
+__version__ = "0.12.0"
 
 from .engine import assets
 from .engine.binding import ffi as _ffi_module_ffi
@@ -18,6 +18,7 @@ from .errors import (
     OutOfMemoryError,
     ParseError,
     ProvenanceError,
+    ReplayMismatchError,
     ScpError,
     ScpIOError,
     StateError,
@@ -48,6 +49,7 @@ __all__ = [
     "LibraryNotFoundError",
     "WeightsError",
     "ProvenanceError",
+    "ReplayMismatchError",
     "library_path",
     "__version__",
 ]

@@ -78,3 +78,10 @@ STATUS_ERRORS: dict[int, type[ScpError]] = {
 class ProvenanceError(InvalidArgumentError):
     """A resumed run whose parameters resolve to another setup (weights, precision, device, renderer, model or
     version) than the one that started it; names the field."""
+
+
+class ReplayMismatchError(ScpError, AssertionError):
+    """A committed reference run that the current code no longer reproduces: names the reference, the experiment
+    and what differed (a physics outcome, a distance beyond its bound, or a pinned verdict)."""
+
+    status_name = "SCP_ERR_REPLAY"

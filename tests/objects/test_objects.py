@@ -237,7 +237,7 @@ def test_a_fixture_is_a_static_element_that_looks_like_an_object(tmp_path: Path,
     assert model.body_masses[lamp] == 0.0 and model.body_masses[model.body_id("box")] == 0.3
 
 
-@pytest.mark.slow
+@pytest.mark.study  # the rerun of reference fetch_apartment_discovery_seed2026 (test_reference_discovery.py)
 def test_fetch_in_the_apartment_tells_movable_from_immovable_on_what_it_touched() -> None:
     """Bundled Fetch, reach starts, run seed 2026, 120 trials. Measured with 0.6.0 (SC method, touched objects):
     movable F1 0.75 [0.53, 0.91], immovable precision 1.00 (13 predicted), with 22 movable objects (14 moved, 8

@@ -207,7 +207,7 @@ def test_action_scale_scales_the_same_draws() -> None:
     assert np.allclose(scaled, 0.3 * full)
 
 
-@pytest.mark.slow
+@pytest.mark.study  # the rerun of reference fetch_wheels_empty_control (tests/sc/test_reference_claims.py)
 def test_fetchs_wheels_fail_to_commute_without_a_world_and_its_torso_never_does(tmp_path: Path) -> None:
     """Measured with 0.7.0 (VGG16, 30 trials, four apartment runs): the wheels' intrinsic rate was 0.67-0.90,
     all of it effort saturation. Checked here with the pixel distance on 20 trials."""

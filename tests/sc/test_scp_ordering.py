@@ -1,4 +1,6 @@
-"""The paper's result, from the physics, on three seeds: on Fetch in the apartment torso lift always commutes and
+"""The full reruns of the studies behind the reference runs (results/reference/; marked study: SCPCORE_TESTS=all
+runs them, CI reads the references instead, tests/sc/test_reference_claims.py). The paper's result, from the
+physics, on three seeds: on Fetch in the apartment torso lift always commutes and
 the wheels commute less than every other DOF, shown by exact paired tests on the shared start states; the arm
 joints near the shoulder are never significantly above those near the hand (the claim that they are below is
 shown on some seeds only, see each test); JackRabbot alike; Fetch ranks its DOFs alike in a second layout."""
@@ -25,7 +27,7 @@ def not_reversed(group_claim: dict) -> bool:
     return exact_one_sided(pair["trials_lower_only"], pair["trials_higher_only"]) >= group_claim["alpha"]
 
 
-@pytest.mark.slow
+@pytest.mark.study
 @pytest.mark.parametrize("seed", SEEDS)
 def test_fetch_in_the_apartment_reproduces_the_scp_hierarchy(tmp_path: Path, seed: int) -> None:
     """Torso lift always commutes; the wheels commute less than every other DOF (exact McNemar on the shared
@@ -44,7 +46,7 @@ def test_fetch_in_the_apartment_reproduces_the_scp_hierarchy(tmp_path: Path, see
 PAPER_JACKRABBOT_DOFS = ["left_wheel", "right_wheel"] + [f"m1n6s200_joint_{i}" for i in range(1, 6)]
 
 
-@pytest.mark.slow
+@pytest.mark.study
 @pytest.mark.parametrize("seed", SEEDS)
 def test_jackrabbot_in_the_apartment_reaches_the_same_conclusions(tmp_path: Path, seed: int) -> None:
     """As for Fetch. Measured with 0.6.0: the group claim holds at 0.05 on seeds 1 (p = 0.0078) and 0
@@ -56,7 +58,7 @@ def test_jackrabbot_in_the_apartment_reaches_the_same_conclusions(tmp_path: Path
     assert not_reversed(claim(result, "shoulder group below hand group"))
 
 
-@pytest.mark.slow
+@pytest.mark.study
 def test_fetch_ranks_its_dofs_alike_in_the_apartment_and_the_office(tmp_path: Path) -> None:
     vectors = {}
     for scene in ("apartment", "office"):

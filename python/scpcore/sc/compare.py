@@ -15,7 +15,8 @@ import numpy as np
 from ..errors import InvalidArgumentError
 from .experiment import ExperimentRecord
 from .ranks import bootstrap_tau_independent
-from .run import RunParameters, ScpRun, build_model, commute_matrix
+from .analysis import commute_matrix
+from .run import RunParameters, ScpRun, build_model
 
 MIN_SHARED_DOFS = 3  # fewer shared DOFs make a rank correlation meaningless
 TAU_RESAMPLES = 2000

@@ -6,6 +6,7 @@ what makes interrupted runs resumable with identical results."""
 
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import asdict, dataclass, field
 from typing import Any, Sequence
@@ -70,6 +71,7 @@ class Outcome:
     effort_saturated: bool  # the acting drive gave its full effort in some physics step
     contacts: np.ndarray  # CONTACT_DTYPE: the branch's contact log
     contacts_dropped: int = 0  # pairs that did not fit in the batch's contact buffer
+    final_state: np.ndarray | None = None  # the world's state bytes at the branch's end
 
 
 # One logged contact of a branch, as stored: [robot link, other body, other's category ("robot_link", "floor",
@@ -106,6 +108,9 @@ class ExperimentRecord:
     # Fraction of the camera's pixels whose colour differs between the start view and the first branch's final
     # view: whether the DOF's actions showed at all (None where not measured: control worlds, single runs).
     view_change: float | None = None
+    # Per branch, the SHA-256 (first 32 hex digits) of the world's state bytes at its end: the physics outcome in
+    # full, so that a replay can show it is byte-identical ([] in runs made before 0.12).
+    state_digests: list[str] = field(default_factory=list)
 
     @property
     def state_commutes(self) -> bool:
@@ -185,7 +190,13 @@ def make_record(model: Model, trial: int, dof: int, values: np.ndarray, permutat
         effort_saturated=bool(first.effort_saturated or second.effort_saturated),
         contacts=[contact_entries(model, first.contacts), contact_entries(model, second.contacts)],
         contacts_dropped=first.contacts_dropped + second.contacts_dropped,
+        state_digests=[state_digest(o.final_state) for o in (first, second) if o.final_state is not None],
     )
+
+
+def state_digest(state: np.ndarray) -> str:
+    """The first 32 hex digits of the SHA-256 of a world state's bytes."""
+    return hashlib.sha256(np.ascontiguousarray(state, dtype=np.uint8).tobytes()).hexdigest()[:32]
 
 
 def changed_pixel_fraction(before: np.ndarray, after: np.ndarray) -> float:
@@ -272,7 +283,7 @@ class ExperimentRunner:
             raise InvalidArgumentError(f"permutation: expected a permutation of 0..{len(values) - 1}")
         start_state = np.frombuffer(start, dtype=np.uint8)
         result = self.pool.run(start_state[None], np.zeros(1, np.int64), np.array([dof]), values[None],
-                               permutation[None], settle_steps=self.settle_steps)
+                               permutation[None], settle_steps=self.settle_steps, final_states=True)
         record = self._record(self.model, result, 0, trial, dof, values, permutation)
         record.view_change = changed_pixel_fraction(self._view(start_state), result.images[0, 0])
         return record, result.images[0, 0], result.images[0, 1]
@@ -285,20 +296,27 @@ class ExperimentRunner:
                             result.base_poses[experiment, b], result.joint_positions[experiment, b],
                             bool(result.reached_limit[experiment, b]), bool(result.effort_saturated[experiment, b]),
                             result.branch_contacts(experiment, b),
-                            max(0, int(result.contact_counts[experiment, b]) - result.contacts.shape[2]))
+                            max(0, int(result.contact_counts[experiment, b]) - result.contacts.shape[2]),
+                            None if result.final_states is None else result.final_states[experiment, b])
                     for b in (0, 1)]
         return make_record(model, trial, dof, values, permutation, *branches)
 
     def run_trials(self, run_seed: int, trials: Sequence[int]) -> list[SimulatedTrial]:
         """Every DOF from each trial's start state (the paired design), as one batch on the worker threads (and,
         with a control, one more batch in the control world)."""
-        dofs = self.model.dof_count
+        return self.run_experiments(run_seed, [(t, d) for t in trials for d in range(self.model.dof_count)])
+
+    def run_experiments(self, run_seed: int, experiments: Sequence[tuple[int, int]]) -> list[SimulatedTrial]:
+        """The (trial, DOF) experiments given, each from its trial's start state with its sampled sequence, as one
+        batch (and one in the control world); per trial in order of first appearance, a SimulatedTrial with its
+        experiments in the order given. A replay of some experiments of a run gives what the run recorded."""
+        trials = list(dict.fromkeys(t for t, _ in experiments))
         starts = sample_trial_starts(self.pool, self.sampler, run_seed, trials)
-        plans = [sample_sequence(run_seed, t, d, self.length, self.action_scale) for t in trials for d in range(dofs)]
+        plans = [sample_sequence(run_seed, t, d, self.length, self.action_scale) for t, d in experiments]
         values = np.stack([v for v, _ in plans])
         permutations = np.stack([p for _, p in plans])
-        start_index = np.repeat(np.arange(len(trials)), dofs)
-        dof_index = np.tile(np.arange(dofs), len(trials))
+        start_index = np.array([trials.index(t) for t, _ in experiments])
+        dof_index = np.array([d for _, d in experiments])
         output = self._trials(self.model, self.pool, starts, start_index, dof_index, values, permutations, trials)
         if self.control_model is not None:
             control_starts = np.stack([np.frombuffer(self.control_start(start.tobytes()), dtype=np.uint8)
@@ -311,20 +329,19 @@ class ExperimentRunner:
 
     def _trials(self, model: Model, pool: Pool, starts: np.ndarray, start_index: np.ndarray, dof_index: np.ndarray,
                 values: np.ndarray, permutations: np.ndarray, trials: Sequence[int]) -> list[SimulatedTrial]:
-        dofs = model.dof_count
-        result = pool.run(starts, start_index, dof_index, values, permutations, settle_steps=self.settle_steps)
+        result = pool.run(starts, start_index, dof_index, values, permutations, settle_steps=self.settle_steps,
+                          final_states=True)
         # The start views, from this runner's world and renderer (of the scene's model only).
         start_views = [self._view(start) for start in starts] if model is self.model else None
         output = []
         for i, trial in enumerate(trials):
-            rows = range(i * dofs, (i + 1) * dofs)
+            rows = np.flatnonzero(start_index == i)
             records = [self._record(model, result, row, trial, int(dof_index[row]), values[row], permutations[row])
                        for row in rows]
             if start_views is not None:
                 for record, row in zip(records, rows):
                     record.view_change = changed_pixel_fraction(start_views[i], result.images[row, 0])
-            output.append(SimulatedTrial(trial, records, result.images[rows.start:rows.stop, 0],
-                                         result.images[rows.start:rows.stop, 1]))
+            output.append(SimulatedTrial(trial, records, result.images[rows, 0], result.images[rows, 1]))
         return output
 
     def run_trial(self, run_seed: int, trial: int) -> SimulatedTrial:

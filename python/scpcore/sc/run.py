@@ -30,19 +30,15 @@ from ..engine.starts import StartSamplingError, sampler_options
 from ..errors import InvalidArgumentError, ScpIOError
 from ..runs.files import read_trial_log, software_versions, write_json
 from ..runs.run import ResumableRun
-from .claims import paired_tests
-from .control import claims_against_control, decompose, environmental, environmental_sweep, environmental_vs_contact
+from .analysis import Trials, analyse
 from .diagnostics import result_warnings
-from .estimate import DEFAULT_FRACTION, SWEEP_FRACTIONS, DofEstimate, calibrated_thresholds, estimate
+from .estimate import DEFAULT_FRACTION, SWEEP_FRACTIONS, DofEstimate, calibrated_thresholds
 from .examples import replay_examples
 from .experiment import CONTROLS, ExperimentRecord, ExperimentRunner, SimulatedTrial, check_action_scale, check_control
 from .page import write_scp_page
-from .ranks import bootstrap_tau, kendall_tau
 from .report import write_reports
 
 CALIBRATION_PAIRS = 16
-# Bootstrap of the SCP-versus-contact rank correlation over trials.
-TAU_RESAMPLES = 2000
 
 
 @dataclass
@@ -129,10 +125,7 @@ class RunResult:
     summary: dict[str, Any] = field(default_factory=dict)
 
 
-Trials = dict[int, list[ExperimentRecord]]
-
-
-def _trial_records(data: dict[str, Any], control: str) -> tuple[list[ExperimentRecord], list[ExperimentRecord]]:
+def trial_records(data: dict[str, Any], control: str) -> tuple[list[ExperimentRecord], list[ExperimentRecord]]:
     """A logged trial's scene records and (with a control) its control records."""
     scene = [ExperimentRecord.from_json(r) for r in data["records"]]
     if CONTROLS[control] is None:
@@ -144,100 +137,24 @@ def _trial_records(data: dict[str, Any], control: str) -> tuple[list[ExperimentR
     return scene, [ExperimentRecord.from_json(r) for r in logged["records"]]
 
 
-def _read_finished_trials(path: Path, control: str) -> tuple[Trials, Trials]:
+def read_finished_trials(path: Path, control: str) -> tuple[Trials, Trials]:
     """Finished trials from experiments.jsonl (a line cut short by a kill is dropped): the scene's records and
     the control's (empty without a control), by trial."""
     scene: Trials = {}
     controls: Trials = {}
     try:
         for trial, data in read_trial_log(path).items():
-            scene[trial], controls[trial] = _trial_records(data, control)
+            scene[trial], controls[trial] = trial_records(data, control)
     except (KeyError, TypeError) as error:
         raise ScpIOError(f"{path}: unreadable experiment record ({error})") from None
     return scene, (controls if CONTROLS[control] is not None else {})
 
 
-def touched_matrix(trials: Trials, dof_count: int) -> np.ndarray:
-    """(trials, dofs) booleans: did the robot touch the scene (support left out) in that experiment."""
-    order = sorted(trials)
-    touched = np.zeros((len(order), dof_count), dtype=bool)
-    for row, trial in enumerate(order):
-        for record in trials[trial]:
-            touched[row, record.dof] = record.touched_scene
-    return touched
-
-
-def commute_matrix(trials: dict[int, list[ExperimentRecord]], dof_count: int, threshold: float) -> np.ndarray:
-    """(trials, dofs) booleans: did the experiment of that trial and DOF commute at the threshold."""
-    order = sorted(trials)
-    commutes = np.zeros((len(order), dof_count), dtype=bool)
-    for row, trial in enumerate(order):
-        for record in trials[trial]:
-            commutes[row, record.dof] = record.distance <= threshold
-    return commutes
-
-
-def sweep_stability(trials: dict[int, list[ExperimentRecord]], dof_names: list[str], reference: np.ndarray,
-                    sweep: list[float]) -> dict[str, Any]:
-    """How the DOF ranking and the paper's orderings fare across the sweep: Kendall's tau-b between each sweep
-    threshold's per-DOF SCP and reference (the default threshold's), and each claim's paired test at every
-    threshold."""
-    taus, claims = [], {}
-    for value in sweep:
-        commutes = commute_matrix(trials, len(dof_names), value)
-        tau = kendall_tau(commutes.mean(axis=0), reference)
-        taus.append(None if math.isnan(tau) else tau)
-        for result in paired_tests(commutes, dof_names):
-            claims.setdefault(result["claim"], []).append({"holds": result["holds"],
-                                                           "max_p_holm": result["max_p_holm"]})
-    defined = [t for t in taus if t is not None]
-    return {"thresholds": list(sweep), "tau_vs_default": taus, "min_tau": min(defined) if defined else None,
-            "claims": claims,
-            "definition": "Kendall tau-b between the per-DOF SCP at each sweep threshold and at the default one "
-                          "(None where one ranking is all ties); each ordering claim's paired test per threshold"}
-
-
-def scp_contact_agreement(trials: dict[int, list[ExperimentRecord]], commutes: np.ndarray) -> dict[str, Any]:
-    """Kendall's tau-b between the per-DOF SCP (commutes: commute_matrix at the run's threshold) and the
-    per-DOF fraction of experiments in which the robot touched nothing in the scene (the paper's "affects the
-    environment", measured), with a 95 % bootstrap interval over trials."""
-    untouched = ~touched_matrix(trials, commutes.shape[1])
-    tau, interval, defined = bootstrap_tau(commutes.astype(float), untouched.astype(float), resamples=TAU_RESAMPLES,
-                                           seed=0)
-    return {"tau": None if math.isnan(tau) else tau,
-            "ci95": [None if math.isnan(v) else v for v in interval],
-            "resamples": TAU_RESAMPLES, "defined_resamples": defined,
-            "definition": "Kendall tau-b between per-DOF SCP and per-DOF fraction of experiments without any "
-                          "robot contact with the scene (support contacts excluded); percentile bootstrap over "
-                          "trials"}
-
-
-def control_section(finished: Trials, controls: Trials, dof_names: list[str], threshold: float, sweep: list[float],
-                    control: str, fingerprint: str | None) -> dict[str, Any] | None:
-    """The decomposition of each DOF's SCP against the control run of the same experiments (control.py), the
-    paper's claims for the SCP and for its environmental part, and how the environmental ranking fares across the
-    sweep; None without a control."""
-    if CONTROLS[control] is None:
-        return None
-    count = len(dof_names)
-    scene, alone = commute_matrix(finished, count, threshold), commute_matrix(controls, count, threshold)
-    order = sorted(finished)
-    records = [r for t in order for r in controls[t]]
-    rows = decompose(scene, alone, dof_names)
-    for row, alone_estimate in zip(rows, estimate(records, dof_names, threshold, [])):
-        row["control_causes"] = alone_estimate.causes
-    env = environmental(scene, alone)
-    return {
-        "control": control, "scene_content": CONTROLS[control], "model_fingerprint": fingerprint,
-        "dofs": rows,
-        "claims": claims_against_control(scene, alone, dof_names),
-        "environmental_vs_contact": environmental_vs_contact(scene, alone, touched_matrix(finished, count),
-                                                             dof_names),
-        "sweep": environmental_sweep([commute_matrix(finished, count, t) for t in sweep],
-                                     [commute_matrix(controls, count, t) for t in sweep], env.mean(axis=0),
-                                     dof_names, sweep),
-        "experiments": [r.to_json() for r in records],
-    }
+def run_thresholds(p: RunParameters, scale: float) -> tuple[float, list[float]]:
+    """The run's threshold and sweep: those given, else the calibrated defaults of its distance scale."""
+    default_threshold, default_sweep = calibrated_thresholds(scale)
+    threshold = p.threshold if p.threshold is not None else default_threshold
+    return threshold, sorted(p.sweep) if p.sweep is not None else default_sweep
 
 
 def resolved_setup(runner: ExperimentRunner, distance: Any) -> dict[str, Any]:
@@ -349,14 +266,14 @@ class ScpRun(ResumableRun[RunParameters]):
         runner = build_runner(model, p, 1 if self.executor else p.threads)
         try:
             setup = resolved_setup(runner, distance)
-            finished, controls = _read_finished_trials(self.log_path, p.control)
+            finished, controls = read_finished_trials(self.log_path, p.control)
             self.pin(setup, trials_done=len(finished))
             scale, calibration = self._calibration(runner, distance)
             todo = [t for t in range(p.trials) if t not in finished]
 
             def keep(result: dict[str, Any]) -> None:
                 trial = int(result["trial"])
-                finished[trial], control_records = _trial_records(result, p.control)
+                finished[trial], control_records = trial_records(result, p.control)
                 if control_records:
                     controls[trial] = control_records
                 if self.on_trial:
@@ -367,16 +284,14 @@ class ScpRun(ResumableRun[RunParameters]):
                          records_of=lambda result: [result], keep=keep, finished=finished, total=p.trials,
                          pending=len(todo))
             renderer_info = {"gl_backend": runner.renderer.backend, "gl_renderer": runner.renderer.gl_renderer}
-            default_threshold, default_sweep = calibrated_thresholds(scale)
-            threshold = p.threshold if p.threshold is not None else default_threshold
-            sweep = sorted(p.sweep) if p.sweep is not None else default_sweep
+            threshold, sweep = run_thresholds(p, scale)
             records = [r for t in sorted(finished) for r in finished[t]]
             examples = replay_examples(self.directory, runner, distance, p.seed, records, threshold)
         finally:
             runner.close()
 
-        estimates = estimate(records, model.dof_names, threshold, sweep)
-        commutes = commute_matrix(finished, model.dof_count, threshold)
+        estimates, analysis = analyse(finished, controls, model.dof_names, threshold, sweep, p.control,
+                                      setup.get("control_model_fingerprint"))
         summary = {
             "parameters": asdict(p),
             "software": software_versions(renderer_info),
@@ -390,18 +305,11 @@ class ScpRun(ResumableRun[RunParameters]):
             "sweep": sweep,
             "seeds": {"run": p.seed, "start_state": "numpy SeedSequence([seed, trial]) -> engine sampler",
                       "sequence": "numpy default_rng([seed, trial, dof, 1])"},
-            "dofs": [
-                {"name": e.name, "trials": e.trials, "commuting": e.commuting, "scp": e.scp,
-                 "ci95": list(e.interval), "state_scp": e.state_scp, "causes": e.causes, "main_cause": e.main_cause,
-                 "contact_fraction": e.contact_fraction, "sweep_scp": e.sweep,
-                 "distances": [r.distance for r in records if r.dof == d]}
-                for d, e in enumerate(estimates)
-            ],
-            "scp_vs_contact": scp_contact_agreement(finished, commutes),
-            "paired_tests": paired_tests(commutes, model.dof_names),
-            "sweep_stability": sweep_stability(finished, model.dof_names, commutes.mean(axis=0), sweep),
-            "control": control_section(finished, controls, model.dof_names, threshold, sweep, p.control,
-                                       setup.get("control_model_fingerprint")),
+            "dofs": analysis["dofs"],
+            "scp_vs_contact": analysis["scp_vs_contact"],
+            "paired_tests": analysis["paired_tests"],
+            "sweep_stability": analysis["sweep_stability"],
+            "control": analysis["control"],
             "experiments": [r.to_json() for r in records],
             "model_warnings": model.warnings,
             "warnings": result_warnings(records, estimates),

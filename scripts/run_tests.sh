@@ -3,7 +3,7 @@
 # then runs the Python test suite (all but the tests marked slow) against the package installed in .venv.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-SCPCORE_EXTRAS=test,rl,ray bash scripts/bootstrap.sh
+SCPCORE_EXTRAS=test,rl,ray,bench bash scripts/bootstrap.sh
 cmake -S . -B build/ctest -G Ninja -DSCPCORE_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build/ctest
 ctest --test-dir build/ctest --output-on-failure

@@ -243,6 +243,37 @@ def command_rl(args: argparse.Namespace) -> int:
     return 0
 
 
+def command_replay(args: argparse.Namespace) -> int:
+    """Replays a sample of a finished run's experiments (an SCP or a discovery run, or a committed reference) and,
+    for a reference, recomputes its pinned verdicts; exit 1 naming what differs."""
+    from .errors import ReplayMismatchError, ScpIOError
+    from .runs.reference import REFERENCE_FILE
+
+    directory = Path(args.directory)
+    if (directory / "experiments.jsonl").is_file():
+        from .sc import replay as kind
+    elif (directory / "trials.jsonl").is_file():
+        from .objects import replay as kind  # type: ignore[no-redef]
+    else:
+        raise ScpIOError(f"'{directory}' holds no SCP run (experiments.jsonl) and no discovery run (trials.jsonl)")
+    options = {"seed": args.seed, "fraction": args.fraction, "minimum": args.minimum, "threads": args.threads}
+    try:
+        if (directory / REFERENCE_FILE).is_file():
+            kind.check_verdicts(directory)
+            print(f"{directory}: every pinned verdict recomputed from the records as pinned")
+        findings = kind.replay(directory, **{k: v for k, v in options.items() if v is not None})
+    except ReplayMismatchError as error:
+        print(f"scp-bench replay: {error}", file=sys.stderr)
+        return 1
+    line = (f"{directory}: {findings.units_replayed} of {findings.units_total} experiments replayed, each as "
+            "logged (end states, contacts, causes)")
+    if "distance_bound" in findings.measures:
+        line += (f"; largest distance difference {findings.measures['largest_distance_difference']:.3g} (bound "
+                 f"{findings.measures['distance_bound_rule']})")
+    print(line)
+    return 0
+
+
 def command_compare(args: argparse.Namespace) -> int:
     from .sc.compare import DEFAULT_COMBINATIONS, Combination, compare
     from .sc.compare_report import format_comparison, write_comparison
@@ -429,6 +460,16 @@ def build_parser() -> argparse.ArgumentParser:
                                 help="throughput against pybullet and MuJoCo (needs pip install .[bench]); "
                                      "'scp-bench bench --help' lists its options")
     bench.add_argument("bench_args", nargs=argparse.REMAINDER)
+
+    replay = commands.add_parser("replay", help="replay a fixed sample of a finished run's experiments and check "
+                                                "they give what it logged (and a reference's pinned verdicts)")
+    replay.add_argument("directory", help="an SCP run's or a discovery run's directory (e.g. results/reference/NAME)")
+    replay.add_argument("--fraction", type=float, default=None,
+                        help="at least this fraction of the experiments (default: 0.1)")
+    replay.add_argument("--minimum", type=int, default=None, help="and at least this many (default: 40)")
+    replay.add_argument("--seed", type=int, default=None, help="the sample's seed (default: 36)")
+    replay.add_argument("--threads", type=int, default=0, help="engine worker threads (default: one per core)")
+    replay.set_defaults(handler=command_replay)
 
     view = commands.add_parser("view", help="render the robot camera's view of a sampled start state to a PNG")
     _add_robot_and_scene(view)

@@ -178,7 +178,8 @@ def test_rl_runs_on_ray_record_what_they_record_in_one_process(cluster, local_ru
     pytest.importorskip("stable_baselines3")
     from scpcore.rl.experiment import RlExperiment, RlParameters
 
-    parameters = RlParameters.quick_version(steps=300, eval_starts=4, kinematic_starts=2, scp=str(local_run / "scp.json"))
+    parameters = RlParameters.quick_version(steps=120, checkpoints=2, learning_starts=60, eval_starts=2,
+                                            kinematic_starts=2, batch_size=32, scp=str(local_run / "scp.json"))
     RlExperiment(tmp_path / "local", parameters).run()
     with RayExecutor(actors=2) as executor:
         RlExperiment(tmp_path / "ray", parameters, executor=executor).run()

@@ -131,11 +131,16 @@ def test_tqc_with_hindsight_replay_trains_and_reports_each_checkpoint_as_it_come
     assert all(0.0 < d < 2.0 for d in record["eval_distance_m"])
 
 
-@pytest.mark.slow  # SAC for 10 runs: 8 minutes on a 2-core Xeon without AMX
+# The fewest steps that still pass every stage of a run: learning starts after the first episode (50 steps), two
+# checkpoints each evaluated on two held-out starts.
+SHORTEST = dict(steps=120, checkpoints=2, learning_starts=60, eval_starts=2, kinematic_starts=2, batch_size=32)
+
+
+@pytest.mark.slow  # SAC for 10 short runs
 def test_the_quick_rl_experiment_writes_its_outputs_and_resumes_without_rerunning(tmp_path: Path) -> None:
     model = scpcore.Model("fetch", "apartment")
     path, scp_values = scp_file(tmp_path, model)
-    parameters = RlParameters.quick_version(scp=str(path), threads=2)
+    parameters = RlParameters.quick_version(scp=str(path), threads=2, **SHORTEST)
     summary = RlExperiment(tmp_path / "rl", parameters).run()
     for name in ("rl.json", "rl.csv", "rl.png", "runs.jsonl", "run.json", "index.html"):
         assert (tmp_path / "rl" / name).stat().st_size > 0, name
@@ -146,12 +151,12 @@ def test_the_quick_rl_experiment_writes_its_outputs_and_resumes_without_rerunnin
     assert summary["conditions"]["scp_low"] == [names[0], names[1], names[3], names[4]]
     assert {c: summary["table"][c]["runs"] for c in summary["table"]} == {
         "all": 2, "scp_low": 2, "scp_high": 2, "kinematic": 2, "random": 2}
-    assert summary["checkpoints"] == [120, 240, 360, 480, 600]
+    assert summary["checkpoints"] == [60, 120]
     for run in summary["runs"]["all"].values():
         assert run["auc"] == pytest.approx(np.mean(run["eval_success"]))
-        assert all(0.0 <= s <= 1.0 for s in run["eval_success"]) and len(run["eval_distance_m"]) == 5
+        assert all(0.0 <= s <= 1.0 for s in run["eval_success"]) and len(run["eval_distance_m"]) == 2
     rows = (tmp_path / "rl" / "rl.csv").read_text().splitlines()
-    assert len(rows) == 11 and rows[0].startswith("condition,seed,dofs,auc,final_success,success_at_120")
+    assert len(rows) == 11 and rows[0].startswith("condition,seed,dofs,auc,final_success,success_at_60")
     again = RlExperiment(tmp_path / "rl", resume=True).run()
     assert (tmp_path / "rl" / "runs.jsonl").read_text().count("\n") == 10  # nothing rerun
     assert again["table"]["all"]["auc"] == summary["table"]["all"]["auc"]

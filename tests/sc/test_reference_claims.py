@@ -40,9 +40,9 @@ def test_each_reference_gives_its_pinned_verdicts_when_recomputed_from_its_recor
 @pytest.mark.parametrize("seed", SEEDS)
 def test_fetch_in_the_apartment_reproduces_the_scp_hierarchy(seed: int) -> None:
     """Torso lift always commutes; the wheels commute less than every other DOF (exact McNemar on the shared
-    start states, Holm-adjusted); the shoulder group is never significantly above the hand group. Measured with
-    0.6.0 (and 0.5.0): the group claim itself holds at 0.05 on seeds 2026 and 0 (p = 0.031) and not on seed 1
-    (p = 0.5)."""
+    start states, Holm-adjusted); the shoulder group is never significantly above the hand group. The group claim
+    itself holds at 0.05 on seeds 2026 and 0 (p = 0.031) and not on seed 1 (p = 0.5), in the references (0.12.0) as
+    with 0.6.0."""
     result = recompute(reference(f"fetch_apartment_seed{seed}"))
     assert result.trials == 40
     assert result.scp["torso_lift_joint"] >= 0.95, result.scp
@@ -53,8 +53,10 @@ def test_fetch_in_the_apartment_reproduces_the_scp_hierarchy(seed: int) -> None:
 
 @pytest.mark.parametrize("seed", SEEDS)
 def test_jackrabbot_in_the_apartment_reaches_the_same_conclusions(seed: int) -> None:
-    """As for Fetch, on the seven DOFs the paper's simulator drove. Measured with 0.6.0: the group claim holds at
-    0.05 on seeds 1 (p = 0.0078) and 0 (p = 0.020), not on seed 2026 (p = 0.11)."""
+    """As for Fetch, on the seven DOFs the paper's simulator drove. The group claim holds on no seed in the
+    references (0.12.0: p = 1.0, 1.0 and 0.5 for seeds 2026, 0 and 1): with Kinova's limits (0.10.0) the arm's SCPs
+    are 0.97-1.00, so too few trials differ between the groups (with 0.6.0's placeholder arm it held on seeds 1
+    and 0)."""
     result = recompute(reference(f"jackrabbot_apartment_seed{seed}"))
     assert result.trials == 40 and len(result.dof_names) == 7
     wheels = result.claim("wheels below every other DOF")

@@ -1,5 +1,6 @@
-"""Shared fixtures: the bundled Fetch in the apartment, a tiny inline scene where the arm meets a box, and the
-fixed-base two-joint arm at its workbench (robot_files)."""
+"""Shared fixtures: the bundled Fetch in the apartment, a tiny inline scene where the arm meets a box, the
+fixed-base two-joint arm at its workbench (robot_files), and the shortest RL experiment (rl_files), run once for
+every test that reads it."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scpcore
+from rl_files import SHORTEST, scp_file
 from robot_files import BENCH_SCENE, two_joint_arm
 
 TABLE_SCENE = {
@@ -57,6 +59,20 @@ def bench_files(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
 @pytest.fixture(scope="session")
 def bench(bench_files: tuple[Path, Path]) -> scpcore.Model:
     return scpcore.Model(bench_files[0], bench_files[1], fixed_base=True)
+
+
+@pytest.fixture(scope="session")
+def quick_rl_experiment(tmp_path_factory: pytest.TempPathFactory, apartment: scpcore.Model):
+    """(directory, parameters, summary) of the quick RL experiment at its shortest, on a hand-written scp.json."""
+    pytest.importorskip("stable_baselines3")
+    pytest.importorskip("sb3_contrib")
+    from scpcore.rl.experiment import RlExperiment, RlParameters
+
+    directory = tmp_path_factory.mktemp("rl")
+    path, _ = scp_file(directory, apartment)
+    parameters = RlParameters.quick_version(scp=str(path), threads=2, **SHORTEST)
+    summary = RlExperiment(directory / "rl", parameters).run()
+    return directory / "rl", parameters, summary
 
 
 def single_dof_actions(model: scpcore.Model, dof: str | int, value: float) -> np.ndarray:

@@ -266,7 +266,7 @@ def command_replay(args: argparse.Namespace) -> int:
         print(f"scp-bench replay: {error}", file=sys.stderr)
         return 1
     line = (f"{directory}: {findings.units_replayed} of {findings.units_total} experiments replayed, each as "
-            "logged (end states, contacts, causes)")
+            f"logged ({findings.measures['compared']})")
     if "distance_bound" in findings.measures:
         line += (f"; largest distance difference {findings.measures['largest_distance_difference']:.3g} (bound "
                  f"{findings.measures['distance_bound_rule']})")

@@ -174,13 +174,10 @@ def test_object_discovery_on_ray_records_what_it_records_in_one_process(cluster,
 
 
 @pytest.mark.slow
-def test_rl_runs_on_ray_record_what_they_record_in_one_process(cluster, local_run, tmp_path) -> None:
-    pytest.importorskip("stable_baselines3")
-    from scpcore.rl.experiment import RlExperiment, RlParameters
+def test_rl_runs_on_ray_record_what_they_record_in_one_process(cluster, quick_rl_experiment, tmp_path) -> None:
+    from scpcore.rl.experiment import RlExperiment
 
-    parameters = RlParameters.quick_version(steps=120, checkpoints=2, learning_starts=60, eval_starts=2,
-                                            kinematic_starts=2, batch_size=32, scp=str(local_run / "scp.json"))
-    RlExperiment(tmp_path / "local", parameters).run()
+    local, parameters, _ = quick_rl_experiment  # the same experiment, run in this process once for the session
     with RayExecutor(actors=2) as executor:
         RlExperiment(tmp_path / "ray", parameters, executor=executor).run()
 
@@ -192,7 +189,7 @@ def test_rl_runs_on_ray_record_what_they_record_in_one_process(cluster, local_ru
         return records
 
     assert len(runs(tmp_path / "ray")) == 10
-    assert runs(tmp_path / "ray") == runs(tmp_path / "local")
+    assert runs(tmp_path / "ray") == runs(local)
 
 
 def test_an_address_that_times_out_is_named_within_the_timeout(monkeypatch) -> None:

@@ -20,15 +20,7 @@ from scpcore.rl.learner import learner_class, train_and_evaluate  # noqa: E402
 from scpcore.rl.report import holm, summarise, tost_p, verdicts  # noqa: E402
 from scpcore.rl.selection import choose_conditions, gripper_speeds, random_subset, ranked  # noqa: E402
 
-SCP_VALUES = [0.1, 0.2, 1.0, 0.8, 0.9, 1.0, 0.95, 1.0, 1.0, 1.0]
-
-
-def scp_file(directory: Path, model: scpcore.Model) -> tuple[Path, dict[str, float]]:
-    """A hand-written scp.json."""
-    scp_values = dict(zip(model.dof_names, SCP_VALUES))
-    path = directory / "scp.json"
-    path.write_text(json.dumps({"threshold": 0.1, "dofs": [{"name": n, "scp": v} for n, v in scp_values.items()]}))
-    return path, scp_values
+from rl_files import SCP_VALUES, scp_file  # noqa: E402
 
 
 def test_each_condition_takes_its_k_dofs_by_its_own_rule_with_ties_broken_by_one_fixed_order() -> None:
@@ -131,21 +123,14 @@ def test_tqc_with_hindsight_replay_trains_and_reports_each_checkpoint_as_it_come
     assert all(0.0 < d < 2.0 for d in record["eval_distance_m"])
 
 
-# The fewest steps that still pass every stage of a run: learning starts after the first episode (50 steps), two
-# checkpoints each evaluated on two held-out starts.
-SHORTEST = dict(steps=120, checkpoints=2, learning_starts=60, eval_starts=2, kinematic_starts=2, batch_size=32)
-
-
-@pytest.mark.slow  # SAC for 10 short runs
-def test_the_quick_rl_experiment_writes_its_outputs_and_resumes_without_rerunning(tmp_path: Path) -> None:
+@pytest.mark.slow  # SAC for 10 short runs (the session's quick experiment, which the Ray test reads too)
+def test_the_quick_rl_experiment_writes_its_outputs_and_resumes_without_rerunning(quick_rl_experiment) -> None:
+    directory, _, summary = quick_rl_experiment
     model = scpcore.Model("fetch", "apartment")
-    path, scp_values = scp_file(tmp_path, model)
-    parameters = RlParameters.quick_version(scp=str(path), threads=2, **SHORTEST)
-    summary = RlExperiment(tmp_path / "rl", parameters).run()
     for name in ("rl.json", "rl.csv", "rl.png", "runs.jsonl", "run.json", "index.html"):
-        assert (tmp_path / "rl" / name).stat().st_size > 0, name
+        assert (directory / name).stat().st_size > 0, name
     # Each run's TensorBoard events, with the checkpoints' evaluation among them.
-    events = sorted((tmp_path / "rl" / "tensorboard").glob("*_seed*/events.out.tfevents.*"))
+    events = sorted((directory / "tensorboard").glob("*_seed*/events.out.tfevents.*"))
     assert len(events) == 10 and all(b"eval/success" in e.read_bytes() for e in events)
     names = list(model.dof_names)
     assert summary["conditions"]["scp_low"] == [names[0], names[1], names[3], names[4]]
@@ -155,9 +140,9 @@ def test_the_quick_rl_experiment_writes_its_outputs_and_resumes_without_rerunnin
     for run in summary["runs"]["all"].values():
         assert run["auc"] == pytest.approx(np.mean(run["eval_success"]))
         assert all(0.0 <= s <= 1.0 for s in run["eval_success"]) and len(run["eval_distance_m"]) == 2
-    rows = (tmp_path / "rl" / "rl.csv").read_text().splitlines()
+    rows = (directory / "rl.csv").read_text().splitlines()
     assert len(rows) == 11 and rows[0].startswith("condition,seed,dofs,auc,final_success,success_at_60")
-    again = RlExperiment(tmp_path / "rl", resume=True).run()
-    assert (tmp_path / "rl" / "runs.jsonl").read_text().count("\n") == 10  # nothing rerun
+    again = RlExperiment(directory, resume=True).run()
+    assert (directory / "runs.jsonl").read_text().count("\n") == 10  # nothing rerun
     assert again["table"]["all"]["auc"] == summary["table"]["all"]["auc"]
-    assert json.loads((tmp_path / "rl" / "run.json").read_text())["resolved"] == rl_setup(model)
+    assert json.loads((directory / "run.json").read_text())["resolved"] == rl_setup(model)

@@ -113,3 +113,18 @@ def test_a_recomputation_of_fewer_trials_is_the_analysis_of_those_trials(small_r
     assert two.trials == 2 and [e.trials for e in two.estimates] == [2, 2, 2]
     with pytest.raises(scpcore.ScpIOError, match="no finished trial"):
         recompute(small_reference, trials=0)
+
+
+def test_the_command_line_replays_a_run_and_exits_1_naming_what_differs(small_reference: Path, copy_of: Path,
+                                                                         capsys: pytest.CaptureFixture[str]) -> None:
+    from scpcore.cli import main
+
+    assert main(["replay", str(small_reference), "--threads", "2"]) == 0
+    printed = capsys.readouterr().out
+    assert "every pinned verdict recomputed from the records as pinned" in printed
+    assert "24 of 24 experiments replayed, each as logged" in printed and "largest distance difference 0" in printed
+    rewrite_log(copy_of, lambda lines: lines[0]["records"][2].update(cause="moved object"))
+    assert main(["replay", str(copy_of), "--threads", "2"]) == 1
+    assert "trial 0, DOF wrist_flex_joint (scene world):\n    cause: expected \"moved object\"" in capsys.readouterr().err
+    assert main(["replay", str(copy_of.parent)]) == 2
+    assert "holds no SCP run (experiments.jsonl) and no discovery run" in capsys.readouterr().err

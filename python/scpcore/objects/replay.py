@@ -75,7 +75,8 @@ def replay(directory: str | Path, *, seed: int = SAMPLE_SEED, fraction: float = 
         # Trials are the units: a fraction of them holds that fraction of the experiments.
         trials = sample_units({"trials": list(logged)}, seed=seed, fraction=fraction,
                               minimum=math.ceil(minimum / per_trial))  # type: ignore[assignment]
-    findings = ReplayFindings(directory.name, units_total=len(logged) * per_trial)
+    findings = ReplayFindings(directory.name, units_total=len(logged) * per_trial,
+                              measures={"compared": "every field: each reading, what was touched and what moved"})
     model = p.model()
     rollouts = discovery_rollouts(p, model, threads)
     try:

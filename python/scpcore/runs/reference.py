@@ -29,7 +29,10 @@ SAMPLE_SEED = 36
 # Pinned floating-point verdicts (p-values, rates, intervals, tau) are recomputed from the same records by the same
 # arithmetic; they may differ only by the last bits of a library's summation order.
 VERDICT_TOLERANCE = 1e-12
-# Differences listed in a mismatch message before "and N more".
+# A mismatch message lists the first LISTED_UNITS differing units with at most LISTED_PER_UNIT differences each,
+# and a verdict mismatch the first LISTED_DIFFERENCES differences.
+LISTED_UNITS = 5
+LISTED_PER_UNIT = 4
 LISTED_DIFFERENCES = 12
 
 
@@ -114,16 +117,14 @@ class ReplayFindings:
                  "experiments differ from the committed run"]
         lines += [f"  setup: {note}" for note in self.setup_notes]
         listed = 0
-        for label, found in self.mismatches.items():
-            if listed >= LISTED_DIFFERENCES:
-                break
+        for label, found in list(self.mismatches.items())[:LISTED_UNITS]:
             lines.append(f"  {label}:")
-            for line in found[:LISTED_DIFFERENCES - listed]:
-                lines.append(f"    {line}")
-                listed += 1
-        remaining = sum(len(f) for f in self.mismatches.values()) - listed
-        if remaining > 0:
-            lines.append(f"  ... and {remaining} more differences")
+            lines += [f"    {line}" for line in found[:LISTED_PER_UNIT]]
+            if len(found) > LISTED_PER_UNIT:
+                lines.append(f"    ... and {len(found) - LISTED_PER_UNIT} more fields")
+            listed += 1
+        if len(self.mismatches) > listed:
+            lines.append(f"  ... and {len(self.mismatches) - listed} more experiments")
         lines.append("  A change that alters physics, sampling or distances regenerates the references "
                      "(python scripts/make_references.py --regenerate) in the same commit.")
         raise ReplayMismatchError("\n".join(lines))

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from ..errors import ScpIOError
-from ..runs.files import software_versions
+from ..runs.files import read_trial_log, software_versions
 from ..runs.reference import (
     ReplayFindings,
     differences,
@@ -23,7 +23,7 @@ from ..runs.reference import (
     sample_units,
     verdict_differences,
 )
-from .analysis import Trials, analyse
+from .analysis import analyse
 from .estimate import DofEstimate
 from .run import RunParameters, build_distance, build_model, build_runner, read_finished_trials, run_thresholds
 
@@ -39,6 +39,13 @@ KEPT_FILES = ("run.json", "calibration.json", "experiments.jsonl")
 DISTANCE_BOUNDS = {"same CPU": 1e-6, "other CPU": 1e-4}
 # Fields of an experiment record that the replay does not compare exactly: the distance (within its bound).
 NOT_EXACT = ("distance",)
+# The order a mismatch lists an experiment's differing fields in: what tells most first.
+FIELD_ORDER = ("state_digests", "cause", "moved_objects", "base_moved", "robot_differs", "distance", "identical_images",
+               "view_change")
+
+
+def _field_rank(difference: str) -> int:
+    return next((i for i, name in enumerate(FIELD_ORDER) if difference.startswith(name)), len(FIELD_ORDER))
 
 
 @dataclass
@@ -115,8 +122,16 @@ def pin(directory: str | Path, description: str, provenance: dict[str, Any]) -> 
                          keep=KEPT_FILES, provenance=provenance)
 
 
-def _by_key(trials: Trials) -> dict[tuple[int, int], dict[str, Any]]:
-    return {(r.trial, r.dof): r.to_json() for records in trials.values() for r in records}
+def _logged(directory: Path, control: str) -> tuple[dict[tuple[int, int], dict], dict[tuple[int, int], dict]]:
+    """The records as experiments.jsonl holds them (not as this code would derive their causes again), by (trial,
+    DOF): the scene's and the control's."""
+    read_finished_trials(directory / "experiments.jsonl", control)  # the log's checks (its control, whole lines)
+    scene, alone = {}, {}
+    for line in read_trial_log(directory / "experiments.jsonl").values():
+        scene.update({(r["trial"], r["dof"]): r for r in line["records"]})
+        if line.get("control"):
+            alone.update({(r["trial"], r["dof"]): r for r in line["control"]["records"]})
+    return scene, alone
 
 
 def distance_bound(stored_software: dict[str, Any]) -> tuple[str, float]:
@@ -137,8 +152,7 @@ def replay(directory: str | Path, *, seed: int | None = None, fraction: float | 
     directory = Path(directory)
     stored = read_run_file(directory)
     p = RunParameters(**stored["parameters"])
-    finished, controls = read_finished_trials(directory / "experiments.jsonl", p.control)
-    logged, logged_control = _by_key(finished), _by_key(controls)
+    logged, logged_control = _logged(directory, p.control)
     if experiments is None:
         groups: dict[Any, list[tuple[int, int]]] = {}
         for key in logged:
@@ -153,7 +167,9 @@ def replay(directory: str | Path, *, seed: int | None = None, fraction: float | 
                                     f"{pinned_fingerprint} (robot, scene, or a model or physics option changed)")
     bound_kind, bound = distance_bound(stored.get("software", {}))
     scale = _calibration_scale(directory)
-    findings.measures.update({"distance_bound": bound * scale, "distance_bound_rule": f"{bound:g} x calibration "
+    findings.measures.update({"compared": "every field: end-state digests, contacts, moved objects, cause, view "
+                                          "change; distances within the bound",
+                              "distance_bound": bound * scale, "distance_bound_rule": f"{bound:g} x calibration "
                               f"scale {scale:.6g} ({bound_kind}: {stored.get('software', {}).get('cpu', 'not recorded')})",
                               "largest_distance_difference": 0.0})
     runner = build_runner(model, p, threads)
@@ -180,7 +196,8 @@ def replay(directory: str | Path, *, seed: int | None = None, fraction: float | 
                 if not gap <= bound * scale:
                     found.append(f"distance: expected {expected['distance']!r}, got {got['distance']!r} "
                                  f"(|difference| {gap:.3g} > bound {bound * scale:.3g}, {bound_kind})")
-                findings.unit(f"trial {record.trial}, DOF {record.dof_name} ({world} world)", found)
+                findings.unit(f"trial {record.trial}, DOF {record.dof_name} ({world} world)",
+                              sorted(found, key=_field_rank))
     if not findings.mismatches and findings.setup_notes:
         findings.mismatches["setup"] = list(findings.setup_notes)
     findings.raise_if_any()

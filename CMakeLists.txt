@@ -9,6 +9,13 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+# The test command and CI compile the engine several times with the same flags (pip's build, the ctest build, the
+# wheel): ccache, where installed, compiles each source once.
+find_program(SCPCORE_CCACHE ccache)
+if(SCPCORE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${SCPCORE_CCACHE}")
+endif()
+
 option(SCPCORE_BUILD_TESTS "Build the C++ unit tests (ctest)" OFF)
 option(SCPCORE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SCPCORE_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)

@@ -7,6 +7,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake ninja-build pkg-config
+  ccache                 # the engine is compiled by pip and again for ctest and the wheel: each source once
   libbullet-dev          # physics (double-precision build, pkg-config bullet-float64)
   liburdfdom-dev         # URDF parsing (brings TinyXML and console_bridge)
   libassimp-dev          # mesh files referenced by URDFs (OBJ, STL, COLLADA)

@@ -4,6 +4,7 @@ read instead of rerunning their studies."""
 from __future__ import annotations
 
 import json
+from functools import lru_cache
 from pathlib import Path
 
 REFERENCE_ROOT = Path(__file__).resolve().parent.parent / "results" / "reference"
@@ -21,3 +22,12 @@ def references(kind: str) -> list[str]:
     """The names of the committed references of one kind ("scp" or "objects")."""
     return sorted(path.parent.name for path in REFERENCE_ROOT.glob("*/reference.json")
                   if json.loads(path.read_text())["kind"] == kind)
+
+
+@lru_cache(maxsize=None)
+def recomputed(name: str):
+    """An SCP reference's analysis recomputed from its records with the current code (scpcore.sc.replay.recompute),
+    once per session for the tests that read it."""
+    from scpcore.sc.replay import recompute
+
+    return recompute(reference(name))

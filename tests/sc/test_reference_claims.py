@@ -11,10 +11,11 @@ study (tests/sc/test_scp_ordering.py, SCPCORE_TESTS=all)."""
 from __future__ import annotations
 
 import pytest
-from references import reference, references
+from references import recomputed, reference, references
+from scpcore.runs.reference import read_reference, verdict_differences
 from scpcore.sc.claims import exact_one_sided
 from scpcore.sc.ranks import kendall_tau
-from scpcore.sc.replay import check_verdicts, recompute
+from scpcore.sc.replay import recompute, verdicts
 
 SEEDS = (2026, 0, 1)  # fixed before any of them was run with the paired tests
 
@@ -33,8 +34,9 @@ def test_the_references_cover_every_study_the_claims_come_from() -> None:
 
 @pytest.mark.parametrize("name", references("scp"))
 def test_each_reference_gives_its_pinned_verdicts_when_recomputed_from_its_records(name: str) -> None:
-    recomputed = check_verdicts(reference(name))
-    assert recomputed.trials >= 20 and len(recomputed.estimates) >= 3
+    result = recomputed(name)
+    verdict_differences(name, read_reference(reference(name))["verdicts"], verdicts(result))  # raises naming each
+    assert result.trials >= 20 and len(result.estimates) >= 3
 
 
 @pytest.mark.parametrize("seed", SEEDS)
@@ -43,7 +45,7 @@ def test_fetch_in_the_apartment_reproduces_the_scp_hierarchy(seed: int) -> None:
     start states, Holm-adjusted); the shoulder group is never significantly above the hand group. The group claim
     itself holds at 0.05 on seeds 2026 and 0 (p = 0.031) and not on seed 1 (p = 0.5), in the references (0.12.0) as
     with 0.6.0."""
-    result = recompute(reference(f"fetch_apartment_seed{seed}"))
+    result = recomputed(f"fetch_apartment_seed{seed}")
     assert result.trials == 40
     assert result.scp["torso_lift_joint"] >= 0.95, result.scp
     wheels = result.claim("wheels below every other DOF")
@@ -57,7 +59,7 @@ def test_jackrabbot_in_the_apartment_reaches_the_same_conclusions(seed: int) -> 
     references (0.12.0: p = 1.0, 1.0 and 0.5 for seeds 2026, 0 and 1): with Kinova's limits (0.10.0) the arm's SCPs
     are 0.97-1.00, so too few trials differ between the groups (with 0.6.0's placeholder arm it held on seeds 1
     and 0)."""
-    result = recompute(reference(f"jackrabbot_apartment_seed{seed}"))
+    result = recomputed(f"jackrabbot_apartment_seed{seed}")
     assert result.trials == 40 and len(result.dof_names) == 7
     wheels = result.claim("wheels below every other DOF")
     assert wheels["holds"], wheels
@@ -68,7 +70,7 @@ def test_fetch_ranks_its_dofs_alike_in_the_apartment_and_the_office() -> None:
     """30 trials in each layout, seed 2026 (the apartment's are the first 30 of its 40-trial reference: each
     experiment depends on the run seed, trial and DOF alone)."""
     apartment = recompute(reference("fetch_apartment_seed2026"), trials=30)
-    office = recompute(reference("fetch_office_seed2026"))
+    office = recomputed("fetch_office_seed2026")
     assert apartment.trials == office.trials == 30 and apartment.dof_names == office.dof_names
     tau = kendall_tau([e.scp for e in apartment.estimates], [e.scp for e in office.estimates])
     assert tau >= 0.6, (tau, apartment.scp, office.scp)
@@ -77,7 +79,7 @@ def test_fetch_ranks_its_dofs_alike_in_the_apartment_and_the_office() -> None:
 def test_fetchs_wheels_fail_to_commute_without_a_world_and_its_torso_never_does() -> None:
     """Measured with 0.7.0 (VGG16, 30 trials, four apartment runs): the wheels' intrinsic rate was 0.67-0.90,
     all of it effort saturation. Here with the pixel distance on 20 trials."""
-    result = recompute(reference("fetch_wheels_empty_control"))
+    result = recomputed("fetch_wheels_empty_control")
     rows = {row["dof"]: row for row in result.analysis["control"]["dofs"]}
     assert result.analysis["control"]["control"] == "empty"
     for wheel in ("r_wheel_joint", "l_wheel_joint"):

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scpcore
+from claim_checks import check_discovery_tells_movable_from_immovable
 from robot_files import BENCH_SCENE
 from scpcore.objects import DiscoveryParameters, DiscoveryRun, discover
 from scpcore.objects.evidence import (
@@ -243,13 +244,7 @@ def test_fetch_in_the_apartment_tells_movable_from_immovable_on_what_it_touched(
     movable F1 0.75 [0.53, 0.91], immovable precision 1.00 (13 predicted), with 22 movable objects (14 moved, 8
     touched and never moved) and 16 immovable ones touched. Asserted with margin; the scene must offer at least 10
     touchable objects of each kind."""
-    found = discover(scpcore.Model("fetch", "apartment"), trials=120, seed=2026)
-    touched = found.scores["sc"]["touched"]
-    assert touched["movable"]["f1"] >= 0.55
-    assert touched["immovable"]["precision"] >= 0.85 and touched["immovable"]["predicted"] >= 8
-    records = [o for o in found.objects() if o["touched"]]
-    assert sum(o["truth"] in ("movable", "movable, not moved") for o in records) >= 10
-    assert sum(o["truth"] == "immovable" for o in records) >= 10
+    check_discovery_tells_movable_from_immovable(discover(scpcore.Model("fetch", "apartment"), trials=120, seed=2026))
 
 
 def test_the_command_line_prints_both_methods_and_refuses_a_second_run_in_one_directory(

@@ -5,6 +5,7 @@ code, the claim checked on them, and (in CI) a fixed sample of its trials replay
 from __future__ import annotations
 
 import pytest
+from claim_checks import check_discovery_tells_movable_from_immovable
 from references import reference
 from scpcore.objects.replay import check_verdicts, replay
 from scpcore.runs.reference import SAMPLE_MINIMUM
@@ -17,14 +18,7 @@ def test_fetch_in_the_apartment_tells_movable_from_immovable_on_what_it_touched(
     movable F1 0.75 [0.53, 0.91], immovable precision 1.00 (13 predicted), with 22 movable objects (14 moved, 8
     touched and never moved) and 16 immovable ones touched. Asserted with margin; the scene must offer at least 10
     touchable objects of each kind. The pinned scores and objects are recomputed from the records first."""
-    found = check_verdicts(reference(NAME))
-    assert len(found.trials) == 120
-    touched = found.scores["sc"]["touched"]
-    assert touched["movable"]["f1"] >= 0.55
-    assert touched["immovable"]["precision"] >= 0.85 and touched["immovable"]["predicted"] >= 8
-    records = [o for o in found.objects() if o["touched"]]
-    assert sum(o["truth"] in ("movable", "movable, not moved") for o in records) >= 10
-    assert sum(o["truth"] == "immovable" for o in records) >= 10
+    check_discovery_tells_movable_from_immovable(check_verdicts(reference(NAME)))
 
 
 @pytest.mark.slow  # 12 trials' simulation, about 20 s

@@ -10,10 +10,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scpcore
+from claim_checks import check_wheels_fail_without_a_world
 from scpcore.cli import main
 from scpcore.distances import PixelDistance
 from scpcore.sc.control import claims_against_control, decompose, environmental, mcnemar_exact
 from scpcore.sc.experiment import ExperimentRunner, sample_sequence
+from scpcore.sc.replay import recompute
 from scpcore.sc.run import RunParameters, ScpRun
 
 HEADER_BYTES = 32  # magic, format, fingerprint, size, checksum; the robot's values come first after it
@@ -213,9 +215,5 @@ def test_fetchs_wheels_fail_to_commute_without_a_world_and_its_torso_never_does(
     all of it effort saturation. Checked here with the pixel distance on 20 trials."""
     parameters = RunParameters(features="pixel", trials=20, seed=11, control="empty",
                                dofs=["r_wheel_joint", "l_wheel_joint", "torso_lift_joint"])
-    summary = ScpRun(tmp_path / "run", parameters, progress=False).run().summary
-    rows = {row["dof"]: row for row in summary["control"]["dofs"]}
-    for wheel in ("r_wheel_joint", "l_wheel_joint"):
-        assert rows[wheel]["intrinsic"]["count"] >= 10, rows[wheel]
-        assert set(rows[wheel]["control_causes"]) <= {"effort saturation", "base moved"}, rows[wheel]
-    assert rows["torso_lift_joint"]["intrinsic"]["count"] == 0
+    ScpRun(tmp_path / "run", parameters, progress=False).run()
+    check_wheels_fail_without_a_world(recompute(tmp_path / "run"))

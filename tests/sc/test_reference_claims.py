@@ -1,29 +1,27 @@
 """The paper's result, read from committed reference runs (results/reference/) with the current code: every
-verdict a reference pins is recomputed from its records, and each claim the study tests is checked on them.
+verdict a reference pins is recomputed from its records, and each claim the study tests is checked on them
+(tests/claim_checks.py, which the full reruns marked study check too).
 
 On Fetch in the apartment torso lift always commutes and the wheels commute less than every other DOF, shown by
 exact paired tests on the shared start states; the arm joints near the shoulder are never significantly above
 those near the hand (the claim that they are below holds on some seeds only, see each test); JackRabbot alike;
 Fetch ranks its DOFs alike in a second layout; without a world Fetch's wheels still fail and its torso never does.
-The runs themselves are replayed by tests/sc/test_reference_replay.py; their full reruns are the tests marked
-study (tests/sc/test_scp_ordering.py, SCPCORE_TESTS=all)."""
+The runs themselves are replayed by tests/sc/test_reference_replay.py."""
 
 from __future__ import annotations
 
 import pytest
+from claim_checks import (
+    check_fetch_hierarchy,
+    check_jackrabbot_conclusions,
+    check_ranks_alike,
+    check_wheels_fail_without_a_world,
+)
 from references import recomputed, reference, references
 from scpcore.runs.reference import read_reference, verdict_differences
-from scpcore.sc.claims import exact_one_sided
-from scpcore.sc.ranks import kendall_tau
 from scpcore.sc.replay import recompute, verdicts
 
 SEEDS = (2026, 0, 1)  # fixed before any of them was run with the paired tests
-
-
-def not_reversed(group_claim: dict) -> bool:
-    """No significant evidence (one-sided exact test at the claim's alpha) of the opposite ordering."""
-    pair = group_claim["pairs"][0]
-    return exact_one_sided(pair["trials_lower_only"], pair["trials_higher_only"]) >= group_claim["alpha"]
 
 
 def test_the_references_cover_every_study_the_claims_come_from() -> None:
@@ -41,48 +39,26 @@ def test_each_reference_gives_its_pinned_verdicts_when_recomputed_from_its_recor
 
 @pytest.mark.parametrize("seed", SEEDS)
 def test_fetch_in_the_apartment_reproduces_the_scp_hierarchy(seed: int) -> None:
-    """Torso lift always commutes; the wheels commute less than every other DOF (exact McNemar on the shared
-    start states, Holm-adjusted); the shoulder group is never significantly above the hand group. The group claim
-    itself holds at 0.05 on seeds 2026 and 0 (p = 0.031) and not on seed 1 (p = 0.5), in the references (0.12.0) as
-    with 0.6.0."""
-    result = recomputed(f"fetch_apartment_seed{seed}")
-    assert result.trials == 40
-    assert result.scp["torso_lift_joint"] >= 0.95, result.scp
-    wheels = result.claim("wheels below every other DOF")
-    assert wheels["holds"], wheels
-    assert not_reversed(result.claim("shoulder group below hand group"))
+    """The group claim itself holds at 0.05 on seeds 2026 and 0 (p = 0.031) and not on seed 1 (p = 0.5), in the
+    references (0.12.0) as with 0.6.0."""
+    check_fetch_hierarchy(recomputed(f"fetch_apartment_seed{seed}"))
 
 
 @pytest.mark.parametrize("seed", SEEDS)
 def test_jackrabbot_in_the_apartment_reaches_the_same_conclusions(seed: int) -> None:
-    """As for Fetch, on the seven DOFs the paper's simulator drove. The group claim holds on no seed in the
-    references (0.12.0: p = 1.0, 1.0 and 0.5 for seeds 2026, 0 and 1): with Kinova's limits (0.10.0) the arm's SCPs
-    are 0.97-1.00, so too few trials differ between the groups (with 0.6.0's placeholder arm it held on seeds 1
-    and 0)."""
-    result = recomputed(f"jackrabbot_apartment_seed{seed}")
-    assert result.trials == 40 and len(result.dof_names) == 7
-    wheels = result.claim("wheels below every other DOF")
-    assert wheels["holds"], wheels
-    assert not_reversed(result.claim("shoulder group below hand group"))
+    """The group claim holds on no seed in the references (0.12.0: p = 1.0, 1.0 and 0.5 for seeds 2026, 0 and 1):
+    with Kinova's limits (0.10.0) the arm's SCPs are 0.97-1.00, so too few trials differ between the groups (with
+    0.6.0's placeholder arm it held on seeds 1 and 0)."""
+    check_jackrabbot_conclusions(recomputed(f"jackrabbot_apartment_seed{seed}"))
 
 
 def test_fetch_ranks_its_dofs_alike_in_the_apartment_and_the_office() -> None:
     """30 trials in each layout, seed 2026 (the apartment's are the first 30 of its 40-trial reference: each
     experiment depends on the run seed, trial and DOF alone)."""
-    apartment = recompute(reference("fetch_apartment_seed2026"), trials=30)
-    office = recomputed("fetch_office_seed2026")
-    assert apartment.trials == office.trials == 30 and apartment.dof_names == office.dof_names
-    tau = kendall_tau([e.scp for e in apartment.estimates], [e.scp for e in office.estimates])
-    assert tau >= 0.6, (tau, apartment.scp, office.scp)
+    check_ranks_alike(recompute(reference("fetch_apartment_seed2026"), trials=30), recomputed("fetch_office_seed2026"))
 
 
 def test_fetchs_wheels_fail_to_commute_without_a_world_and_its_torso_never_does() -> None:
     """Measured with 0.7.0 (VGG16, 30 trials, four apartment runs): the wheels' intrinsic rate was 0.67-0.90,
     all of it effort saturation. Here with the pixel distance on 20 trials."""
-    result = recomputed("fetch_wheels_empty_control")
-    rows = {row["dof"]: row for row in result.analysis["control"]["dofs"]}
-    assert result.analysis["control"]["control"] == "empty"
-    for wheel in ("r_wheel_joint", "l_wheel_joint"):
-        assert rows[wheel]["intrinsic"]["count"] >= 10, rows[wheel]
-        assert set(rows[wheel]["control_causes"]) <= {"effort saturation", "base moved"}, rows[wheel]
-    assert rows["torso_lift_joint"]["intrinsic"]["count"] == 0
+    check_wheels_fail_without_a_world(recomputed("fetch_wheels_empty_control"))

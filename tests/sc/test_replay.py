@@ -128,3 +128,15 @@ def test_the_command_line_replays_a_run_and_exits_1_naming_what_differs(small_re
     assert "trial 0, DOF wrist_flex_joint (scene world):\n    cause: expected \"moved object\"" in capsys.readouterr().err
     assert main(["replay", str(copy_of.parent)]) == 2
     assert "holds no SCP run (experiments.jsonl) and no discovery run" in capsys.readouterr().err
+
+
+def test_a_model_that_changed_fails_the_replay_even_where_every_experiment_is_as_logged() -> None:
+    from scpcore.runs.reference import ReplayFindings
+
+    findings = ReplayFindings("r", units_total=4, units_replayed=4)
+    findings.check_fingerprint({"resolved": {"model_fingerprint": "aaaa"}}, "aaaa")
+    findings.raise_if_any()  # the same model, nothing differs
+    findings.check_fingerprint({"resolved": {"model_fingerprint": "aaaa"}}, "bbbb")
+    with pytest.raises(scpcore.ReplayMismatchError, match=r"reference 'r': its 4 replayed experiments are as logged, "
+                                                           r"but the model .*\n  setup: the model's fingerprint is bbbb"):
+        findings.raise_if_any()

@@ -68,7 +68,8 @@ def replay(directory: str | Path, *, seed: int = SAMPLE_SEED, fraction: float = 
     """Replays a fixed sample of a discovery's trials (at least `fraction` of its experiments and `minimum` of
     them; each trial holds one experiment per DOF) and compares each with its logged record."""
     directory = Path(directory)
-    p = DiscoveryParameters(**read_run_file(directory)["parameters"])
+    stored = read_run_file(directory)
+    p = DiscoveryParameters(**stored["parameters"])
     logged = {r.trial: r.to_json() for r in _records(directory)}
     per_trial = max(1, len(next(iter(logged.values()))["experiments"]))
     if trials is None:
@@ -78,6 +79,7 @@ def replay(directory: str | Path, *, seed: int = SAMPLE_SEED, fraction: float = 
     findings = ReplayFindings(directory.name, units_total=len(logged) * per_trial,
                               measures={"compared": "every field: each reading, what was touched and what moved"})
     model = p.model()
+    findings.check_fingerprint(stored, model.fingerprint)
     rollouts = discovery_rollouts(p, model, threads)
     try:
         replayed = rollouts.run_trials(p.seed, list(trials))

@@ -103,6 +103,13 @@ class ReplayFindings:
     setup_notes: list[str] = field(default_factory=list)  # setup differences (model fingerprint, CPU)
     measures: dict[str, Any] = field(default_factory=dict)  # the kind's figures (largest distance difference, ...)
 
+    def check_fingerprint(self, stored: dict[str, Any], fingerprint: str) -> None:
+        """Notes a model whose fingerprint differs from the one the run pinned in run.json."""
+        pinned = stored.get("resolved", {}).get("model_fingerprint")
+        if pinned and fingerprint != pinned:
+            self.setup_notes.append(f"the model's fingerprint is {fingerprint}, the run's was {pinned} (robot, "
+                                    "scene, or a model or physics option changed)")
+
     def unit(self, label: str, found: Iterable[str]) -> None:
         self.units_replayed += 1
         found = list(found)
@@ -110,11 +117,14 @@ class ReplayFindings:
             self.mismatches[label] = found
 
     def raise_if_any(self) -> None:
-        """ReplayMismatchError naming the reference, each differing unit (the first few) and what differed."""
-        if not self.mismatches:
+        """ReplayMismatchError naming the reference, each differing unit (the first few) and what differed; a
+        setup note alone (every unit as logged, but the model changed) is a mismatch too."""
+        if not self.mismatches and not self.setup_notes:
             return
         lines = [f"reference '{self.reference}': {len(self.mismatches)} of {self.units_replayed} replayed "
-                 "experiments differ from the committed run"]
+                 "experiments differ from the committed run" if self.mismatches else
+                 f"reference '{self.reference}': its {self.units_replayed} replayed experiments are as logged, but "
+                 "the model they ran on is not the run's"]
         lines += [f"  setup: {note}" for note in self.setup_notes]
         listed = 0
         for label, found in list(self.mismatches.items())[:LISTED_UNITS]:

@@ -161,10 +161,7 @@ def replay(directory: str | Path, *, seed: int | None = None, fraction: float | 
         experiments = sample_units(groups, **options)  # type: ignore[assignment]
     findings = ReplayFindings(directory.name, units_total=len(logged) + len(logged_control))
     model = build_model(p)
-    pinned_fingerprint = stored.get("resolved", {}).get("model_fingerprint")
-    if pinned_fingerprint and model.fingerprint != pinned_fingerprint:
-        findings.setup_notes.append(f"the model's fingerprint is {model.fingerprint}, the run's was "
-                                    f"{pinned_fingerprint} (robot, scene, or a model or physics option changed)")
+    findings.check_fingerprint(stored, model.fingerprint)
     bound_kind, bound = distance_bound(stored.get("software", {}))
     scale = _calibration_scale(directory)
     findings.measures.update({"compared": "every field: end-state digests, contacts, moved objects, cause, view "
@@ -198,8 +195,6 @@ def replay(directory: str | Path, *, seed: int | None = None, fraction: float | 
                                  f"(|difference| {gap:.3g} > bound {bound * scale:.3g}, {bound_kind})")
                 findings.unit(f"trial {record.trial}, DOF {record.dof_name} ({world} world)",
                               sorted(found, key=_field_rank))
-    if not findings.mismatches and findings.setup_notes:
-        findings.mismatches["setup"] = list(findings.setup_notes)
     findings.raise_if_any()
     return findings
 

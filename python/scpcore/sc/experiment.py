@@ -310,12 +310,13 @@ class ExperimentRunner:
         """The (trial, DOF) experiments given, each from its trial's start state with its sampled sequence, as one
         batch (and one in the control world); per trial in order of first appearance, a SimulatedTrial with its
         experiments in the order given. A replay of some experiments of a run gives what the run recorded."""
-        trials = list(dict.fromkeys(t for t, _ in experiments))
+        position = {t: i for i, t in enumerate(dict.fromkeys(t for t, _ in experiments))}
+        trials = list(position)
         starts = sample_trial_starts(self.pool, self.sampler, run_seed, trials)
         plans = [sample_sequence(run_seed, t, d, self.length, self.action_scale) for t, d in experiments]
         values = np.stack([v for v, _ in plans])
         permutations = np.stack([p for _, p in plans])
-        start_index = np.array([trials.index(t) for t, _ in experiments])
+        start_index = np.array([position[t] for t, _ in experiments])
         dof_index = np.array([d for _, d in experiments])
         output = self._trials(self.model, self.pool, starts, start_index, dof_index, values, permutations, trials)
         if self.control_model is not None:

@@ -97,8 +97,3 @@ def replay(directory: str | Path, *, seed: int = SAMPLE_SEED, fraction: float = 
             findings.mismatches[f"trial {record.trial}"] = seen
     findings.raise_if_any()
     return findings
-
-
-def check_reference(directory: str | Path, **replay_options: Any) -> tuple[Discovery, ReplayFindings]:
-    discovery = check_verdicts(directory)
-    return discovery, replay(directory, **replay_options)

@@ -197,9 +197,3 @@ def replay(directory: str | Path, *, seed: int | None = None, fraction: float | 
                               sorted(found, key=_field_rank))
     findings.raise_if_any()
     return findings
-
-
-def check_reference(directory: str | Path, **replay_options: Any) -> tuple[Recomputed, ReplayFindings]:
-    """Both checks of an SCP reference: its pinned verdicts recomputed, then its sample replayed."""
-    recomputed = check_verdicts(directory)
-    return recomputed, replay(directory, **replay_options)

@@ -4,6 +4,11 @@ the sensitivity to action scale and sequence length, and one 400-trial run; then
 (results/controls_<version>/study.json, study.md and each run's scp.csv).
 
     python scripts/control_study.py [--part decomposition|sensitivity|static|power|all] [--refresh]
+    python scripts/control_study.py --part profiles --drives urdf|paper|real [--refresh]
+
+--part profiles is the drive-profile study of docs/drives.md (its protocol: studies/drives/protocol.md): under one
+drive profile, the velocity-action decomposition runs (empty control, both seeds), the static-control runs
+(seed 0) and the 400-trial run; its summary goes to results/drives_<version>/<profile>.
 
 Finished runs in --out are reused, interrupted ones resumed, so the study can be stopped and started again."""
 
@@ -26,7 +31,27 @@ from scpcore.sc.run import RunParameters, ScpRun
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def planned_runs(part: str) -> dict[str, RunParameters]:
+def profile_runs(drives: str) -> dict[str, RunParameters]:
+    """The drive-profile study's runs under one profile (studies/drives/protocol.md), cheapest first."""
+    base = RunParameters(scene="apartment", control="empty", actions="velocity", drives=drives)
+    runs: dict[str, RunParameters] = {}
+    for seed in (0, 2026):
+        for robot in ("fetch", "jackrabbot"):
+            for starts in ("furniture", "reach"):
+                runs[f"{robot}_{starts}_s{seed}_velocity"] = replace(base, robot=robot, starts=starts, seed=seed)
+    for robot in ("fetch", "jackrabbot"):
+        for starts in ("furniture", "reach"):
+            runs[f"{robot}_{starts}_s0_velocity_static"] = replace(base, robot=robot, starts=starts, seed=0,
+                                                                   control="static")
+    runs["fetch_reach_s0_velocity_400"] = replace(base, robot="fetch", starts="reach", seed=0, trials=400)
+    return runs
+
+
+def planned_runs(part: str, drives: str | None = None) -> dict[str, RunParameters]:
+    if part == "profiles":
+        if drives is None:
+            raise SystemExit("--part profiles needs --drives")
+        return profile_runs(drives)
     base = RunParameters(scene="apartment", control="empty")
     runs: dict[str, RunParameters] = {}
     if part in ("decomposition", "all"):
@@ -72,8 +97,9 @@ def compact(name: str, summary: dict[str, Any]) -> dict[str, Any]:
     claims = control["claims"]
     return {
         "run": name,
-        "parameters": {k: summary["parameters"][k] for k in ("robot", "scene", "starts", "seed", "trials", "length",
-                                                             "actions", "action_scale", "control")},
+        "parameters": {**{k: summary["parameters"][k] for k in ("robot", "scene", "starts", "seed", "trials", "length",
+                                                                "actions", "action_scale", "control")},
+                       "drives": summary["parameters"].get("drives", "urdf")},
         "threshold": summary["threshold"],
         "weights": summary["weights"]["kind"],
         "dofs": [{"dof": row["dof"], **{part: {k: row[part][k] for k in ("count", "of", "rate", "ci95")}
@@ -237,20 +263,32 @@ def split_table(splits: dict[str, Any]) -> str:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--part", choices=["decomposition", "sensitivity", "static", "power", "all"],
+    parser.add_argument("--part", choices=["decomposition", "sensitivity", "static", "power", "all", "profiles"],
                         default="all")
-    parser.add_argument("--out", default="scp_runs/control_study", help="where the runs go")
+    parser.add_argument("--drives", choices=["urdf", "paper", "real"], default=None,
+                        help="the drive profile of --part profiles")
+    parser.add_argument("--power", choices=["with", "without", "only"], default="with",
+                        help="--part profiles: with the 400-trial run, without it, or only it (the protocol's order "
+                             "runs every profile's 30-trial runs first)")
+    parser.add_argument("--out", default=None, help="where the runs go (default: scp_runs/control_study, or "
+                                                     "scp_runs/drives_study/PROFILE for --part profiles)")
     parser.add_argument("--refresh", action="store_true",
                         help="recompute the summaries of finished runs from their trial logs with this code")
-    parser.add_argument("--results", default=str(ROOT / "results" / f"controls_{scpcore.__version__}"),
-                        help="where the summary goes")
+    parser.add_argument("--results", default=None, help="where the summary goes (default: results/controls_VERSION, "
+                                                         "or results/drives_VERSION/PROFILE for --part profiles)")
     args = parser.parse_args()
-    out, results = Path(args.out), Path(args.results)
+    profiles = args.part == "profiles"
+    out = Path(args.out or (f"scp_runs/drives_study/{args.drives}" if profiles else "scp_runs/control_study"))
+    results = Path(args.results or ROOT / "results" / (f"drives_{scpcore.__version__}/{args.drives}" if profiles
+                                                       else f"controls_{scpcore.__version__}"))
     (results / "runs").mkdir(parents=True, exist_ok=True)
     study_path = results / "study.json"
     study = json.loads(study_path.read_text()) if study_path.is_file() else {}
     summaries = {}
-    for name, parameters in planned_runs(args.part).items():
+    planned = planned_runs(args.part, args.drives)
+    if profiles and args.power != "with":
+        planned = {name: p for name, p in planned.items() if (p.trials == 400) == (args.power == "only")}
+    for name, parameters in planned.items():
         summaries[name] = run_one(out / name, parameters, args.refresh)
         study[name] = compact(name, summaries[name])
         shutil.copyfile(out / name / "scp.csv", results / "runs" / f"{name}.csv")

@@ -4,7 +4,10 @@ change meant to leave results alone (a refactor) can show it did: run it before 
     python scripts/output_hashes.py [--out scp_runs/output_hashes]
 
 The JSON outputs are hashed without their software versions (the version and platform strings, which a release
-changes) and without wall-clock timings; every other byte counts."""
+changes) and without wall-clock timings; every other byte counts. --without drops more keys wherever they occur,
+so that outputs can be compared with a release from before those keys existed: against 0.11,
+`--without state_digests,drives` (the end-state digests of 0.12 and the drive profile of 0.13).
+--drives runs all three under a drive profile (default: the model's default)."""
 
 from __future__ import annotations
 
@@ -45,12 +48,17 @@ def lines_hash(path: Path) -> str:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", default="scp_runs/output_hashes")
-    out = Path(parser.parse_args().out)
+    parser.add_argument("--without", default="", help="comma-separated keys to leave out of the JSON hashes")
+    parser.add_argument("--drives", default=None, help="the drive profile of all three (default: the model's)")
+    args = parser.parse_args()
+    VOLATILE.update(key for key in args.without.split(",") if key)
+    drives = {"drives": args.drives} if args.drives else {}
+    out = Path(args.out)
     shutil.rmtree(out, ignore_errors=True)
     out.mkdir(parents=True)
 
     scp = out / "scp"
-    ScpRun(scp, RunParameters(features="pixel", trials=4, length=4, seed=5, control="empty", threads=2),
+    ScpRun(scp, RunParameters(features="pixel", trials=4, length=4, seed=5, control="empty", threads=2, **drives),
            progress=False).run()
     print(f"scp.json           {json_hash(scp / 'scp.json')}")
     print(f"experiments.jsonl  {lines_hash(scp / 'experiments.jsonl')}")
@@ -58,13 +66,13 @@ def main() -> int:
     from scpcore.objects import DiscoveryParameters, DiscoveryRun
 
     objects = out / "objects"
-    DiscoveryRun(objects, DiscoveryParameters(trials=4, seed=5, threads=2), progress=False).run()
+    DiscoveryRun(objects, DiscoveryParameters(trials=4, seed=5, threads=2, **drives), progress=False).run()
     print(f"objects.json       {json_hash(objects / 'objects.json')}")
     print(f"trials.jsonl       {lines_hash(objects / 'trials.jsonl')}")
 
     from scpcore.envs.pool import EnvBatch
 
-    model = scpcore.Model("fetch", "apartment")
+    model = scpcore.Model("fetch", "apartment", **drives)
     pool = EnvBatch(model, 4, num_threads=2)
     observations, _ = pool.reset([11, 12, 13, 14])
     digest = hashlib.sha256(observations.tobytes())

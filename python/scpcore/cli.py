@@ -21,7 +21,7 @@ import numpy as np
 from . import __version__, library_path
 from .distances import DISTANCES
 from .distances.vgg16 import DEVICES, PRECISIONS
-from .engine.core import ACTION_INTERFACES, GL_BACKENDS, SOLVERS, Model, Renderer, World
+from .engine.core import ACTION_INTERFACES, DRIVE_PROFILES, GL_BACKENDS, SOLVERS, Model, Renderer, World
 from .engine.starts import START_DISTRIBUTIONS, sample_trial_start, sampler_options
 from .errors import InvalidArgumentError, ScpError
 from .objects.discover import DEFAULT_TRIALS
@@ -139,6 +139,13 @@ def _add_ray(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--ray-threads", type=int, default=1, help="CPUs and engine threads per actor (default: 1)")
 
 
+def _drives_text(summary: dict) -> str:
+    """The run's drive profile and robot variant, as the header names them."""
+    drives = summary.get("drives") or {"profile": summary["parameters"].get("drives", "urdf"), "robot_variant": None}
+    variant = f", robot variant {drives['robot_variant']}" if drives.get("robot_variant") else ""
+    return f"{drives['profile']}{variant}"
+
+
 def command_run(args: argparse.Namespace) -> int:
     from .sc.claims import format_paired_tests
     from .sc.report import format_control, format_table
@@ -156,7 +163,7 @@ def command_run(args: argparse.Namespace) -> int:
             dofs=args.dofs.split(",") if args.dofs else None, backend=args.backend, threads=args.threads,
             starts=args.starts, control=args.control, actions=args.actions, action_scale=args.action_scale,
             solver=args.solver, camera_offset=args.camera_offset, start_attempts=args.start_attempts,
-            joint_limit_margin_s=args.joint_limit_margin)
+            joint_limit_margin_s=args.joint_limit_margin, drives=args.drives)
         return args.out or default_run_directory(parameters), parameters
 
     _, result = _start_or_resume(args, ScpRun, new_run)
@@ -169,7 +176,8 @@ def command_run(args: argparse.Namespace) -> int:
     print(f"{Path(summary['parameters']['robot']).stem} in {Path(summary['parameters']['scene']).stem}"
           f"{f' (objects moved, scene seed {moved})' if moved else ''}: "
           f"{summary['parameters']['trials']} trials x {len(result.estimates)} DOFs, sequences of "
-          f"{summary['parameters']['length']} actions, {summary['distance']['features']} distance ({described})")
+          f"{summary['parameters']['length']} actions, {summary['distance']['features']} distance ({described}), "
+          f"drives {_drives_text(summary)}")
     print(format_table(result.estimates, result.threshold, summary["scp_vs_contact"]))
     print(format_paired_tests(summary["paired_tests"]))
     if summary["control"] is not None:
@@ -284,7 +292,7 @@ def command_compare(args: argparse.Namespace) -> int:
     base = RunParameters(trials=args.trials, length=args.length, seed=args.seed, features=args.features,
                          vgg_weights=args.vgg_weights, device=args.device, precision=args.precision,
                          backend=args.backend, threads=args.threads, control=args.control, actions=args.actions,
-                         action_scale=args.action_scale, solver=args.solver)
+                         action_scale=args.action_scale, solver=args.solver, drives=args.drives)
     out = Path(args.out)
     with _executor(args) as executor:
         comparison = compare(out, combinations, base, progress=True, executor=executor)
@@ -334,6 +342,10 @@ def _add_run_settings(parser: argparse.ArgumentParser) -> None:
                         help=f"what an action commands: {', '.join(ACTION_INTERFACES)}; velocity: a velocity "
                              "target for 0.1 s, position: a displacement of the commanded position (default: "
                              "%(default)s)")
+    parser.add_argument("--drives", default=defaults.drives,
+                        help=f"how the joints are driven: {', '.join(DRIVE_PROFILES)}; urdf: the robot file's drives, "
+                             "paper: the paper's simulator (pybullet velocity control at force 100,000, its robot "
+                             "variant), real: the real robot's controllers (docs/drives.md; default: %(default)s)")
     parser.add_argument("--action-scale", type=float, default=defaults.action_scale,
                         help="action values uniform in [-scale, scale], scale in (0, 1] (default: %(default)s)")
     parser.add_argument("--solver", default=defaults.solver,

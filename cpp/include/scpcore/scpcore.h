@@ -80,6 +80,23 @@ typedef enum scp_solver_kind {
                                           scp_physics_counters.solver_fallbacks) */
 } scp_solver_kind;
 
+/* How the robot's joints are driven (scp_model_options.drives). Each profile but the first reads the robot's drive
+ * description, a JSON file beside the robot file with its extension replaced by ".drives.json" (schema and sources:
+ * docs/drives.md); its text is part of the model's fingerprint. */
+typedef enum scp_drive_profile {
+    SCP_DRIVES_URDF = 0,  /* the robot file's own drives: velocity steps at its effort limits, its <drive
+                             max_acceleration> ramps, held positions tracked against creep (every release before
+                             0.13) */
+    SCP_DRIVES_PAPER = 1, /* the simulator the SCP paper used (iGibson on pybullet): velocity control of every
+                             driven joint with pybullet's default force (100,000 N or N m), no ramp and no position
+                             term; the description's "paper" section, where there is one, names a robot variant
+                             (the simulator's masses and limits where they differ from the robot file) */
+    SCP_DRIVES_REAL = 2   /* the real robot's controllers, from the description's "real" section (required): a
+                             differential-drive base as a twist clamped and slew-limited, joints tracking an
+                             acceleration-limited reference with velocity feed-forward, or velocity drives at
+                             the real limits; velocity actions only */
+} scp_drive_profile;
+
 /* scp_model_options.contact_cfm: the solver's own default (see there). */
 #define SCP_CONTACT_CFM_SOLVER_DEFAULT (-1.0)
 
@@ -137,6 +154,7 @@ typedef struct scp_model_options {
                                      (rad, applied about x, then y, then z); it looks along its own +x with +z up.
                                      For links whose origin is inside the robot. Default 0: the link's origin and
                                      axes */
+    int32_t drives;               /* an scp_drive_profile; default SCP_DRIVES_URDF */
 } scp_model_options;
 
 typedef enum scp_joint_type {
@@ -192,6 +210,12 @@ scp_status scp_model_get_info(const scp_model* model, scp_model_info* out_info);
  * velocity 10 rad/s and effort 100 N m": each default the loader filled in, naming its file line and link or
  * joint. Lives as long as the model; NULL (and an error message) for an index out of range. */
 const char* scp_model_warning(const scp_model* model, int32_t index);
+/* The robot variant the drive profile loaded (the description's "variant" name, e.g. "igibson"), "" for none;
+ * and the description's source and assumption lines for the profile, one line per index (0 <= index <
+ * scp_model_drive_note_count): what each number rests on. Live as long as the model. */
+const char* scp_model_robot_variant(const scp_model* model);
+int32_t scp_model_drive_note_count(const scp_model* model);
+const char* scp_model_drive_note(const scp_model* model, int32_t index);
 /* Names live as long as the model. NULL (and an error message) for an index out of range. */
 const char* scp_model_dof_name(const scp_model* model, int32_t dof_index);
 const char* scp_model_body_name(const scp_model* model, int32_t body_id);
@@ -296,6 +320,11 @@ scp_status scp_world_get_object_poses(const scp_world* world, double* out, size_
 /* Body-id pairs (a < b) in contact now, from the last collision pass: out[2 * max_pairs]. */
 scp_status scp_world_get_contacts(const scp_world* world, int32_t* out_pairs, size_t max_pairs,
                                   size_t* out_pair_count);
+/* The deepest overlap between two bodies now (m, >= 0; 0 when nothing overlaps) and that pair's body ids (a < b;
+ * 0 and 0 when nothing overlaps): how far the solver lets a contact penetrate, e.g. under a 100,000 N m drive.
+ * include_support 0 leaves out the robot's support (its wheels and casters on the floor), 1 counts it. */
+scp_status scp_world_get_deepest_penetration(const scp_world* world, int32_t include_support, double* out_depth,
+                                             int32_t* out_body_a, int32_t* out_body_b);
 double scp_world_time(const scp_world* world);
 
 /* What physics steps cost, summed since creation or the last reset (not part of the state): rows and

@@ -233,6 +233,7 @@ void scp_model_options_default(scp_model_options* options) {
     options->scene_content = defaults.scene_content;
     options->action_interface = defaults.action_interface;
     for (int i = 0; i < 6; ++i) options->camera_offset[i] = defaults.camera_offset[i];
+    options->drives = defaults.drives;
 }
 
 scp_status scp_model_create(const scp_model_options* options, scp_model** out_model) {
@@ -280,6 +281,11 @@ scp_status scp_model_create(const scp_model_options* options, scp_model** out_mo
                                                     std::to_string(options->action_interface));
         parsed.action_interface = static_cast<scp_action_interface>(options->action_interface);
         for (int i = 0; i < 6; ++i) parsed.camera_offset[i] = options->camera_offset[i];
+        if (options->drives < SCP_DRIVES_URDF || options->drives > SCP_DRIVES_REAL)
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.drives: expected SCP_DRIVES_URDF (0, 'urdf'), "
+                                                "SCP_DRIVES_PAPER (1, 'paper') or SCP_DRIVES_REAL (2, 'real'), got " +
+                                                    std::to_string(options->drives));
+        parsed.drives = static_cast<scp_drive_profile>(options->drives);
         auto model = std::make_shared<scp::Model>(scp::load_model(parsed));
         scp::finish_model_physics(*model);
         *out_model = new scp_model{std::move(model)};
@@ -327,6 +333,30 @@ const char* scp_model_warning(const scp_model* model, int32_t index) {
             scp::fail(SCP_ERR_INVALID_ARGUMENT, "warning index " + std::to_string(index) + " out of range [0, " +
                                                     std::to_string(m.warnings.size()) + ")");
         text = m.warnings[index].c_str();
+    });
+    return text;
+}
+
+const char* scp_model_robot_variant(const scp_model* model) {
+    const char* text = nullptr;
+    guarded([&] { text = model_of(model).drives.variant.c_str(); });
+    return text;
+}
+
+int32_t scp_model_drive_note_count(const scp_model* model) {
+    int32_t count = 0;
+    guarded([&] { count = static_cast<int32_t>(model_of(model).drives.notes.size()); });
+    return count;
+}
+
+const char* scp_model_drive_note(const scp_model* model, int32_t index) {
+    const char* text = nullptr;
+    guarded([&] {
+        const std::vector<std::string>& notes = model_of(model).drives.notes;
+        if (index < 0 || index >= static_cast<int32_t>(notes.size()))
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "drive note index " + std::to_string(index) + " out of range [0, " +
+                                                    std::to_string(notes.size()) + ")");
+        text = notes[index].c_str();
     });
     return text;
 }
@@ -625,6 +655,23 @@ scp_status scp_world_get_contacts(const scp_world* world, int32_t* out_pairs, si
             out_pairs[2 * i] = pairs[i].first;
             out_pairs[2 * i + 1] = pairs[i].second;
         }
+    });
+}
+
+scp_status scp_world_get_deepest_penetration(const scp_world* world, int32_t include_support, double* out_depth,
+                                             int32_t* out_body_a, int32_t* out_body_b) {
+    return guarded([&] {
+        const scp::World& w = world_of(world);
+        if (include_support != 0 && include_support != 1)
+            scp::fail(SCP_ERR_INVALID_ARGUMENT,
+                      "include_support: expected 0 or 1, got " + std::to_string(include_support));
+        require(out_depth, "out_depth");
+        require(out_body_a, "out_body_a");
+        require(out_body_b, "out_body_b");
+        const scp::Penetration deepest = w.deepest_penetration(include_support == 1);
+        *out_depth = deepest.depth;
+        *out_body_a = deepest.body_a;
+        *out_body_b = deepest.body_b;
     });
 }
 

@@ -109,6 +109,7 @@ Model load_model(const ModelOptions& options) {
         model.options.contact_cfm = options.solver == SCP_SOLVER_DIRECT ? 1e-9 : 0.0;
     const RobotLoader& loader = robot_loader_for(options.robot_path);
     model.robot = loader.load(options.robot_path, options.fixed_base);
+    model.drives = apply_drive_profile(model.robot, options.drives, options.robot_path, options.action_interface);
     // Bullet's MLCP path gathers no rolling or spinning friction rows: such a link would lose them silently.
     if (options.solver == SCP_SOLVER_DIRECT)
         for (const RobotLink& link : model.robot.links)
@@ -246,6 +247,10 @@ Model load_model(const ModelOptions& options) {
     robot_hash.add_value(options.fixed_base);
     for (double value : options.base_pose) robot_hash.add_value(value);
     robot_hash.add_value(static_cast<int32_t>(options.action_interface));
+    if (options.drives != SCP_DRIVES_URDF) {
+        robot_hash.add_value(static_cast<int32_t>(options.drives));
+        robot_hash.add(model.drives.description_text);
+    }
     for (const RobotLink& link : robot.links)  // mesh files are not in the robot file's text
         for (const auto* shapes : {&link.visuals, &link.collisions})
             for (const Shape& shape : *shapes)

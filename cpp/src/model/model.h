@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "model/carried_links.h"
+#include "model/drives.h"
 #include "scpcore/scpcore.h"
 
 namespace scp {
@@ -193,6 +194,7 @@ struct ModelOptions {
     std::array<double, 4> base_pose{};  // x, y, z, yaw of a fixed base (see scp_model_options)
     scp_scene_content scene_content = SCP_SCENE_ALL;                // which scene elements are kept
     scp_action_interface action_interface = SCP_ACTIONS_VELOCITY;  // what an action commands
+    scp_drive_profile drives = SCP_DRIVES_URDF;                    // how the joints are driven (model/drives.h)
 };
 
 struct Body {
@@ -214,6 +216,7 @@ struct Model {
     Eigen::Isometry3d camera_offset = Eigen::Isometry3d::Identity();  // camera pose in the camera link's frame
     // What the model filled in or left out of the robot file, one line each (the loader's and the DOF choice's).
     std::vector<std::string> warnings;
+    DriveSetup drives;  // the drive profile as applied to robot (its limits already changed there)
     uint64_t fingerprint = 0;
     // The robot file, DOFs and physics options without the scene: equal values take each other's robot states.
     uint64_t robot_fingerprint = 0;

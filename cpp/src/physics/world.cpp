@@ -384,14 +384,73 @@ void World::Impl::move_riders() {
     }
 }
 
+void World::Impl::advance_base_twist() {
+    // The diff-drive controller's command filter: the wheel targets read as a twist, clamped, then each of its
+    // parts moved towards the command by at most its acceleration limit; the wheels' reference velocities (their
+    // drive velocities, which are state) are that twist. Both wheels' drive velocities hold the twist, so it needs
+    // no state of its own.
+    const DiffDriveBase& base = model->drives.base;
+    const double dt = model->options.physics_dt;
+    const int right = base.right_joint, left = base.left_joint;
+    const double r = base.wheel_radius, half_track = 0.5 * base.track;
+    auto linear = [&](double right_wheel, double left_wheel) { return 0.5 * r * (right_wheel + left_wheel); };
+    auto angular = [&](double right_wheel, double left_wheel) { return r * (right_wheel - left_wheel) / base.track; };
+    const double v_command = std::clamp(linear(motor_targets[right], motor_targets[left]), -base.max_linear_velocity,
+                                        base.max_linear_velocity);
+    const double w_command = std::clamp(angular(motor_targets[right], motor_targets[left]),
+                                        -base.max_angular_velocity, base.max_angular_velocity);
+    double v = linear(drive_velocities[right], drive_velocities[left]);
+    double w = angular(drive_velocities[right], drive_velocities[left]);
+    const double dv = base.max_linear_acceleration * dt, dw = base.max_angular_acceleration * dt;
+    v += std::clamp(v_command - v, -dv, dv);
+    w += std::clamp(w_command - w, -dw, dw);
+    drive_velocities[right] = (v + w * half_track) / r;
+    drive_velocities[left] = (v - w * half_track) / r;
+}
+
+void World::Impl::advance_trajectory(int j, double q, double dt) {
+    // A trajectory controller's reference (the real arm's and torso's): the commanded velocity reached at the
+    // acceleration limit, braking in time for the joint limits; the joint tracks the reference's position with
+    // its velocity fed forward. The reference waits for a joint that is held back (kept within the tracking
+    // window) rather than winding up.
+    const RobotJoint& joint = model->robot.joints[j];
+    const double a = joint.max_acceleration;
+    double velocity = drive_velocities[j];
+    velocity += std::clamp(motor_targets[j] - velocity, -a * dt, a * dt);
+    double reference = tracked_positions[j];
+    if (joint.has_limits)
+        velocity = std::clamp(velocity, -std::sqrt(2.0 * a * std::max(0.0, reference - joint.lower)),
+                              std::sqrt(2.0 * a * std::max(0.0, joint.upper - reference)));
+    const double window = tracking_window(joint);
+    reference = std::clamp(reference, q - window, q + window);
+    motors[j]->setPositionTarget(q, 0.0);
+    motors[j]->setVelocityTarget(velocity + kTrackingGain * (reference - q) / dt, 1.0);
+    reference += velocity * dt;
+    if (joint.has_limits) reference = std::clamp(reference, joint.lower, joint.upper);
+    tracked_positions[j] = reference;
+    drive_velocities[j] = velocity;
+}
+
 void World::Impl::advance_motor_tracking() {
     const RobotDesc& robot = model->robot;
+    const DriveSetup& drives = model->drives;
     const double dt = model->options.physics_dt;
+    if (drives.base.present()) advance_base_twist();
     for (size_t j = 0; j < robot.joints.size(); ++j) {
         if (!motors[j]) continue;
         const RobotJoint& joint = robot.joints[j];
         const int mb = link_to_multibody[joint.child_link];
         const double q = multibody->getJointPos(mb);
+        if (drives.velocity_only() && !position_actions()) {
+            // pybullet's VELOCITY_CONTROL: the velocity target alone, no position term.
+            motors[j]->setPositionTarget(q, 0.0);
+            motors[j]->setVelocityTarget(motor_targets[j], 1.0);
+            continue;
+        }
+        if (drives.modes[j] == DriveMode::Trajectory) {
+            advance_trajectory(static_cast<int>(j), q, dt);
+            continue;
+        }
         if (position_actions()) {
             // A position servo: the drive heads for the commanded position, however far behind it is, never
             // faster than the velocity limit (an acceleration-limited drive also brakes in time to stop there).
@@ -407,6 +466,10 @@ void World::Impl::advance_motor_tracking() {
             motors[j]->setVelocityTarget(velocity, 1.0);
             continue;
         }
+        // A wheel of a slew-limited base follows the base's filtered twist, not its raw target.
+        const int index = static_cast<int>(j);
+        const bool base_wheel = index == drives.base.left_joint || index == drives.base.right_joint;
+        const double target = base_wheel ? drive_velocities[j] : motor_targets[j];
         const double window = tracking_window(joint);
         // The motor compares q at the start of the step with the tracked position at the start of the step:
         // comparing with the end-of-step position would make q lead the integral by velocity * dt, and the
@@ -414,15 +477,15 @@ void World::Impl::advance_motor_tracking() {
         double tracked = std::clamp(tracked_positions[j], q - window, q + window);
         if (joint.has_limits) tracked = std::clamp(tracked, joint.lower, joint.upper);
         if (joint.max_acceleration > 0.0) {
-            const double velocity = limited_drive_velocity(joint, motor_targets[j], tracked - q, q, drive_velocities[j], dt);
+            const double velocity = limited_drive_velocity(joint, target, tracked - q, q, drive_velocities[j], dt);
             drive_velocities[j] = velocity;
             motors[j]->setPositionTarget(q, 0.0);
             motors[j]->setVelocityTarget(velocity, 1.0);
         } else {
             motors[j]->setPositionTarget(tracked, kTrackingGain);
-            motors[j]->setVelocityTarget(motor_targets[j], 1.0);
+            motors[j]->setVelocityTarget(target, 1.0);
         }
-        tracked += motor_targets[j] * dt;
+        tracked += target * dt;
         if (joint.has_limits) tracked = std::clamp(tracked, joint.lower, joint.upper);
         tracked_positions[j] = tracked;
     }
@@ -430,6 +493,11 @@ void World::Impl::advance_motor_tracking() {
 
 bool World::Impl::drives_settled() const {
     const RobotDesc& robot = model->robot;
+    // Under the real profile a drive has also settled only when its reference has stopped: a ramped base still
+    // rolls, and a trajectory still runs, after its command went to zero.
+    if (model->drives.profile == SCP_DRIVES_REAL)
+        for (size_t j = 0; j < robot.joints.size(); ++j)
+            if (motors[j] && std::fabs(drive_velocities[j]) > kSettledVelocity) return false;
     for (size_t j = 0; j < robot.joints.size(); ++j) {
         if (!motors[j] || (robot.joints[j].max_acceleration <= 0.0 && !position_actions())) continue;
         const int mb = link_to_multibody[robot.joints[j].child_link];
@@ -655,6 +723,24 @@ std::vector<std::pair<int, int>> World::contacts(double max_distance) const {
     std::sort(pairs.begin(), pairs.end());
     pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
     return pairs;
+}
+
+Penetration World::deepest_penetration(bool include_support) const {
+    Penetration deepest;
+    btDispatcher* dispatcher = impl_->dynamics->getDispatcher();
+    for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
+        const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(i);
+        for (int p = 0; p < manifold->getNumContacts(); ++p) {
+            const double depth = -manifold->getContactPoint(p).getDistance();
+            if (depth <= deepest.depth) continue;
+            int a = manifold->getBody0()->getUserIndex();
+            int b = manifold->getBody1()->getUserIndex();
+            if (a > b) std::swap(a, b);
+            if (!include_support && model().is_support_contact(a, b)) continue;
+            deepest = {depth, a, b};
+        }
+    }
+    return deepest;
 }
 
 }  // namespace scp

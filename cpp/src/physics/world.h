@@ -38,6 +38,13 @@ struct ContactRecord {
     double max_impulse = 0.0;  // largest normal impulse summed over the pair's contact points in one step, N s
 };
 
+// The deepest overlap of two bodies in the last collision pass (body ids, a < b; 0 and 0 for none).
+struct Penetration {
+    double depth = 0.0;  // m
+    int body_a = 0;
+    int body_b = 0;
+};
+
 class World {
 public:
     explicit World(std::shared_ptr<const Model> model);
@@ -87,6 +94,8 @@ public:
     Eigen::Isometry3d body_pose(int body_id) const;
     // Body-id pairs (a < b) with a contact point closer than max_distance, from the last collision pass.
     std::vector<std::pair<int, int>> contacts(double max_distance = 1e-3) const;
+    // The deepest overlap of any two bodies now; include_support false: not the robot's support on the floor.
+    Penetration deepest_penetration(bool include_support) const;
     double time() const;
     // Work done by the physics since creation or the last reset (not part of the state).
     PhysicsCounters physics_counters() const;

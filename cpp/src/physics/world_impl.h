@@ -126,6 +126,8 @@ struct World::Impl {
     // Every drive that may lag behind its commanded position (acceleration-limited ones; all of them under
     // position actions) at that position and at rest.
     bool drives_settled() const;
+    void advance_base_twist();
+    void advance_trajectory(int joint, double q, double dt);
     bool position_actions() const { return model->options.action_interface == SCP_ACTIONS_POSITION; }
 
     Eigen::Isometry3d link_frame(int link) const;

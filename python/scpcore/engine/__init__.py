@@ -7,6 +7,7 @@ from __future__ import annotations
 from . import assets
 from .core import (
                    ACTION_INTERFACES,
+                   DRIVE_PROFILES,
                    CONTACT_DTYPE,
                    SCENE_CONTENTS,
                    DofInfo,
@@ -20,6 +21,7 @@ from .core import (
 from .pool import BatchResult, Pool, StageTimes
 from .starts import START_DISTRIBUTIONS, start_seed
 
-__all__ = ["assets", "ACTION_INTERFACES", "CONTACT_DTYPE", "SCENE_CONTENTS", "DofInfo", "Model", "PhysicsCounters",
+__all__ = ["assets", "ACTION_INTERFACES", "DRIVE_PROFILES", "CONTACT_DTYPE", "SCENE_CONTENTS", "DofInfo", "Model",
+           "PhysicsCounters",
            "Renderer", "SamplerOptions", "World", "BatchResult", "Pool", "StageTimes", "START_DISTRIBUTIONS",
            "start_seed", "task_names"]

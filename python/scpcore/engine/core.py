@@ -27,6 +27,9 @@ SCENE_CONTENTS = {"all": 0, "static": 1, "floor": 2}
 SOLVERS = {"sequential_impulse": 0, "direct": 1}
 # What an action commands (scp_action_interface): a velocity target, or a displacement of the commanded position.
 ACTION_INTERFACES = {"velocity": 0, "position": 1}
+# How the joints are driven (scp_drive_profile): the robot file's own drives, the simulator the SCP paper used
+# (pybullet's velocity control at its default force of 100,000), or the real robot's controllers (docs/drives.md).
+DRIVE_PROFILES = {"urdf": 0, "paper": 1, "real": 2}
 # One scp_contact: a pair that touched, when it first did (physics step), whether it is support (a wheel or
 # caster on the floor) and its largest impulse (N s).
 CONTACT_DTYPE = np.dtype([("body_a", "<i4"), ("body_b", "<i4"), ("first_step", "<i4"), ("support", "<i4"),
@@ -154,7 +157,10 @@ class Model(OwnedHandle):
     robot and scene are bundled names ("fetch", "apartment") or file paths; scene=None gives a bare floor.
     scene_content keeps "all" of the scene, its "static" elements (no movable objects) or its "floor" alone;
     actions chooses what an action value commands ("velocity" targets or "position" displacements, see
-    scp_action_interface). Model.with_scene_content gives the same robot and physics with less of the scene.
+    scp_action_interface). drives picks how the joints are driven: "urdf" (the robot file's drives), "paper"
+    (the paper's simulator, with its robot variant where the robot has one) or "real" (the real robot's
+    controllers, for robots with a description of them); see docs/drives.md. Model.with_scene_content gives the
+    same robot and physics with less of the scene.
     """
 
     _kind = "model"
@@ -184,6 +190,7 @@ class Model(OwnedHandle):
         scene_content: str = "all",
         actions: str = "velocity",
         camera_offset: Sequence[float] | None = None,
+        drives: str = "urdf",
     ) -> None:
         self._arguments = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
         if scene_content not in SCENE_CONTENTS:
@@ -193,6 +200,9 @@ class Model(OwnedHandle):
             raise InvalidArgumentError(f"actions: expected one of {', '.join(ACTION_INTERFACES)}, got {actions!r}")
         if solver not in SOLVERS:
             raise InvalidArgumentError(f"solver: expected one of {', '.join(SOLVERS)}, got {solver!r}")
+        if drives not in DRIVE_PROFILES:
+            raise InvalidArgumentError(f"drives: expected one of {', '.join(DRIVE_PROFILES)}, got {drives!r}")
+        self.drives = drives
         self.scene_content = scene_content
         self.actions = actions
         self.robot_path = assets.robot_path(robot)
@@ -248,6 +258,7 @@ class Model(OwnedHandle):
         options.scene_content = SCENE_CONTENTS[scene_content]
         options.action_interface = ACTION_INTERFACES[actions]
         options.solver = SOLVERS[solver]
+        options.drives = DRIVE_PROFILES[drives]
         self.solver = solver
         self.physics_dt = float(options.physics_dt)
         self.steps_per_action = int(options.steps_per_action)
@@ -272,6 +283,10 @@ class Model(OwnedHandle):
         # What the engine filled in for what the robot file leaves out, and movable joints it left out of the DOFs.
         self.warnings = [ffi.string(lib.scp_model_warning(self._handle, i)).decode()
                          for i in range(int(info.warning_count))]
+        # The robot variant the drive profile loaded ("" for none) and what its numbers rest on.
+        self.robot_variant = ffi.string(lib.scp_model_robot_variant(self._handle)).decode()
+        self.drive_notes = [ffi.string(lib.scp_model_drive_note(self._handle, i)).decode()
+                            for i in range(lib.scp_model_drive_note_count(self._handle))]
         self.dof_names = [ffi.string(lib.scp_model_dof_name(self._handle, d)).decode() for d in range(self.dof_count)]
         self.body_names = [""] + [
             ffi.string(lib.scp_model_body_name(self._handle, b)).decode() for b in range(1, self.body_count + 1)
@@ -442,6 +457,14 @@ class World(OwnedHandle):
         out = np.empty(7, dtype=np.float64)
         check(lib.scp_world_get_body_pose(self.handle, body_id, _pointer(out, "double*"), 7))
         return out
+
+    def deepest_penetration(self, include_support: bool = True) -> tuple[float, int, int]:
+        """(depth in m, body a, body b): the deepest overlap of two bodies in the last collision pass; (0, 0, 0)
+        when nothing overlaps. include_support=False leaves out the robot's wheels and casters on the floor."""
+        depth = ffi.new("double*")
+        a, b = ffi.new("int32_t*"), ffi.new("int32_t*")
+        check(lib.scp_world_get_deepest_penetration(self.handle, 1 if include_support else 0, depth, a, b))
+        return float(depth[0]), int(a[0]), int(b[0])
 
     def object_poses(self) -> np.ndarray:
         """(object_count, 7) poses of the movable objects, in Model.object_body_ids order."""

@@ -165,13 +165,19 @@ class DiscoveryParameters:
     camera_offset: list[float] | None = None  # the camera's pose in its link's frame (Model's camera_offset)
     start_attempts: int | None = None  # the sampler's max_attempts (None: the start distribution's)
     joint_limit_margin_s: float | None = None  # the sampler's joint-limit margin (None: the distribution's)
+    drives: str = "urdf"  # how the joints are driven (Model's drives, docs/drives.md)
+
+    @classmethod
+    def from_stored(cls, stored: dict[str, Any]) -> "DiscoveryParameters":
+        """A run's parameters as run.json keeps them; runs from before the drive profiles (0.13) drove "urdf"."""
+        return cls(**{"drives": "urdf", **stored})
 
     def model(self) -> Model:
         if not isinstance(self.distractors, bool):
             raise InvalidArgumentError(f"distractors: expected True or False, got {self.distractors!r}")
         scene = distractor_scene(self.scene) if self.distractors else self.scene
         return Model(self.robot, scene, camera_link=self.camera_link, scene_seed=self.scene_seed,
-                     fixed_base=self.fixed_base or None, camera_offset=self.camera_offset)
+                     fixed_base=self.fixed_base or None, camera_offset=self.camera_offset, drives=self.drives)
 
 
 class DiscoveryTrials:
@@ -179,7 +185,7 @@ class DiscoveryTrials:
     returned as the trial records trials.jsonl stores."""
 
     def __init__(self, parameters: dict[str, Any], threads: int) -> None:
-        self.parameters = DiscoveryParameters(**parameters)
+        self.parameters = DiscoveryParameters.from_stored(parameters)
         self.model = self.parameters.model()
         self.rollouts = discovery_rollouts(self.parameters, self.model, threads)
         self.setup = discovery_setup(self.model, self.rollouts)
@@ -197,7 +203,7 @@ class DiscoveryRun(ResumableRun[DiscoveryParameters]):
         """Checks everything (parameters, robot, scene, DOFs) before writing anything. executor: a
         scpcore.cluster.RayExecutor to run the trials on a Ray cluster (None: in this process)."""
         super().__init__(directory, parameters, resume=resume, force=force, executor=executor, progress=progress,
-                         from_stored=lambda stored: DiscoveryParameters(**stored))
+                         from_stored=DiscoveryParameters.from_stored)
         self.on_trial = on_trial
         p = self.parameters
         _check_trials(p.trials)

@@ -40,7 +40,7 @@ def _records(directory: Path) -> list[TrialRecord]:
 def recompute(directory: str | Path) -> Discovery:
     """The discovery's classification and scores from its logged trials, with this code."""
     directory = Path(directory)
-    p = DiscoveryParameters(**read_run_file(directory)["parameters"])
+    p = DiscoveryParameters.from_stored(read_run_file(directory)["parameters"])
     return summarise(p.model(), _records(directory), scoring=True)
 
 
@@ -69,7 +69,7 @@ def replay(directory: str | Path, *, seed: int = SAMPLE_SEED, fraction: float = 
     them; each trial holds one experiment per DOF) and compares each with its logged record."""
     directory = Path(directory)
     stored = read_run_file(directory)
-    p = DiscoveryParameters(**stored["parameters"])
+    p = DiscoveryParameters.from_stored(stored["parameters"])
     logged = {r.trial: r.to_json() for r in _records(directory)}
     per_trial = max(1, len(next(iter(logged.values()))["experiments"]))
     if trials is None:

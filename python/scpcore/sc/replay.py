@@ -80,7 +80,7 @@ def recompute(directory: str | Path, *, trials: int | None = None) -> Recomputed
     with fewer trials would have had them: every experiment depends on the run seed, trial and DOF alone)."""
     directory = Path(directory)
     stored = read_run_file(directory)
-    p = RunParameters(**stored["parameters"])
+    p = RunParameters.from_stored(stored["parameters"])
     finished, controls = read_finished_trials(directory / "experiments.jsonl", p.control)
     if trials is not None:
         finished = {t: r for t, r in finished.items() if t < trials}
@@ -151,7 +151,7 @@ def replay(directory: str | Path, *, seed: int | None = None, fraction: float | 
     experiment that differs. Returns what was checked."""
     directory = Path(directory)
     stored = read_run_file(directory)
-    p = RunParameters(**stored["parameters"])
+    p = RunParameters.from_stored(stored["parameters"])
     logged, logged_control = _logged(directory, p.control)
     if experiments is None:
         groups: dict[Any, list[tuple[int, int]]] = {}

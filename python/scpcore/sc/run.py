@@ -24,7 +24,7 @@ import numpy as np
 
 from .. import __version__
 from ..distances import check_distance, make_distance
-from ..engine.core import ACTION_INTERFACES, SOLVERS, Model, SamplerOptions
+from ..engine.core import ACTION_INTERFACES, DRIVE_PROFILES, SOLVERS, Model, SamplerOptions
 from ..engine.pool import DEFAULT_SETTLE_S
 from ..engine.starts import StartSamplingError, sampler_options
 from ..errors import InvalidArgumentError, ScpIOError
@@ -72,6 +72,13 @@ class RunParameters:
     camera_offset: list[float] | None = None  # the camera's pose in its link's frame (Model's camera_offset)
     start_attempts: int | None = None  # the sampler's max_attempts (None: the start distribution's)
     joint_limit_margin_s: float | None = None  # the sampler's joint-limit margin (None: the distribution's)
+    # How the joints are driven (Model's drives, docs/drives.md): "urdf", "paper" or "real".
+    drives: str = "urdf"
+
+    @classmethod
+    def from_stored(cls, stored: dict[str, Any]) -> "RunParameters":
+        """A run's parameters as run.json keeps them; runs from before the drive profiles (0.13) drove "urdf"."""
+        return cls(**{"drives": "urdf", **stored})
 
     def validate(self) -> None:
         if self.trials < 1:
@@ -99,6 +106,9 @@ class RunParameters:
         check_action_scale(self.action_scale)
         if self.solver not in SOLVERS:
             raise InvalidArgumentError(f"solver (--solver): expected one of {', '.join(SOLVERS)}, got {self.solver!r}")
+        if self.drives not in DRIVE_PROFILES:
+            raise InvalidArgumentError(f"drives (--drives): expected one of {', '.join(DRIVE_PROFILES)}, got "
+                                       f"{self.drives!r}")
 
     def sampler_options(self) -> SamplerOptions:
         return sampler_options(self.starts, start_attempts=self.start_attempts,
@@ -113,6 +123,7 @@ def default_run_directory(parameters: RunParameters) -> Path:
     suffix += "_reach" if parameters.starts == "reach" else ""
     suffix += "_position" if parameters.actions == "position" else ""
     suffix += "_direct" if parameters.solver == "direct" else ""
+    suffix += f"_{parameters.drives}" if parameters.drives != RunParameters.drives else ""
     return Path("scp_runs") / f"{robot}_{scene}{suffix}"
 
 
@@ -178,9 +189,16 @@ def resolved_setup(runner: ExperimentRunner, distance: Any) -> dict[str, Any]:
     }
 
 
+def drive_description(model: Model) -> dict[str, Any]:
+    """What a run's drives were (docs/drives.md): the profile, the robot variant it loaded and what its numbers
+    rest on."""
+    return {"profile": model.drives, "robot_variant": model.robot_variant or None, "notes": model.drive_notes}
+
+
 def build_model(p: RunParameters) -> Model:
     return Model(p.robot, p.scene, camera_link=p.camera_link, dofs=p.dofs, scene_seed=p.scene_seed,
-                 fixed_base=p.fixed_base or None, actions=p.actions, solver=p.solver, camera_offset=p.camera_offset)
+                 fixed_base=p.fixed_base or None, actions=p.actions, solver=p.solver, camera_offset=p.camera_offset,
+                 drives=p.drives)
 
 
 def build_distance(p: RunParameters) -> Any:
@@ -230,7 +248,7 @@ class ScpTrials:
     on the actor's own model, engine threads, GL contexts and network."""
 
     def __init__(self, parameters: dict[str, Any], threads: int) -> None:
-        self.parameters = RunParameters(**parameters)
+        self.parameters = RunParameters.from_stored(parameters)
         self.model = build_model(self.parameters)
         self.distance = build_distance(self.parameters)
         self.runner = build_runner(self.model, self.parameters, threads)
@@ -251,7 +269,7 @@ class ScpRun(ResumableRun[RunParameters]):
         run.json under "overrides"). executor: a scpcore.cluster.RayExecutor to run the trials on a Ray cluster
         (None: in this process)."""
         super().__init__(directory, parameters, resume=resume, force=force, executor=executor, progress=progress,
-                         from_stored=lambda stored: RunParameters(**stored))
+                         from_stored=RunParameters.from_stored)
         self.on_trial = on_trial
         self.parameters.validate()
         p = self.parameters
@@ -294,6 +312,7 @@ class ScpRun(ResumableRun[RunParameters]):
                                       setup.get("control_model_fingerprint"))
         summary = {
             "parameters": asdict(p),
+            "drives": drive_description(model),
             "software": software_versions(renderer_info),
             "resolved": setup,
             "executor": self.executor_description(p.threads),

@@ -1,8 +1,7 @@
 """Physical sanity under each drive profile (docs/drives.md): every DOF at full speed for 1 s from sampled starts,
 with the deepest overlap of the robot with the scene or itself (its support on the floor left out), the deepest
-dip of its wheels and casters into the floor
-(while it moves, and at rest after a 1 s hold), whether any object left the floor plan, and the creep of a robot
-holding still.
+overlap of any pair with the support included (while it moves, and after a 1 s hold: where it exceeds the first, a
+wheel or caster in the floor), whether any object left the floor plan, and the creep of a robot holding still.
 
     python benchmarks/drive_sanity.py [--seeds 6] [--out results/drives_0.13.0/sanity.json]
 
@@ -43,7 +42,7 @@ def full_speed_probe(robot: str, scene: str, drives: str, seeds: int) -> dict[st
     model = scpcore.Model(robot, scene, drives=drives, steps_per_action=1)
     world = scpcore.World(model)
     rooms = floor_plan(scene)
-    deepest, moving_support, resting_support = (0.0, ""), 0.0, 0.0
+    deepest, moving_any, resting_any = (0.0, ""), 0.0, 0.0
     runs_touching_scene, objects_off_plan = 0, 0
     hold = np.zeros(model.dof_count)
     for seed in range(seeds):
@@ -57,18 +56,18 @@ def full_speed_probe(robot: str, scene: str, drives: str, seeds: int) -> dict[st
                 depth, a, b = world.deepest_penetration(include_support=False)
                 if depth > deepest[0]:
                     deepest = (depth, f"{model.body_names[a]} / {model.body_names[b]}, start {seed}, {dof}")
-                moving_support = max(moving_support, world.deepest_penetration(include_support=True)[0])
+                moving_any = max(moving_any, world.deepest_penetration(include_support=True)[0])
             runs_touching_scene += bool(any(not c["support"] and model.body_kinds[c["body_b"]] != "robot_link"
                                             for c in world.contact_log()))
             for _ in range(240):
                 world.step(hold)
-            resting_support = max(resting_support, world.deepest_penetration(include_support=True)[0])
+            resting_any = max(resting_any, world.deepest_penetration(include_support=True)[0])
             objects_off_plan += sum(not (on_floor_plan(pose[:3], rooms) and pose[2] > -0.01)
                                     for pose in world.object_poses())
     return {"robot": robot, "scene": scene, "drives": drives, "starts": seeds, "runs": seeds * model.dof_count,
             "runs_touching_scene": runs_touching_scene, "deepest_penetration_m": deepest[0],
-            "deepest_penetration_at": deepest[1], "deepest_support_dip_moving_m": moving_support,
-            "deepest_support_penetration_at_rest_m": resting_support, "objects_off_floor_plan": objects_off_plan}
+            "deepest_penetration_at": deepest[1], "deepest_any_contact_moving_m": moving_any,
+            "deepest_any_contact_at_rest_m": resting_any, "objects_off_floor_plan": objects_off_plan}
 
 
 def holding_still(robot: str, scene: str, drives: str, seeds: tuple[int, ...] = (0, 1)) -> dict[str, float]:

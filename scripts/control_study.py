@@ -52,7 +52,7 @@ def planned_runs(part: str, drives: str | None = None) -> dict[str, RunParameter
         if drives is None:
             raise SystemExit("--part profiles needs --drives")
         return profile_runs(drives)
-    base = RunParameters(scene="apartment", control="empty")
+    base = RunParameters(scene="apartment", control="empty", drives="urdf")  # 0.7.0's runs: the robot files' drives
     runs: dict[str, RunParameters] = {}
     if part in ("decomposition", "all"):
         for robot in ("fetch", "jackrabbot"):

@@ -6,7 +6,7 @@ change meant to leave results alone (a refactor) can show it did: run it before 
 The JSON outputs are hashed without their software versions (the version and platform strings, which a release
 changes) and without wall-clock timings; every other byte counts. --without drops more keys wherever they occur,
 so that outputs can be compared with a release from before those keys existed: against 0.11,
-`--without state_digests,drives` (the end-state digests of 0.12 and the drive profile of 0.13).
+`--drives urdf --without state_digests,drives` (the end-state digests of 0.12 and the drive profile of 0.13).
 --drives runs all three under a drive profile (default: the model's default)."""
 
 from __future__ import annotations

@@ -213,7 +213,7 @@ def test_action_scale_scales_the_same_draws() -> None:
 def test_fetchs_wheels_fail_to_commute_without_a_world_and_its_torso_never_does(tmp_path: Path) -> None:
     """Measured with 0.7.0 (VGG16, 30 trials, four apartment runs): the wheels' intrinsic rate was 0.67-0.90,
     all of it effort saturation. Checked here with the pixel distance on 20 trials."""
-    parameters = RunParameters(features="pixel", trials=20, seed=11, control="empty",
+    parameters = RunParameters(features="pixel", trials=20, seed=11, control="empty", drives="urdf",
                                dofs=["r_wheel_joint", "l_wheel_joint", "torso_lift_joint"])
     ScpRun(tmp_path / "run", parameters, progress=False).run()
     check_wheels_fail_without_a_world(recompute(tmp_path / "run"))

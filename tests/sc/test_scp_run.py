@@ -182,6 +182,8 @@ def test_the_command_line_run_prints_the_table(tmp_path: Path) -> None:
                             capture_output=True, text=True, timeout=300, env={**os.environ})
     assert result.returncode == 0, result.stderr
     assert "DOF" in result.stdout and "torso_lift" in result.stdout and "main cause" in result.stdout
+    assert "drives paper, robot variant igibson" in result.stdout.splitlines()[0]  # the default, named
+    assert "Drives: paper, robot variant igibson" in (out / "index.html").read_text()
     assert "2/2" in result.stderr and "trials" in result.stderr  # the progress bar, finished
     assert cli.main(["run", "--out", str(out), "--trials", "2"]) == 2  # refuses to overwrite, as an error message
 
@@ -193,8 +195,9 @@ def test_a_run_on_the_direct_solver_pins_it_and_its_model_in_run_json_and_an_unk
     assert result.summary["parameters"]["solver"] == "direct"
     pinned = json.loads((tmp_path / "run" / "run.json").read_text())
     assert pinned["parameters"]["solver"] == "direct"
-    direct = scpcore.Model("fetch", "apartment", dofs=FAST["dofs"], solver="direct")
+    direct = scpcore.Model("fetch", "apartment", dofs=FAST["dofs"], solver="direct", drives=parameters.drives)
     assert pinned["resolved"]["model_fingerprint"] == direct.fingerprint
-    assert direct.fingerprint != scpcore.Model("fetch", "apartment", dofs=FAST["dofs"]).fingerprint
+    assert direct.fingerprint != scpcore.Model("fetch", "apartment", dofs=FAST["dofs"],
+                                               drives=parameters.drives).fingerprint
     with pytest.raises(scpcore.InvalidArgumentError, match="solver"):
         RunParameters(**{**FAST, "solver": "pgs"}).validate()

@@ -108,7 +108,8 @@ class RlExperiment(ResumableRun[RlParameters]):
                 resume = (scp_directory / "run.json").is_file()
                 ScpRun(scp_directory, None if resume else RunParameters(
                     robot=p.robot, scene=p.scene, trials=p.scp_trials, features=p.scp_features, starts="reach",
-                    threads=0, control="none"),  # the ranking reads the scene's SCP only
+                    # the ranking reads the scene's SCP only, under the drives of the environments it ranks for
+                    threads=0, control="none", drives="urdf"),
                     resume=resume, progress=False, executor=self.executor).run()
         return str(scp_path), *self._given_scp(scp_path)
 

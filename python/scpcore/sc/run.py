@@ -72,8 +72,9 @@ class RunParameters:
     camera_offset: list[float] | None = None  # the camera's pose in its link's frame (Model's camera_offset)
     start_attempts: int | None = None  # the sampler's max_attempts (None: the start distribution's)
     joint_limit_margin_s: float | None = None  # the sampler's joint-limit margin (None: the distribution's)
-    # How the joints are driven (Model's drives, docs/drives.md): "urdf", "paper" or "real".
-    drives: str = "urdf"
+    # How the joints are driven (Model's drives, docs/drives.md): "urdf", "paper" or "real". An SCP run reproduces
+    # the paper, so it drives as the paper's simulator did (studies/drives/protocol.md, "The default profile").
+    drives: str = "paper"
 
     @classmethod
     def from_stored(cls, stored: dict[str, Any]) -> "RunParameters":

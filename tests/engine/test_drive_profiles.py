@@ -188,14 +188,32 @@ def test_a_robot_holding_still_does_not_creep_under_any_profile(robot: str, driv
         assert moved < IDLE_BOUND_M and turned < IDLE_YAW_BOUND_RAD, (seed, moved, turned)
 
 
-@pytest.mark.parametrize("drives", PROFILES)
-@pytest.mark.parametrize("robot", ["fetch", "jackrabbot"])
+# JackRabbot's real profile is its urdf one (test below); the urdf probes, the drives of before, run in CI.
+@pytest.mark.parametrize(("robot", "drives"), [
+    ("fetch", "paper"), ("fetch", "real"), ("jackrabbot", "paper"),
+    pytest.param("fetch", "urdf", marks=pytest.mark.slow), pytest.param("jackrabbot", "urdf", marks=pytest.mark.slow)])
 def test_full_speed_drives_stay_within_the_penetration_bounds_and_keep_objects_on_the_floor_plan(
         robot: str, drives: str) -> None:
     probe = full_speed_probe(robot, "apartment", drives, seeds=6)
     assert probe["runs_touching_scene"] >= 5, probe  # the drives did meet the scene
     assert probe["deepest_penetration_m"] < SCENE_PENETRATION_BOUND_M, probe
     assert probe["objects_off_floor_plan"] == 0, probe
+
+
+def test_jackrabbots_real_profile_drives_exactly_as_its_urdf_one() -> None:
+    # Its description sets the Kinova limits the robot file already has, and no source gives its base: only the
+    # notes and the fingerprint differ.
+    worlds = [scpcore.World(scpcore.Model("jackrabbot", "apartment", drives=drives)) for drives in ("urdf", "real")]
+    rng = np.random.default_rng(4)
+    for world in worlds:
+        world.sample_start(2)
+    for _ in range(20):
+        actions = rng.uniform(-1, 1, worlds[0].model.dof_count)
+        for world in worlds:
+            world.step(actions)
+    assert worlds[0].joint_positions().tobytes() == worlds[1].joint_positions().tobytes()
+    assert worlds[0].object_poses().tobytes() == worlds[1].object_poses().tobytes()
+    assert worlds[0].model.fingerprint != worlds[1].model.fingerprint
 
 
 REPLAY_SCRIPT = """

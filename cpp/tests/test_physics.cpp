@@ -438,3 +438,36 @@ TEST(Physics, PositionActionsCommandTheSumOfTheirDisplacements) {
     world.joint_velocities(qd.data());
     EXPECT_LE(std::fabs(qd[torso]), joint.max_velocity * 1.02);
 }
+
+// The drive profiles' code paths (model/drives.cpp, the world's velocity-only, twist and trajectory drives), run
+// here so that the sanitizer build covers them; their behaviour is tested from Python (test_drive_profiles.py).
+TEST(Physics, EveryDriveProfileStepsRestoresAndReplaysTheSameBytes) {
+    for (scp_drive_profile profile : {SCP_DRIVES_URDF, SCP_DRIVES_PAPER, SCP_DRIVES_REAL}) {
+        ModelOptions options;
+        options.drives = profile;
+        auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"), options);
+        EXPECT_EQ(model->drives.profile, profile);
+        EXPECT_EQ(model->drives.base.present(), profile == SCP_DRIVES_REAL);
+        World world(model);
+        world.sample_start(3, SamplerOptions());
+        const std::vector<uint8_t> start = state_of(world);
+        auto sequence = [&] {
+            play(world, dof(*model, "r_wheel_joint"), 1.0, 2);
+            play(world, dof(*model, "shoulder_pan_joint"), -0.8, 2);
+            play(world, dof(*model, "torso_lift_joint"), 1.0, 1);
+            world.settle(480);
+            return state_of(world);
+        };
+        const std::vector<uint8_t> first = sequence();
+        world.set_state(start.data(), start.size());
+        EXPECT_EQ(sequence(), first) << drive_profile_name(profile);
+    }
+    ModelOptions real;
+    real.drives = SCP_DRIVES_REAL;
+    const std::string message = error_message([&] { make_model(asset("robots/fetch.urdf"), "", [&] {
+        ModelOptions o = real;
+        o.action_interface = SCP_ACTIONS_POSITION;
+        return o;
+    }()); });
+    EXPECT_NE(message.find("velocity actions only"), std::string::npos) << message;
+}

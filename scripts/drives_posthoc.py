@@ -13,38 +13,23 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import scpcore
-from scpcore.runs.reference import read_run_file
-from scpcore.sc.analysis import analyse
-from scpcore.sc.run import RunParameters, read_finished_trials, run_thresholds
+from scpcore.sc.replay import recompute
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER_DOFS = ["left_wheel", "right_wheel"] + [f"m1n6s200_joint_{i}" for i in range(1, 6)]
 PROFILES = ["urdf", "paper", "real"]
 
 
-def restricted(trials: dict[int, list[Any]]) -> dict[int, list[Any]]:
-    """The records of the paper's DOFs only, their DOF indices renumbered in that order."""
-    return {t: [replace(r, dof=PAPER_DOFS.index(r.dof_name)) for r in sorted(records, key=lambda r: r.dof)
-                if r.dof_name in PAPER_DOFS] for t, records in trials.items()}
-
-
 def claims_on_paper_dofs(directory: Path) -> dict[str, Any]:
-    stored = read_run_file(directory)
-    p = RunParameters.from_stored(stored["parameters"])
-    finished, controls = read_finished_trials(directory / "experiments.jsonl", p.control)
-    scale = json.loads((directory / "calibration.json").read_text())["scale"]
-    threshold, sweep = run_thresholds(p, scale)
-    _, analysis = analyse(restricted(finished), restricted(controls), PAPER_DOFS, threshold, sweep, p.control,
-                          stored.get("resolved", {}).get("control_model_fingerprint"))
-    claims = analysis["control"]["claims"]
+    control = recompute(directory, dofs=PAPER_DOFS).analysis["control"]
+    claims = control["claims"]
     return {kind: {c["claim"]: {"max_p_holm": c["max_p_holm"], "holds": c["holds"]} for c in claims[kind]}
             for kind in ("scp", "environmental")} | {
-        "tau_environmental_contact": analysis["control"]["environmental_vs_contact"]}
+        "tau_environmental_contact": control["environmental_vs_contact"]}
 
 
 def main() -> int:

@@ -139,16 +139,10 @@ def _add_ray(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--ray-threads", type=int, default=1, help="CPUs and engine threads per actor (default: 1)")
 
 
-def _drives_text(summary: dict) -> str:
-    """The run's drive profile and robot variant, as the header names them."""
-    drives = summary.get("drives") or {"profile": summary["parameters"].get("drives", "urdf"), "robot_variant": None}
-    variant = f", robot variant {drives['robot_variant']}" if drives.get("robot_variant") else ""
-    return f"{drives['profile']}{variant}"
-
-
 def command_run(args: argparse.Namespace) -> int:
     from .sc.claims import format_paired_tests
     from .sc.report import format_control, format_table
+    from .runs.page import drives_label
     from .sc.run import RunParameters, ScpRun, default_run_directory
 
     started = time.perf_counter()
@@ -177,7 +171,7 @@ def command_run(args: argparse.Namespace) -> int:
           f"{f' (objects moved, scene seed {moved})' if moved else ''}: "
           f"{summary['parameters']['trials']} trials x {len(result.estimates)} DOFs, sequences of "
           f"{summary['parameters']['length']} actions, {summary['distance']['features']} distance ({described}), "
-          f"drives {_drives_text(summary)}")
+          f"drives {drives_label(summary)}")
     print(format_table(result.estimates, result.threshold, summary["scp_vs_contact"]))
     print(format_paired_tests(summary["paired_tests"]))
     if summary["control"] is not None:

@@ -115,6 +115,18 @@ def test_a_recomputation_of_fewer_trials_is_the_analysis_of_those_trials(small_r
         recompute(small_reference, trials=0)
 
 
+def test_a_recomputation_of_some_dofs_analyses_their_records_alone_in_the_order_given(small_reference: Path) -> None:
+    whole = {e.name: e for e in recompute(small_reference).estimates}
+    some = recompute(small_reference, dofs=["wrist_flex_joint", "r_wheel_joint"])
+    assert some.dof_names == ["wrist_flex_joint", "r_wheel_joint"]
+    for estimate in some.estimates:
+        assert (estimate.commuting, estimate.trials, estimate.scp) == (
+            whole[estimate.name].commuting, whole[estimate.name].trials, whole[estimate.name].scp)
+    assert [row["dof"] for row in some.analysis["control"]["dofs"]] == some.dof_names
+    with pytest.raises(scpcore.InvalidArgumentError, match=r"dofs: \['elbow_flex_joint'\] not among the run's DOFs"):
+        recompute(small_reference, dofs=["elbow_flex_joint"])
+
+
 def test_the_command_line_replays_a_run_and_exits_1_naming_what_differs(small_reference: Path, copy_of: Path,
                                                                          capsys: pytest.CaptureFixture[str]) -> None:
     from scpcore.cli import main

@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <map>
 
 #include "common/error.h"
 #include "model/file_text.h"
@@ -166,7 +165,6 @@ DriveSetup apply_drive_profile(RobotDesc& robot, scp_drive_profile profile, cons
                                        "arm follows trajectories made from them); got position actions");
     json description;
     if (described) {
-        setup.description_path = path;
         setup.description_text = read_text_file(path, "drive description");
         try {
             description = json::parse(setup.description_text);

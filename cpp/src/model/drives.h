@@ -37,7 +37,6 @@ struct DiffDriveBase {
 
 struct DriveSetup {
     scp_drive_profile profile = SCP_DRIVES_URDF;
-    std::string description_path;  // the .drives.json read, "" for none
     std::string description_text;  // its text (hashed into the fingerprint)
     std::string variant;           // paper: the robot variant named by the description, "" for none
     std::vector<DriveMode> modes;  // per robot joint

@@ -42,6 +42,13 @@ double tracking_window(const RobotJoint& joint) {
     return std::max(window, 2.0 * joint.max_velocity * joint.max_velocity / joint.max_acceleration);
 }
 
+// The velocity, within what lets a drive accelerating at most a stop at the joint's limits from position.
+double braked_for_limits(const RobotJoint& joint, double a, double velocity, double position) {
+    if (!joint.has_limits) return velocity;
+    return std::clamp(velocity, -std::sqrt(2.0 * a * std::max(0.0, position - joint.lower)),
+                      std::sqrt(2.0 * a * std::max(0.0, joint.upper - position)));
+}
+
 // Velocity an acceleration-limited drive runs at next: the target plus a catch-up towards the commanded
 // position (proportional near it, never faster than it can brake), within the velocity limit, slowing down in
 // time for the joint limits, and no more than max_acceleration * dt away from the drive's previous velocity
@@ -52,10 +59,8 @@ double limited_drive_velocity(const RobotJoint& joint, double target, double lag
     const double a = joint.max_acceleration;
     const double catch_up = std::min(kTrackingGain * std::fabs(lag) / dt, std::sqrt(2.0 * a * std::fabs(lag)));
     // A drive never runs faster than its velocity limit, also while making up a lag.
-    double velocity = std::clamp(target + std::copysign(catch_up, lag), -joint.max_velocity, joint.max_velocity);
-    if (joint.has_limits)
-        velocity = std::clamp(velocity, -std::sqrt(2.0 * a * std::max(0.0, q - joint.lower)),
-                              std::sqrt(2.0 * a * std::max(0.0, joint.upper - q)));
+    const double velocity = braked_for_limits(
+        joint, a, std::clamp(target + std::copysign(catch_up, lag), -joint.max_velocity, joint.max_velocity), q);
     return std::clamp(velocity, previous - a * dt, previous + a * dt);
 }
 
@@ -415,12 +420,10 @@ void World::Impl::advance_trajectory(int j, double q, double dt) {
     // window) rather than winding up.
     const RobotJoint& joint = model->robot.joints[j];
     const double a = joint.max_acceleration;
-    double velocity = drive_velocities[j];
-    velocity += std::clamp(motor_targets[j] - velocity, -a * dt, a * dt);
+    const double previous = drive_velocities[j];
     double reference = tracked_positions[j];
-    if (joint.has_limits)
-        velocity = std::clamp(velocity, -std::sqrt(2.0 * a * std::max(0.0, reference - joint.lower)),
-                              std::sqrt(2.0 * a * std::max(0.0, joint.upper - reference)));
+    const double velocity =
+        braked_for_limits(joint, a, previous + std::clamp(motor_targets[j] - previous, -a * dt, a * dt), reference);
     const double window = tracking_window(joint);
     reference = std::clamp(reference, q - window, q + window);
     motors[j]->setPositionTarget(q, 0.0);

@@ -22,7 +22,7 @@ from ..engine.pool import DEFAULT_SETTLE_S
 from ..engine.starts import sampler_options
 from ..errors import InvalidArgumentError
 from ..runs.files import progress_bar, software_versions
-from ..runs.run import ResumableRun
+from ..runs.run import ResumableRun, with_drives_of_before
 from .distractors import distractor_scene
 from .report import start_views, write_outputs
 from .result import Discovery, summarise
@@ -170,7 +170,7 @@ class DiscoveryParameters:
     @classmethod
     def from_stored(cls, stored: dict[str, Any]) -> "DiscoveryParameters":
         """A run's parameters as run.json keeps them; runs from before the drive profiles (0.13) drove "urdf"."""
-        return cls(**{"drives": "urdf", **stored})
+        return cls(**with_drives_of_before(stored))
 
     def model(self) -> Model:
         if not isinstance(self.distractors, bool):

@@ -75,3 +75,11 @@ def write_page(directory: Path, title: str, sections: Sequence[tuple[str, str]])
     temporary.write_text(text)
     temporary.replace(path)
     return path
+
+
+def drives_label(summary: dict[str, Any]) -> str:
+    """A run summary's drive profile and robot variant as headers and pages name them ("paper, robot variant
+    igibson"); "urdf" for a summary from before the profiles."""
+    drives = summary.get("drives") or {"profile": "urdf", "robot_variant": None}
+    variant = f", robot variant {drives['robot_variant']}" if drives.get("robot_variant") else ""
+    return f"{drives['profile']}{variant}"

@@ -23,6 +23,12 @@ Result = TypeVar("Result")
 RUN_FILE = "run.json"
 
 
+def with_drives_of_before(stored: dict[str, Any]) -> dict[str, Any]:
+    """A run's stored parameters, with the drive profile that runs made before the profiles existed (0.13) had:
+    "urdf", the robot file's drives."""
+    return {"drives": "urdf", **stored}
+
+
 class ResumableRun(Generic[Parameters]):
     """A run in a directory: its parameters (given, or on resume those stored in run.json), the records of its
     finished units in an append-only log (LOG_NAME; one JSON object with a "trial" number per line), the setup

@@ -55,11 +55,9 @@ def write_scp_page(directory: Path, summary: dict[str, Any], estimates: Sequence
     weights = summary["weights"]
     described = {"imagenet": "ImageNet weights", "file": "weights file", "random": "fixed-seed random VGG16 (no "
                  "ImageNet checkpoint found)", "none": "no network"}[weights["kind"]]
-    drives = summary.get("drives") or {"profile": "urdf", "robot_variant": None}
-    variant = f", robot variant {drives['robot_variant']}" if drives.get("robot_variant") else ""
     sections = [("Result", f"<p>{summary['distance']['features']} distance ({page.escape(described)}), threshold "
                            f"t = {threshold:.4g} (calibration scale {summary['calibration']['scale']:.4g}). Drives: "
-                           f"{page.escape(drives['profile'])}{page.escape(variant)} (docs/drives.md).</p>"
+                           f"{page.escape(page.drives_label(summary))} (docs/drives.md).</p>"
                  + page.warnings(summary.get("model_warnings", []) + summary.get("warnings", []))
                  + _scp_table(estimates))]
     if summary.get("control") is not None:

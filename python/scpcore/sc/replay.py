@@ -8,11 +8,11 @@ its distance must lie within the bound that the run's recorded CPU explains (DIS
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Sequence
 
-from ..errors import ScpIOError
+from ..errors import InvalidArgumentError, ScpIOError
 from ..runs.files import read_trial_log, software_versions
 from ..runs.reference import (
     ReplayFindings,
@@ -25,6 +25,7 @@ from ..runs.reference import (
 )
 from .analysis import analyse
 from .estimate import DofEstimate
+from .experiment import ExperimentRecord
 from .run import RunParameters, build_distance, build_model, build_runner, read_finished_trials, run_thresholds
 
 KIND = "scp"
@@ -75,9 +76,16 @@ def _calibration_scale(directory: Path) -> float:
     return float(json.loads(path.read_text())["scale"])
 
 
-def recompute(directory: str | Path, *, trials: int | None = None) -> Recomputed:
+def only_dofs(trials: dict[int, list[ExperimentRecord]], dofs: Sequence[str]) -> dict[int, list[ExperimentRecord]]:
+    """Each trial's records of the named DOFs only, their DOF indices renumbered in that order."""
+    return {t: [replace(r, dof=list(dofs).index(r.dof_name)) for r in sorted(records, key=lambda r: r.dof)
+                if r.dof_name in dofs] for t, records in trials.items()}
+
+
+def recompute(directory: str | Path, *, trials: int | None = None, dofs: Sequence[str] | None = None) -> Recomputed:
     """The analysis of an SCP run's logged trials with this code (trials: only the first that many, as a run
-    with fewer trials would have had them: every experiment depends on the run seed, trial and DOF alone)."""
+    with fewer trials would have had them; dofs: only these DOFs of the run, in this order, as a run of them alone
+    would have had them: every experiment depends on the run seed, trial and DOF alone)."""
     directory = Path(directory)
     stored = read_run_file(directory)
     p = RunParameters.from_stored(stored["parameters"])
@@ -85,6 +93,12 @@ def recompute(directory: str | Path, *, trials: int | None = None) -> Recomputed
     if trials is not None:
         finished = {t: r for t, r in finished.items() if t < trials}
         controls = {t: r for t, r in controls.items() if t < trials}
+    if dofs is not None:
+        logged = {r.dof_name for records in finished.values() for r in records}
+        if not set(dofs) <= logged:
+            raise InvalidArgumentError(f"dofs: {sorted(set(dofs) - logged)} not among the run's DOFs "
+                                       f"({', '.join(sorted(logged))})")
+        finished, controls = only_dofs(finished, dofs), only_dofs(controls, dofs)
     if not finished:
         raise ScpIOError(f"'{directory}': no finished trial in experiments.jsonl")
     first = finished[min(finished)]

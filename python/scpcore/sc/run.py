@@ -29,7 +29,7 @@ from ..engine.pool import DEFAULT_SETTLE_S
 from ..engine.starts import StartSamplingError, sampler_options
 from ..errors import InvalidArgumentError, ScpIOError
 from ..runs.files import read_trial_log, software_versions, write_json
-from ..runs.run import ResumableRun
+from ..runs.run import ResumableRun, with_drives_of_before
 from .analysis import Trials, analyse
 from .diagnostics import result_warnings
 from .estimate import DEFAULT_FRACTION, SWEEP_FRACTIONS, DofEstimate, calibrated_thresholds
@@ -79,7 +79,7 @@ class RunParameters:
     @classmethod
     def from_stored(cls, stored: dict[str, Any]) -> "RunParameters":
         """A run's parameters as run.json keeps them; runs from before the drive profiles (0.13) drove "urdf"."""
-        return cls(**{"drives": "urdf", **stored})
+        return cls(**with_drives_of_before(stored))
 
     def validate(self) -> None:
         if self.trials < 1:

@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(scpcore VERSION 0.13.0 LANGUAGES CXX)
+project(scpcore VERSION 0.14.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -67,6 +67,7 @@ add_library(scpcore_engine STATIC
   cpp/src/model/kinematics.cpp
   cpp/src/model/model.cpp
   cpp/src/model/drives.cpp
+  cpp/src/model/grip_point.cpp
   cpp/src/physics/collision_shapes.cpp
   cpp/src/physics/world.cpp
   cpp/src/physics/world_state.cpp

@@ -1,5 +1,5 @@
 """The RL experiment's gate pilots in one figure: evaluation success and median final goal distance against
-training steps for each pilot log of a folder (one JSON line per checkpoint, as scripts/rl_gate_pilot.py prints
+training steps for each pilot log of a folder (one JSON line per checkpoint, as scripts/rl_pilot.py (before 0.14 scripts/rl_gate_pilot.py) prints
 them), beside two references measured on the same 100 held-out starts: holding every DOF still, and the gate.
 
     python scripts/plot_rl_gate_pilots.py results/rl_gate_pilots [--measure-hold-still]

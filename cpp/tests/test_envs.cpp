@@ -1,6 +1,8 @@
 // The vector environment: N environments in one pool give the bytes of N pools of one, through auto-resets;
 // a refused step moves nothing; the registry names every task; each task's goal is where it says.
 #include <cmath>
+#include <cstring>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -220,18 +222,16 @@ TEST(ReachPoint, TheGoalLiesInTheDrawnDistanceOfTheGripperAndClearOfTheScene) {
     options.name = "reach_point";
     options.reward_type = scp::RewardType::Dense;
     scp::Task task(model, options);
-    const int gripper = model->robot_body_id(scp::deepest_link(model->robot));
     for (uint64_t seed = 0; seed < 5; ++seed) {
         task.reset(world, seed);
-        const double distance = (task.goal() - world.body_pose(gripper).translation()).norm();
+        const double distance = (task.goal() - scp::grip_point(world)).norm();
         EXPECT_GE(distance, options.goal_min - 1e-9);
         EXPECT_LE(distance, options.goal_max + 1e-9);
         // The observation's last six values: the gripper (achieved) and the goal in the start frame, whose
         // distance is the dense reward's.
-        const scp::TaskOptions& used = task.options();  // with the acting DOFs filled in
-        std::vector<double> observation(scp::task_observation_size(used));
+        std::vector<double> observation(task.observation_size());
         task.observe(world, observation.data(), observation.size());
-        const size_t a = scp::achieved_goal_offset(used), d = scp::desired_goal_offset(used);
+        const size_t a = task.achieved_goal_offset(), d = task.desired_goal_offset();
         const Eigen::Vector3d achieved(observation[a], observation[a + 1], observation[a + 2]);
         const Eigen::Vector3d desired(observation[d], observation[d + 1], observation[d + 2]);
         EXPECT_NEAR((achieved - desired).norm(), distance, 1e-9);
@@ -245,4 +245,112 @@ TEST(ReachPoint, TheContactReachRefusesAGoalConditionedReward) {
     options.reward_type = scp::RewardType::Sparse;
     const std::string message = scp::testing::error_message([&] { scp::Task task(model, options); });
     EXPECT_NE(message.find("needs a task whose success is a distance between goals"), std::string::npos) << message;
+}
+
+namespace {
+
+// Byte offset of a non-fixed joint's position in a world state (physics/world_state.cpp's layout: a 32-byte
+// header, time, 13 base values, then 5 values per non-fixed joint in URDF order).
+size_t joint_position_offset(const scp::Model& model, int joint) {
+    size_t index = 0;
+    for (int j = 0; j < joint; ++j)
+        if (model.robot.joints[j].type != scp::JointType::Fixed) ++index;
+    return 32 + 8 * (1 + 13 + 5 * index);
+}
+
+// The world with one joint's position set to value (every other byte of its state kept).
+void set_joint_position(scp::World& world, int joint, double value) {
+    std::vector<uint8_t> state(world.state_size());
+    world.get_state(state.data(), state.size());
+    std::memcpy(state.data() + joint_position_offset(world.model(), joint), &value, sizeof value);
+    scp::World::reseal_state(state.data(), state.size());
+    world.set_state(state.data(), state.size());
+}
+
+struct ObservedJoint {
+    std::vector<double> observation;
+    size_t entry = 0;  // where the joint's position (or its cosine) is
+};
+
+ObservedJoint observe(const scp::Task& task, const scp::World& world, const std::string& field_name, size_t item) {
+    ObservedJoint result;
+    result.observation.resize(task.observation_size());
+    task.observe(world, result.observation.data(), result.observation.size());
+    for (const scp::ObservationField& field : task.observation_fields())
+        if (field.name == field_name) result.entry = field.offset + item;
+    return result;
+}
+
+const scp::ObservationField& field_named(const scp::Task& task, const std::string& name) {
+    for (const scp::ObservationField& field : task.observation_fields())
+        if (field.name == name) return field;
+    throw std::runtime_error("no observation field " + name);
+}
+
+}  // namespace
+
+TEST(Observation, HoldsAJointThatDoesNotActAndChangesWhenOnlyItMoves) {
+    scp::ModelOptions paper;
+    paper.drives = SCP_DRIVES_PAPER;  // pure velocity control: no lag entry moves with the joint
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"), paper);
+    scp::World world(model);
+    scp::TaskOptions options = scp::default_task_options();
+    options.name = "reach_point";
+    options.reward_type = scp::RewardType::Dense;
+    options.dofs = {scp::testing::dof(*model, "shoulder_pan_joint")};  // the torso does not act
+    scp::Task task(model, options);
+    task.reset(world, 3);
+    const int torso_dof = scp::testing::dof(*model, "torso_lift_joint");
+    const int torso_joint = model->dof_joints[torso_dof];
+    // The torso's position entry: DOFs before it that are continuous take two entries (cos, sin).
+    size_t item = 0;
+    for (int d = 0; d < torso_dof; ++d)
+        item += model->robot.joints[model->dof_joints[d]].type == scp::JointType::Continuous ? 2 : 1;
+    const ObservedJoint before = observe(task, world, "joint_positions", item);
+    std::vector<double> q(model->dof_joints.size());
+    world.joint_positions(q.data());
+    EXPECT_EQ(before.observation[before.entry], q[torso_dof]);
+    set_joint_position(world, torso_joint, q[torso_dof] + 0.05);
+    const ObservedJoint after = observe(task, world, "joint_positions", item);
+    EXPECT_NEAR(after.observation[after.entry] - before.observation[before.entry], 0.05, 1e-12);
+    // Only the torso's entry and what the torso carries (the grip point, as observed and as the achieved goal)
+    // change; the grip point rises by the torso's travel.
+    const scp::ObservationField& grip = field_named(task, "grip");
+    const scp::ObservationField& achieved = field_named(task, "achieved_goal");
+    for (size_t i = 0; i < before.observation.size(); ++i) {
+        const bool carried =
+            (i >= grip.offset && i < grip.offset + 3) || (i >= achieved.offset && i < achieved.offset + 3);
+        if (i != before.entry && !carried) {
+            EXPECT_EQ(before.observation[i], after.observation[i]) << i;
+        }
+    }
+    EXPECT_NEAR(after.observation[grip.offset + 2] - before.observation[grip.offset + 2], 0.05, 1e-6);
+}
+
+TEST(Observation, AContinuousJointReadsAsCosineAndSineContinuousAcrossPi) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    scp::World world(model);
+    scp::TaskOptions options = scp::default_task_options();
+    options.name = "reach_point";
+    options.reward_type = scp::RewardType::Dense;
+    scp::Task task(model, options);
+    task.reset(world, 1);
+    const int wheel_dof = scp::testing::dof(*model, "r_wheel_joint");
+    ASSERT_EQ(model->robot.joints[model->dof_joints[wheel_dof]].type, scp::JointType::Continuous);
+    size_t item = 0;
+    for (int d = 0; d < wheel_dof; ++d)
+        item += model->robot.joints[model->dof_joints[d]].type == scp::JointType::Continuous ? 2 : 1;
+    auto read = [&](double angle) {
+        set_joint_position(world, model->dof_joints[wheel_dof], angle);
+        const ObservedJoint seen = observe(task, world, "joint_positions", item);
+        return std::make_pair(seen.observation[seen.entry], seen.observation[seen.entry + 1]);
+    };
+    const auto below = read(M_PI - 1e-6), above = read(-M_PI + 1e-6);
+    EXPECT_NEAR(below.first, above.first, 1e-9);
+    EXPECT_NEAR(below.second, above.second, 3e-6);
+    const auto turn = read(0.7), turned = read(0.7 + 6 * M_PI);  // accumulated turns do not show
+    EXPECT_NEAR(turn.first, turned.first, 1e-12);
+    EXPECT_NEAR(turn.second, turned.second, 1e-12);
+    EXPECT_NEAR(turn.first, std::cos(0.7), 1e-12);
+    EXPECT_NEAR(turn.second, std::sin(0.7), 1e-12);
 }

@@ -29,13 +29,17 @@ def test_the_tasks_and_their_gymnasium_ids_come_from_the_library() -> None:
     assert goal_conditioned_task_names() == ["push", "reach_point"]
     # Per robot: three rewards of each goal-conditioned task, the shaped one of reach.
     assert len(ENV_IDS) == len(ROBOTS) * (1 + 3 * 2)
-    assert {"scpcore/ApartmentFetchReachShaped-v1", "scpcore/ApartmentFetchPush-v1",
-            "scpcore/ApartmentFetchPushDense-v1", "scpcore/ApartmentFetchReachPoint-v1",
-            "scpcore/ApartmentJackRabbotPushShaped-v1"} <= set(ENV_IDS)
+    assert {"scpcore/ApartmentFetchReachShaped-v2", "scpcore/ApartmentFetchPush-v2",
+            "scpcore/ApartmentFetchPushDense-v2", "scpcore/ApartmentFetchReachPoint-v2",
+            "scpcore/ApartmentJackRabbotPushShaped-v2"} <= set(ENV_IDS)
     assert not any(env_id.split("/")[1].startswith(("FetchReach", "FetchPush")) for env_id in ENV_IDS)
-    spec = gymnasium.spec("scpcore/ApartmentFetchReachPoint-v1")
+    spec = gymnasium.spec("scpcore/ApartmentFetchReachPoint-v2")
     assert spec.max_episode_steps == 50
     assert spec.kwargs["start_bank_size"] == 256 and spec.kwargs["start_bank_seed"] == 0
+    # What the environment is, in its spec: the drives, the action interface and scales, the solver.
+    assert spec.kwargs["drives"] == "urdf" and spec.kwargs["actions"] == "velocity"
+    assert spec.kwargs["action_scales"] == "grip" and spec.kwargs["solver"] == "direct"
+    assert gymnasium.spec("scpcore/ApartmentFetchPush-v2").kwargs["solver"] == "sequential_impulse"
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
@@ -76,7 +80,7 @@ def test_one_seed_and_one_action_sequence_give_the_same_bytes(apartment: scpcore
 def test_the_vector_env_equals_its_environments_stepped_one_by_one_through_auto_resets(
         apartment: scpcore.Model) -> None:
     count, steps, max_steps = 3, 14, 5  # every environment ends and auto-resets twice
-    vector = ScpVectorEnv(count, model=apartment, dofs=ARM, max_steps=max_steps, num_threads=2)
+    vector = ScpVectorEnv(count, model=apartment, dofs=ARM, max_steps=max_steps, num_threads=2, action_scales=None)
     singles = [EnvBatch(apartment, 1, dofs=ARM, max_steps=max_steps, num_threads=1) for _ in range(count)]
     rng = np.random.default_rng(1)
     actions = rng.uniform(-1, 1, (steps, count, len(ARM)))
@@ -113,44 +117,52 @@ def polar(point: np.ndarray) -> tuple[float, float]:
 
 
 def test_a_hand_driven_into_the_object_raises_the_reach_reward_to_a_touch(bench: scpcore.Model) -> None:
-    env = ScpEnv(model=bench, task="reach", starts="anywhere", max_steps=40)
+    env = ScpEnv(model=bench, task="reach", starts="anywhere", max_steps=40, action_scales=None)
+    field = env.observation_fields
     observation, _ = env.reset(seed=2)
     rewards = []
     for _ in range(40):
-        target = inverse_kinematics(*polar(observation[7:9]))  # the object's centre: the hand meets its side
-        observation, reward, terminated, truncated, info = env.step(toward(observation[0:2], target))
+        # The object's centre: the hand meets its side.
+        target = inverse_kinematics(*polar(observation[field["object_position"]][:2]))
+        observation, reward, terminated, truncated, info = env.step(toward(observation[field["joint_positions"]],
+                                                                           target))
         rewards.append(reward)
         if terminated or truncated:
             break
     assert terminated and info["is_success"]  # touching the object is the reach task's success
     assert rewards[-1] > rewards[0] + 0.03
-    assert reward == pytest.approx(-np.linalg.norm(observation[17:20]), abs=1e-9)  # -|hand - object|
+    assert reward == pytest.approx(-np.linalg.norm(observation[field["grip_to_object"]]), abs=1e-9)
 
 
 @pytest.mark.parametrize("seed", [10, 39])
 def test_a_scripted_sweep_pushes_the_box_onto_its_goal(bench: scpcore.Model, seed: int) -> None:
     """Seeds whose goal (8 cm from the box) lies along the arc the arm sweeps: fold, turn behind the box,
     unfold, then sweep the forearm through the box."""
-    env = ScpEnv(model=bench, task="push", starts="anywhere", max_steps=80, goal_range_m=(0.08, 0.08))
+    env = ScpEnv(model=bench, task="push", starts="anywhere", max_steps=80, goal_range_m=(0.08, 0.08),
+                 action_scales=None)
+    field = env.observation_fields
     observation, _ = env.reset(seed=seed)
-    box_radius, box_angle = polar(observation[7:9])
-    goal_radius, goal_angle = polar(observation[14:17])
-    assert abs(goal_radius - box_radius) < 0.02 and np.linalg.norm(observation[20:22]) == pytest.approx(0.08)
+    box_radius, box_angle = polar(observation[field["object_position"]][:2])
+    goal_radius, goal_angle = polar(observation[field["goal"]][:2])
+    assert abs(goal_radius - box_radius) < 0.02
+    assert np.linalg.norm(observation[field["object_to_goal"]][:2]) == pytest.approx(0.08)
     side = np.sign(goal_angle - box_angle)
-    plan = [inverse_kinematics(0.2, polar(observation[4:6])[1]), inverse_kinematics(0.2, box_angle - side * 0.45),
+    hand_angle = polar(observation[field["grip"]][:2])[1]
+    plan = [inverse_kinematics(0.2, hand_angle), inverse_kinematics(0.2, box_angle - side * 0.45),
             inverse_kinematics(box_radius + 0.05, box_angle - side * 0.45)]
     first_reward = None
     for _ in range(80):
-        q = observation[0:2]
+        q = observation[field["joint_positions"]]
         if plan and np.abs(plan[0] - q).max() < 0.02:
             plan.pop(0)
-        target = plan[0] if plan else inverse_kinematics(box_radius + 0.05, polar(observation[4:6])[1] + side * 0.04)
+        target = plan[0] if plan else inverse_kinematics(box_radius + 0.05,
+                                                         polar(observation[field["grip"]][:2])[1] + side * 0.04)
         observation, reward, terminated, truncated, info = env.step(toward(q, target))
         first_reward = reward if first_reward is None else first_reward
         if terminated or truncated:
             break
     assert terminated and info["is_success"]
-    assert np.linalg.norm(observation[20:22]) < 0.05  # object - goal, horizontally
+    assert np.linalg.norm(observation[field["object_to_goal"]][:2]) < 0.05  # horizontally
     assert reward > first_reward
 
 
@@ -170,8 +182,9 @@ def test_an_object_knocked_off_its_table_costs_the_rest_of_the_episode(apartment
         steps += 1
         for i in np.flatnonzero(result.terminated & ~result.success.astype(bool)):
             last = result.final_observations[i]
-            cost = np.linalg.norm(last[-3:]) + 0.1 * np.linalg.norm(last[-6:-3])  # object - goal, hand - object
-            assert last[-1] < -0.09  # it fell: 0.1 m below the goal's height (the base frame may tilt a little)
+            to_goal = last[pool.observation_fields["object_to_goal"]]
+            cost = np.linalg.norm(to_goal) + 0.1 * np.linalg.norm(last[pool.observation_fields["grip_to_object"]])
+            assert to_goal[2] < -0.09  # it fell: 0.1 m below the goal's height (the base frame may tilt a little)
             assert result.rewards[i] == pytest.approx(-cost * (max_steps - steps[i] + 1), rel=1e-9)
             falls += 1
         steps[result.terminated | result.truncated] = 0
@@ -198,11 +211,13 @@ def test_bad_actions_and_ids_are_refused_by_name(apartment: scpcore.Model) -> No
     hold = np.full((2, 7), 0.5)
     assert np.array_equal(vector.step(hold)[0], twin.step(hold)[0])  # the refused step moved nothing
     with pytest.raises(scpcore.InvalidArgumentError, match="unknown DOF 'elbow'"):
+        ScpEnv(model=apartment, dofs=["elbow"], action_scales=None)
+    with pytest.raises(scpcore.InvalidArgumentError, match="dofs: elbow not DOFs of the model"):
         ScpEnv(model=apartment, dofs=["elbow"])
     with pytest.raises(scpcore.InvalidArgumentError, match="task: expected one of reach, push.*, got 'fly'"):
         ScpEnv(model=apartment, task="fly")
     with pytest.raises(gymnasium.error.NameNotFound, match="ApartmentFetchFly"):
-        gymnasium.make("scpcore/ApartmentFetchFly-v1")
+        gymnasium.make("scpcore/ApartmentFetchFly-v2")
 
 
 def test_same_step_auto_reset_is_next_step_auto_reset_one_call_earlier(apartment: scpcore.Model) -> None:

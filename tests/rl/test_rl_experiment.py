@@ -80,7 +80,7 @@ def test_a_failed_gate_leaves_every_contrast_unread_and_a_passed_one_reads_the_t
 
 
 def test_a_resumed_experiment_on_another_setup_is_refused_by_name_before_any_run(tmp_path: Path) -> None:
-    model = scpcore.Model("fetch", "apartment")
+    model = RlParameters().make_model()  # the experiment's own: the robot file's drives, the task's solver
     path, _ = scp_file(tmp_path, model)
     parameters = RlParameters.quick_version(scp=str(path))
     experiment = RlExperiment(tmp_path / "rl", parameters)
@@ -126,7 +126,7 @@ def test_tqc_with_hindsight_replay_trains_and_reports_each_checkpoint_as_it_come
 @pytest.mark.slow  # SAC for 10 short runs (the session's quick experiment, which the Ray test reads too)
 def test_the_quick_rl_experiment_writes_its_outputs_and_resumes_without_rerunning(quick_rl_experiment) -> None:
     directory, _, summary = quick_rl_experiment
-    model = scpcore.Model("fetch", "apartment")
+    model = RlParameters().make_model()
     for name in ("rl.json", "rl.csv", "rl.png", "runs.jsonl", "run.json", "index.html"):
         assert (directory / name).stat().st_size > 0, name
     # Each run's TensorBoard events, with the checkpoints' evaluation among them.

@@ -155,6 +155,11 @@ typedef struct scp_model_options {
                                      For links whose origin is inside the robot. Default 0: the link's origin and
                                      axes */
     int32_t drives;               /* an scp_drive_profile; default SCP_DRIVES_URDF */
+    const char* grip_link;        /* the link the grip point is fixed in (where tasks measure the gripper), at
+                                     grip_offset. NULL or "" (default): the robot's grip description
+                                     ("<robot file stem>.grip.json" beside it, docs/rl.md), else the origin of
+                                     the deepest link */
+    double grip_offset[3];        /* x, y, z (m) in grip_link's frame; only with grip_link; default 0 */
 } scp_model_options;
 
 typedef enum scp_joint_type {
@@ -199,6 +204,8 @@ typedef struct scp_model_info {
                                      (scp_world_set_robot_state) */
     int32_t warning_count;        /* lines in scp_model_warning: defaults filled in for what the robot file leaves
                                      out, and movable joints left out of the DOFs */
+    int32_t grip_body_id;         /* the link the grip point is fixed in (scp_model_options.grip_link) */
+    double grip_offset[3];        /* the grip point in that link's frame, m */
 } scp_model_info;
 
 void scp_model_options_default(scp_model_options* options);
@@ -216,6 +223,13 @@ const char* scp_model_warning(const scp_model* model, int32_t index);
 const char* scp_model_robot_variant(const scp_model* model);
 int32_t scp_model_drive_note_count(const scp_model* model);
 const char* scp_model_drive_note(const scp_model* model, int32_t index);
+/* Where the grip point came from, one line (the model options, the grip description and its source, or the
+ * deepest link). Lives as long as the model. */
+const char* scp_model_grip_source(const scp_model* model);
+/* The grip point in the root link's frame (x, y, z, m) with the DOFs at dof_positions[dof_count] and every other
+ * joint at its zero position: the robot file's forward kinematics, no simulation (a Jacobian by differences). */
+scp_status scp_model_grip_point(const scp_model* model, const double* dof_positions, size_t dof_positions_size,
+                                double* out_xyz);
 /* Names live as long as the model. NULL (and an error message) for an index out of range. */
 const char* scp_model_dof_name(const scp_model* model, int32_t dof_index);
 const char* scp_model_body_name(const scp_model* model, int32_t body_id);
@@ -550,13 +564,24 @@ typedef struct scp_env_options {
                                          B starts, entry j the fresh start of seed start_bank_seed + j, restored
                                          bit for bit; each episode picks one and draws its goal from its own seed */
     uint64_t start_bank_seed;         /* default 0 */
+    const double* action_scales;      /* [action_scales_size], one per acting DOF in (0, 1]: an action a on a DOF
+                                         commands a * scale of it (the velocity target a * scale * max_velocity,
+                                         or under position actions a travel of a * scale * max_velocity * T).
+                                         NULL and 0 (default): 1 for every DOF. Copied at creation */
+    size_t action_scales_size;
 } scp_env_options;
 
 typedef struct scp_env_info {
     size_t env_count;
-    size_t observation_size;          /* doubles per environment: q, qdot of the acting DOFs, then gripper (3),
-                                         object position (3) and quaternion (x, y, z, w), goal (3), gripper - object
-                                         (3), object - goal (3), positions in the robot base frame */
+    size_t observation_size;          /* doubles per environment, positions in the robot base frame: every DOF's
+                                         position (cos, sin for a continuous joint), velocity and drive lag (the
+                                         commanded position minus the position; 0 where the drive keeps none),
+                                         the base's pose in the episode's start frame (x, y, cos yaw, sin yaw) and
+                                         velocity (forward, left, yaw rate), the grip point (3); with a task object
+                                         (not reach_point) its position (3), quaternion (x, y, z, w), grip point -
+                                         object (3), linear and angular velocity (6); then shaped: the goal (3)
+                                         and object - goal (or grip point - goal) (3); goal-conditioned: the two
+                                         goals */
     size_t action_size;               /* acting DOFs */
     int32_t thread_count;
     int32_t width;                    /* image size (when images) */
@@ -598,6 +623,14 @@ scp_status scp_env_pool_get_info(const scp_env_pool* pool, scp_env_info* out_inf
  * scp_env_step. */
 scp_status scp_env_pool_reset(scp_env_pool* pool, const uint64_t* seeds, size_t seeds_size, double* observations,
                               size_t observations_size, uint8_t* images, size_t images_size);
+/* The observation's named parts in order, index 0 .. scp_env_pool_observation_field_count() - 1: "joint_positions",
+ * "joint_velocities", "drive_lags", "base_pose", "base_velocity", "grip", then with a task object
+ * "object_position", "object_quaternion", "grip_to_object", "object_linear_velocity", "object_angular_velocity",
+ * then "goal" and "object_to_goal" or "grip_to_goal" (shaped) or "achieved_goal" and "desired_goal"
+ * (goal-conditioned); each with its first double and count (scp_env_info.observation_size). Names are static. */
+int32_t scp_env_pool_observation_field_count(const scp_env_pool* pool);
+scp_status scp_env_pool_get_observation_field(const scp_env_pool* pool, int32_t index, const char** out_name,
+                                              size_t* out_offset, size_t* out_size);
 /* Every action is checked before any environment moves. */
 scp_status scp_env_pool_step(scp_env_pool* pool, const scp_env_step* step);
 /* Draws every start of the pool's start bank not drawn yet, on its threads (otherwise each is drawn when an episode

@@ -234,6 +234,8 @@ void scp_model_options_default(scp_model_options* options) {
     options->action_interface = defaults.action_interface;
     for (int i = 0; i < 6; ++i) options->camera_offset[i] = defaults.camera_offset[i];
     options->drives = defaults.drives;
+    options->grip_link = nullptr;
+    for (int i = 0; i < 3; ++i) options->grip_offset[i] = defaults.grip_offset[i];
 }
 
 scp_status scp_model_create(const scp_model_options* options, scp_model** out_model) {
@@ -286,6 +288,12 @@ scp_status scp_model_create(const scp_model_options* options, scp_model** out_mo
                                                 "SCP_DRIVES_PAPER (1, 'paper') or SCP_DRIVES_REAL (2, 'real'), got " +
                                                     std::to_string(options->drives));
         parsed.drives = static_cast<scp_drive_profile>(options->drives);
+        parsed.grip_link = options->grip_link ? options->grip_link : "";
+        for (int i = 0; i < 3; ++i) {
+            if (!std::isfinite(options->grip_offset[i]))
+                scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.grip_offset: expected finite numbers (m)");
+            parsed.grip_offset[i] = options->grip_offset[i];
+        }
         auto model = std::make_shared<scp::Model>(scp::load_model(parsed));
         scp::finish_model_physics(*model);
         *out_model = new scp_model{std::move(model)};
@@ -312,6 +320,31 @@ scp_status scp_model_get_info(const scp_model* model, scp_model_info* out_info) 
         out_info->gripper_body_id = m.robot_body_id(scp::deepest_link(m.robot));
         out_info->robot_fingerprint = m.robot_fingerprint;
         out_info->warning_count = static_cast<int32_t>(m.warnings.size());
+        out_info->grip_body_id = m.robot_body_id(m.grip.link);
+        for (int a = 0; a < 3; ++a) out_info->grip_offset[a] = m.grip.offset[a];
+    });
+}
+
+const char* scp_model_grip_source(const scp_model* model) {
+    const char* text = nullptr;
+    guarded([&] { text = model_of(model).grip.source.c_str(); });
+    return text;
+}
+
+scp_status scp_model_grip_point(const scp_model* model, const double* dof_positions, size_t dof_positions_size,
+                                double* out_xyz) {
+    return guarded([&] {
+        const scp::Model& m = model_of(model);
+        require(dof_positions, "dof_positions");
+        require(out_xyz, "out_xyz");
+        if (dof_positions_size != m.dof_joints.size())
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "dof_positions: expected " + std::to_string(m.dof_joints.size()) +
+                                                    " (one per DOF), got " + std::to_string(dof_positions_size));
+        for (size_t d = 0; d < dof_positions_size; ++d)
+            if (!std::isfinite(dof_positions[d]))
+                scp::fail(SCP_ERR_INVALID_ARGUMENT, "dof_positions[" + std::to_string(d) + "] must be finite");
+        const Eigen::Vector3d point = scp::grip_point_in_root(m, dof_positions);
+        for (int a = 0; a < 3; ++a) out_xyz[a] = point[a];
     });
 }
 
@@ -934,6 +967,8 @@ void scp_env_options_default(scp_env_options* options) {
     options->reward_type = scp::reward_type_name(defaults.reward_type);
     options->start_bank_size = 0;
     options->start_bank_seed = 0;
+    options->action_scales = nullptr;
+    options->action_scales_size = 0;
 }
 
 scp_status scp_env_pool_create(const scp_model* model, const scp_env_options* options, size_t env_count,
@@ -984,6 +1019,13 @@ scp_status scp_env_pool_create(const scp_model* model, const scp_env_options* op
                                                     std::to_string(options->start_bank_size));
         parsed.start_bank_size = static_cast<size_t>(options->start_bank_size);
         parsed.start_bank_seed = options->start_bank_seed;
+        if (options->action_scales_size > 0) {
+            require(options->action_scales, "env options.action_scales");
+            parsed.task.action_scales.assign(options->action_scales,
+                                             options->action_scales + options->action_scales_size);
+        } else if (options->action_scales) {
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "env options.action_scales: given with action_scales_size 0");
+        }
         *out_pool = new scp_env_pool{std::make_unique<scp::EnvPool>(model->model, parsed, env_count)};
     });
 }
@@ -1003,8 +1045,34 @@ scp_status scp_env_pool_get_info(const scp_env_pool* pool, scp_env_info* out_inf
         out_info->height = p.options().renderer.height;
         const bool goals = p.options().task.reward_type != scp::RewardType::Shaped;
         out_info->goal_size = goals ? scp::kGoalSize : 0;
-        out_info->achieved_goal_offset = goals ? scp::achieved_goal_offset(p.options().task) : 0;
-        out_info->desired_goal_offset = goals ? scp::desired_goal_offset(p.options().task) : 0;
+        out_info->achieved_goal_offset = p.layout().achieved_goal_offset();
+        out_info->desired_goal_offset = p.layout().desired_goal_offset();
+    });
+}
+
+int32_t scp_env_pool_observation_field_count(const scp_env_pool* pool) {
+    int32_t count = -1;
+    guarded([&] {
+        require(pool, "pool");
+        count = static_cast<int32_t>(pool->pool->layout().observation_fields().size());
+    });
+    return count;
+}
+
+scp_status scp_env_pool_get_observation_field(const scp_env_pool* pool, int32_t index, const char** out_name,
+                                              size_t* out_offset, size_t* out_size) {
+    return guarded([&] {
+        require(pool, "pool");
+        require(out_name, "out_name");
+        require(out_offset, "out_offset");
+        require(out_size, "out_size");
+        const std::vector<scp::ObservationField>& fields = pool->pool->layout().observation_fields();
+        if (index < 0 || index >= static_cast<int32_t>(fields.size()))
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "observation field index " + std::to_string(index) +
+                                                    " out of range [0, " + std::to_string(fields.size()) + ")");
+        *out_name = fields[index].name;
+        *out_offset = fields[index].offset;
+        *out_size = fields[index].size;
     });
 }
 

@@ -29,7 +29,6 @@ EnvPool::EnvPool(std::shared_ptr<const Model> model, const EnvPoolOptions& optio
         fail(SCP_ERR_INVALID_ARGUMENT, "env pool: env_count must lie in [1, 65536], got " + std::to_string(count));
     if (options_.task.dofs.empty())
         for (size_t d = 0; d < model_->dof_joints.size(); ++d) options_.task.dofs.push_back(static_cast<int>(d));
-    observation_size_ = task_observation_size(options_.task);
     if (options_.start_bank_size > 0)
         bank_ = std::make_unique<StartBank>(options_.start_bank_size, options_.start_bank_seed);
     for (size_t e = 0; e < count; ++e) {
@@ -38,6 +37,7 @@ EnvPool::EnvPool(std::shared_ptr<const Model> model, const EnvPoolOptions& optio
         env.task = std::make_unique<Task>(model_, options_.task);
         envs_.push_back(std::move(env));
     }
+    observation_size_ = envs_.front().task->observation_size();
     PoolOptions pool_options;
     pool_options.num_threads = options_.num_threads;
     pool_options.renderer = options_.renderer;

@@ -61,6 +61,8 @@ public:
     EnvPool(std::shared_ptr<const Model> model, const EnvPoolOptions& options, size_t count);
 
     size_t count() const { return envs_.size(); }
+    // The observation layout (envs/task.h), the same for every environment of the pool.
+    const Task& layout() const { return *envs_.front().task; }
     size_t observation_size() const { return observation_size_; }
     size_t action_size() const { return options_.task.dofs.size(); }
     const EnvPoolOptions& options() const { return options_; }

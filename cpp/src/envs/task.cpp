@@ -40,14 +40,38 @@ TaskOptions default_task_options() {
     return options;
 }
 
-size_t task_observation_size(const TaskOptions& options) {
-    return options.reward_type == RewardType::Shaped ? 2 * options.dofs.size() + 19
-                                                     : desired_goal_offset(options) + kGoalSize;
+Eigen::Vector3d grip_point(const World& world) {
+    const Model& m = world.model();
+    return world.body_pose(m.robot_body_id(m.grip.link)) * m.grip.offset;
 }
 
-size_t achieved_goal_offset(const TaskOptions& options) { return 2 * options.dofs.size() + 17; }
+namespace {
 
-size_t desired_goal_offset(const TaskOptions& options) { return achieved_goal_offset(options) + kGoalSize; }
+// The observation's fields in the order Task::observe writes them (task.h).
+std::vector<ObservationField> observation_layout(const Model& m, bool observes_object, bool goal_conditioned) {
+    size_t positions = 0;
+    for (int joint : m.dof_joints) positions += m.robot.joints[joint].type == JointType::Continuous ? 2 : 1;
+    const size_t dofs = m.dof_joints.size();
+    std::vector<std::pair<const char*, size_t>> parts = {
+        {"joint_positions", positions}, {"joint_velocities", dofs}, {"drive_lags", dofs}, {"base_pose", 4},
+        {"base_velocity", 3}, {"grip", 3}};
+    if (observes_object)
+        parts.insert(parts.end(), {{"object_position", 3}, {"object_quaternion", 4}, {"grip_to_object", 3},
+                                   {"object_linear_velocity", 3}, {"object_angular_velocity", 3}});
+    if (goal_conditioned)
+        parts.insert(parts.end(), {{"achieved_goal", kGoalSize}, {"desired_goal", kGoalSize}});
+    else
+        parts.insert(parts.end(), {{"goal", 3}, {observes_object ? "object_to_goal" : "grip_to_goal", 3}});
+    std::vector<ObservationField> fields;
+    size_t offset = 0;
+    for (const auto& [name, size] : parts) {
+        fields.push_back({name, offset, size});
+        offset += size;
+    }
+    return fields;
+}
+
+}  // namespace
 
 void goal_rewards(RewardType type, double success_radius, const double* achieved, const double* desired,
                   size_t count, double* rewards, uint8_t* success) {
@@ -90,7 +114,19 @@ Task::Task(std::shared_ptr<const Model> model, const TaskOptions& options)
     if (!(options_.success_radius > 0.0) || !(options_.object_max_distance > 0.0) || !(options_.fall_drop > 0.0))
         fail(SCP_ERR_INVALID_ARGUMENT, "task: success_radius, object_max_distance and fall_drop must be > 0");
     if (options_.max_start_draws < 1) fail(SCP_ERR_INVALID_ARGUMENT, "task: max_start_draws must be >= 1");
+    if (!options_.action_scales.empty() && options_.action_scales.size() != options_.dofs.size())
+        fail(SCP_ERR_INVALID_ARGUMENT, "task: action_scales: expected one per acting DOF (" +
+                                           std::to_string(options_.dofs.size()) + "), got " +
+                                           std::to_string(options_.action_scales.size()));
+    for (size_t k = 0; k < options_.action_scales.size(); ++k)
+        if (!(options_.action_scales[k] > 0.0 && options_.action_scales[k] <= 1.0))
+            fail(SCP_ERR_INVALID_ARGUMENT, "task: action_scales[" + std::to_string(k) + "] must lie in (0, 1], got " +
+                                               std::to_string(options_.action_scales[k]));
+    if (options_.action_scales.empty()) options_.action_scales.assign(options_.dofs.size(), 1.0);
     rules_ = definition.make(m, options_);
+    observes_object_ = definition.observes_object;
+    fields_ = observation_layout(m, observes_object_, goal_conditioned());
+    observation_size_ = fields_.back().offset + fields_.back().size;
     if (goal_conditioned() && !definition.goal_conditioned) {
         std::string goal_tasks;
         for (int i = 0; i < task_count(); ++i)
@@ -101,7 +137,6 @@ Task::Task(std::shared_ptr<const Model> model, const TaskOptions& options)
                                            "' needs a task whose success is a distance between goals; its is not "
                                            "(use reward_type 'shaped', or one of: " + goal_tasks + ")");
     }
-    episode_.gripper = m.robot_body_id(deepest_link(m.robot));
     full_actions_.assign(m.dof_joints.size(), 0.0);
 }
 
@@ -110,7 +145,7 @@ void Task::reset(World& world, uint64_t seed) {
     for (int draw = 0; draw < options_.max_start_draws; ++draw) {
         const uint64_t start_seed = draw_seed(seed, draw);
         world.sample_start(start_seed, options_.sampler);
-        const Eigen::Vector3d hand = world.body_pose(episode_.gripper).translation();
+        const Eigen::Vector3d hand = grip_point(world);
         int best = 0;
         double nearest = options_.object_max_distance;
         for (size_t o = 0; o < m.object_body_ids.size(); ++o) {
@@ -172,7 +207,7 @@ TaskStep Task::step(World& world, const double* actions, size_t count) {
         fail(SCP_ERR_INVALID_ARGUMENT, "task: action " + std::to_string(bad) + " must be finite and in [-1, 1], got " +
                                            std::to_string(actions[bad]));
     std::fill(full_actions_.begin(), full_actions_.end(), 0.0);
-    for (size_t k = 0; k < count; ++k) full_actions_[options_.dofs[k]] = actions[k];
+    for (size_t k = 0; k < count; ++k) full_actions_[options_.dofs[k]] = actions[k] * options_.action_scales[k];
     world.clear_contact_log();
     world.step(full_actions_.data(), full_actions_.size());
     ++steps_;
@@ -199,48 +234,72 @@ TaskStep Task::step(World& world, const double* actions, size_t count) {
 }
 
 void Task::observe(const World& world, double* out, size_t count) const {
-    const size_t expected = task_observation_size(options_);
-    if (!out || count != expected)
-        fail(SCP_ERR_INVALID_ARGUMENT, "task: observation needs " + std::to_string(expected) + " doubles, got " +
-                                           std::to_string(count));
+    if (!out || count != observation_size_)
+        fail(SCP_ERR_INVALID_ARGUMENT, "task: observation needs " + std::to_string(observation_size_) +
+                                           " doubles, got " + std::to_string(count));
     const Model& m = *model_;
-    std::vector<double> q(m.dof_joints.size()), qdot(m.dof_joints.size());
-    world.joint_positions(q.data());
-    world.joint_velocities(qdot.data());
+    const size_t dofs = m.dof_joints.size();
+    std::vector<double> values(dofs);
     size_t i = 0;
-    for (int d : options_.dofs) out[i++] = q[d];
-    for (int d : options_.dofs) out[i++] = qdot[d];
-    const Eigen::Isometry3d to_base = world.body_pose(m.robot_body_id(m.robot.root_link)).inverse();
-    const Eigen::Vector3d hand = to_base * world.body_pose(episode_.gripper).translation();
-    const Eigen::Isometry3d object = to_base * world.body_pose(episode_.object_body);
-    const Eigen::Vector3d goal = to_base * episode_.goal;
-    const Eigen::Quaterniond rotation(object.linear());
-    const Eigen::Vector3d object_position = object.translation();
-    for (const Eigen::Vector3d& v : {hand, object_position}) {
-        for (int a = 0; a < 3; ++a) out[i++] = v[a];
+    world.joint_positions(values.data());
+    for (size_t d = 0; d < dofs; ++d) {
+        if (m.robot.joints[m.dof_joints[d]].type == JointType::Continuous) {
+            out[i++] = std::cos(values[d]);
+            out[i++] = std::sin(values[d]);
+        } else {
+            out[i++] = values[d];
+        }
     }
-    out[i++] = rotation.x();
-    out[i++] = rotation.y();
-    out[i++] = rotation.z();
-    out[i++] = rotation.w();
+    world.joint_velocities(out + i);
+    i += dofs;
+    world.drive_lags(out + i);
+    i += dofs;
+    const int root = m.robot_body_id(m.robot.root_link);
+    const Eigen::Isometry3d base_pose = world.body_pose(root);
+    const Eigen::Isometry3d to_base = base_pose.inverse();
+    const Eigen::Isometry3d in_start = episode_.start_base.inverse() * base_pose;
+    const double yaw = std::atan2(in_start.linear()(1, 0), in_start.linear()(0, 0));
+    out[i++] = in_start.translation().x();
+    out[i++] = in_start.translation().y();
+    out[i++] = std::cos(yaw);
+    out[i++] = std::sin(yaw);
+    const auto [base_linear, base_angular] = world.body_velocity(root);
+    const Eigen::Vector3d linear_in_base = to_base.linear() * base_linear;
+    out[i++] = linear_in_base.x();
+    out[i++] = linear_in_base.y();
+    out[i++] = (to_base.linear() * base_angular).z();
+    auto put = [&](const Eigen::Vector3d& v) {
+        for (int a = 0; a < 3; ++a) out[i++] = v[a];
+    };
+    const Eigen::Vector3d hand = to_base * grip_point(world);
+    put(hand);
+    Eigen::Vector3d object_position = Eigen::Vector3d::Zero();
+    if (observes_object_) {
+        const Eigen::Isometry3d object = to_base * world.body_pose(episode_.object_body);
+        const Eigen::Quaterniond rotation(object.linear());
+        object_position = object.translation();
+        put(object_position);
+        out[i++] = rotation.x();
+        out[i++] = rotation.y();
+        out[i++] = rotation.z();
+        out[i++] = rotation.w();
+        put(hand - object_position);
+        const auto [linear, angular] = world.body_velocity(episode_.object_body);
+        put(to_base.linear() * linear);
+        put(to_base.linear() * angular);
+    }
     if (goal_conditioned()) {
-        const Eigen::Vector3d to_object = hand - object_position;
-        for (int a = 0; a < 3; ++a) out[i++] = to_object[a];
-        const Eigen::Isometry3d base = episode_.start_base.inverse() * to_base.inverse();
-        const double yaw = std::atan2(base.linear()(1, 0), base.linear()(0, 0));
-        out[i++] = base.translation().x();
-        out[i++] = base.translation().y();
-        out[i++] = std::cos(yaw);
-        out[i++] = std::sin(yaw);
         Eigen::Vector3d achieved, desired;
         goals(world, &achieved, &desired);
-        for (const Eigen::Vector3d& v : {achieved, desired})
-            for (int a = 0; a < 3; ++a) out[i++] = v[a];
+        put(achieved);
+        put(desired);
+        if (i != observation_size_) fail(SCP_ERR_INTERNAL, "task: the observation does not match its layout");
         return;
     }
-    const Eigen::Vector3d hand_to_object = hand - object_position, object_to_goal = object_position - goal;
-    for (const Eigen::Vector3d& v : {goal, hand_to_object, object_to_goal})
-        for (int a = 0; a < 3; ++a) out[i++] = v[a];
+    const Eigen::Vector3d goal = to_base * episode_.goal;
+    put(goal);
+    put(observes_object_ ? Eigen::Vector3d(object_position - goal) : Eigen::Vector3d(hand - goal));
+    if (i != observation_size_) fail(SCP_ERR_INTERNAL, "task: the observation does not match its layout");
 }
 
 }  // namespace scp

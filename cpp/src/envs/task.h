@@ -34,6 +34,9 @@ struct TaskOptions {
     double success_radius = 0.05;   // push: the object's centre within this of the goal (horizontally), m
     double object_max_distance = 0.5;  // the task object: the movable object nearest the gripper, within this
     double fall_drop = 0.1;         // push: the episode ends (failed) when the object drops this far, m
+    // Per acting DOF, in (0, 1]: an action a on it commands a * scale (of its velocity limit, or of its travel in
+    // one action under position actions). Empty: 1 for every DOF.
+    std::vector<double> action_scales;
     SamplerOptions sampler;         // start states; reach starts by default (set by default_task_options)
     int max_start_draws = 64;       // start states drawn per reset before giving up
     RewardType reward_type = RewardType::Shaped;
@@ -45,19 +48,26 @@ RewardType parse_reward_type(const std::string& name);
 
 TaskOptions default_task_options();
 
-// Observation layout, doubles, positions in the current robot base frame (x forward, z up).
-// Shaped: q[k], qdot[k] of the acting DOFs, gripper (3), object position (3), object orientation as a quaternion
-//   (x, y, z, w; 4), goal (3; reach: the object's start position), gripper - object (3), object - goal (3).
-// Sparse or dense (goal-conditioned): nothing that depends on the goal, so that a relabelled goal (hindsight
-//   experience replay) leaves the observation true: q[k], qdot[k], gripper (3), object position (3) and
-//   quaternion (4), gripper - object (3), the base's pose in the episode's start frame (x, y, cos yaw, sin yaw),
-//   then the achieved goal (3) and the desired goal (3), both in the episode's start frame (the base frame when
-//   the episode began), so that goals of different steps compare even when the base drives.
-size_t task_observation_size(const TaskOptions& options);
+// Observation layout (doubles; positions in the current robot base frame, x forward, z up, unless said):
+// robot, every task: per model DOF (acting or not) its position, cos and sin for a continuous joint; per DOF its
+//   velocity; per DOF its drive's lag (World::drive_lags: the commanded position minus the position); the base's
+//   pose in the episode's start frame (x, y, cos yaw, sin yaw); the base's velocity in its own frame (forward,
+//   left, yaw rate); the grip point (3).
+// the task object, tasks that observe one (TaskDefinition::observes_object): its position (3), quaternion (x, y,
+//   z, w), grip point - object (3), linear (3) and angular (3) velocity.
+// shaped: the goal (3), then object - goal (3) with an object, else grip point - goal (3).
+// sparse or dense (goal-conditioned): nothing else that depends on the goal, so that a relabelled goal (hindsight
+//   experience replay) leaves the observation true; then the achieved goal (3) and the desired goal (3), both in
+//   the episode's start frame (the base frame when the episode began), so that goals of different steps compare
+//   even when the base drives.
 constexpr size_t kGoalSize = 3;
-// Where the two goals start in a goal-conditioned observation.
-size_t achieved_goal_offset(const TaskOptions& options);
-size_t desired_goal_offset(const TaskOptions& options);
+
+// One named part of the observation: its first double and how many.
+struct ObservationField {
+    const char* name;  // static
+    size_t offset = 0;
+    size_t size = 0;
+};
 
 // The goal-conditioned reward of each pair (achieved[i], desired[i]) and whether it counts as success; goals are
 // rounded to float first, so goals read back from a float32 observation give the step's reward to the bit.
@@ -67,10 +77,12 @@ void goal_rewards(RewardType type, double success_radius, const double* achieved
 // Index of the first action that is not finite or lies outside [-1, 1]; count when all are good.
 size_t first_bad_action(const double* actions, size_t count);
 
+// The model's grip point in the world (Model::grip): what every task calls the gripper.
+Eigen::Vector3d grip_point(const World& world);
+
 // What a task's rules see of the running episode.
 struct Episode {
-    int gripper = 0;                // body ids
-    int object_body = 0;
+    int object_body = 0;            // body id
     Eigen::Vector3d goal = Eigen::Vector3d::Zero();
     double object_start_z = 0.0;
     Eigen::Isometry3d start_base = Eigen::Isometry3d::Identity();  // the robot base when the episode began
@@ -82,15 +94,15 @@ class TaskRules {
 public:
     virtual ~TaskRules() = default;
     // The goal of an episode on object_body in the start state just drawn from start_seed; nullopt draws another.
-    virtual std::optional<Eigen::Vector3d> choose_goal(const World& world, int object_body,
-                                                       uint64_t start_seed) const = 0;
+    // It may simulate from the start (reach_point tries its goals out), but leaves the world in that start.
+    virtual std::optional<Eigen::Vector3d> choose_goal(World& world, int object_body, uint64_t start_seed) const = 0;
     // What choose_goal needs of a start besides the object, for the message when no draw has it ("" if nothing).
     virtual std::string goal_requirement() const { return ""; }
     // This step's shaped reward; *success when the task is done (which ends the episode).
     virtual double reward(const World& world, const Episode& episode, bool* success) const = 0;
     // What the agent moves toward the goal (world frame; tasks whose definition is goal_conditioned).
     virtual Eigen::Vector3d achieved_goal(const World& world, const Episode& episode) const {
-        return world.body_pose(episode.gripper).translation();
+        return grip_point(world);
     }
     // Whether the episode failed: it ends; under the shaped reward that step's reward is charged for each step left.
     virtual bool failed(const World& world, const Episode& episode) const { return false; }
@@ -102,6 +114,8 @@ struct TaskDefinition {
     // Success is the achieved goal within success_radius of the goal, so the task runs with the sparse and dense
     // rewards too (reach's success is a contact: it cannot).
     bool goal_conditioned;
+    // Whether the observation holds the task object (reach_point's goal is a point in free space: it does not).
+    bool observes_object;
     // The rules of one environment; the model outlives them.
     std::unique_ptr<TaskRules> (*make)(const Model& model, const TaskOptions& options);
 };
@@ -128,6 +142,12 @@ public:
     TaskStep step(World& world, const double* actions, size_t count);
     void observe(const World& world, double* out, size_t count) const;
     const TaskOptions& options() const { return options_; }
+    size_t observation_size() const { return observation_size_; }
+    // The observation's parts in order, named (task.h's layout); they tile it.
+    const std::vector<ObservationField>& observation_fields() const { return fields_; }
+    // Where the two goals start in a goal-conditioned observation (0 under the shaped reward).
+    size_t achieved_goal_offset() const { return goal_conditioned() ? observation_size_ - 2 * kGoalSize : 0; }
+    size_t desired_goal_offset() const { return goal_conditioned() ? observation_size_ - kGoalSize : 0; }
 
     int object_body() const { return episode_.object_body; }
     const Eigen::Vector3d& goal() const { return episode_.goal; }
@@ -142,6 +162,9 @@ private:
     std::shared_ptr<const Model> model_;
     TaskOptions options_;
     std::unique_ptr<TaskRules> rules_;
+    bool observes_object_ = true;
+    std::vector<ObservationField> fields_;
+    size_t observation_size_ = 0;
     std::vector<double> full_actions_;
     Episode episode_;
     int steps_ = 0;

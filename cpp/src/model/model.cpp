@@ -110,6 +110,9 @@ Model load_model(const ModelOptions& options) {
     const RobotLoader& loader = robot_loader_for(options.robot_path);
     model.robot = loader.load(options.robot_path, options.fixed_base);
     model.drives = apply_drive_profile(model.robot, options.drives, options.robot_path, options.action_interface);
+    model.grip = resolve_grip_point(model.robot, options.robot_path, options.grip_link,
+                                    Eigen::Vector3d(options.grip_offset[0], options.grip_offset[1],
+                                                    options.grip_offset[2]));
     // Bullet's MLCP path gathers no rolling or spinning friction rows: such a link would lose them silently.
     if (options.solver == SCP_SOLVER_DIRECT)
         for (const RobotLink& link : model.robot.links)

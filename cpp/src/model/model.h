@@ -14,6 +14,7 @@
 
 #include "model/carried_links.h"
 #include "model/drives.h"
+#include "model/grip_point.h"
 #include "scpcore/scpcore.h"
 
 namespace scp {
@@ -195,6 +196,8 @@ struct ModelOptions {
     scp_scene_content scene_content = SCP_SCENE_ALL;                // which scene elements are kept
     scp_action_interface action_interface = SCP_ACTIONS_VELOCITY;  // what an action commands
     scp_drive_profile drives = SCP_DRIVES_URDF;                    // how the joints are driven (model/drives.h)
+    std::string grip_link;  // "": the robot's grip description or its deepest link (model/grip_point.h)
+    std::array<double, 3> grip_offset{};  // in grip_link's frame, m (only with grip_link)
 };
 
 struct Body {
@@ -217,6 +220,7 @@ struct Model {
     // What the model filled in or left out of the robot file, one line each (the loader's and the DOF choice's).
     std::vector<std::string> warnings;
     DriveSetup drives;  // the drive profile as applied to robot (its limits already changed there)
+    GripPoint grip;     // where tasks measure the gripper; not physics, so not in the fingerprints
     uint64_t fingerprint = 0;
     // The robot file, DOFs and physics options without the scene: equal values take each other's robot states.
     uint64_t robot_fingerprint = 0;

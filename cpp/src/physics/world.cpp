@@ -689,6 +689,38 @@ void World::joint_velocities(double* out) const {
         out[d] = impl_->multibody->getJointVel(impl_->link_to_multibody[m.robot.joints[m.dof_joints[d]].child_link]);
 }
 
+void World::drive_lags(double* out) const {
+    const Model& m = model();
+    const bool keeps_none = m.drives.velocity_only() && !impl_->position_actions();
+    for (size_t d = 0; d < m.dof_joints.size(); ++d) {
+        const int j = m.dof_joints[d];
+        out[d] = keeps_none ? 0.0
+                            : impl_->tracked_positions[j] -
+                                  impl_->multibody->getJointPos(impl_->link_to_multibody[m.robot.joints[j].child_link]);
+    }
+}
+
+std::pair<Eigen::Vector3d, Eigen::Vector3d> World::body_velocity(int body_id) const {
+    const Model& m = model();
+    if (body_id < 1 || body_id > static_cast<int>(m.bodies.size()))
+        fail(SCP_ERR_INVALID_ARGUMENT, "body id " + std::to_string(body_id) + " is outside [1, " +
+                                           std::to_string(m.bodies.size()) + "]");
+    const Body& body = m.bodies[body_id - 1];
+    if (body.kind == SCP_BODY_ROBOT_LINK) {
+        if (body.index != m.robot.root_link)
+            fail(SCP_ERR_INVALID_ARGUMENT, "body_velocity: body " + std::to_string(body_id) + " ('" + body.name +
+                                               "') is a robot link other than the root; only the root and movable "
+                                               "objects have one");
+        if (m.robot.fixed_base) return {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+        return {to_eigen(impl_->multibody->getBaseVel()), to_eigen(impl_->multibody->getBaseOmega())};
+    }
+    for (size_t i = 0; i < m.object_elements.size(); ++i)
+        if (m.object_elements[i] == body.index)
+            return {to_eigen(impl_->objects[i]->getLinearVelocity()),
+                    to_eigen(impl_->objects[i]->getAngularVelocity())};
+    return {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+}
+
 Eigen::Isometry3d World::body_pose(int body_id) const {
     const Model& m = model();
     if (body_id < 1 || body_id > static_cast<int>(m.bodies.size()))

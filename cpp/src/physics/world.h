@@ -90,6 +90,13 @@ public:
 
     void joint_positions(double* out) const;
     void joint_velocities(double* out) const;
+    // Per DOF: the drive's commanded position minus the joint's position, where the drive keeps one (the
+    // integral of velocity targets within its lag bound, a position action's target, a trajectory's reference);
+    // 0 where it keeps none (the paper profile's pure velocity control under velocity actions).
+    void drive_lags(double* out) const;
+    // Linear and angular velocity (world frame) of the robot's root link (at its centre of mass) or of a movable
+    // object (at its centre of mass); zero for a static element and a fixed base. Other robot links are refused.
+    std::pair<Eigen::Vector3d, Eigen::Vector3d> body_velocity(int body_id) const;
     // Frame of a body (1-based id): robot link frame as in the URDF, scene element frame as in the scene file.
     Eigen::Isometry3d body_pose(int body_id) const;
     // Body-id pairs (a < b) with a contact point closer than max_distance, from the last collision pass.

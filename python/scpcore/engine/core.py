@@ -159,8 +159,10 @@ class Model(OwnedHandle):
     actions chooses what an action value commands ("velocity" targets or "position" displacements, see
     scp_action_interface). drives picks how the joints are driven: "urdf" (the robot file's drives), "paper"
     (the paper's simulator, with its robot variant where the robot has one) or "real" (the real robot's
-    controllers, for robots with a description of them); see docs/drives.md. Model.with_scene_content gives the
-    same robot and physics with less of the scene.
+    controllers, for robots with a description of them); see docs/drives.md. grip_link and grip_offset (m, in
+    that link's frame) set the grip point the RL tasks measure the gripper by; by default the robot's grip
+    description (<robot>.grip.json beside the file) or the deepest link's origin. Model.with_scene_content gives
+    the same robot and physics with less of the scene.
     """
 
     _kind = "model"
@@ -191,6 +193,8 @@ class Model(OwnedHandle):
         actions: str = "velocity",
         camera_offset: Sequence[float] | None = None,
         drives: str = "urdf",
+        grip_link: str | None = None,
+        grip_offset: Sequence[float] | None = None,
     ) -> None:
         self._arguments = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
         if scene_content not in SCENE_CONTENTS:
@@ -255,6 +259,16 @@ class Model(OwnedHandle):
             for i in range(6):
                 options.camera_offset[i] = float(offset[i])
         self.camera_offset = tuple(float(options.camera_offset[i]) for i in range(6))
+        if grip_offset is not None and grip_link is None:
+            raise InvalidArgumentError("grip_offset: given without grip_link (the link it is measured in)")
+        if grip_link is not None:
+            keep.append(ffi.new("char[]", str(grip_link).encode()))
+            options.grip_link = keep[-1]
+            offset = np.asarray(grip_offset if grip_offset is not None else (0.0, 0.0, 0.0), dtype=np.float64)
+            if offset.shape != (3,):
+                raise InvalidArgumentError(f"grip_offset: expected (x, y, z) in m, got {grip_offset!r}")
+            for i in range(3):
+                options.grip_offset[i] = float(offset[i])
         options.scene_content = SCENE_CONTENTS[scene_content]
         options.action_interface = ACTION_INTERFACES[actions]
         options.solver = SOLVERS[solver]
@@ -277,7 +291,11 @@ class Model(OwnedHandle):
         self.state_size = int(info.state_size)
         self.room_count = int(info.room_count)
         self.root_body_id = int(info.root_body_id)
-        self.gripper_body_id = int(info.gripper_body_id)  # the deepest link: an arm's gripper
+        self.gripper_body_id = int(info.gripper_body_id)  # the deepest link: what reach starts put near a target
+        # The grip point (where the RL tasks measure the gripper): a point fixed in one link, and where it came from.
+        self.grip_body_id = int(info.grip_body_id)
+        self.grip_offset = tuple(float(info.grip_offset[i]) for i in range(3))
+        self.grip_source = ffi.string(lib.scp_model_grip_source(self._handle)).decode()
         self.fingerprint = f"{int(info.fingerprint):016x}"  # robot, scene and physics options, hashed
         self.robot_fingerprint = f"{int(info.robot_fingerprint):016x}"  # the same without the scene
         # What the engine filled in for what the robot file leaves out, and movable joints it left out of the DOFs.
@@ -318,6 +336,18 @@ class Model(OwnedHandle):
         self.body_schedules = [""] + [
             ffi.string(lib.scp_model_body_schedule(self._handle, b)).decode() for b in range(1, self.body_count + 1)
         ]
+
+    def grip_point(self, dof_positions: Sequence[float] | np.ndarray) -> np.ndarray:
+        """The grip point (x, y, z, m) in the root link's frame with the DOFs at dof_positions (one per DOF, other
+        joints at zero): the robot file's forward kinematics, no simulation."""
+        positions = np.ascontiguousarray(dof_positions, dtype=np.float64)
+        if positions.shape != (self.dof_count,):
+            raise InvalidArgumentError(f"dof_positions: expected {self.dof_count} values (one per DOF), got shape "
+                                       f"{positions.shape}")
+        out = np.empty(3)
+        check(lib.scp_model_grip_point(self._handle, ffi.cast("const double*", ffi.from_buffer(positions)),
+                                       positions.size, ffi.cast("double*", ffi.from_buffer(out))))
+        return out
 
     def _dof_links(self, dof: int) -> list[int]:
         """Body ids of the robot links the DOF moves (its child link and all below it)."""

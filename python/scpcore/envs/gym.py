@@ -6,18 +6,25 @@
   info["is_success"] and info["is_failure"] (push: the object fell, which ends it).
 - `ScpEnv` / `ScpVectorEnv`: a flat observation vector and the task's shaped reward (success ends the episode).
 
-Actions are float32 in [-1, 1], clipped to the space as gymnasium-robotics does. The vector classes step N
-environments in one C call on the engine's threads and are, bit for bit, gymnasium's SyncVectorEnv over the single
-class with the same seed (environment i of reset(seed=s) is the single env's reset(seed=s + i), and an auto-reset
-starts the episode that the single env's reset() starts).
+Actions are float32 in [-1, 1], clipped to the space as gymnasium-robotics does, each times its DOF's action scale
+(action_scales "grip", the default: the grip-limited scales of scpcore.envs.scales, so that a full action moves the
+grip point at most about 5 cm). The observation holds every DOF of the robot, acting or not (positions, cos and sin
+of continuous joints, velocities, the drives' lags), the base's pose and velocity and the grip point; its named
+parts are `observation_fields` (the engine's layout). The vector classes step N environments in one C call on
+the engine's threads and are, bit for bit, gymnasium's SyncVectorEnv over the single class with the same seed
+(environment i of reset(seed=s) is the single env's reset(seed=s + i), and an auto-reset starts the episode that
+the single env's reset() starts).
 
-Importing the module registers, for each robot (Fetch, JackRabbot) in the apartment, with max_episode_steps 50 and a
-bank of 256 starts (start_bank_seed 0):
-  scpcore/Apartment<Robot><Task>-v1       goal-conditioned, sparse   (tasks reach_point, push)
-  scpcore/Apartment<Robot><Task>Dense-v1  goal-conditioned, dense
-  scpcore/Apartment<Robot><Task>Shaped-v1 flat, shaped               (tasks reach, reach_point, push)
-e.g. scpcore/ApartmentFetchReachPoint-v1. The names say the scene, so that they never read as gymnasium-robotics'
-FetchReach/FetchPush, tasks with other dynamics (a mocap-driven gripper on a table)."""
+Importing the module registers, for each robot (Fetch, JackRabbot) in the apartment, with max_episode_steps 50, a
+bank of 256 starts (start_bank_seed 0), the robot file's drives (RL_DRIVES), velocity actions, grip-limited action
+scales and the task's solver (RL_SOLVERS):
+  scpcore/Apartment<Robot><Task>-v2       goal-conditioned, sparse   (tasks reach_point, push)
+  scpcore/Apartment<Robot><Task>Dense-v2  goal-conditioned, dense
+  scpcore/Apartment<Robot><Task>Shaped-v2 flat, shaped               (tasks reach, reach_point, push)
+e.g. scpcore/ApartmentFetchReachPoint-v2 (v1, before 0.14: the finger's origin as the gripper, the acting DOFs
+only in the observation, unit action scales, the default solver). The names say the scene, so that they
+never read as gymnasium-robotics' FetchReach/FetchPush, tasks with other dynamics (a mocap-driven gripper on a
+table)."""
 
 from __future__ import annotations
 
@@ -32,6 +39,7 @@ from ..engine.core import Model, goal_conditioned_task_names, task_names
 from ..engine.starts import START_DISTRIBUTIONS
 from ..errors import InvalidArgumentError
 from .pool import EnvBatch
+from .scales import action_scales_for
 
 ROBOTS = {"Fetch": "fetch", "JackRabbot": "jackrabbot"}
 MAX_EPISODE_STEPS = 50
@@ -40,6 +48,15 @@ START_BANK_SIZE = 256  # the registered ids' bank: 256 starts, entry j the fresh
 # angle, a cosine or sine, or a quaternion component: all far below this in magnitude. A finite bound, because
 # gymnasium's and stable-baselines3's checkers warn about infinite ones.
 OBSERVATION_BOUND = 1.0e4
+# The registered ids' drives: the robot file's. The paper profile (pybullet's velocity motors at 100,000 N m
+# against Bullet's joint limits, whose impulse is capped at 100 N s a step) drives joints through their limits
+# under full actions (Fetch's torso to 0.93 m of a 0.386 m travel), which no learner should be trained on.
+RL_DRIVES = "urdf"
+# The registered ids' solver per task, from the solver accuracy reference (docs/physics.md): the direct solver at
+# the default step stays as close to the converged reference as the default in the joints (p90 13.3 against 11.2
+# mrad) and the grip point's error at that is far inside a 5 cm radius, at 0.65x the physics time; but it moves
+# pushed objects differently (max 120 against 4 mm), so push keeps sequential impulse.
+RL_SOLVERS = {"reach": "direct", "reach_point": "direct", "push": "sequential_impulse"}
 
 
 def _sampler(starts: str) -> Any:
@@ -57,13 +74,51 @@ def engine_seed(seed: int) -> int:
     return _seed_of(gymnasium.utils.seeding.np_random(int(seed))[0])
 
 
-def make_batch(count: int, robot: str, scene: str, model: Model | None, render_mode: str | None,
-               image_observation: bool, starts: str, **options: Any) -> EnvBatch:
-    """The engine batch behind every class here: images when they are observed or rendered."""
-    if render_mode not in (None, "rgb_array"):
-        raise InvalidArgumentError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
-    return EnvBatch(model or Model(robot, scene), count, images=image_observation or render_mode == "rgb_array",
-                    sampler=_sampler(starts), **options)
+def make_model(robot: str, scene: str, task: str, drives: str | None, actions: str | None,
+               solver: str | None) -> Model:
+    """The model behind an environment made by name: the registered defaults where an argument is None."""
+    return Model(robot, scene, drives=drives or RL_DRIVES, actions=actions or "velocity",
+                 solver=solver or RL_SOLVERS.get(task, "sequential_impulse"))
+
+
+def make_batch(count: int, settings: dict[str, Any], num_threads: int, autoreset: str = "next_step") -> EnvBatch:
+    """The engine batch behind every class here (settings: the classes' keyword arguments): images when they are
+    observed or rendered; the action scales resolved."""
+    s = settings
+    if s["render_mode"] not in (None, "rgb_array"):
+        raise InvalidArgumentError(f"render_mode: expected None or 'rgb_array', got {s['render_mode']!r}")
+    model = s["model"]
+    if model is not None:
+        given = [name for name in ("drives", "actions", "solver") if s[name] is not None]
+        if given:
+            raise InvalidArgumentError(f"{', '.join(given)}: set by the model when one is given (Model(...))")
+    else:
+        model = make_model(s["robot"], s["scene"], s["task"], s["drives"], s["actions"], s["solver"])
+    max_steps = s["max_steps"]
+    if s.get("max_episode_steps") is not None:  # what gymnasium's make_vec passes from the spec
+        if max_steps is not None and max_steps != s["max_episode_steps"]:
+            raise InvalidArgumentError(f"max_episode_steps ({s['max_episode_steps']}) and max_steps ({max_steps}) "
+                                       "differ; give one")
+        max_steps = s["max_episode_steps"]
+    scales = s["action_scales"]
+    if isinstance(scales, str):
+        if scales != "grip":
+            raise InvalidArgumentError(f"action_scales: expected 'grip', None or one scale per acting DOF, got "
+                                       f"{scales!r}")
+        scales = action_scales_for(model, s["dofs"], s["starts"])
+    return EnvBatch(model, count, images=s["image_observation"] or s["render_mode"] == "rgb_array",
+                    sampler=_sampler(s["starts"]), task=s["task"], dofs=s["dofs"], max_steps=max_steps,
+                    width=s["width"], height=s["height"], num_threads=num_threads, backend=s["backend"],
+                    goal_range_m=s["goal_range_m"], success_radius_m=s["success_radius_m"],
+                    reward_type=s["reward_type"], start_bank_size=s["start_bank_size"],
+                    start_bank_seed=s["start_bank_seed"], autoreset=autoreset, action_scales=scales)
+
+
+def settings_of(arguments: dict[str, Any], **fixed: Any) -> dict[str, Any]:
+    """A class's keyword arguments as make_batch reads them."""
+    settings = {k: v for k, v in arguments.items() if k not in ("self", "__class__", "num_envs", "num_threads")}
+    settings.update(fixed)
+    return settings
 
 
 def action_space(batch: EnvBatch) -> spaces.Box:
@@ -115,19 +170,14 @@ class _SingleEnv(gymnasium.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
-    def __init__(self, robot: str, scene: str, task: str, dofs: Sequence[str] | None, max_steps: int | None,
-                 image_observation: bool, render_mode: str | None, width: int | None, height: int | None,
-                 backend: str, starts: str, goal_range_m: tuple[float, float] | None, success_radius_m: float | None,
-                 model: Model | None, reward_type: str, start_bank_size: int, start_bank_seed: int) -> None:
-        self.render_mode = render_mode
-        self.image_observation = image_observation
-        self._batch = make_batch(1, robot, scene, model, render_mode, image_observation, starts, task=task,
-                                 dofs=dofs, max_steps=max_steps, width=width, height=height, num_threads=1,
-                                 backend=backend, goal_range_m=goal_range_m, success_radius_m=success_radius_m,
-                                 reward_type=reward_type, start_bank_size=start_bank_size,
-                                 start_bank_seed=start_bank_seed)
+    def __init__(self, settings: dict[str, Any]) -> None:
+        self.render_mode = settings["render_mode"]
+        self.image_observation = settings["image_observation"]
+        self._batch = make_batch(1, settings, num_threads=1)
         self.model = self._batch.model
         self.action_space = action_space(self._batch)
+        self.action_scales = self._batch.action_scales
+        self.observation_fields = self._batch.observation_fields
         self._image: np.ndarray | None = None
         self._started = False
 
@@ -173,9 +223,10 @@ class ScpEnv(_SingleEnv):
                  render_mode: str | None = None, width: int | None = None, height: int | None = None,
                  backend: str = "auto", starts: str = "reach", goal_range_m: tuple[float, float] | None = None,
                  success_radius_m: float | None = None, model: Model | None = None, start_bank_size: int = 0,
-                 start_bank_seed: int = 0) -> None:
-        super().__init__(robot, scene, task, dofs, max_steps, image_observation, render_mode, width, height, backend,
-                         starts, goal_range_m, success_radius_m, model, "shaped", start_bank_size, start_bank_seed)
+                 start_bank_seed: int = 0, drives: str | None = None, actions: str | None = None,
+                 solver: str | None = None, action_scales: str | Sequence[float] | None = "grip",
+                 max_episode_steps: int | None = None) -> None:
+        super().__init__(settings_of(locals(), reward_type="shaped"))
         state = flat_observation_space(self._batch)
         self.observation_space = (spaces.Dict({"state": state, "image": spaces.Box(0, 255, self._batch.image_shape,
                                                                                    np.uint8)})
@@ -198,11 +249,12 @@ class ScpGoalEnv(_SingleEnv):
                  render_mode: str | None = None, width: int | None = None, height: int | None = None,
                  backend: str = "auto", starts: str = "reach", goal_range_m: tuple[float, float] | None = None,
                  success_radius_m: float | None = None, model: Model | None = None, start_bank_size: int = 0,
-                 start_bank_seed: int = 0) -> None:
+                 start_bank_seed: int = 0, drives: str | None = None, actions: str | None = None,
+                 solver: str | None = None, action_scales: str | Sequence[float] | None = "grip",
+                 max_episode_steps: int | None = None) -> None:
         if reward_type not in ("sparse", "dense"):
             raise InvalidArgumentError(f"reward_type: expected 'sparse' or 'dense', got {reward_type!r}")
-        super().__init__(robot, scene, task, dofs, max_steps, False, render_mode, width, height, backend, starts,
-                         goal_range_m, success_radius_m, model, reward_type, start_bank_size, start_bank_seed)
+        super().__init__(settings_of(locals(), image_observation=False))
         self.reward_type = reward_type
         self.observation_space = goal_observation_space(self._batch)
 
@@ -232,20 +284,14 @@ class _VectorEnv(VectorEnv):
 
     metadata = {"render_modes": ["rgb_array"], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
-    def __init__(self, num_envs: int, robot: str, scene: str, task: str, dofs: Sequence[str] | None,
-                 max_steps: int | None, image_observation: bool, render_mode: str | None, width: int | None,
-                 height: int | None, backend: str, num_threads: int, starts: str,
-                 goal_range_m: tuple[float, float] | None, success_radius_m: float | None, model: Model | None,
-                 reward_type: str, start_bank_size: int, start_bank_seed: int) -> None:
+    def __init__(self, num_envs: int, num_threads: int, settings: dict[str, Any]) -> None:
         self.num_envs = int(num_envs)
-        self.render_mode = render_mode
-        self.image_observation = image_observation
-        self._batch = make_batch(self.num_envs, robot, scene, model, render_mode, image_observation, starts,
-                                 task=task, dofs=dofs, max_steps=max_steps, width=width, height=height,
-                                 num_threads=num_threads, backend=backend, goal_range_m=goal_range_m,
-                                 success_radius_m=success_radius_m, reward_type=reward_type,
-                                 start_bank_size=start_bank_size, start_bank_seed=start_bank_seed)
+        self.render_mode = settings["render_mode"]
+        self.image_observation = settings["image_observation"]
+        self._batch = make_batch(self.num_envs, settings, num_threads=num_threads)
         self.model = self._batch.model
+        self.action_scales = self._batch.action_scales
+        self.observation_fields = self._batch.observation_fields
         self.single_action_space = action_space(self._batch)
         self.action_space = gymnasium.vector.utils.batch_space(self.single_action_space, self.num_envs)
         self._images: np.ndarray | None = None
@@ -314,10 +360,10 @@ class ScpVectorEnv(_VectorEnv):
                  render_mode: str | None = None, width: int | None = None, height: int | None = None,
                  backend: str = "auto", num_threads: int = 0, starts: str = "reach",
                  goal_range_m: tuple[float, float] | None = None, success_radius_m: float | None = None,
-                 model: Model | None = None, start_bank_size: int = 0, start_bank_seed: int = 0) -> None:
-        super().__init__(num_envs, robot, scene, task, dofs, max_steps, image_observation, render_mode, width, height,
-                         backend, num_threads, starts, goal_range_m, success_radius_m, model, "shaped",
-                         start_bank_size, start_bank_seed)
+                 model: Model | None = None, start_bank_size: int = 0, start_bank_seed: int = 0,
+                 drives: str | None = None, actions: str | None = None, solver: str | None = None,
+                 action_scales: str | Sequence[float] | None = "grip", max_episode_steps: int | None = None) -> None:
+        super().__init__(num_envs, num_threads, settings_of(locals(), reward_type="shaped"))
         state = flat_observation_space(self._batch)
         self._set_observation_space(spaces.Dict({"state": state, "image": spaces.Box(0, 255, self._batch.image_shape,
                                                                                      np.uint8)})
@@ -335,12 +381,12 @@ class ScpGoalVectorEnv(_VectorEnv):
                  render_mode: str | None = None, width: int | None = None, height: int | None = None,
                  backend: str = "auto", num_threads: int = 0, starts: str = "reach",
                  goal_range_m: tuple[float, float] | None = None, success_radius_m: float | None = None,
-                 model: Model | None = None, start_bank_size: int = 0, start_bank_seed: int = 0) -> None:
+                 model: Model | None = None, start_bank_size: int = 0, start_bank_seed: int = 0,
+                 drives: str | None = None, actions: str | None = None, solver: str | None = None,
+                 action_scales: str | Sequence[float] | None = "grip", max_episode_steps: int | None = None) -> None:
         if reward_type not in ("sparse", "dense"):
             raise InvalidArgumentError(f"reward_type: expected 'sparse' or 'dense', got {reward_type!r}")
-        super().__init__(num_envs, robot, scene, task, dofs, max_steps, False, render_mode, width, height, backend,
-                         num_threads, starts, goal_range_m, success_radius_m, model, reward_type, start_bank_size,
-                         start_bank_seed)
+        super().__init__(num_envs, num_threads, settings_of(locals(), image_observation=False))
         self.reward_type = reward_type
         self._set_observation_space(goal_observation_space(self._batch))
 
@@ -359,7 +405,7 @@ def _id_part(task: str) -> str:
 
 def env_id(robot_name: str, task: str, reward_type: str) -> str:
     suffix = {"sparse": "", "dense": "Dense", "shaped": "Shaped"}[reward_type]
-    return f"scpcore/Apartment{robot_name}{_id_part(task)}{suffix}-v1"
+    return f"scpcore/Apartment{robot_name}{_id_part(task)}{suffix}-v2"
 
 
 def register_environments() -> list[str]:
@@ -373,7 +419,8 @@ def register_environments() -> list[str]:
                 goal = reward_type != "shaped"
                 kwargs: dict[str, Any] = {"robot": robot, "scene": "apartment", "task": task,
                                           "max_steps": MAX_EPISODE_STEPS, "start_bank_size": START_BANK_SIZE,
-                                          "start_bank_seed": 0}
+                                          "start_bank_seed": 0, "drives": RL_DRIVES, "actions": "velocity",
+                                          "solver": RL_SOLVERS[task], "action_scales": "grip"}
                 if goal:
                     kwargs["reward_type"] = reward_type
                 if name not in gymnasium.registry:

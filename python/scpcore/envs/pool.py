@@ -39,7 +39,10 @@ class EnvBatch(OwnedHandle):
     the observation ends with the achieved and the desired goal, at achieved_goal_slice and desired_goal_slice, and
     compute_reward gives the reward of any pair of goals).
     start_bank_size: 0, a fresh start per episode; B > 0, episodes start from B starts drawn once (entry j: the fresh
-    start of seed start_bank_seed + j) and restored, so that a reset costs a restore."""
+    start of seed start_bank_seed + j) and restored, so that a reset costs a restore.
+    action_scales: one per acting DOF in (0, 1] (None: 1 each): an action a commands a * scale of the DOF's
+    velocity limit (or of its travel in one action under position actions); scpcore.envs.scales measures the
+    grip-limited ones."""
 
     _kind = "env batch"
 
@@ -48,7 +51,8 @@ class EnvBatch(OwnedHandle):
                  success_radius_m: float | None = None, images: bool = False, width: int | None = None,
                  height: int | None = None, num_threads: int = 0, backend: str = "auto",
                  sampler: SamplerOptions | None = None, autoreset: str = "next_step", reward_type: str = "shaped",
-                 start_bank_size: int = 0, start_bank_seed: int = 0) -> None:
+                 start_bank_size: int = 0, start_bank_seed: int = 0,
+                 action_scales: Sequence[float] | None = None) -> None:
         if reward_type not in REWARD_TYPES:
             raise InvalidArgumentError(f"reward_type: expected one of {', '.join(REWARD_TYPES)}, got {reward_type!r}")
         if autoreset not in AUTORESETS:
@@ -80,6 +84,14 @@ class EnvBatch(OwnedHandle):
         options.reward_type = keep[-1]
         options.start_bank_size = int(start_bank_size)
         options.start_bank_seed = int(start_bank_seed)
+        if action_scales is not None:
+            scales = np.ascontiguousarray(action_scales, dtype=np.float64)
+            if scales.ndim != 1:
+                raise InvalidArgumentError(f"action_scales: expected one value per acting DOF, got shape {scales.shape}")
+            keep.append(scales)  # the library copies it at creation
+            options.action_scales = ffi.cast("const double*", ffi.from_buffer(scales))
+            options.action_scales_size = scales.size
+        self.action_scales = (tuple(float(v) for v in action_scales) if action_scales is not None else None)
         self.autoreset = autoreset
         self.reward_type = reward_type
         self.start_bank_size = int(start_bank_size)
@@ -101,6 +113,12 @@ class EnvBatch(OwnedHandle):
         achieved, desired = int(info.achieved_goal_offset), int(info.desired_goal_offset)
         self.achieved_goal_slice = slice(achieved, achieved + self.goal_size)
         self.desired_goal_slice = slice(desired, desired + self.goal_size)
+        # The observation's named parts (scp_env_pool_get_observation_field), e.g. "grip", "joint_positions".
+        self.observation_fields: dict[str, slice] = {}
+        name, offset, size = ffi.new("const char**"), ffi.new("size_t*"), ffi.new("size_t*")
+        for i in range(lib.scp_env_pool_observation_field_count(self._handle)):
+            check(lib.scp_env_pool_get_observation_field(self._handle, i, name, offset, size))
+            self.observation_fields[ffi.string(name[0]).decode()] = slice(int(offset[0]), int(offset[0] + size[0]))
         # The part of a goal-conditioned observation that is not a goal (gymnasium-robotics' "observation").
         self.observation_slice = slice(0, achieved if self.goal_size else self.observation_size)
 

@@ -66,7 +66,7 @@ class RlRuns:
 
     def __init__(self, parameters: dict[str, Any], threads: int) -> None:
         self.parameters = replace(RlParameters.from_stored(parameters), threads=max(1, threads))
-        self.model = Model(self.parameters.robot, self.parameters.scene)
+        self.model = self.parameters.make_model()
         self.setup = rl_setup(self.model)
 
     def run(self, unit: RlUnit) -> dict[str, Any]:
@@ -85,7 +85,7 @@ class RlExperiment(ResumableRun[RlParameters]):
         super().__init__(directory, parameters, resume=resume, force=force, executor=executor, progress=False,
                          from_stored=RlParameters.from_stored)
         self.report = progress or (lambda message: None)
-        self.model = Model(self.parameters.robot, self.parameters.scene)
+        self.model = self.parameters.make_model()
         self.parameters.validate(len(self.model.dof_names))
         if self.parameters.scp is not None:
             self._given_scp(Path(self.parameters.scp))  # refused before anything is written

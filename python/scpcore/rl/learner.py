@@ -1,7 +1,8 @@
 """One run of the RL experiment: SAC (or sb3-contrib's TQC) with hindsight experience replay (stable-baselines3) on
 the engine's goal-conditioned vector env, set up as rl-baselines3-zoo sets FetchReach (lr 1e-3, gamma 0.95, batch
-256, 1,000 learning starts, [64, 64] networks, observations normalised by running statistics, HER "future" with 4
-sampled goals), evaluated with the deterministic policy on held-out fresh starts at fixed checkpoints."""
+256, 1,000 learning starts, [64, 64] networks, observations and rewards normalised by running statistics
+(VecNormalize, gamma 0.95), HER "future" with 4 sampled goals), evaluated with the deterministic policy on held-out
+fresh starts (a fixed-start run: its start with held-out goals) at fixed checkpoints."""
 
 from __future__ import annotations
 
@@ -20,9 +21,10 @@ from .parameters import RlParameters
 EPISODE_STEPS = 50  # the registered ids' max_episode_steps
 
 
-def evaluate(policy: Any, normalise: Any, batch: EnvBatch, seeds: list[int]) -> tuple[float, float]:
-    """(success rate, median final goal distance) of the deterministic policy over one episode from each start
-    (success read at the episode's last step, as gymnasium-robotics and SB3's evaluation read it)."""
+def evaluate(policy: Any, normalise: Any, batch: EnvBatch, seeds: list[int]) -> dict[str, float]:
+    """The deterministic policy over one episode from each start: success rate (read at the episode's last step,
+    as gymnasium-robotics and SB3's evaluation read it), median final goal distance, and what it did with the
+    base (median distance driven from the start, m, and median |yaw| turned, rad)."""
     state, _ = batch.reset(seeds)
     for _ in range(EPISODE_STEPS):
         actions, _ = policy.predict(normalise(goal_observations(batch, state)), deterministic=True)
@@ -30,7 +32,10 @@ def evaluate(policy: Any, normalise: Any, batch: EnvBatch, seeds: list[int]) -> 
         state = result.observations
     goals = goal_observations(batch, state)
     distance = np.linalg.norm(goals["achieved_goal"] - goals["desired_goal"], axis=1)
-    return float(result.success.mean()), float(np.median(distance))
+    base = state[:, batch.observation_fields["base_pose"]]
+    return {"eval_success": float(result.success.mean()), "eval_distance_m": float(np.median(distance)),
+            "eval_base_moved_m": float(np.median(np.linalg.norm(base[:, :2], axis=1))),
+            "eval_base_turned_rad": float(np.median(np.abs(np.arctan2(base[:, 3], base[:, 2]))))}
 
 
 def learner_class(algorithm: str) -> Any:
@@ -58,10 +63,12 @@ def train_and_evaluate(model: Model, parameters: RlParameters, dofs: list[str], 
     p = parameters
     torch.set_num_threads(1)  # a [64, 64] network gains nothing from more; runs go in parallel instead
     started = time.perf_counter()
+    scales = p.scales_of(model, dofs)
     env = VecNormalize(Sb3VecEnv(model, 1, task=p.task, reward_type=p.reward_type, dofs=dofs,
                                  max_steps=EPISODE_STEPS, seed=seed, num_threads=p.threads,
-                                 sampler=START_DISTRIBUTIONS["reach"], start_bank_size=p.start_bank_size),
-                       norm_reward=False, gamma=p.gamma)
+                                 sampler=START_DISTRIBUTIONS["reach"], start_bank_size=p.start_bank_size,
+                                 action_scales=scales),
+                       norm_reward=p.norm_reward, gamma=p.gamma)
     learner = learner_class(p.algorithm)(
         "MultiInputPolicy", env, learning_rate=p.learning_rate, gamma=p.gamma, batch_size=p.batch_size,
         learning_starts=p.learning_starts, buffer_size=p.buffer_size, tau=p.tau, gradient_steps=p.gradient_steps,
@@ -73,28 +80,31 @@ def train_and_evaluate(model: Model, parameters: RlParameters, dofs: list[str], 
 
         # One event file per run, in folder/run name, for the whole run (SB3 would start one per learn call).
         learner.set_logger(configure(str(tensorboard[0] / tensorboard[1]), ["tensorboard"]))
+    # A fixed start (a bank of one) is evaluated from that start with held-out goals; otherwise fresh starts.
+    fixed = p.start_bank_size == 1
     evaluation = EnvBatch(model, p.eval_starts, task=p.task, reward_type=p.reward_type, dofs=dofs,
-                          max_steps=EPISODE_STEPS, num_threads=p.threads, sampler=START_DISTRIBUTIONS["reach"])
+                          max_steps=EPISODE_STEPS, num_threads=p.threads, sampler=START_DISTRIBUTIONS["reach"],
+                          action_scales=scales, start_bank_size=1 if fixed else 0)
     eval_seeds = [engine_seed(p.eval_seed + j) for j in range(p.eval_starts)]
     interval = p.steps // p.checkpoints
-    checkpoints, success, distance, train_success = [], [], [], []
+    checkpoints: list[int] = []
+    figures: dict[str, list[Any]] = {key: [] for key in ("eval_success", "eval_distance_m", "eval_base_moved_m",
+                                                         "eval_base_turned_rad", "train_success_last_100")}
     for c in range(1, p.checkpoints + 1):
         learner.learn(interval, reset_num_timesteps=False)
-        rate, median = evaluate(learner, env.normalize_obs, evaluation, eval_seeds)
+        measured = evaluate(learner, env.normalize_obs, evaluation, eval_seeds)
         if tensorboard:
-            learner.logger.record("eval/success", rate)
-            learner.logger.record("eval/distance_m", median)
+            learner.logger.record("eval/success", measured["eval_success"])
+            learner.logger.record("eval/distance_m", measured["eval_distance_m"])
             learner.logger.dump(c * interval)
         checkpoints.append(c * interval)
-        success.append(rate)
-        distance.append(median)
-        train_success.append(float(np.mean(learner.ep_success_buffer)) if learner.ep_success_buffer else None)
+        measured["train_success_last_100"] = (float(np.mean(learner.ep_success_buffer))
+                                              if learner.ep_success_buffer else None)
+        for key, value in measured.items():
+            figures[key].append(value)
         if on_checkpoint is not None:
-            on_checkpoint({"step": checkpoints[-1], "eval_success": rate, "eval_distance_m": median,
-                           "train_success_last_100": train_success[-1],
-                           "seconds": round(time.perf_counter() - started, 1)})
+            on_checkpoint({"step": checkpoints[-1], **measured, "seconds": round(time.perf_counter() - started, 1)})
     evaluation.close()
     env.close()
-    return {"checkpoints": checkpoints, "eval_success": success, "eval_distance_m": distance,
-            "train_success_last_100": train_success, "auc": float(np.mean(success)),
-            "seconds": round(time.perf_counter() - started, 1)}
+    return {"checkpoints": checkpoints, **figures, "auc": float(np.mean(figures["eval_success"])),
+            "action_scales": scales, "seconds": round(time.perf_counter() - started, 1)}

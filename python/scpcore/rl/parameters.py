@@ -49,6 +49,12 @@ class RlParameters:
     tau: float = 0.005             # target network update rate (SB3's default; the zoo's harder Fetch tasks: 0.05)
     n_critics: int = 2             # critic networks (the zoo's TQC FetchReach: 1)
     gradient_steps: int = 1        # gradient steps per environment step
+    # The environment (0.14, issue 38): the robot file's drives, the task's solver (None: scpcore.envs.gym's
+    # RL_SOLVERS), grip-limited action scales ("grip"; "none": 1 each), rewards normalised as the zoo does.
+    drives: str = "urdf"
+    solver: str | None = None
+    action_scales: str = "grip"
+    norm_reward: bool = True
     quick: bool = False
 
     @classmethod
@@ -60,8 +66,31 @@ class RlParameters:
 
     @classmethod
     def from_stored(cls, data: dict[str, Any]) -> "RlParameters":
-        """The parameters as run.json (or a cluster actor) receives them, JSON lists back to tuples."""
-        return cls(**{**data, "net_arch": tuple(data["net_arch"])})
+        """The parameters as run.json (or a cluster actor) receives them, JSON lists back to tuples; a run made
+        before 0.14 (no "action_scales") ran the default solver, unit scales and unnormalised rewards."""
+        before = {} if "action_scales" in data else {"solver": "sequential_impulse", "action_scales": "none",
+                                                     "norm_reward": False}
+        return cls(**{**before, **data, "net_arch": tuple(data["net_arch"])})
+
+    @property
+    def model_solver(self) -> str:
+        from ..envs.gym import RL_SOLVERS
+
+        return self.solver or RL_SOLVERS.get(self.task, "sequential_impulse")
+
+    def make_model(self) -> Any:
+        """The model every run of these parameters steps."""
+        from ..engine.core import Model
+
+        return Model(self.robot, self.scene, drives=self.drives, solver=self.model_solver)
+
+    def scales_of(self, model: Any, dofs: list[str]) -> list[float] | None:
+        """The acting DOFs' action scales (None: 1 each)."""
+        if self.action_scales == "none":
+            return None
+        from ..envs.scales import action_scales_for
+
+        return action_scales_for(model, dofs, "reach")
 
     def validate(self, dof_count: int) -> None:
         if self.seeds < 2:
@@ -82,5 +111,7 @@ class RlParameters:
         if self.n_critics < 1 or self.gradient_steps < 1:
             raise InvalidArgumentError(f"n_critics and gradient_steps: at least 1, got {self.n_critics} and "
                                        f"{self.gradient_steps}")
+        if self.action_scales not in ("grip", "none"):
+            raise InvalidArgumentError(f"action_scales: expected 'grip' or 'none', got {self.action_scales!r}")
         if self.eval_starts < 1 or self.kinematic_starts < 1:
             raise InvalidArgumentError("eval_starts and kinematic_starts: at least 1")

@@ -226,16 +226,24 @@ class ExperimentRunner:
                  width: int | None = None, height: int | None = None, fov_y_deg: float | None = None,
                  backend: str = "auto",
                  num_threads: int = 0, settle_s: float = DEFAULT_SETTLE_S, control: str = "none",
-                 action_scale: float = 1.0) -> None:
+                 action_scale: float = 1.0, dof_action_scales: dict[str, float] | None = None) -> None:
         if length < 2:
             raise InvalidArgumentError(f"length: a sequence needs at least 2 actions, got {length}")
         if not (isinstance(settle_s, (int, float)) and math.isfinite(settle_s) and 0 <= settle_s <= 60):
             raise InvalidArgumentError(f"settle_s: expected seconds in [0, 60], got {settle_s!r}")
         check_control(control)
         check_action_scale(action_scale)
+        scales = dict(dof_action_scales or {})
+        unknown = sorted(set(scales) - set(model.dof_names))
+        if unknown:
+            raise InvalidArgumentError(f"dof_action_scales: {', '.join(unknown)} not DOFs of the model")
+        for scale in scales.values():
+            check_action_scale(scale)
         self.model = model
         self.length = length
         self.action_scale = action_scale
+        # Per DOF: action_scale times its own scale (an RL environment's, so that SCP is measured at its actions).
+        self.dof_scales = [action_scale * scales.get(name, 1.0) for name in model.dof_names]
         # After the last action each branch holds still until the drives have arrived, at most this long.
         self.settle_steps = int(round(settle_s / model.physics_dt))
         self.sampler = sampler or SamplerOptions()
@@ -271,7 +279,7 @@ class ExperimentRunner:
     def run(self, start: bytes, run_seed: int, trial: int, dof: int) -> tuple[ExperimentRecord, np.ndarray, np.ndarray]:
         """One SC-experiment with the trial's sampled sequence: its record (distance not yet set) and the two
         final images."""
-        values, permutation = sample_sequence(run_seed, trial, dof, self.length, self.action_scale)
+        values, permutation = sample_sequence(run_seed, trial, dof, self.length, self.dof_scales[dof])
         return self.compare(start, dof, values, permutation, trial=trial)
 
     def compare(self, start: bytes, dof: int, values: np.ndarray, permutation: np.ndarray, *,
@@ -313,7 +321,7 @@ class ExperimentRunner:
         position = {t: i for i, t in enumerate(dict.fromkeys(t for t, _ in experiments))}
         trials = list(position)
         starts = sample_trial_starts(self.pool, self.sampler, run_seed, trials)
-        plans = [sample_sequence(run_seed, t, d, self.length, self.action_scale) for t, d in experiments]
+        plans = [sample_sequence(run_seed, t, d, self.length, self.dof_scales[d]) for t, d in experiments]
         values = np.stack([v for v, _ in plans])
         permutations = np.stack([p for _, p in plans])
         start_index = np.array([position[t] for t, _ in experiments])

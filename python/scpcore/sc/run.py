@@ -68,6 +68,8 @@ class RunParameters:
     control: str = "empty"
     actions: str = "velocity"  # what an action commands: "velocity" targets or "position" displacements
     action_scale: float = 1.0  # action values uniform in [-action_scale, action_scale]
+    # Per DOF name, a further scale (an RL environment's grip-limited scales, scpcore.envs.scales); None: 1 each.
+    dof_action_scales: dict[str, float] | None = None
     solver: str = "sequential_impulse"  # engine.core.SOLVERS: sequential_impulse or direct (docs/physics.md)
     camera_offset: list[float] | None = None  # the camera's pose in its link's frame (Model's camera_offset)
     start_attempts: int | None = None  # the sampler's max_attempts (None: the start distribution's)
@@ -209,7 +211,7 @@ def build_distance(p: RunParameters) -> Any:
 def build_runner(model: Model, p: RunParameters, threads: int) -> ExperimentRunner:
     return ExperimentRunner(model, length=p.length, backend=p.backend, num_threads=threads,
                             sampler=p.sampler_options(), settle_s=p.settle_s, control=p.control,
-                            action_scale=p.action_scale)
+                            action_scale=p.action_scale, dof_action_scales=p.dof_action_scales)
 
 
 def trial_record(trial: int, simulated: SimulatedTrial, distance: Any, control: str) -> dict[str, Any]:

@@ -26,7 +26,7 @@ public:
 
     // A point goal_min..goal_max from the object's centre where the whole object would still stand on the
     // top it stands on now.
-    std::optional<Eigen::Vector3d> choose_goal(const World& world, int object_body,
+    std::optional<Eigen::Vector3d> choose_goal(World& world, int object_body,
                                                uint64_t start_seed) const override {
         const Eigen::Isometry3d pose = world.body_pose(object_body);
         const SceneElement& element = model_.scene.elements[model_.bodies[object_body - 1].index];
@@ -54,7 +54,7 @@ public:
     // Success is judged on the table's plane; the reward uses the full distance so that an object knocked off
     // its table is far from the goal, never nearer than one left standing beside it.
     double reward(const World& world, const Episode& episode, bool* success) const override {
-        const Eigen::Vector3d hand = world.body_pose(episode.gripper).translation();
+        const Eigen::Vector3d hand = grip_point(world);
         const Eigen::Vector3d object = world.body_pose(episode.object_body).translation();
         *success = (object - episode.goal).head<2>().norm() < options_.success_radius;
         return -(object - episode.goal).norm() - kApproachWeight * (hand - object).norm();
@@ -82,7 +82,7 @@ extern const TaskDefinition push_task{
     "- 0.1 |gripper - object|; success: its centre within success_radius_m of the goal horizontally; fails when "
     "it drops fall_drop_m (sparse and dense: the object's goal-conditioned reward, success within success_radius_m "
     "in 3-D)",
-    true,
+    true, true,
     [](const Model& model, const TaskOptions& options) -> std::unique_ptr<TaskRules> {
         return std::make_unique<Push>(model, options);
     }};

@@ -6,7 +6,7 @@ namespace {
 
 class Reach final : public TaskRules {
 public:
-    std::optional<Eigen::Vector3d> choose_goal(const World& world, int object_body, uint64_t) const override {
+    std::optional<Eigen::Vector3d> choose_goal(World& world, int object_body, uint64_t) const override {
         return world.body_pose(object_body).translation();
     }
 
@@ -15,8 +15,7 @@ public:
         for (const ContactRecord& contact : world.contact_log())
             touching = touching || contact.body_b == episode.object_body;
         *success = touching;
-        return -(world.body_pose(episode.gripper).translation() - world.body_pose(episode.object_body).translation())
-                    .norm();
+        return -(grip_point(world) - world.body_pose(episode.object_body).translation()).norm();
     }
 };
 
@@ -24,7 +23,7 @@ public:
 
 extern const TaskDefinition reach_task{
     "reach", "touch the movable object nearest the gripper; reward -|gripper - object|; success: a contact with it",
-    false,
+    false, true,
     [](const Model&, const TaskOptions&) -> std::unique_ptr<TaskRules> { return std::make_unique<Reach>(); }};
 
 }  // namespace scp

@@ -1,0 +1,110 @@
+"""A scripted reaching controller: what a policy through the same DOFs can reach on the same starts, the ceiling
+the learners' gate is read against (issue 38). Before each action it takes the grip point's Jacobian with
+respect to the acting DOFs from the robot file's forward kinematics at the observed joint positions (central
+differences of Model.grip_point; a DOF that does not move the grip point in the base frame, a wheel, gets a zero
+column and is held), turns it into the episode's start frame with the observed base yaw, and commands the damped
+least-squares step toward the goal, as a fraction of each DOF's travel in one action, the whole action shrunk
+(not clipped per DOF) to stay in [-1, 1]. No learning and no knowledge of the scene: a lower bound on what the
+DOFs can do."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from ..engine.core import Model
+from ..envs.pool import EnvBatch
+
+DIFFERENCE = 1e-4  # rad or m: the forward-kinematics step of the Jacobian
+DAMPING = 1e-3     # of the damped least squares, m^2
+LIMIT_MARGIN = 0.02  # rad or m kept from a joint limit
+GAIN = 0.5           # of the error commanded per action: the drives' ramps overshoot a full correction
+
+
+@dataclass
+class CeilingResult:
+    success: np.ndarray          # (starts,) bool, at the episode's last step (as the evaluation reads it)
+    final_distance_m: np.ndarray  # (starts,)
+    start_distance_m: np.ndarray  # (starts,)
+
+    @property
+    def rate(self) -> float:
+        return float(self.success.mean())
+
+
+def joint_positions(model: Model, observed: np.ndarray) -> np.ndarray:
+    """Every DOF's position from the observation's joint_positions part (continuous joints as cos, sin)."""
+    q = np.empty(model.dof_count)
+    i = 0
+    for d, dof in enumerate(model.dofs):
+        if dof.type == "continuous":
+            q[d] = np.arctan2(observed[i + 1], observed[i])
+            i += 2
+        else:
+            q[d] = observed[i]
+            i += 1
+    return q
+
+
+def grip_jacobian(model: Model, q: np.ndarray, acting: Sequence[int]) -> np.ndarray:
+    """(3, len(acting)): d grip point / d q of the acting DOFs, in the root frame, by central differences."""
+    columns = []
+    for d in acting:
+        ahead, behind = q.copy(), q.copy()
+        ahead[d] += DIFFERENCE
+        behind[d] -= DIFFERENCE
+        columns.append((model.grip_point(ahead) - model.grip_point(behind)) / (2 * DIFFERENCE))
+    return np.stack(columns, axis=1)
+
+
+def controller_action(model: Model, batch: EnvBatch, observation: np.ndarray, acting: Sequence[int],
+                      travel: np.ndarray) -> np.ndarray:
+    """One environment's action: travel is each acting DOF's displacement under a full action (scale x velocity
+    limit x action time). The drives' lag (travel commanded but not made yet) counts as made; a DOF whose step
+    would cross its joint limit is dropped from the solve."""
+    fields = batch.observation_fields
+    q = joint_positions(model, observation[fields["joint_positions"]])
+    lag = observation[fields["drive_lags"]]
+    _, _, cos_yaw, sin_yaw = observation[fields["base_pose"]]
+    yaw = np.array([[cos_yaw, -sin_yaw, 0.0], [sin_yaw, cos_yaw, 0.0], [0.0, 0.0, 1.0]])
+    heading = q + lag  # where the drives are going
+    jacobian = yaw @ grip_jacobian(model, heading, acting)
+    error = GAIN * (observation[batch.desired_goal_slice] - observation[batch.achieved_goal_slice]) \
+        - jacobian @ lag[list(acting)]
+    free = np.ones(len(acting), bool)
+    for _ in range(len(acting)):
+        used = jacobian * free
+        step = used.T @ np.linalg.solve(used @ used.T + DAMPING * np.eye(3), error)
+        crossing = [i for i, d in enumerate(acting) if free[i] and model.dofs[d].has_limits and
+                    not model.dofs[d].lower + LIMIT_MARGIN <= heading[d] + step[i] <= model.dofs[d].upper - LIMIT_MARGIN]
+        if not crossing:
+            break
+        free[crossing] = False
+    action = step / travel
+    largest = np.abs(action).max()
+    return action / largest if largest > 1.0 else action
+
+
+def run_ceiling(model: Model, dofs: Sequence[str], seeds: Sequence[int], *, task: str = "reach_point",
+                steps: int = 50, action_scales: Sequence[float] | None = None, threads: int = 1,
+                sampler=None, start_bank_size: int = 0) -> CeilingResult:
+    """The controller from the fresh starts of the engine seeds `seeds` (one environment each; start_bank_size 1:
+    from the fixed start with each seed's goal), for `steps` actions; success and distances as the learners'
+    evaluation reads them."""
+    scales = np.ones(len(dofs)) if action_scales is None else np.asarray(action_scales, dtype=np.float64)
+    batch = EnvBatch(model, len(seeds), task=task, reward_type="sparse", dofs=dofs, max_steps=steps,
+                     num_threads=threads, sampler=sampler, action_scales=list(scales),
+                     start_bank_size=start_bank_size)
+    acting = [model.dof_index(name) for name in dofs]
+    travel = scales * np.array([model.dofs[d].max_velocity for d in acting]) * model.physics_dt * model.steps_per_action
+    state, _ = batch.reset(list(seeds))
+    start = np.linalg.norm(state[:, batch.achieved_goal_slice] - state[:, batch.desired_goal_slice], axis=1)
+    for _ in range(steps):
+        actions = np.stack([controller_action(model, batch, row, acting, travel) for row in state])
+        result = batch.step(actions)
+        state = result.observations
+    final = np.linalg.norm(state[:, batch.achieved_goal_slice] - state[:, batch.desired_goal_slice], axis=1)
+    batch.close()
+    return CeilingResult(success=result.success.copy(), final_distance_m=final, start_distance_m=start)

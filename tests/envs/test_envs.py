@@ -39,7 +39,9 @@ def test_the_tasks_and_their_gymnasium_ids_come_from_the_library() -> None:
     # What the environment is, in its spec: the drives, the action interface and scales, the solver.
     assert spec.kwargs["drives"] == "urdf" and spec.kwargs["actions"] == "velocity"
     assert spec.kwargs["action_scales"] == "grip" and spec.kwargs["solver"] == "direct"
-    assert gymnasium.spec("scpcore/ApartmentFetchPush-v2").kwargs["solver"] == "sequential_impulse"
+    push = gymnasium.spec("scpcore/ApartmentFetchPush-v2").kwargs
+    assert push["solver"] == "sequential_impulse"
+    assert push["object_max_distance_m"] == 0.25 and push["goal_range_m"] == (0.10, 0.15)
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)

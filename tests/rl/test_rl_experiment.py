@@ -79,6 +79,33 @@ def test_a_failed_gate_leaves_every_contrast_unread_and_a_passed_one_reads_the_t
     assert set(verdicts(failed, summary["contrasts"]).values()) == {"inconclusive (the gate failed)"}
 
 
+def test_the_verdicts_read_better_worse_equivalent_undecided_and_a_failed_gate_from_hand_made_runs() -> None:
+    """The pre-registered reading on runs made by hand: scp_low far above scp_high (better), far below all
+    (worse), within 0.01 of kinematic (equivalent), and against random's noise (undecided); the same runs with
+    condition all below the gate read nothing."""
+    conditions = {c: ["d0"] for c in ("all", "scp_low", "scp_high", "kinematic")} | {"random": {"0": ["d0"]}}
+    p = RlParameters(seeds=8)
+    rng = np.random.default_rng(3)
+
+    def runs(all_success: float) -> list[dict]:
+        made = []
+        for seed in range(8):
+            made.append(record("all", seed, [all_success, all_success]))
+            made.append(record("scp_low", seed, list(0.6 + rng.normal(0, 0.01, 2))))
+            made.append(record("scp_high", seed, list(0.2 + rng.normal(0, 0.01, 2))))
+            made.append(record("kinematic", seed, list(0.6 + rng.normal(0, 0.005, 2))))
+            made.append(record("random", seed, list(rng.uniform(0.1, 1.0, 2))))
+        return made
+
+    passed = summarise(p, conditions, runs(0.95))
+    assert passed["gate"]["passed"]
+    assert passed["verdicts"] == {"scp_low - all": "worse", "scp_low - scp_high": "better",
+                                  "scp_low - kinematic": "equivalent", "scp_low - random": "undecided"}
+    failed = summarise(p, conditions, runs(0.5))
+    assert not failed["gate"]["passed"]
+    assert set(failed["verdicts"].values()) == {"inconclusive (the gate failed)"}
+
+
 def test_a_resumed_experiment_on_another_setup_is_refused_by_name_before_any_run(tmp_path: Path) -> None:
     model = RlParameters().make_model()  # the experiment's own: the robot file's drives, the task's solver
     path, _ = scp_file(tmp_path, model)

@@ -57,6 +57,10 @@ RL_DRIVES = "urdf"
 # mrad) and the grip point's error at that is far inside a 5 cm radius, at 0.65x the physics time; but it moves
 # pushed objects differently (max 120 against 4 mm), so push keeps sequential impulse.
 RL_SOLVERS = {"reach": "direct", "reach_point": "direct", "push": "sequential_impulse"}
+# The registered push task, sized as FetchPush is: the object within reach of the grip point (0.25 m, about five
+# full actions) and a goal 0.10-0.15 m from it (FetchPush: within 0.15 m), never within the 0.05 m success
+# radius at the start, so that success takes moving the object.
+TASK_SIZING: dict[str, dict[str, Any]] = {"push": {"object_max_distance_m": 0.25, "goal_range_m": (0.10, 0.15)}}
 
 
 def _sampler(starts: str) -> Any:
@@ -111,7 +115,8 @@ def make_batch(count: int, settings: dict[str, Any], num_threads: int, autoreset
                     width=s["width"], height=s["height"], num_threads=num_threads, backend=s["backend"],
                     goal_range_m=s["goal_range_m"], success_radius_m=s["success_radius_m"],
                     reward_type=s["reward_type"], start_bank_size=s["start_bank_size"],
-                    start_bank_seed=s["start_bank_seed"], autoreset=autoreset, action_scales=scales)
+                    start_bank_seed=s["start_bank_seed"], autoreset=autoreset, action_scales=scales,
+                    object_max_distance_m=s["object_max_distance_m"])
 
 
 def settings_of(arguments: dict[str, Any], **fixed: Any) -> dict[str, Any]:
@@ -225,7 +230,7 @@ class ScpEnv(_SingleEnv):
                  success_radius_m: float | None = None, model: Model | None = None, start_bank_size: int = 0,
                  start_bank_seed: int = 0, drives: str | None = None, actions: str | None = None,
                  solver: str | None = None, action_scales: str | Sequence[float] | None = "grip",
-                 max_episode_steps: int | None = None) -> None:
+                 object_max_distance_m: float | None = None, max_episode_steps: int | None = None) -> None:
         super().__init__(settings_of(locals(), reward_type="shaped"))
         state = flat_observation_space(self._batch)
         self.observation_space = (spaces.Dict({"state": state, "image": spaces.Box(0, 255, self._batch.image_shape,
@@ -251,7 +256,7 @@ class ScpGoalEnv(_SingleEnv):
                  success_radius_m: float | None = None, model: Model | None = None, start_bank_size: int = 0,
                  start_bank_seed: int = 0, drives: str | None = None, actions: str | None = None,
                  solver: str | None = None, action_scales: str | Sequence[float] | None = "grip",
-                 max_episode_steps: int | None = None) -> None:
+                 object_max_distance_m: float | None = None, max_episode_steps: int | None = None) -> None:
         if reward_type not in ("sparse", "dense"):
             raise InvalidArgumentError(f"reward_type: expected 'sparse' or 'dense', got {reward_type!r}")
         super().__init__(settings_of(locals(), image_observation=False))
@@ -362,7 +367,8 @@ class ScpVectorEnv(_VectorEnv):
                  goal_range_m: tuple[float, float] | None = None, success_radius_m: float | None = None,
                  model: Model | None = None, start_bank_size: int = 0, start_bank_seed: int = 0,
                  drives: str | None = None, actions: str | None = None, solver: str | None = None,
-                 action_scales: str | Sequence[float] | None = "grip", max_episode_steps: int | None = None) -> None:
+                 action_scales: str | Sequence[float] | None = "grip", object_max_distance_m: float | None = None,
+                 max_episode_steps: int | None = None) -> None:
         super().__init__(num_envs, num_threads, settings_of(locals(), reward_type="shaped"))
         state = flat_observation_space(self._batch)
         self._set_observation_space(spaces.Dict({"state": state, "image": spaces.Box(0, 255, self._batch.image_shape,
@@ -383,7 +389,8 @@ class ScpGoalVectorEnv(_VectorEnv):
                  goal_range_m: tuple[float, float] | None = None, success_radius_m: float | None = None,
                  model: Model | None = None, start_bank_size: int = 0, start_bank_seed: int = 0,
                  drives: str | None = None, actions: str | None = None, solver: str | None = None,
-                 action_scales: str | Sequence[float] | None = "grip", max_episode_steps: int | None = None) -> None:
+                 action_scales: str | Sequence[float] | None = "grip", object_max_distance_m: float | None = None,
+                 max_episode_steps: int | None = None) -> None:
         if reward_type not in ("sparse", "dense"):
             raise InvalidArgumentError(f"reward_type: expected 'sparse' or 'dense', got {reward_type!r}")
         super().__init__(num_envs, num_threads, settings_of(locals(), image_observation=False))
@@ -420,7 +427,8 @@ def register_environments() -> list[str]:
                 kwargs: dict[str, Any] = {"robot": robot, "scene": "apartment", "task": task,
                                           "max_steps": MAX_EPISODE_STEPS, "start_bank_size": START_BANK_SIZE,
                                           "start_bank_seed": 0, "drives": RL_DRIVES, "actions": "velocity",
-                                          "solver": RL_SOLVERS[task], "action_scales": "grip"}
+                                          "solver": RL_SOLVERS[task], "action_scales": "grip",
+                                          **TASK_SIZING.get(task, {})}
                 if goal:
                     kwargs["reward_type"] = reward_type
                 if name not in gymnasium.registry:

@@ -40,6 +40,8 @@ class EnvBatch(OwnedHandle):
     compute_reward gives the reward of any pair of goals).
     start_bank_size: 0, a fresh start per episode; B > 0, episodes start from B starts drawn once (entry j: the fresh
     start of seed start_bank_seed + j) and restored, so that a reset costs a restore.
+    object_max_distance_m: the task object is the movable object nearest the grip point within this (m) at the
+    start (default 0.5; starts are redrawn until one is).
     action_scales: one per acting DOF in (0, 1] (None: 1 each): an action a commands a * scale of the DOF's
     velocity limit (or of its travel in one action under position actions); scpcore.envs.scales measures the
     grip-limited ones."""
@@ -52,7 +54,8 @@ class EnvBatch(OwnedHandle):
                  height: int | None = None, num_threads: int = 0, backend: str = "auto",
                  sampler: SamplerOptions | None = None, autoreset: str = "next_step", reward_type: str = "shaped",
                  start_bank_size: int = 0, start_bank_seed: int = 0,
-                 action_scales: Sequence[float] | None = None) -> None:
+                 action_scales: Sequence[float] | None = None,
+                 object_max_distance_m: float | None = None) -> None:
         if reward_type not in REWARD_TYPES:
             raise InvalidArgumentError(f"reward_type: expected one of {', '.join(REWARD_TYPES)}, got {reward_type!r}")
         if autoreset not in AUTORESETS:
@@ -74,6 +77,8 @@ class EnvBatch(OwnedHandle):
             options.goal_min_m, options.goal_max_m = (float(v) for v in goal_range_m)
         if success_radius_m is not None:
             options.success_radius_m = float(success_radius_m)
+        if object_max_distance_m is not None:
+            options.object_max_distance_m = float(object_max_distance_m)
         if sampler is not None:
             options.sampler = sampler_options_struct(sampler)[0]
         options.num_threads = int(num_threads)

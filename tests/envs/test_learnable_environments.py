@@ -1,6 +1,7 @@
-"""What a reaching learner is given (issue 38): the grip point between Fetch's fingers, on the wrist's roll axis;
-the observation with every DOF, acting or not, and the drives' lag; per-DOF action scales that bound a full
-action's step of the grip point; position-delta actions; gymnasium.make_vec as gymnasium calls it."""
+"""What a learner is given (issue 38): the grip point between Fetch's fingers, on the wrist's roll axis; the
+observation with every DOF, acting or not, and the drives' lag; per-DOF action scales that bound a full action's
+step of the grip point; position-delta actions; reach goals the arm has been to and a push task sized as
+FetchPush; the scripted controller's ceiling; gymnasium.make_vec as gymnasium calls it."""
 
 from __future__ import annotations
 
@@ -170,3 +171,39 @@ def test_make_vec_builds_the_engines_vector_env_as_gymnasium_calls_it() -> None:
         gymnasium.make_vec("scpcore/ApartmentFetchReachPoint-v2", num_envs=2, max_steps=9)
     vector.close()
     single.close()
+
+
+def test_the_registered_push_puts_the_object_within_reach_and_the_goal_beyond_the_success_radius() -> None:
+    env = gymnasium.make("scpcore/ApartmentFetchPush-v2")
+    fields = env.unwrapped.observation_fields
+    for seed in range(4):
+        observation, _ = env.reset(seed=seed)
+        assert np.linalg.norm(observation["observation"][fields["grip_to_object"]]) <= 0.25 + 1e-6
+        # The achieved goal is the object: its goal lies 0.10-0.15 m away on its surface.
+        distance = np.linalg.norm(observation["achieved_goal"] - observation["desired_goal"])
+        assert 0.10 - 1e-5 <= distance <= 0.15 + 1e-5
+        _, reward, *_ = env.step(np.zeros(env.action_space.shape, np.float32))
+        assert reward == -1.0  # holding still is no success
+    env.close()
+
+
+def test_the_reach_goals_are_points_the_arm_reached_and_the_controller_reaches_them() -> None:
+    """The committed ceiling replays: the scripted controller on the first held-out starts gives the committed
+    per-start outcome to the bit, and reaches them."""
+    import json
+    from pathlib import Path
+
+    from scpcore.engine.starts import START_DISTRIBUTIONS
+    from scpcore.envs.gym import engine_seed
+    from scpcore.rl.ceiling import run_ceiling
+    from scpcore.rl.parameters import RlParameters
+
+    committed = json.loads((Path(__file__).parents[2] / "results" / "rl_v2_0.14.0" / "ceiling_all.json").read_text())
+    p = RlParameters()
+    model = p.make_model()
+    dofs = list(model.dof_names)
+    assert committed["dofs"] == dofs and committed["action_scales"] == p.scales_of(model, dofs)
+    result = run_ceiling(model, dofs, [engine_seed(p.eval_seed + j) for j in range(3)],
+                         action_scales=p.scales_of(model, dofs), sampler=START_DISTRIBUTIONS["reach"])
+    assert result.final_distance_m.tolist() == committed["final_distance_m"][:3]
+    assert result.success.tolist() == committed["success"][:3] == [True] * 3

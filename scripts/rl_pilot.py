@@ -21,7 +21,7 @@ import json
 
 
 LEARNER_FIELDS = ("algorithm", "learning_rate", "gamma", "batch_size", "learning_starts", "buffer_size", "net_arch",
-                  "n_sampled_goal", "tau", "n_critics", "gradient_steps", "reward_type", "norm_reward")
+                  "n_sampled_goal", "tau", "n_critics", "gradient_steps", "reward_type", "norm_reward", "actions")
 ARM = ("shoulder_pan_joint", "shoulder_lift_joint", "upperarm_roll_joint", "elbow_flex_joint", "forearm_roll_joint",
        "wrist_flex_joint", "wrist_roll_joint")
 RUNGS = {"fixed_arm": (1, ARM), "bank_arm": (256, ARM), "bank_all": (256, None)}
@@ -34,7 +34,7 @@ def learner_change(text: str) -> tuple[str, object]:
         raise SystemExit(f"--set: expected NAME=VALUE with NAME one of {', '.join(LEARNER_FIELDS)}, got {text!r}")
     if name == "net_arch":
         return name, tuple(int(v) for v in value.split(","))
-    if name in ("algorithm", "reward_type"):
+    if name in ("algorithm", "reward_type", "actions"):
         return name, value
     if name == "norm_reward":
         return name, value.lower() in ("1", "true", "yes")
@@ -70,6 +70,7 @@ def main() -> int:
     print(json.dumps({"rung": args.rung, "task": args.task, "dofs": acting, "start_bank_size": bank,
                       "learner": {name: getattr(parameters, name) for name in LEARNER_FIELDS}, "seed": args.seed,
                       "drives": parameters.drives, "solver": parameters.model_solver,
+                      "task_sizing": parameters.task_sizing(),
                       "action_scales": parameters.scales_of(model, acting), "scpcore": scpcore.__version__,
                       "command": command}), flush=True)
     record = train_and_evaluate(model, parameters, acting, args.seed,

@@ -230,7 +230,8 @@ def command_rl(args: argparse.Namespace) -> int:
 
     def new_experiment() -> tuple[str | Path, RlParameters]:
         changes = {k: v for k, v in (("seeds", args.seeds), ("steps", args.steps), ("scp", args.scp),
-                                     ("threads", args.threads), ("k", args.k)) if v is not None}
+                                     ("threads", args.threads), ("k", args.k), ("task", args.task),
+                                     ("gate_success", args.gate)) if v is not None}
         return out, RlParameters.quick_version(**changes) if args.quick else RlParameters(**changes)
 
     args.out = str(out)  # an RL experiment has a default directory, so --resume needs no --out
@@ -444,6 +445,10 @@ def build_parser() -> argparse.ArgumentParser:
     rl.add_argument("--seeds", type=int, default=None, help="seeds per condition (default: 8; quick: 2)")
     rl.add_argument("--steps", type=int, default=None, help="environment steps per run (default: 20,000)")
     rl.add_argument("--k", type=int, default=None, help="DOFs per subset condition (default: 4)")
+    rl.add_argument("--task", default=None, choices=("reach_point", "push"),
+                    help="the goal-conditioned task (default: reach_point)")
+    rl.add_argument("--gate", type=float, default=None,
+                    help="condition all's final success for the contrasts to be read (default: 0.8)")
     rl.add_argument("--threads", type=int, default=None, help="engine threads per run (default: 1)")
     rl.add_argument("--out", default=None, help="directory (default: scp_runs/rl or scp_runs/rl_quick)")
     rl.add_argument("--resume", action="store_true", help="continue the experiment in --out")

@@ -207,3 +207,22 @@ def test_the_reach_goals_are_points_the_arm_reached_and_the_controller_reaches_t
                          action_scales=p.scales_of(model, dofs), sampler=START_DISTRIBUTIONS["reach"])
     assert result.final_distance_m.tolist() == committed["final_distance_m"][:3]
     assert result.success.tolist() == committed["success"][:3] == [True] * 3
+
+
+def test_full_actions_into_a_joint_limit_stop_at_it_under_the_registered_drives() -> None:
+    """What a learner is trained on must hold its joint limits: sustained full actions into them stop there (the
+    paper profile's motors push through them: CHANGELOG 0.14.0)."""
+    env = gymnasium.make("scpcore/ApartmentFetchReachPoint-v2").unwrapped
+    model = env.model
+    observation, _ = env.reset(seed=0)
+    q_field = env.observation_fields["joint_positions"]
+    for name, direction in (("torso_lift_joint", 1.0), ("elbow_flex_joint", -1.0), ("shoulder_lift_joint", -1.0)):
+        env.reset(seed=0)
+        action = np.zeros(env.action_space.shape, np.float32)
+        action[model.dof_index(name)] = direction
+        for _ in range(40):
+            observation, *_ = env.step(action)
+        dof = model.dofs[model.dof_index(name)]
+        q = joint_positions(model, observation["observation"][q_field].astype(np.float64))[model.dof_index(name)]
+        assert dof.lower - 0.01 <= q <= dof.upper + 0.01, (name, q, dof.lower, dof.upper)
+    env.close()

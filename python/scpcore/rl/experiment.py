@@ -42,6 +42,22 @@ class RlUnit:
     dofs: tuple[str, ...]
 
 
+def scp_ranking_parameters(p: RlParameters) -> Any:
+    """The SCP run that ranks the DOFs: the scene's SCP on reach starts (no control), under the environments' drives
+    and at their grip-limited action scales (the table's entry for the SCP run's own solver, sequential impulse),
+    so that SCP is measured on the actions the learner takes."""
+    from ..envs.scales import action_scales_for
+    from ..sc.run import RunParameters
+
+    scales = None
+    if p.action_scales == "grip":
+        model = Model(p.robot, p.scene, drives=p.drives, actions=p.actions)
+        scales = dict(zip(model.dof_names, action_scales_for(model, None, "reach")))
+    return RunParameters(robot=p.robot, scene=p.scene, trials=p.scp_trials, features=p.scp_features,
+                         starts="reach", threads=0, control="none", drives=p.drives, actions=p.actions,
+                         dof_action_scales=scales)
+
+
 def rl_setup(model: Model) -> dict[str, Any]:
     """What an RL run's results depend on beyond the parameters (cluster actors must match it)."""
     import sb3_contrib
@@ -98,7 +114,7 @@ class RlExperiment(ResumableRun[RlParameters]):
             scp_path = Path(p.scp)
             return str(scp_path), *self._given_scp(scp_path)
         else:
-            from ..sc.run import RunParameters, ScpRun
+            from ..sc.run import ScpRun
 
             scp_directory = self.directory / "scp"
             scp_path = scp_directory / "scp.json"
@@ -106,11 +122,8 @@ class RlExperiment(ResumableRun[RlParameters]):
                 self.report(f"SCP run ({p.scp_trials} trials, {p.scp_features} features, reach starts) to rank "
                             "the DOFs")
                 resume = (scp_directory / "run.json").is_file()
-                ScpRun(scp_directory, None if resume else RunParameters(
-                    robot=p.robot, scene=p.scene, trials=p.scp_trials, features=p.scp_features, starts="reach",
-                    # the ranking reads the scene's SCP only, under the drives of the environments it ranks for
-                    threads=0, control="none", drives="urdf"),
-                    resume=resume, progress=False, executor=self.executor).run()
+                ScpRun(scp_directory, None if resume else scp_ranking_parameters(p),
+                       resume=resume, progress=False, executor=self.executor).run()
         return str(scp_path), *self._given_scp(scp_path)
 
     def _given_scp(self, scp_path: Path) -> tuple[dict[str, float], float]:

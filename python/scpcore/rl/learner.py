@@ -64,10 +64,11 @@ def train_and_evaluate(model: Model, parameters: RlParameters, dofs: list[str], 
     torch.set_num_threads(1)  # a [64, 64] network gains nothing from more; runs go in parallel instead
     started = time.perf_counter()
     scales = p.scales_of(model, dofs)
+    sizing = p.task_sizing()
     env = VecNormalize(Sb3VecEnv(model, 1, task=p.task, reward_type=p.reward_type, dofs=dofs,
                                  max_steps=EPISODE_STEPS, seed=seed, num_threads=p.threads,
                                  sampler=START_DISTRIBUTIONS["reach"], start_bank_size=p.start_bank_size,
-                                 action_scales=scales),
+                                 action_scales=scales, **sizing),
                        norm_reward=p.norm_reward, gamma=p.gamma)
     learner = learner_class(p.algorithm)(
         "MultiInputPolicy", env, learning_rate=p.learning_rate, gamma=p.gamma, batch_size=p.batch_size,
@@ -84,7 +85,7 @@ def train_and_evaluate(model: Model, parameters: RlParameters, dofs: list[str], 
     fixed = p.start_bank_size == 1
     evaluation = EnvBatch(model, p.eval_starts, task=p.task, reward_type=p.reward_type, dofs=dofs,
                           max_steps=EPISODE_STEPS, num_threads=p.threads, sampler=START_DISTRIBUTIONS["reach"],
-                          action_scales=scales, start_bank_size=1 if fixed else 0)
+                          action_scales=scales, start_bank_size=1 if fixed else 0, **sizing)
     eval_seeds = [engine_seed(p.eval_seed + j) for j in range(p.eval_starts)]
     interval = p.steps // p.checkpoints
     checkpoints: list[int] = []

@@ -52,6 +52,7 @@ class RlParameters:
     # The environment (0.14, issue 38): the robot file's drives, the task's solver (None: scpcore.envs.gym's
     # RL_SOLVERS), grip-limited action scales ("grip"; "none": 1 each), rewards normalised as the zoo does.
     drives: str = "urdf"
+    actions: str = "velocity"      # "velocity" targets or "position" deltas (Model's actions)
     solver: str | None = None
     action_scales: str = "grip"
     norm_reward: bool = True
@@ -82,7 +83,13 @@ class RlParameters:
         """The model every run of these parameters steps."""
         from ..engine.core import Model
 
-        return Model(self.robot, self.scene, drives=self.drives, solver=self.model_solver)
+        return Model(self.robot, self.scene, drives=self.drives, actions=self.actions, solver=self.model_solver)
+
+    def task_sizing(self) -> dict[str, Any]:
+        """The registered ids' sizing of the task (push: object distance, goal range; scpcore.envs.gym)."""
+        from ..envs.gym import TASK_SIZING
+
+        return dict(TASK_SIZING.get(self.task, {}))
 
     def scales_of(self, model: Any, dofs: list[str]) -> list[float] | None:
         """The acting DOFs' action scales (None: 1 each)."""

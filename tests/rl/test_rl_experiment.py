@@ -106,6 +106,22 @@ def test_the_verdicts_read_better_worse_equivalent_undecided_and_a_failed_gate_f
     assert set(failed["verdicts"].values()) == {"inconclusive (the gate failed)"}
 
 
+@pytest.mark.slow  # SAC for two short runs
+def test_a_failed_gate_read_first_runs_no_other_condition(tmp_path: Path) -> None:
+    """gate_first: condition all runs for every seed, its gate is read, and below it nothing else runs."""
+    from rl_files import SHORTEST
+
+    path, _ = scp_file(tmp_path, RlParameters().make_model())
+    parameters = RlParameters.quick_version(scp=str(path), threads=1, gate_first=True, gate_success=1.0,
+                                            **{**SHORTEST, "eval_starts": 1})
+    summary = RlExperiment(tmp_path / "rl", parameters).run()
+    runs = [json.loads(line) for line in (tmp_path / "rl" / "runs.jsonl").read_text().splitlines()]
+    assert sorted((r["condition"], r["seed"]) for r in runs) == [("all", 0), ("all", 1)]
+    assert not summary["gate"]["passed"]
+    assert set(summary["verdicts"].values()) == {"inconclusive (the gate failed)"}
+    assert summary["table"]["scp_low"]["runs"] == 0
+
+
 def test_a_resumed_experiment_on_another_setup_is_refused_by_name_before_any_run(tmp_path: Path) -> None:
     model = RlParameters().make_model()  # the experiment's own: the robot file's drives, the task's solver
     path, _ = scp_file(tmp_path, model)

@@ -169,19 +169,34 @@ class RlExperiment(ResumableRun[RlParameters]):
             self._choose_conditions()
         started = time.perf_counter()
         # Seed-major, so that an interrupted experiment holds whole sets of conditions to compare by seed.
-        todo = [RlUnit(index * 1000 + seed, condition, seed, tuple(self.dofs_of(condition, seed)))
-                for seed in range(p.seeds) for index, condition in enumerate(CONDITIONS)
-                if index * 1000 + seed not in finished]
-        if self.executor and todo:
-            self.report(f"{len(todo)} runs on {self.executor.actor_count} Ray actors")
+        units = [RlUnit(index * 1000 + seed, condition, seed, tuple(self.dofs_of(condition, seed)))
+                 for seed in range(p.seeds) for index, condition in enumerate(CONDITIONS)]
 
         def keep(record: dict[str, Any]) -> None:
             finished[record["trial"]] = record
             self.report(f"finished {record['condition']} seed {record['seed']}: AUC {record['auc']:.2f}, final "
                         f"success {record['eval_success'][-1]:.2f} ({record['seconds']:.0f} s)")
 
-        self.execute(job=RlRuns, setup=setup, units=todo, local=self._local_runs, records_of=lambda record: [record],
-                     keep=keep, finished=finished, total=len(CONDITIONS) * p.seeds, pending=len(todo))
+        def run_units(batch: list[RlUnit]) -> None:
+            todo = [unit for unit in batch if unit.key not in finished]
+            if self.executor and todo:
+                self.report(f"{len(todo)} runs on {self.executor.actor_count} Ray actors")
+            self.execute(job=RlRuns, setup=setup, units=todo, local=self._local_runs,
+                         records_of=lambda record: [record], keep=keep, finished=finished,
+                         total=len(CONDITIONS) * p.seeds, pending=len(todo))
+
+        if p.gate_first:
+            # The gate first: condition all for every seed; the other conditions only if it passes, so that a
+            # task the learner cannot learn spends no budget on contrasts that would not be read.
+            run_units([unit for unit in units if unit.condition == "all"])
+            gate = summarise(p, self.conditions, list(finished.values()))["gate"]
+            if gate["passed"]:
+                run_units(units)
+            else:
+                self.report(f"gate failed: condition all's final success {gate['final_success']:.2f} < "
+                            f"{p.gate_success}; the other conditions are not run")
+        else:
+            run_units(units)
         summary = summarise(p, self.conditions, list(finished.values()))
         summary["executor"] = self.executor_description(p.threads)
         summary["runtime_s_this_session"] = round(time.perf_counter() - started, 1)

@@ -56,13 +56,16 @@ class RlParameters:
     solver: str | None = None
     action_scales: str = "grip"
     norm_reward: bool = True
+    gate_first: bool = True        # run condition all first; the others only if it passes the gate
     quick: bool = False
 
     @classmethod
     def quick_version(cls, **changes: Any) -> "RlParameters":
-        """Minutes, for CI: 2 seeds, 600 steps per run, 10 evaluation starts, a 10-trial pixel-distance SCP run."""
+        """Minutes, for CI: 2 seeds, 600 steps per run, 10 evaluation starts, a 10-trial pixel-distance SCP run,
+        every condition run whatever the gate says."""
         return cls(**{**dict(steps=600, seeds=2, eval_starts=10, scp_trials=10, scp_features="pixel",
-                             kinematic_starts=4, batch_size=64, learning_starts=100, start_bank_size=16, quick=True),
+                             kinematic_starts=4, batch_size=64, learning_starts=100, start_bank_size=16,
+                             gate_first=False, quick=True),
                       **changes})
 
     @classmethod
@@ -70,7 +73,7 @@ class RlParameters:
         """The parameters as run.json (or a cluster actor) receives them, JSON lists back to tuples; a run made
         before 0.14 (no "action_scales") ran the default solver, unit scales and unnormalised rewards."""
         before = {} if "action_scales" in data else {"solver": "sequential_impulse", "action_scales": "none",
-                                                     "norm_reward": False}
+                                                     "norm_reward": False, "gate_first": False}
         return cls(**{**before, **data, "net_arch": tuple(data["net_arch"])})
 
     @property

@@ -1,8 +1,8 @@
 """Writes assets/rl/action_scales.json: the grip-limited action scales (scpcore.envs.scales) of the bundled robots
-in the apartment, for the drive profile the registered RL environments take (urdf) and both solvers, on reach starts; each entry
+in the apartment, for the drive profile the registered RL environments take (urdf), both action interfaces and both solvers, on reach starts; each entry
 keeps the per-start displacements the median was taken over, so that a test can replay a few of them.
 
-    python scripts/rl_action_scales.py [--only fetch/apartment/paper/velocity/direct/reach]
+    python scripts/rl_action_scales.py [--only fetch/apartment/urdf/velocity/direct/reach] [--missing]
 
 Deterministic: a rerun writes the same file (minutes: each entry draws 32 starts x 2 actions x DOFs)."""
 
@@ -27,9 +27,9 @@ def main() -> int:
     table = json.loads(path.read_text()) if path.is_file() else {}
     entries = dict(table.get("entries", {}))
     for robot in ("fetch", "jackrabbot"):
-        for drives in ("urdf",):
+        for actions in ("velocity", "position"):
             for solver in ("direct", "sequential_impulse"):
-                model = scpcore.Model(robot, "apartment", drives=drives, solver=solver)
+                model = scpcore.Model(robot, "apartment", drives="urdf", actions=actions, solver=solver)
                 key = scales.table_key(model, "reach")
                 if (args.only and key != args.only) or (args.missing and key in entries):
                     continue

@@ -1,10 +1,11 @@
 """Writes assets/rl/action_scales.json: the grip-limited action scales (scpcore.envs.scales) of the bundled robots
-in the apartment, for the drive profile the registered RL environments take (urdf), both action interfaces and both solvers, on reach starts; each entry
-keeps the per-start displacements the median was taken over, so that a test can replay a few of them.
+in the apartment, for the drive profile the registered RL environments take (urdf), both action interfaces and
+both solvers, on reach starts; each entry keeps the per-start displacements the median was taken over, so that a
+test can replay a few of them.
 
     python scripts/rl_action_scales.py [--only fetch/apartment/urdf/velocity/direct/reach] [--missing]
 
-Deterministic: a rerun writes the same file (minutes: each entry draws 32 starts x 2 actions x DOFs)."""
+Deterministic: a rerun writes the same file (about a minute an entry)."""
 
 from __future__ import annotations
 
@@ -20,7 +21,6 @@ def main() -> int:
     args = parser.parse_args()
 
     import scpcore
-    from scpcore.engine.starts import START_DISTRIBUTIONS
     from scpcore.envs import scales
 
     path = scales.table_path()

@@ -47,7 +47,8 @@ def main() -> int:
               "drives": p.drives, "solver": p.model_solver, "action_scales": scales,
               "eval_seeds": f"engine_seed({p.eval_seed} + j), j < {args.starts}", "rate": reached / args.starts,
               "wilson95": [low, high], "success": result.success.tolist(),
-              "start_distance_m": result.start_distance_m.tolist(), "final_distance_m": result.final_distance_m.tolist(),
+              "start_distance_m": result.start_distance_m.tolist(),
+              "final_distance_m": result.final_distance_m.tolist(),
               "median_final_distance_m": float(np.median(result.final_distance_m)),
               "command": "python scripts/rl_ceiling.py " + " ".join(
                   [f"--dofs {args.dofs}", f"--starts {args.starts}"] + (["--fixed"] if args.fixed else []))}

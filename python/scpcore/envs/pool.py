@@ -92,7 +92,8 @@ class EnvBatch(OwnedHandle):
         if action_scales is not None:
             scales = np.ascontiguousarray(action_scales, dtype=np.float64)
             if scales.ndim != 1:
-                raise InvalidArgumentError(f"action_scales: expected one value per acting DOF, got shape {scales.shape}")
+                raise InvalidArgumentError(f"action_scales: expected one value per acting DOF, got shape "
+                                           f"{scales.shape}")
             keep.append(scales)  # the library copies it at creation
             options.action_scales = ffi.cast("const double*", ffi.from_buffer(scales))
             options.action_scales_size = scales.size

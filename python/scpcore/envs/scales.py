@@ -2,12 +2,12 @@
 few centimetres, as the field's reaching tasks take (FetchReach moves the gripper at most 5 cm per step).
 
 The rule: scale_d = min(1, grip_step_m / s_d), where s_d is the median, over the start distribution's first
-`starts` fresh starts (seeds 0, 1, ...: the registered bank's first entries), of the grip point's displacement under one full
-action on DOF d alone (+1 or -1, whichever moves it farther; every other DOF held), measured after the action
-and SETTLE_ACTIONS held actions more, so that an acceleration-limited drive's travel after its action (its lag)
-counts; the grip point is compared in the episode's start frame (the base's planar pose and the base-frame grip
-point), so that the wheels' share counts. Measured with the engine, so the wheels' share (through the base) and the drives' dynamics count as they
-do in an episode.
+`starts` fresh starts (seeds 0, 1, ...: the registered bank's first entries), of the grip point's displacement
+under one full action on DOF d alone (+1 or -1, whichever moves it farther; every other DOF held), measured after
+the action and SETTLE_ACTIONS held actions more, so that an acceleration-limited drive's travel after its action
+(its lag) counts. The grip point is compared in the episode's start frame (the base's planar pose and the
+base-frame grip point), so that the wheels' share, through the base, counts; the engine measures it, so the
+drives' dynamics count as they do in an episode.
 
 The registered environments use the table `assets/rl/action_scales.json` (written by
 `python scripts/rl_action_scales.py`); a model without an entry there is measured when its environment is made."""

@@ -77,8 +77,8 @@ def controller_action(model: Model, batch: EnvBatch, observation: np.ndarray, ac
     for _ in range(len(acting)):
         used = jacobian * free
         step = used.T @ np.linalg.solve(used @ used.T + DAMPING * np.eye(3), error)
-        crossing = [i for i, d in enumerate(acting) if free[i] and model.dofs[d].has_limits and
-                    not model.dofs[d].lower + LIMIT_MARGIN <= heading[d] + step[i] <= model.dofs[d].upper - LIMIT_MARGIN]
+        crossing = [i for i, d in enumerate(acting) if free[i] and model.dofs[d].has_limits and not
+                    model.dofs[d].lower + LIMIT_MARGIN <= heading[d] + step[i] <= model.dofs[d].upper - LIMIT_MARGIN]
         if not crossing:
             break
         free[crossing] = False

@@ -5,6 +5,7 @@ SAC + HER by default), on one rung of the pilot ladder (issue 38), one seed, eva
               with 100 held-out goals
   bank_arm    the registered bank of 256 starts, the 7 arm joints; evaluated on 100 held-out fresh starts
   bank_all    the bank, every DOF (condition (a) of the experiment)
+  fixed_all   the fixed start, every DOF (exploratory: FetchReach's own set-up, one initial state)
 
     python scripts/rl_pilot.py --rung fixed_arm [--task reach_point] [--steps 20000] [--seed 0]
         [--interval 2000] [--set name=value ...]
@@ -24,7 +25,7 @@ LEARNER_FIELDS = ("algorithm", "learning_rate", "gamma", "batch_size", "learning
                   "n_sampled_goal", "tau", "n_critics", "gradient_steps", "reward_type", "norm_reward", "actions")
 ARM = ("shoulder_pan_joint", "shoulder_lift_joint", "upperarm_roll_joint", "elbow_flex_joint", "forearm_roll_joint",
        "wrist_flex_joint", "wrist_roll_joint")
-RUNGS = {"fixed_arm": (1, ARM), "bank_arm": (256, ARM), "bank_all": (256, None)}
+RUNGS = {"fixed_arm": (1, ARM), "bank_arm": (256, ARM), "bank_all": (256, None), "fixed_all": (1, None)}
 
 
 def learner_change(text: str) -> tuple[str, object]:

@@ -48,7 +48,7 @@ def test_the_tasks_and_their_gymnasium_ids_come_from_the_library() -> None:
 def test_every_registered_id_passes_the_gymnasium_and_stable_baselines3_checkers_without_warnings(
         env_id: str) -> None:
     sb3_checker = pytest.importorskip("stable_baselines3.common.env_checker")
-    env = gymnasium.make(env_id, max_steps=10, render_mode="rgb_array")
+    env = gymnasium.make(env_id, max_steps=10, render_mode="rgb_array", start_bank_size=4)  # fewer starts to draw
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         check_env(env.unwrapped)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -281,6 +282,23 @@ ObservedJoint observe(const scp::Task& task, const scp::World& world, const std:
     return result;
 }
 
+// The dense reach_point task on every DOF, or on the DOFs given.
+scp::TaskOptions reach_point_options(std::vector<int> dofs = {}) {
+    scp::TaskOptions options = scp::default_task_options();
+    options.name = "reach_point";
+    options.reward_type = scp::RewardType::Dense;
+    options.dofs = std::move(dofs);
+    return options;
+}
+
+// Where a DOF's position starts in the observation's joint positions (continuous DOFs before it take two).
+size_t position_entry(const scp::Model& model, int dof) {
+    size_t item = 0;
+    for (int d = 0; d < dof; ++d)
+        item += model.robot.joints[model.dof_joints[d]].type == scp::JointType::Continuous ? 2 : 1;
+    return item;
+}
+
 const scp::ObservationField& field_named(const scp::Task& task, const std::string& name) {
     for (const scp::ObservationField& field : task.observation_fields())
         if (field.name == name) return field;
@@ -294,18 +312,12 @@ TEST(Observation, HoldsAJointThatDoesNotActAndChangesWhenOnlyItMoves) {
     paper.drives = SCP_DRIVES_PAPER;  // pure velocity control: no lag entry moves with the joint
     auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"), paper);
     scp::World world(model);
-    scp::TaskOptions options = scp::default_task_options();
-    options.name = "reach_point";
-    options.reward_type = scp::RewardType::Dense;
-    options.dofs = {scp::testing::dof(*model, "shoulder_pan_joint")};  // the torso does not act
-    scp::Task task(model, options);
+    // The torso does not act.
+    scp::Task task(model, reach_point_options({scp::testing::dof(*model, "shoulder_pan_joint")}));
     task.reset(world, 3);
     const int torso_dof = scp::testing::dof(*model, "torso_lift_joint");
     const int torso_joint = model->dof_joints[torso_dof];
-    // The torso's position entry: DOFs before it that are continuous take two entries (cos, sin).
-    size_t item = 0;
-    for (int d = 0; d < torso_dof; ++d)
-        item += model->robot.joints[model->dof_joints[d]].type == scp::JointType::Continuous ? 2 : 1;
+    const size_t item = position_entry(*model, torso_dof);
     const ObservedJoint before = observe(task, world, "joint_positions", item);
     std::vector<double> q(model->dof_joints.size());
     world.joint_positions(q.data());
@@ -330,16 +342,11 @@ TEST(Observation, HoldsAJointThatDoesNotActAndChangesWhenOnlyItMoves) {
 TEST(Observation, AContinuousJointReadsAsCosineAndSineContinuousAcrossPi) {
     auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
     scp::World world(model);
-    scp::TaskOptions options = scp::default_task_options();
-    options.name = "reach_point";
-    options.reward_type = scp::RewardType::Dense;
-    scp::Task task(model, options);
+    scp::Task task(model, reach_point_options());
     task.reset(world, 1);
     const int wheel_dof = scp::testing::dof(*model, "r_wheel_joint");
     ASSERT_EQ(model->robot.joints[model->dof_joints[wheel_dof]].type, scp::JointType::Continuous);
-    size_t item = 0;
-    for (int d = 0; d < wheel_dof; ++d)
-        item += model->robot.joints[model->dof_joints[d]].type == scp::JointType::Continuous ? 2 : 1;
+    const size_t item = position_entry(*model, wheel_dof);
     auto read = [&](double angle) {
         set_joint_position(world, model->dof_joints[wheel_dof], angle);
         const ObservedJoint seen = observe(task, world, "joint_positions", item);

@@ -48,7 +48,7 @@ START_BANK_SIZE = 256  # the registered ids' bank: 256 starts, entry j the fresh
 # angle, a cosine or sine, or a quaternion component: all far below this in magnitude. A finite bound, because
 # gymnasium's and stable-baselines3's checkers warn about infinite ones.
 OBSERVATION_BOUND = 1.0e4
-# The registered ids' drives: the robot file's. The paper profile (pybullet's velocity motors at 100,000 N m
+# The registered ids' drives: the robot file's. The paper profile (pybullet's velocity motors at 100,000 N or N m
 # against Bullet's joint limits, whose impulse is capped at 100 N s a step) drives joints through their limits
 # under full actions (Fetch's torso to 0.93 m of a 0.386 m travel), which no learner should be trained on.
 RL_DRIVES = "urdf"

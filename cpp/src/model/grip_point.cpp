@@ -15,15 +15,6 @@ namespace {
 
 using json = nlohmann::json;
 
-int find_link(const RobotDesc& robot, const std::string& name, const std::string& where) {
-    for (size_t i = 0; i < robot.links.size(); ++i)
-        if (robot.links[i].name == name) return static_cast<int>(i);
-    std::string links;
-    for (const RobotLink& link : robot.links) links += (links.empty() ? "" : ", ") + link.name;
-    fail(SCP_ERR_INVALID_ARGUMENT, where + ": grip link '" + name + "' is not a link of " + robot.source_path +
-                                       " (links: " + links + ")");
-}
-
 GripPoint read_description(const RobotDesc& robot, const std::string& path) {
     const std::string text = read_text_file(path, "grip description");
     json description;
@@ -37,7 +28,7 @@ GripPoint read_description(const RobotDesc& robot, const std::string& path) {
     if (!description.contains("link") || !description.at("link").is_string())
         bad("\"link\": expected the name of a robot link");
     GripPoint grip;
-    grip.link = find_link(robot, description.at("link").get<std::string>(), path);
+    grip.link = link_named(robot, description.at("link").get<std::string>(), path + ": grip link");
     if (description.contains("offset_m")) {
         const json& offset = description.at("offset_m");
         if (!offset.is_array() || offset.size() != 3) bad("\"offset_m\": expected [x, y, z] in the link's frame");
@@ -64,7 +55,7 @@ GripPoint resolve_grip_point(const RobotDesc& robot, const std::string& robot_pa
                              const Eigen::Vector3d& offset) {
     if (!link_name.empty()) {
         GripPoint grip;
-        grip.link = find_link(robot, link_name, "grip_link");
+        grip.link = link_named(robot, link_name, "grip_link: grip link");
         grip.offset = offset;
         grip.source = "model options";
         return grip;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "common/error.h"
 #include "model/model.h"
 #include "model/shape_geometry.h"
 
@@ -32,6 +33,15 @@ std::vector<Eigen::Isometry3d> link_frames(const RobotDesc& robot, const Eigen::
         frames[link] = frames[joint.parent_link] * joint.origin * motion;
     }
     return frames;
+}
+
+int link_named(const RobotDesc& robot, const std::string& name, const std::string& what) {
+    for (size_t i = 0; i < robot.links.size(); ++i)
+        if (robot.links[i].name == name) return static_cast<int>(i);
+    std::string links;
+    for (const RobotLink& link : robot.links) links += (links.empty() ? "" : ", ") + link.name;
+    fail(SCP_ERR_INVALID_ARGUMENT, what + " '" + name + "' is not a link of " + robot.source_path + " (links: " +
+                                       links + ")");
 }
 
 int deepest_link(const RobotDesc& robot) {

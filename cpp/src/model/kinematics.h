@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include <string>
 #include <vector>
 
 namespace scp {
@@ -25,6 +26,9 @@ double resting_base_height(const Model& model, const std::vector<Eigen::Isometry
 // Every link's frame in the world, given the root link's frame and one position per robot joint.
 std::vector<Eigen::Isometry3d> link_frames(const RobotDesc& robot, const Eigen::Isometry3d& root_frame,
                                            const std::vector<double>& joint_positions);
+
+// The index of the link named name; refused naming what it was asked for (e.g. "camera link") and every link.
+int link_named(const RobotDesc& robot, const std::string& name, const std::string& what);
 
 // The link at the end of the longest kinematic chain (the gripper of an arm), first in URDF order on a tie.
 int deepest_link(const RobotDesc& robot);

@@ -6,6 +6,7 @@
 #include "common/error.h"
 #include "common/fnv.h"
 #include "model/file_text.h"
+#include "model/kinematics.h"
 #include "model/model.h"
 #include "model/robot_loaders.h"
 #include "model/scene_loader.h"
@@ -212,14 +213,7 @@ Model load_model(const ModelOptions& options) {
 
     const std::string camera = options.camera_link.empty() ? "eyes" : options.camera_link;
     model.options.camera_link = camera;
-    for (size_t i = 0; i < robot.links.size(); ++i)
-        if (robot.links[i].name == camera) model.camera_link = static_cast<int>(i);
-    if (model.camera_link < 0) {
-        std::string links;
-        for (const RobotLink& link : robot.links) links += (links.empty() ? "" : ", ") + link.name;
-        fail(SCP_ERR_INVALID_ARGUMENT, "camera link '" + camera + "' is not a link of " + robot.source_path +
-                                           " (links: " + links + ")");
-    }
+    model.camera_link = link_named(robot, camera, "camera link");
     model.camera_body_id = model.robot_body_id(model.camera_link);
     const auto& offset = options.camera_offset;
     model.camera_offset.translation() = Eigen::Vector3d(offset[0], offset[1], offset[2]);

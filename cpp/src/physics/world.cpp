@@ -700,12 +700,28 @@ void World::drive_lags(double* out) const {
     }
 }
 
-std::pair<Eigen::Vector3d, Eigen::Vector3d> World::body_velocity(int body_id) const {
-    const Model& m = model();
+namespace {
+
+// The body of a 1-based id, refused by name when out of range.
+const Body& checked_body(const Model& m, int body_id) {
     if (body_id < 1 || body_id > static_cast<int>(m.bodies.size()))
         fail(SCP_ERR_INVALID_ARGUMENT, "body id " + std::to_string(body_id) + " is outside [1, " +
                                            std::to_string(m.bodies.size()) + "]");
-    const Body& body = m.bodies[body_id - 1];
+    return m.bodies[body_id - 1];
+}
+
+// The rigid body slot (Impl::objects) of a movable scene element.
+size_t object_slot(const Model& m, int element) {
+    for (size_t i = 0; i < m.object_elements.size(); ++i)
+        if (m.object_elements[i] == element) return i;
+    fail(SCP_ERR_INTERNAL, "movable element without a rigid body");
+}
+
+}  // namespace
+
+std::pair<Eigen::Vector3d, Eigen::Vector3d> World::body_velocity(int body_id) const {
+    const Model& m = model();
+    const Body& body = checked_body(m, body_id);
     if (body.kind == SCP_BODY_ROBOT_LINK) {
         if (body.index != m.robot.root_link)
             fail(SCP_ERR_INVALID_ARGUMENT, "body_velocity: body " + std::to_string(body_id) + " ('" + body.name +
@@ -714,32 +730,20 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> World::body_velocity(int body_id) co
         if (m.robot.fixed_base) return {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
         return {to_eigen(impl_->multibody->getBaseVel()), to_eigen(impl_->multibody->getBaseOmega())};
     }
-    for (size_t i = 0; i < m.object_elements.size(); ++i)
-        if (m.object_elements[i] == body.index)
-            return {to_eigen(impl_->objects[i]->getLinearVelocity()),
-                    to_eigen(impl_->objects[i]->getAngularVelocity())};
-    return {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    if (body.kind != SCP_BODY_MOVABLE) return {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    const btRigidBody& rigid = *impl_->objects[object_slot(m, body.index)];
+    return {to_eigen(rigid.getLinearVelocity()), to_eigen(rigid.getAngularVelocity())};
 }
 
 Eigen::Isometry3d World::body_pose(int body_id) const {
     const Model& m = model();
-    if (body_id < 1 || body_id > static_cast<int>(m.bodies.size()))
-        fail(SCP_ERR_INVALID_ARGUMENT, "body id " + std::to_string(body_id) + " is outside [1, " +
-                                           std::to_string(m.bodies.size()) + "]");
-    const Body& body = m.bodies[body_id - 1];
+    const Body& body = checked_body(m, body_id);
     if (body.kind == SCP_BODY_ROBOT_LINK) return impl_->link_frame(body.index);
     const SceneElement& element = m.scene.elements[body.index];
     if (!element.movable()) return scheduled_pose(element, impl_->time);
-    for (size_t i = 0; i < m.object_elements.size(); ++i) {
-        if (m.object_elements[i] == body.index) {
-            const btRigidBody& rigid = *impl_->objects[i];
-            return to_eigen(rigid.getWorldTransform() * impl_->object_com_offsets[i].inverse());
-        }
-    }
-    fail(SCP_ERR_INTERNAL, "movable element without a rigid body");
+    const size_t slot = object_slot(m, body.index);
+    return to_eigen(impl_->objects[slot]->getWorldTransform() * impl_->object_com_offsets[slot].inverse());
 }
-
-
 
 std::vector<std::pair<int, int>> World::contacts(double max_distance) const {
     std::vector<std::pair<int, int>> pairs;

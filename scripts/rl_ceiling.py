@@ -1,9 +1,10 @@
 """The reach task's ceiling (issue 38): the scripted controller (scpcore.rl.ceiling) through a set of DOFs on the
-RL experiment's evaluation starts (the held-out fresh starts 1,000,000 + j, or one fixed start with held-out
-goals), with the registered environment's drives, solver and grip-limited action scales. The gate is read
+RL experiment's evaluation starts (the held-out fresh starts 1,000,000 + j, or fixed starts with held-out
+goals: v2's experiment evaluates seed s from the fixed start of seed s), with the registered environment's drives, solver and grip-limited action scales. The gate is read
 against it: a learner's success is bounded by what the DOFs can reach.
 
-    python scripts/rl_ceiling.py [--dofs all|arm|name,name,...] [--starts 100] [--fixed] [--out FILE.json]
+    python scripts/rl_ceiling.py [--dofs all|arm|name,name,...] [--starts 100] [--fixed [--start-seeds N]]
+        [--out FILE.json]
 
 Prints the rate with its Wilson 95 % interval; --out keeps every start's success and distances."""
 
@@ -21,6 +22,9 @@ def main() -> int:
     parser.add_argument("--dofs", default="all")
     parser.add_argument("--starts", type=int, default=100)
     parser.add_argument("--fixed", action="store_true", help="the fixed start (bank seed 0) with held-out goals")
+    parser.add_argument("--start-seeds", type=int, default=1,
+                        help="with --fixed: the fixed starts of seeds 0..N-1 (the experiment's seeds), each with the "
+                             "held-out goals (default: 1)")
     parser.add_argument("--out", default=None)
     args = parser.parse_args()
 
@@ -39,21 +43,29 @@ def main() -> int:
             else args.dofs.split(","))
     scales = p.scales_of(model, dofs)
     seeds = [engine_seed(p.eval_seed + j) for j in range(args.starts)]
-    result = run_ceiling(model, dofs, seeds, action_scales=scales, sampler=START_DISTRIBUTIONS["reach"],
-                         start_bank_size=1 if args.fixed else 0)
-    reached = int(result.success.sum())
-    low, high = wilson_interval(reached, args.starts)
+    start_seeds = list(range(args.start_seeds)) if args.fixed else [0]
+    results = [run_ceiling(model, dofs, seeds, action_scales=scales, sampler=START_DISTRIBUTIONS["reach"],
+                           start_bank_size=1 if args.fixed else 0, start_bank_seed=start_seed)
+               for start_seed in start_seeds]
+    success = np.concatenate([r.success for r in results])
+    reached, episodes = int(success.sum()), len(success)
+    low, high = wilson_interval(reached, episodes)
+    per_start = {str(s): float(r.success.mean()) for s, r in zip(start_seeds, results)} if args.fixed else None
     record = {"scpcore": scpcore.__version__, "task": p.task, "dofs": dofs, "fixed_start": args.fixed,
+              "start_bank_seeds": start_seeds if args.fixed else None, "rate_per_start": per_start,
               "drives": p.drives, "solver": p.model_solver, "action_scales": scales,
-              "eval_seeds": f"engine_seed({p.eval_seed} + j), j < {args.starts}", "rate": reached / args.starts,
-              "wilson95": [low, high], "success": result.success.tolist(),
-              "start_distance_m": result.start_distance_m.tolist(),
-              "final_distance_m": result.final_distance_m.tolist(),
-              "median_final_distance_m": float(np.median(result.final_distance_m)),
+              "eval_seeds": f"engine_seed({p.eval_seed} + j), j < {args.starts}", "rate": reached / episodes,
+              "wilson95": [low, high], "success": success.tolist(),
+              "start_distance_m": np.concatenate([r.start_distance_m for r in results]).tolist(),
+              "final_distance_m": np.concatenate([r.final_distance_m for r in results]).tolist(),
+              "median_final_distance_m": float(np.median(np.concatenate([r.final_distance_m for r in results]))),
               "command": "python scripts/rl_ceiling.py " + " ".join(
-                  [f"--dofs {args.dofs}", f"--starts {args.starts}"] + (["--fixed"] if args.fixed else []))}
-    print(f"{args.dofs}{' (fixed start)' if args.fixed else ''}: reached {reached} of {args.starts} "
-          f"({reached / args.starts:.2f}, Wilson 95 % [{low:.2f}, {high:.2f}]); median final distance "
+                  [f"--dofs {args.dofs}", f"--starts {args.starts}"]
+                  + ([f"--fixed --start-seeds {args.start_seeds}"] if args.fixed else []))}
+    if per_start:
+        print("per fixed start: " + ", ".join(f"seed {s} {rate:.2f}" for s, rate in per_start.items()))
+    print(f"{args.dofs}{' (fixed starts)' if args.fixed else ''}: reached {reached} of {episodes} "
+          f"({reached / episodes:.2f}, Wilson 95 % [{low:.2f}, {high:.2f}]); median final distance "
           f"{record['median_final_distance_m']:.3f} m")
     if args.out:
         with open(args.out, "w") as handle:

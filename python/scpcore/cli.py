@@ -443,7 +443,7 @@ def build_parser() -> argparse.ArgumentParser:
     rl.add_argument("--scp", default=None, help="scp.json to rank DOFs by (default: a 200-trial SCP run on reach "
                                                 "starts first)")
     rl.add_argument("--seeds", type=int, default=None, help="seeds per condition (default: 8; quick: 2)")
-    rl.add_argument("--steps", type=int, default=None, help="environment steps per run (default: 20,000)")
+    rl.add_argument("--steps", type=int, default=None, help="environment steps per run (default: 30,000)")
     rl.add_argument("--k", type=int, default=None, help="DOFs per subset condition (default: 4)")
     rl.add_argument("--task", default=None, choices=("reach_point", "push"),
                     help="the goal-conditioned task (default: reach_point)")

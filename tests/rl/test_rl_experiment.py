@@ -150,6 +150,21 @@ def test_learner_options_out_of_range_are_refused_by_name() -> None:
             RlParameters(**changes).validate(10)
 
 
+def test_each_seed_trains_on_its_own_bank_the_same_in_every_condition_and_old_runs_keep_theirs() -> None:
+    fixed = RlParameters()
+    assert fixed.fixed_start and [fixed.start_bank_seed(s) for s in range(4)] == [0, 1, 2, 3]
+    banked = RlParameters(start_bank_size=256)
+    assert not banked.fixed_start and [banked.start_bank_seed(s) for s in range(3)] == [0, 256, 512]
+    shared = RlParameters(start_bank_size=256, start_bank_per_seed=False)
+    assert {shared.start_bank_seed(s) for s in range(8)} == {0}
+    # A run stored before v2 trained every seed on the bank of seeds 0..B-1, and is read so.
+    stored = {**vars(banked), "net_arch": [64, 64]}
+    del stored["start_bank_per_seed"]
+    assert RlParameters.from_stored(stored).start_bank_seed(5) == 0
+    with pytest.raises(scpcore.InvalidArgumentError, match="start_bank_size: at least 1, got 0"):
+        RlParameters(start_bank_size=0).validate(10)
+
+
 @pytest.mark.slow  # TQC training, 20 s
 def test_tqc_with_hindsight_replay_trains_and_reports_each_checkpoint_as_it_comes() -> None:
     model = scpcore.Model("fetch", "apartment")
@@ -183,6 +198,9 @@ def test_the_quick_rl_experiment_writes_its_outputs_and_resumes_without_rerunnin
     for run in summary["runs"]["all"].values():
         assert run["auc"] == pytest.approx(np.mean(run["eval_success"]))
         assert all(0.0 <= s <= 1.0 for s in run["eval_success"]) and len(run["eval_distance_m"]) == 2
+    # Seed s trains and is evaluated from the fixed start of seed s, in every condition.
+    stored = [json.loads(line) for line in (directory / "runs.jsonl").read_text().splitlines()]
+    assert sorted((r["seed"], r["start_bank_seed"]) for r in stored) == [(0, 0)] * 5 + [(1, 1)] * 5
     rows = (directory / "rl.csv").read_text().splitlines()
     assert len(rows) == 11 and rows[0].startswith("condition,seed,dofs,auc,final_success,success_at_60")
     again = RlExperiment(directory, resume=True).run()

@@ -89,14 +89,14 @@ def controller_action(model: Model, batch: EnvBatch, observation: np.ndarray, ac
 
 def run_ceiling(model: Model, dofs: Sequence[str], seeds: Sequence[int], *, task: str = "reach_point",
                 steps: int = 50, action_scales: Sequence[float] | None = None, threads: int = 1,
-                sampler=None, start_bank_size: int = 0) -> CeilingResult:
+                sampler=None, start_bank_size: int = 0, start_bank_seed: int = 0) -> CeilingResult:
     """The controller from the fresh starts of the engine seeds `seeds` (one environment each; start_bank_size 1:
-    from the fixed start with each seed's goal), for `steps` actions; success and distances as the learners'
-    evaluation reads them."""
+    from the fixed start of seed start_bank_seed with each seed's goal), for `steps` actions; success and
+    distances as the learners' evaluation reads them."""
     scales = np.ones(len(dofs)) if action_scales is None else np.asarray(action_scales, dtype=np.float64)
     batch = EnvBatch(model, len(seeds), task=task, reward_type="sparse", dofs=dofs, max_steps=steps,
                      num_threads=threads, sampler=sampler, action_scales=list(scales),
-                     start_bank_size=start_bank_size)
+                     start_bank_size=start_bank_size, start_bank_seed=start_bank_seed)
     acting = [model.dof_index(name) for name in dofs]
     travel = scales * np.array([model.dofs[d].max_velocity for d in acting]) * model.physics_dt * model.steps_per_action
     state, _ = batch.reset(list(seeds))

@@ -2,7 +2,8 @@
 the engine's goal-conditioned vector env, set up as rl-baselines3-zoo sets FetchReach (lr 1e-3, gamma 0.95, batch
 256, 1,000 learning starts, [64, 64] networks, observations and rewards normalised by running statistics
 (VecNormalize, gamma 0.95), HER "future" with 4 sampled goals), evaluated with the deterministic policy on held-out
-fresh starts (a fixed-start run: its start with held-out goals) at fixed checkpoints."""
+fresh starts (a fixed-start run: its start with held-out goals) at fixed checkpoints. A run's training bank
+(RlParameters.start_bank_seed) depends only on its seed, so every condition of a seed starts from the same states."""
 
 from __future__ import annotations
 
@@ -65,10 +66,11 @@ def train_and_evaluate(model: Model, parameters: RlParameters, dofs: list[str], 
     started = time.perf_counter()
     scales = p.scales_of(model, dofs)
     sizing = p.task_sizing()
+    bank_seed = p.start_bank_seed(seed)
     env = VecNormalize(Sb3VecEnv(model, 1, task=p.task, reward_type=p.reward_type, dofs=dofs,
                                  max_steps=EPISODE_STEPS, seed=seed, num_threads=p.threads,
                                  sampler=START_DISTRIBUTIONS["reach"], start_bank_size=p.start_bank_size,
-                                 action_scales=scales, **sizing),
+                                 start_bank_seed=bank_seed, action_scales=scales, **sizing),
                        norm_reward=p.norm_reward, gamma=p.gamma)
     learner = learner_class(p.algorithm)(
         "MultiInputPolicy", env, learning_rate=p.learning_rate, gamma=p.gamma, batch_size=p.batch_size,
@@ -82,10 +84,10 @@ def train_and_evaluate(model: Model, parameters: RlParameters, dofs: list[str], 
         # One event file per run, in folder/run name, for the whole run (SB3 would start one per learn call).
         learner.set_logger(configure(str(tensorboard[0] / tensorboard[1]), ["tensorboard"]))
     # A fixed start (a bank of one) is evaluated from that start with held-out goals; otherwise fresh starts.
-    fixed = p.start_bank_size == 1
     evaluation = EnvBatch(model, p.eval_starts, task=p.task, reward_type=p.reward_type, dofs=dofs,
                           max_steps=EPISODE_STEPS, num_threads=p.threads, sampler=START_DISTRIBUTIONS["reach"],
-                          action_scales=scales, start_bank_size=1 if fixed else 0, **sizing)
+                          action_scales=scales, start_bank_size=1 if p.fixed_start else 0,
+                          start_bank_seed=bank_seed if p.fixed_start else 0, **sizing)
     eval_seeds = [engine_seed(p.eval_seed + j) for j in range(p.eval_starts)]
     interval = p.steps // p.checkpoints
     checkpoints: list[int] = []
@@ -107,5 +109,6 @@ def train_and_evaluate(model: Model, parameters: RlParameters, dofs: list[str], 
             on_checkpoint({"step": checkpoints[-1], **measured, "seconds": round(time.perf_counter() - started, 1)})
     evaluation.close()
     env.close()
-    return {"checkpoints": checkpoints, **figures, "auc": float(np.mean(figures["eval_success"])),
+    return {"checkpoints": checkpoints, "start_bank_seed": bank_seed, **figures,
+            "auc": float(np.mean(figures["eval_success"])),
             "action_scales": scales, "seconds": round(time.perf_counter() - started, 1)}

@@ -24,12 +24,17 @@ class RlParameters:
     task: str = "reach_point"      # a goal-conditioned task (scpcore.engine.core.goal_conditioned_task_names)
     reward_type: str = "sparse"
     k: int = 4                     # DOFs in conditions (b)-(e)
-    steps: int = 20_000            # environment steps per run (the zoo's FetchReach budget)
+    steps: int = 30_000            # environment steps per run (v2's reach: where the fixed-start pilot passes)
     checkpoints: int = 5           # deterministic evaluations, every steps / checkpoints
     seeds: int = 8
-    eval_starts: int = 100         # held-out fresh starts, seeds eval_seed + j
+    eval_starts: int = 100         # held-out evaluations, seeds eval_seed + j (fresh starts, or goals of a fixed one)
     eval_seed: int = 1_000_000
-    start_bank_size: int = 256     # training starts: the registered ids' bank (entry j: the fresh start of seed j)
+    # Training starts: a bank of B (entry j: the fresh start of seed start_bank_seed + j). B = 1 is FetchReach's
+    # set-up, one initial state, evaluated there with held-out goals; per seed (v2), seed s trains and is evaluated
+    # on its own bank (start_bank_seed s * B), the same in every condition, so the experiment still averages over
+    # starts.
+    start_bank_size: int = 1
+    start_bank_per_seed: bool = True
     threads: int = 1               # engine threads per run
     scp: str | None = None         # scp.json to rank DOFs by; None: run one (scp/ in the directory)
     scp_trials: int = 200
@@ -64,16 +69,18 @@ class RlParameters:
         """Minutes, for CI: 2 seeds, 600 steps per run, 10 evaluation starts, a 10-trial pixel-distance SCP run,
         every condition run whatever the gate says."""
         return cls(**{**dict(steps=600, seeds=2, eval_starts=10, scp_trials=10, scp_features="pixel",
-                             kinematic_starts=4, batch_size=64, learning_starts=100, start_bank_size=16,
+                             kinematic_starts=4, batch_size=64, learning_starts=100,
                              gate_first=False, quick=True),
                       **changes})
 
     @classmethod
     def from_stored(cls, data: dict[str, Any]) -> "RlParameters":
         """The parameters as run.json (or a cluster actor) receives them, JSON lists back to tuples; a run made
-        before 0.14 (no "action_scales") ran the default solver, unit scales and unnormalised rewards."""
-        before = {} if "action_scales" in data else {"solver": "sequential_impulse", "action_scales": "none",
-                                                     "norm_reward": False, "gate_first": False}
+        before 0.14 (no "action_scales") ran the default solver, unit scales and unnormalised rewards; one before
+        v2's per-seed starts (no "start_bank_per_seed") every seed on the bank of seeds 0..B-1."""
+        before: dict[str, Any] = {} if "start_bank_per_seed" in data else {"start_bank_per_seed": False}
+        if "action_scales" not in data:
+            before.update(solver="sequential_impulse", action_scales="none", norm_reward=False, gate_first=False)
         return cls(**{**before, **data, "net_arch": tuple(data["net_arch"])})
 
     @property
@@ -87,6 +94,16 @@ class RlParameters:
         from ..engine.core import Model
 
         return Model(self.robot, self.scene, drives=self.drives, actions=self.actions, solver=self.model_solver)
+
+    def start_bank_seed(self, seed: int) -> int:
+        """The first engine-seed index of seed `seed`'s training bank."""
+        return seed * self.start_bank_size if self.start_bank_per_seed else 0
+
+    @property
+    def fixed_start(self) -> bool:
+        """Each run from one start (evaluated there with held-out goals), not from a bank (evaluated on fresh
+        starts)."""
+        return self.start_bank_size == 1
 
     def task_sizing(self) -> dict[str, Any]:
         """The registered ids' sizing of the task (push: object distance, goal range; scpcore.envs.gym)."""
@@ -123,5 +140,7 @@ class RlParameters:
                                        f"{self.gradient_steps}")
         if self.action_scales not in ("grip", "none"):
             raise InvalidArgumentError(f"action_scales: expected 'grip' or 'none', got {self.action_scales!r}")
+        if self.start_bank_size < 1:
+            raise InvalidArgumentError(f"start_bank_size: at least 1, got {self.start_bank_size}")
         if self.eval_starts < 1 or self.kinematic_starts < 1:
             raise InvalidArgumentError("eval_starts and kinematic_starts: at least 1")

@@ -92,8 +92,11 @@ def summarise(parameters: RlParameters, conditions: dict[str, Any], runs: list[d
             "runs": {c: per_run[c] for c in CONDITIONS},
             "verdicts": verdicts(gate, contrasts),
             "definitions": {
-                "eval_success": f"deterministic policy, one episode from each of {p.eval_starts} held-out fresh "
-                                f"starts (seeds {p.eval_seed} + j), success at the episode's last step",
+                "eval_success": (f"deterministic policy, one episode for each of {p.eval_starts} held-out seeds "
+                                 f"({p.eval_seed} + j): "
+                                 + ("from the run's own fixed start (its seed's), each with a held-out goal"
+                                    if p.fixed_start else "fresh starts")
+                                 + ", success at the episode's last step"),
                 "auc": "mean of eval_success over the checkpoints",
                 "final_success": "eval_success at the last checkpoint",
                 "gate": f"condition 'all' must reach a mean final success of {p.gate_success}; below it the "
@@ -182,7 +185,7 @@ def write_outputs(directory: Path, summary: dict[str, Any]) -> None:
         axis.plot(steps, curve["mean"], marker="o", label=f"{condition} ({entry['runs']} seeds)")
         axis.fill_between(steps, low, high, alpha=0.2)
     axis.set_xlabel("environment steps")
-    axis.set_ylabel("evaluation success (held-out starts)")
+    axis.set_ylabel("evaluation success (held-out goals)")
     axis.set_ylim(-0.02, 1.02)
     axis.legend(fontsize=8)
     p = summary["parameters"]

@@ -100,6 +100,24 @@ target_link_options(scpcore PRIVATE "-Wl,--version-script=${CMAKE_CURRENT_SOURCE
   "-Wl,--no-undefined")
 
 if(SKBUILD)
+  # Provenance for results made by the installed wheel (scpcore.runs.files.source_provenance): the commit built
+  # and whether tracked files differed from it; "unknown" outside a git checkout.
+  execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                  OUTPUT_VARIABLE SCPCORE_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE commit_status
+                  ERROR_QUIET)
+  execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                  OUTPUT_VARIABLE SCPCORE_CHANGES RESULT_VARIABLE status_status ERROR_QUIET)
+  if(NOT commit_status EQUAL 0 OR NOT status_status EQUAL 0)
+    set(SCPCORE_COMMIT "unknown")
+    set(SCPCORE_TREE "unknown")
+  elseif(SCPCORE_CHANGES STREQUAL "")
+    set(SCPCORE_TREE "clean")
+  else()
+    set(SCPCORE_TREE "modified")
+  endif()
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/provenance.json
+       "{\"commit\": \"${SCPCORE_COMMIT}\", \"tree\": \"${SCPCORE_TREE}\"}\n")
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/provenance.json DESTINATION scpcore)
   install(TARGETS scpcore LIBRARY DESTINATION scpcore)
   install(FILES cpp/include/scpcore/scpcore.h DESTINATION scpcore/include/scpcore)
   install(DIRECTORY assets/ DESTINATION scpcore/assets)

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 import scpcore
-from scpcore.sc.estimate import wilson_interval
+from scpcore.stats import wilson_interval
 from scpcore.sc.run import RunParameters, ScpRun
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -35,7 +35,7 @@ def main() -> int:
     from scpcore.envs.gym import engine_seed
     from scpcore.rl.ceiling import run_ceiling
     from scpcore.rl.parameters import RlParameters
-    from scpcore.sc.estimate import wilson_interval
+    from scpcore.stats import wilson_interval
 
     p = RlParameters()
     model = p.make_model()

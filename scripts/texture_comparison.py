@@ -14,13 +14,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy import stats
 
 from scpcore import __version__
-from scpcore.sc.claims import holm
-from scpcore.sc.estimate import wilson_interval
-from scpcore.sc.ranks import bootstrap_tau
 from scpcore.sc.run import RunParameters, ScpRun
+from scpcore.stats import bootstrap_tau, holm, mcnemar_exact, wilson_interval
 
 ROBOTS = ("fetch", "jackrabbot")
 SCENES = ("apartment", "apartment_textured")
@@ -51,12 +48,6 @@ def matrices(summary: dict[str, Any]) -> tuple[np.ndarray, np.ndarray, list[int]
     return scene, control & ~scene, trials
 
 
-def mcnemar_two_sided(first: np.ndarray, second: np.ndarray) -> tuple[int, int, float]:
-    only_first, only_second = int(np.sum(first & ~second)), int(np.sum(second & ~first))
-    p = 1.0 if only_first + only_second == 0 else float(stats.binomtest(only_first, only_first + only_second).pvalue)
-    return only_first, only_second, p
-
-
 def tau_entry(first: np.ndarray, second: np.ndarray) -> dict[str, Any]:
     tau, (low, high), defined = bootstrap_tau(first, second, resamples=RESAMPLES, seed=0)
     clean = lambda v: None if v is None or (isinstance(v, float) and math.isnan(v)) else float(v)  # noqa: E731
@@ -77,8 +68,8 @@ def compare_robot(flat: dict[str, Any], textured: dict[str, Any]) -> dict[str, A
     flat_commutes, flat_environmental, flat_trials = matrices(flat)
     textured_commutes, textured_environmental, textured_trials = matrices(textured)
     assert flat_trials == textured_trials
-    tests = [mcnemar_two_sided(flat_commutes[:, d], textured_commutes[:, d]) for d in range(len(names))]
-    adjusted = holm([p for _, _, p in tests])
+    tests = [mcnemar_exact(flat_commutes[:, d], textured_commutes[:, d]) for d in range(len(names))]
+    adjusted = holm([test["p"] for test in tests])
     rows = []
     for d, name in enumerate(names):
         row = {"dof": name}
@@ -88,7 +79,8 @@ def compare_robot(flat: dict[str, Any], textured: dict[str, Any]) -> dict[str, A
             row[label] = {"scp": float(commutes[:, d].mean()), "ci95": list(wilson_interval(int(commutes[:, d].sum()), n)),
                           "environmental": float(environmental[:, d].mean()),
                           "environmental_ci95": list(wilson_interval(int(environmental[:, d].sum()), n))}
-        only_flat, only_textured, p = tests[d]
+        only_flat, only_textured, p = (tests[d]["only_first_right"], tests[d]["only_second_right"],
+                                       tests[d]["p"])
         row["mcnemar"] = {"only_flat": only_flat, "only_textured": only_textured, "p": p, "p_holm": adjusted[d],
                           "changes": adjusted[d] < 0.05}
         rows.append(row)

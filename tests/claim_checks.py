@@ -5,7 +5,7 @@
 from __future__ import annotations
 
 from scpcore.sc.claims import exact_one_sided
-from scpcore.sc.ranks import kendall_tau
+from scpcore.stats import kendall_tau
 
 
 def not_reversed(group_claim: dict) -> bool:

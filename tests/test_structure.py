@@ -1,7 +1,8 @@
 """The package's structure: every module imports on its own, in an interpreter that holds no scpcore module
-(third-party packages preloaded), and no module imports another that imports it back (function-local and type-checking
-imports count too: they hide a cycle, they do not remove it). Importing a name from a package's own __init__ (its
-version, its re-exports) is not an edge."""
+(third-party packages preloaded); each floor (a subpackage, or a top-level module) imports only the floors FLOORS
+lets it; and no module imports another that imports it back (function-local and type-checking imports count too:
+they hide a cycle, they do not remove it). Importing a name from a package's own __init__ (its version, its
+re-exports) is not an edge."""
 
 from __future__ import annotations
 
@@ -44,6 +45,52 @@ def imports_of(name: str, path: Path, known: dict[str, Path]) -> set[str]:
             targets.update(alias.name for alias in node.names)
     packages = {n for n, p in known.items() if p.name == "__init__.py"}
     return {t for t in targets if t in known and t not in packages and t != name}
+
+
+# Which floor may import which: a floor is a subpackage of scpcore or one of its top-level modules ("scpcore" is the
+# package's __init__, its re-exports). Listed from the bottom up; each may import only floors listed before it.
+FLOORS: dict[str, set[str]] = {
+    "errors": set(),
+    "stats": {"errors"},                      # the studies' statistics: numpy and SciPy only
+    "engine": {"errors"},                     # the C library's binding and its Python face
+    "scpcore": {"errors", "engine"},
+    "distances": {"errors", "engine"},        # image distances by name
+    "runs": {"errors"},                       # resumable runs, files, pages: no kind of run
+    "cluster": {"errors"},                    # Ray: computes units through the job class a run names
+    "envs": {"errors", "engine"},             # RL environments on the engine's vector env
+    "sc": {"errors", "stats", "engine", "distances", "runs"},
+    "objects": {"errors", "stats", "engine", "distances", "runs", "sc"},
+    "rl": {"errors", "stats", "engine", "envs", "runs", "sc"},
+    "cli": {"errors", "stats", "engine", "scpcore", "distances", "runs", "cluster", "envs", "sc", "objects", "rl"},
+}
+
+
+def floor_of(module: str) -> str:
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else "scpcore"
+
+
+def floor_violations(graph: dict[str, set[str]]) -> list[str]:
+    """Each import from one floor into another that FLOORS does not allow, as 'module -> module'."""
+    return [f"{name} -> {target}" for name, targets in sorted(graph.items()) for target in sorted(targets)
+            if floor_of(target) != floor_of(name) and floor_of(target) not in FLOORS[floor_of(name)]]
+
+
+def test_the_floor_table_is_an_order_from_the_bottom_up() -> None:
+    seen: set[str] = set()
+    for floor, allowed in FLOORS.items():
+        assert allowed <= seen, f"{floor} may import {sorted(allowed - seen)}, which come after it"
+        seen.add(floor)
+
+
+def test_each_floor_imports_only_the_floors_below_it_that_the_table_allows() -> None:
+    known = modules()
+    assert {floor_of(name) for name in known} == set(FLOORS), "a floor missing from FLOORS, or listed but gone"
+    graph = {name: imports_of(name, path, known) for name, path in known.items()}
+    assert not floor_violations(graph), "imports against FLOORS: " + "; ".join(floor_violations(graph))
+    # The check sees a planted import against the table (engine reaching up into rl).
+    planted = {**graph, "scpcore.engine.core": graph["scpcore.engine.core"] | {"scpcore.rl.parameters"}}
+    assert floor_violations(planted) == ["scpcore.engine.core -> scpcore.rl.parameters"]
 
 
 def test_no_module_imports_one_that_imports_it_back() -> None:

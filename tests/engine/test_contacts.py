@@ -13,7 +13,7 @@ from conftest import single_dof_actions
 from scpcore.engine.pool import Pool
 from scpcore.engine.starts import start_seed
 from scpcore.sc.experiment import ExperimentRunner, sample_sequence
-from scpcore.sc.ranks import bootstrap_tau
+from scpcore.stats import bootstrap_tau
 from scpcore.sc.run import RunParameters
 
 

@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import json
-import math
 
 import numpy as np
 import pytest
 
 import scpcore
-from scpcore.objects.paired import (PairedObject, interval_excludes_zero, mcnemar_exact, paired_comparison,
+from scpcore.objects.paired import (PairedObject, interval_excludes_zero, paired_comparison,
                                     paired_objects)
 from scpcore.objects.scoring import precision_recall_f1
 
@@ -64,14 +63,6 @@ def test_a_consistent_advantage_over_many_scenes_excludes_zero_and_a_balanced_on
     result = paired_comparison(balanced)
     assert result["f1_difference"] == pytest.approx(0.0) and not interval_excludes_zero(result)
     assert result["mcnemar"]["p"] == 1.0
-
-
-def test_mcnemar_is_the_exact_binomial_on_discordant_objects() -> None:
-    first = np.array([True] * 7 + [False] * 2 + [True] * 5)
-    second = np.array([False] * 7 + [True] * 2 + [True] * 5)
-    result = mcnemar_exact(first, second)
-    assert (result["only_first_right"], result["only_second_right"]) == (7, 2)
-    assert result["p"] == pytest.approx(2 * sum(math.comb(9, k) for k in range(3)) / 2 ** 9)
 
 
 @pytest.mark.slow  # two discoveries, 12 s

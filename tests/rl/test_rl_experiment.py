@@ -17,7 +17,7 @@ pytest.importorskip("sb3_contrib")
 
 from scpcore.rl.experiment import RlExperiment, RlParameters, rl_setup  # noqa: E402
 from scpcore.rl.learner import learner_class, train_and_evaluate  # noqa: E402
-from scpcore.rl.report import holm, summarise, tost_p, verdicts  # noqa: E402
+from scpcore.rl.report import summarise, verdicts  # noqa: E402
 from scpcore.rl.selection import choose_conditions, gripper_speeds, random_subset, ranked  # noqa: E402
 
 from rl_files import SCP_VALUES, scp_file  # noqa: E402
@@ -44,14 +44,6 @@ def test_the_gripper_speed_ranks_the_arm_above_the_wrist_roll(apartment: scpcore
     assert set(speeds) == set(apartment.dof_names)
     assert speeds["shoulder_pan_joint"] > 5 * speeds["wrist_roll_joint"]
     assert speeds["shoulder_pan_joint"] > 0.1  # m/s
-
-
-def test_holm_and_tost_as_defined() -> None:
-    assert holm([0.01, 0.04, None, 0.03]) == pytest.approx([0.03, 0.06, None, 0.06])
-    rng = np.random.default_rng(0)
-    same = rng.normal(0.0, 0.01, 8)
-    assert tost_p(same, 0.05) < 0.05  # differences of about 0 +- 0.01: equivalent within 0.05
-    assert tost_p(same + 0.2, 0.05) > 0.5
 
 
 def record(condition: str, seed: int, success: list[float]) -> dict:

@@ -3,23 +3,10 @@ groups, Holm's adjustment, and which claims apply to which DOF names."""
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pytest
-from scpcore.sc.claims import FETCH_CLAIMS, OrderingClaim, exact_one_sided, holm, paired_tests
-
-
-def test_mcnemar_one_sided_is_the_binomial_tail_of_the_discordant_trials() -> None:
-    assert exact_one_sided(0, 0) == 1.0
-    assert exact_one_sided(5, 0) == pytest.approx(0.5 ** 5)
-    assert exact_one_sided(8, 2) == pytest.approx(sum(math.comb(10, k) for k in range(8, 11)) / 2 ** 10)
-    assert exact_one_sided(2, 8) > 0.9
-
-
-def test_holm_multiplies_by_the_remaining_count_and_stays_monotone() -> None:
-    assert holm([0.01, 0.04, 0.03]) == pytest.approx([0.03, 0.06, 0.06])
-    assert holm([0.5]) == [0.5]
+from scpcore.sc.claims import FETCH_CLAIMS, OrderingClaim, exact_one_sided, paired_tests
 
 
 def test_a_wheel_that_never_commutes_is_shown_below_dofs_that_always_do() -> None:

@@ -11,7 +11,7 @@ import pytest
 from scpcore import InvalidArgumentError
 from scpcore.cli import main
 from scpcore.sc.compare import Combination
-from scpcore.sc.ranks import bootstrap_tau_independent, kendall_tau
+from scpcore.stats import bootstrap_tau_independent, kendall_tau
 
 
 def test_kendall_tau_b_of_identical_reversed_and_tied_rankings() -> None:

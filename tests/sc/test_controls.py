@@ -13,7 +13,7 @@ import scpcore
 from claim_checks import check_wheels_fail_without_a_world
 from scpcore.cli import main
 from scpcore.distances import PixelDistance
-from scpcore.sc.control import claims_against_control, decompose, environmental, mcnemar_exact
+from scpcore.sc.control import claims_against_control, decompose, environmental
 from scpcore.sc.experiment import ExperimentRunner, sample_sequence
 from scpcore.sc.replay import recompute
 from scpcore.sc.run import RunParameters, ScpRun
@@ -117,9 +117,6 @@ def test_the_decomposition_counts_and_mcnemar_on_hand_made_trials() -> None:
     assert 1 - row["scp_scene"]["rate"] == pytest.approx(row["environmental"]["rate"] + row["intrinsic"]["rate"]
                                                          - row["reverse"]["rate"])
     assert row["mcnemar"] == {"environmental_only": 3, "reverse_only": 1, "p": pytest.approx(0.625)}
-    assert mcnemar_exact(0, 0) == 1.0
-    assert mcnemar_exact(8, 0) == pytest.approx(2 * 0.5 ** 8)
-    assert mcnemar_exact(0, 8) == mcnemar_exact(8, 0)  # two-sided
     with pytest.raises(scpcore.InvalidArgumentError, match="same shape|one shape"):
         decompose(scene, control[:5], ["a"])
 

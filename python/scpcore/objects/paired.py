@@ -8,10 +8,9 @@ from dataclasses import dataclass
 from typing import Any, Sequence
 
 import numpy as np
-from scipy.stats import binomtest
 
 from ..errors import InvalidArgumentError
-from ..sc.ranks import percentile_interval
+from ..stats import cluster_bootstrap_weights, mcnemar_exact, percentile_interval
 from .scoring import SCORED_CLASSES
 
 BOOTSTRAP_RESAMPLES = 4000
@@ -24,16 +23,6 @@ class PairedObject:
     truth: str        # "movable" or "immovable"
     first: str        # method A's prediction
     second: str       # method B's prediction
-
-
-def mcnemar_exact(first_right: np.ndarray, second_right: np.ndarray) -> dict[str, Any]:
-    """Exact (binomial) McNemar test on paired correctness: only objects one method got right and the other wrong
-    count; p is two-sided, 1.0 when there are none."""
-    only_first = int(np.sum(first_right & ~second_right))
-    only_second = int(np.sum(~first_right & second_right))
-    discordant = only_first + only_second
-    p = float(binomtest(only_first, discordant, 0.5).pvalue) if discordant else 1.0
-    return {"only_first_right": only_first, "only_second_right": only_second, "p": p}
 
 
 def _check(objects: Sequence[PairedObject], resamples: int) -> None:
@@ -57,9 +46,7 @@ def cluster_weights(objects: Sequence[PairedObject], seed: int, resamples: int) 
     """(resamples, clusters): how often each cluster is drawn in each cluster-bootstrap resample (clusters drawn
     with replacement, every object of a drawn cluster kept). The same seed gives the same resamples, so every
     statistic computed on them is paired."""
-    count = int(_cluster_index(objects).max()) + 1
-    draws = np.random.default_rng(seed).integers(0, count, (resamples, count))
-    return np.stack([np.bincount(row, minlength=count) for row in draws])
+    return cluster_bootstrap_weights(int(_cluster_index(objects).max()) + 1, seed, resamples)
 
 
 def _class_counts(objects: Sequence[PairedObject], method: str, label: str) -> np.ndarray:

@@ -25,6 +25,7 @@ from typing import Any, Callable, Iterator
 from .. import __version__
 from ..engine.core import Model
 from ..errors import InvalidArgumentError
+from ..runs.files import software_versions
 from ..runs.run import ResumableRun
 from .learner import train_and_evaluate
 from .parameters import CONDITIONS, RlParameters
@@ -199,6 +200,7 @@ class RlExperiment(ResumableRun[RlParameters]):
             run_units(units)
         summary = summarise(p, self.conditions, list(finished.values()))
         summary["executor"] = self.executor_description(p.threads)
+        summary["software"] = software_versions(rl_setup(self.model))
         summary["runtime_s_this_session"] = round(time.perf_counter() - started, 1)
         write_outputs(self.directory, summary)
         return summary

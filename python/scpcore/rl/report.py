@@ -11,36 +11,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy import stats
 
+from ..stats import holm, paired_t_p, t_interval, tost_p, wilcoxon_p
 from .parameters import CONDITIONS, CONTRASTS, RlParameters
-
-
-def t_interval(values: np.ndarray) -> list[float | None]:
-    if values.size < 2:
-        return [None, None]
-    half = float(stats.t.ppf(0.975, values.size - 1) * values.std(ddof=1) / np.sqrt(values.size))
-    return [float(values.mean()) - half, float(values.mean()) + half]
-
-
-def holm(p_values: list[float | None]) -> list[float | None]:
-    """Holm's step-down adjustment of the p values given (None stays None)."""
-    present = [(p, i) for i, p in enumerate(p_values) if p is not None]
-    adjusted: list[float | None] = [None] * len(p_values)
-    running = 0.0
-    for rank, (p, i) in enumerate(sorted(present)):
-        running = max(running, min(1.0, (len(present) - rank) * p))
-        adjusted[i] = running
-    return adjusted
-
-
-def tost_p(differences: np.ndarray, margin: float) -> float | None:
-    """Two one-sided paired t tests against -margin and +margin: the larger p (equivalence when below 0.05)."""
-    if differences.size < 2 or differences.std(ddof=1) == 0:
-        return None if differences.size < 2 else float(abs(differences.mean()) >= margin)
-    lower = stats.ttest_1samp(differences, -margin, alternative="greater").pvalue
-    upper = stats.ttest_1samp(differences, margin, alternative="less").pvalue
-    return float(max(lower, upper))
 
 
 def contrast(per_run: dict[str, dict[int, dict[str, Any]]], condition: str, reference: str,
@@ -49,13 +22,8 @@ def contrast(per_run: dict[str, dict[int, dict[str, Any]]], condition: str, refe
     differences = np.array([per_run[condition][s]["auc"] - per_run[reference][s]["auc"] for s in seeds])
     entry: dict[str, Any] = {"seeds": seeds, "auc_differences": differences.tolist(),
                              "mean": float(differences.mean()) if seeds else None,
-                             "ci95": t_interval(differences), "t_p": None, "wilcoxon_p": None,
-                             "tost_p": tost_p(differences, margin)}
-    if differences.size >= 2 and differences.std(ddof=1) > 0:
-        entry["t_p"] = float(stats.ttest_1samp(differences, 0.0).pvalue)
-    if differences.size >= 2 and np.any(differences != 0):
-        entry["wilcoxon_p"] = float(stats.wilcoxon(differences, method="exact" if np.all(differences != 0)
-                                                   else "auto").pvalue)
+                             "ci95": t_interval(differences), "t_p": paired_t_p(differences),
+                             "wilcoxon_p": wilcoxon_p(differences), "tost_p": tost_p(differences, margin)}
     return entry
 
 

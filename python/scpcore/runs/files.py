@@ -3,9 +3,11 @@ kill, the software versions and the progress bar."""
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import platform
+import subprocess
 import sys
 from pathlib import Path
 from typing import Any, Iterable
@@ -109,8 +111,43 @@ def cpu_description() -> str:
     return f"{name} ({' '.join(f for f in _CPU_FLAGS if f in flags) or 'none of ' + ' '.join(_CPU_FLAGS)})"
 
 
+# Written next to the package by the build (CMakeLists.txt) from the git checkout the wheel was built from.
+BUILD_PROVENANCE = "provenance.json"
+
+
+@functools.lru_cache(maxsize=None)
+def source_provenance() -> dict[str, str]:
+    """The git commit scpcore's code came from and whether the checkout had uncommitted changes to tracked files
+    ("clean", "modified"): read from git where the package runs from a checkout (PYTHONPATH=python), else from
+    the provenance the build recorded; "unknown" where neither says."""
+    package = Path(__file__).resolve().parent.parent
+
+    def git(*arguments: str) -> str | None:
+        try:
+            done = subprocess.run(["git", "-C", str(package), *arguments], capture_output=True, text=True,
+                                  timeout=10)
+        except (OSError, subprocess.SubprocessError):
+            return None
+        return done.stdout.strip() if done.returncode == 0 else None
+
+    inside = git("rev-parse", "--show-prefix")
+    # A checkout's own python/scpcore (not a virtual environment's copy inside some other repository).
+    if inside is not None and inside.rstrip("/").endswith("python/scpcore"):
+        commit = git("rev-parse", "HEAD")
+        changes = git("status", "--porcelain", "--untracked-files=no")
+        if commit and changes is not None:
+            return {"commit": commit, "tree": "modified" if changes else "clean", "from": "git"}
+    try:
+        recorded = json.loads((package / BUILD_PROVENANCE).read_text())
+        return {"commit": str(recorded["commit"]), "tree": str(recorded["tree"]), "from": "build"}
+    except (OSError, ValueError, KeyError, TypeError):
+        return {"commit": "unknown", "tree": "unknown", "from": "none"}
+
+
 def software_versions(extra: dict[str, str] | None = None) -> dict[str, str]:
-    versions = {"scpcore": __version__, "numpy": np.__version__, "python": platform.python_version(),
+    provenance = source_provenance()
+    versions = {"scpcore": __version__, "scpcore_commit": provenance["commit"], "scpcore_tree": provenance["tree"],
+                "numpy": np.__version__, "python": platform.python_version(),
                 "platform": platform.platform(), "cpu": cpu_description()}
     try:
         import torch

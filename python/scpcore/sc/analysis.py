@@ -10,11 +10,11 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from ..stats import bootstrap_tau, kendall_tau
 from .claims import paired_tests
 from .control import claims_against_control, decompose, environmental, environmental_sweep, environmental_vs_contact
 from .estimate import DofEstimate, estimate
 from .experiment import CONTROLS, ExperimentRecord
-from .ranks import bootstrap_tau, kendall_tau
 
 # Bootstrap of the SCP-versus-contact rank correlation over trials.
 TAU_RESAMPLES = 2000

@@ -17,7 +17,8 @@ from dataclasses import dataclass
 from typing import Any, Sequence
 
 import numpy as np
-from scipy import stats
+
+from ..stats import holm, sign_test
 
 ALPHA = 0.05
 
@@ -61,21 +62,7 @@ def arm_dofs(dof_names: Sequence[str]) -> tuple[str, ...]:
 
 def exact_one_sided(favouring_higher: int, favouring_lower: int) -> float:
     """P(at least favouring_higher of the discordant trials favour the higher side | no difference)."""
-    discordant = favouring_higher + favouring_lower
-    if discordant == 0:
-        return 1.0
-    return float(stats.binomtest(favouring_higher, discordant, 0.5, alternative="greater").pvalue)
-
-
-def holm(p_values: Sequence[float]) -> list[float]:
-    """Holm-Bonferroni adjusted p-values, in the input order."""
-    order = np.argsort(p_values)
-    adjusted = np.empty(len(p_values))
-    running = 0.0
-    for rank, index in enumerate(order):
-        running = max(running, min(1.0, (len(p_values) - rank) * p_values[index]))
-        adjusted[index] = running
-    return adjusted.tolist()
+    return sign_test(favouring_higher, favouring_lower, "greater")
 
 
 def paired_tests(commutes: np.ndarray, dof_names: Sequence[str],

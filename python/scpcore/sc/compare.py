@@ -13,8 +13,8 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..errors import InvalidArgumentError
+from ..stats import bootstrap_tau_independent
 from .experiment import ExperimentRecord
-from .ranks import bootstrap_tau_independent
 from .analysis import commute_matrix
 from .run import RunParameters, ScpRun, build_model
 

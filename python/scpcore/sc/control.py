@@ -20,25 +20,13 @@ import math
 from typing import Any, Sequence
 
 import numpy as np
-from scipy import stats
 
 from ..errors import InvalidArgumentError
+from ..stats import bootstrap_tau, kendall_tau, sign_test, wilson_interval
 from .claims import ALWAYS_COMMUTES, arm_dofs, paired_tests
-from .estimate import wilson_interval
 from .names import name_width, short_name
-from .ranks import bootstrap_tau, kendall_tau
 
 TAU_RESAMPLES = 2000
-
-
-def mcnemar_exact(first_only: int, second_only: int) -> float:
-    """Two-sided exact McNemar p-value from the discordant counts (1 when there are none)."""
-    if first_only < 0 or second_only < 0:
-        raise InvalidArgumentError(f"mcnemar_exact: counts must be >= 0, got {first_only}, {second_only}")
-    discordant = first_only + second_only
-    if discordant == 0:
-        return 1.0
-    return float(stats.binomtest(first_only, discordant, 0.5, alternative="two-sided").pvalue)
 
 
 def _check_pair(scene: np.ndarray, control: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -79,7 +67,7 @@ def decompose(scene: np.ndarray, control: np.ndarray, dof_names: Sequence[str]) 
             "environmental_given_control": _rate(environmental_only, int(c.sum())),
             "intrinsic": _rate(int(np.sum(~c)), trials),
             "mcnemar": {"environmental_only": environmental_only, "reverse_only": reverse_only,
-                        "p": mcnemar_exact(environmental_only, reverse_only)},
+                        "p": sign_test(environmental_only, reverse_only)},
         })
     return rows
 

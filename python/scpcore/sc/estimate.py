@@ -10,31 +10,14 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from ..errors import InvalidArgumentError
+from ..stats import wilson_interval
 from .experiment import ExperimentRecord
-
-Z_95 = 1.959963984540054  # two-sided 95 % normal quantile
 
 # Thresholds are fractions of the calibration scale (median distance between views of unrelated start states):
 # a geometric grid spanning 100x (the paper's 20 to 100 spans 5x), so that a run shows how far its ranking of
 # the DOFs holds, and a default in its middle.
 SWEEP_FRACTIONS = tuple(float(f) for f in np.geomspace(0.005, 0.5, 11))
 DEFAULT_FRACTION = 0.05
-
-
-def wilson_interval(successes: int, trials: int, z: float = Z_95) -> tuple[float, float]:
-    """Wilson score interval for a binomial proportion (0, 1) when there are no trials."""
-    if trials < 0 or not 0 <= successes <= trials:
-        raise InvalidArgumentError(f"wilson_interval: need 0 <= successes <= trials, got {successes}/{trials}")
-    if trials == 0:
-        return 0.0, 1.0
-    p = successes / trials
-    z2 = z * z
-    centre = (p + z2 / (2 * trials)) / (1 + z2 / trials)
-    half = z / (1 + z2 / trials) * math.sqrt(p * (1 - p) / trials + z2 / (4 * trials * trials))
-    # At p = 0 or 1 the bound is exactly 0 or 1; rounding must not put the estimate outside its interval.
-    low = 0.0 if successes == 0 else max(0.0, centre - half)
-    high = 1.0 if successes == trials else min(1.0, centre + half)
-    return min(low, p), max(high, p)
 
 
 @dataclass(frozen=True)

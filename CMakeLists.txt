@@ -45,7 +45,22 @@ if(SCPCORE_SANITIZE)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
-add_library(scpcore_engine STATIC
+# One static library per layer, each linking only the layers below it (the floor order of DESIGN.md: common, model,
+# physics, render, batch, envs, capi); only render gets the GL and EGL/OSMesa include folders, and no header
+# outside render includes GL's (render/renderer.h forward-declares its GL entry points). tests/test_structure.py
+# checks every #include against the same table.
+add_library(scpcore_common INTERFACE)
+target_include_directories(scpcore_common INTERFACE cpp/include cpp/src)
+# One version for the library and its tests: scp_version() returns it, the Python package checks it at import.
+target_compile_definitions(scpcore_common INTERFACE SCPCORE_VERSION="${PROJECT_VERSION}")
+target_link_libraries(scpcore_common INTERFACE PkgConfig::EIGEN Threads::Threads)
+
+function(scpcore_layer name)
+  add_library(${name} STATIC ${ARGN})
+  target_compile_options(${name} PRIVATE ${SCPCORE_WARNINGS})
+endfunction()
+
+scpcore_layer(scpcore_model
   cpp/src/model/file_text.cpp
   cpp/src/model/urdf_loader.cpp
   cpp/src/model/robot_loaders.cpp
@@ -54,20 +69,17 @@ add_library(scpcore_engine STATIC
   cpp/src/model/shape_geometry.cpp
   cpp/src/model/scene_randomizer.cpp
   cpp/src/model/supports.cpp
-  cpp/src/envs/task.cpp
-  cpp/src/envs/task_registry.cpp
-  cpp/src/envs/tasks/reach.cpp
-  cpp/src/envs/tasks/push.cpp
-  cpp/src/envs/tasks/reach_point.cpp
-  cpp/src/envs/env_pool.cpp
-  cpp/src/envs/start_bank.cpp
   cpp/src/model/scene_loader.cpp
   cpp/src/model/schedule.cpp
   cpp/src/model/carried_links.cpp
   cpp/src/model/kinematics.cpp
   cpp/src/model/model.cpp
   cpp/src/model/drives.cpp
-  cpp/src/model/grip_point.cpp
+  cpp/src/model/grip_point.cpp)
+target_link_libraries(scpcore_model PUBLIC scpcore_common PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::ASSIMP
+  PkgConfig::STB nlohmann_json::nlohmann_json)
+
+scpcore_layer(scpcore_physics
   cpp/src/physics/collision_shapes.cpp
   cpp/src/physics/world.cpp
   cpp/src/physics/world_state.cpp
@@ -75,22 +87,35 @@ add_library(scpcore_engine STATIC
   cpp/src/physics/start_sampler.cpp
   cpp/src/physics/direct_solver.cpp
   cpp/src/physics/friction_pruning_solver.cpp
-  cpp/src/physics/solver_counters.cpp
+  cpp/src/physics/solver_counters.cpp)
+target_link_libraries(scpcore_physics PUBLIC scpcore_model PkgConfig::BULLET)
+
+scpcore_layer(scpcore_render
   cpp/src/render/gl_api.cpp
   cpp/src/render/gl_context.cpp
   cpp/src/render/egl_context.cpp
   cpp/src/render/osmesa_context.cpp
   cpp/src/render/primitive_mesh.cpp
-  cpp/src/render/renderer.cpp
-  cpp/src/batch/pool.cpp
-)
-target_include_directories(scpcore_engine PUBLIC cpp/include cpp/src)
-# One version for the library and its tests: scp_version() returns it, the Python package checks it at import.
-target_compile_definitions(scpcore_engine PUBLIC SCPCORE_VERSION="${PROJECT_VERSION}")
-target_include_directories(scpcore_engine SYSTEM PRIVATE ${EGL_INCLUDE_DIRS} ${OSMESA_INCLUDE_DIRS})
-target_compile_options(scpcore_engine PRIVATE ${SCPCORE_WARNINGS})
-target_link_libraries(scpcore_engine PUBLIC PkgConfig::BULLET PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::EIGEN PkgConfig::ASSIMP
-  PkgConfig::STB nlohmann_json::nlohmann_json Threads::Threads ${CMAKE_DL_LIBS})
+  cpp/src/render/renderer.cpp)
+target_include_directories(scpcore_render SYSTEM PRIVATE ${EGL_INCLUDE_DIRS} ${OSMESA_INCLUDE_DIRS})
+target_link_libraries(scpcore_render PUBLIC scpcore_physics ${CMAKE_DL_LIBS})
+
+scpcore_layer(scpcore_batch cpp/src/batch/pool.cpp)
+target_link_libraries(scpcore_batch PUBLIC scpcore_render)
+
+scpcore_layer(scpcore_envs
+  cpp/src/envs/task.cpp
+  cpp/src/envs/task_registry.cpp
+  cpp/src/envs/tasks/reach.cpp
+  cpp/src/envs/tasks/push.cpp
+  cpp/src/envs/tasks/reach_point.cpp
+  cpp/src/envs/env_pool.cpp
+  cpp/src/envs/start_bank.cpp)
+target_link_libraries(scpcore_envs PUBLIC scpcore_batch)
+
+# The whole engine below the C ABI, for the library, the C++ tests and the fuzz targets.
+add_library(scpcore_engine INTERFACE)
+target_link_libraries(scpcore_engine INTERFACE scpcore_envs)
 
 add_library(scpcore SHARED cpp/src/capi/scpcore_capi.cpp)
 target_compile_options(scpcore PRIVATE ${SCPCORE_WARNINGS})

@@ -7,9 +7,12 @@ re-exports) is not an edge."""
 from __future__ import annotations
 
 import ast
+import re
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 import scpcore
 
@@ -160,3 +163,54 @@ def test_every_module_imports_on_its_own() -> None:
     assert result.returncode == 0, result.stderr
     assert not result.stdout.strip(), result.stdout
     assert len(names) > 40
+
+
+# The C++ layers, from the bottom up, and the layers each may include (CMakeLists.txt links them in this order);
+# only render may include GL, EGL or OSMesa headers.
+CPP_SOURCES = Path(__file__).resolve().parent.parent / "cpp" / "src"
+CPP_LAYERS: dict[str, set[str]] = {
+    "common": set(),
+    "model": {"common"},
+    "physics": {"common", "model"},
+    "render": {"common", "model", "physics"},
+    "batch": {"common", "model", "physics", "render"},
+    "envs": {"common", "model", "physics", "batch"},
+    "capi": {"common", "model", "physics", "render", "batch", "envs"},
+}
+GL_HEADER = re.compile(r'#include\s*<(GL|EGL|KHR)/')
+LAYER_INCLUDE = re.compile(r'#include\s*"([a-z_]+)/')
+
+
+def cpp_include_violations(sources: Path) -> list[str]:
+    """Each #include of a layer CPP_LAYERS does not allow, or of a GL header outside render, as 'file: include'."""
+    found = []
+    for path in sorted(sources.rglob("*")):
+        if path.suffix not in (".h", ".cpp"):
+            continue
+        layer = path.relative_to(sources).parts[0]
+        for line in path.read_text().splitlines():
+            included = LAYER_INCLUDE.match(line.strip())
+            if included and included.group(1) in CPP_LAYERS and included.group(1) != layer and \
+                    included.group(1) not in CPP_LAYERS[layer]:
+                found.append(f"{path.relative_to(sources)}: {line.strip()}")
+            if GL_HEADER.match(line.strip()) and layer != "render":
+                found.append(f"{path.relative_to(sources)}: {line.strip()}")
+    return found
+
+
+def test_each_cpp_layer_includes_only_the_layers_below_it_and_only_render_includes_gl(tmp_path: Path) -> None:
+    if not CPP_SOURCES.is_dir():
+        pytest.skip("the tests do not lie beside the C++ sources")
+    assert {p.name for p in CPP_SOURCES.iterdir() if p.is_dir()} == set(CPP_LAYERS)
+    seen: set[str] = set()
+    for layer, allowed in CPP_LAYERS.items():
+        assert allowed <= seen, f"{layer} may include {sorted(allowed - seen)}, which come after it"
+        seen.add(layer)
+    assert not cpp_include_violations(CPP_SOURCES), "\n".join(cpp_include_violations(CPP_SOURCES))
+    # The check sees a planted include of GL in physics and of envs in model.
+    (tmp_path / "physics").mkdir()
+    (tmp_path / "physics" / "world.cpp").write_text('#include <GL/glcorearb.h>\n#include "physics/world.h"\n')
+    (tmp_path / "model").mkdir()
+    (tmp_path / "model" / "model.h").write_text('#include "envs/task.h"\n')
+    assert cpp_include_violations(tmp_path) == ['model/model.h: #include "envs/task.h"',
+                                                "physics/world.cpp: #include <GL/glcorearb.h>"]

@@ -7,6 +7,7 @@
 #include "common/error.h"
 #include "model/schedule.h"
 #include "physics/world.h"
+#include "render/gl_api.h"
 #include "render/primitive_mesh.h"
 
 namespace scp {
@@ -170,9 +171,10 @@ Renderer::Renderer(std::shared_ptr<const Model> model, const RendererOptions& op
     context_ = create_gl_context(options_.backend);
     const CurrentFor current(*context_);
     const std::string name = context_->description();
-    gl_.load(context_->loader(), name);
+    gl_ = std::make_unique<GlApi>();
+    gl_->load(context_->loader(), name);
     auto text = [this](GLenum what) {
-        const GLubyte* value = gl_.GetString(what);
+        const GLubyte* value = gl_->GetString(what);
         return value ? std::string(reinterpret_cast<const char*>(value)) : std::string("?");
     };
     vendor_ = text(GL_VENDOR);
@@ -271,33 +273,33 @@ std::vector<PrimitiveMesh> Renderer::build_instances() {
 
 unsigned Renderer::compile_program(const char* fragment_source) {
     auto compile = [this](GLenum type, const char* source) {
-        const GLuint shader = gl_.CreateShader(type);
-        gl_.ShaderSource(shader, 1, &source, nullptr);
-        gl_.CompileShader(shader);
+        const GLuint shader = gl_->CreateShader(type);
+        gl_->ShaderSource(shader, 1, &source, nullptr);
+        gl_->CompileShader(shader);
         GLint ok = 0;
-        gl_.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+        gl_->GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
         if (!ok) {
             char log[2048] = {0};
-            gl_.GetShaderInfoLog(shader, sizeof log - 1, nullptr, log);
-            gl_.DeleteShader(shader);
+            gl_->GetShaderInfoLog(shader, sizeof log - 1, nullptr, log);
+            gl_->DeleteShader(shader);
             fail(SCP_ERR_GL, std::string("renderer: shader compilation failed: ") + log);
         }
         return shader;
     };
     const GLuint vertex = compile(GL_VERTEX_SHADER, kVertexShader);
     const GLuint fragment = compile(GL_FRAGMENT_SHADER, fragment_source);
-    const GLuint program = gl_.CreateProgram();
-    gl_.AttachShader(program, vertex);
-    gl_.AttachShader(program, fragment);
-    gl_.LinkProgram(program);
-    gl_.DeleteShader(vertex);
-    gl_.DeleteShader(fragment);
+    const GLuint program = gl_->CreateProgram();
+    gl_->AttachShader(program, vertex);
+    gl_->AttachShader(program, fragment);
+    gl_->LinkProgram(program);
+    gl_->DeleteShader(vertex);
+    gl_->DeleteShader(fragment);
     GLint ok = 0;
-    gl_.GetProgramiv(program, GL_LINK_STATUS, &ok);
+    gl_->GetProgramiv(program, GL_LINK_STATUS, &ok);
     if (!ok) {
         char log[2048] = {0};
-        gl_.GetProgramInfoLog(program, sizeof log - 1, nullptr, log);
-        gl_.DeleteProgram(program);
+        gl_->GetProgramInfoLog(program, sizeof log - 1, nullptr, log);
+        gl_->DeleteProgram(program);
         fail(SCP_ERR_GL, std::string("renderer: shader link failed: ") + log);
     }
     return program;
@@ -308,105 +310,105 @@ void Renderer::create_gl_objects(const std::vector<PrimitiveMesh>& sources) {
     for (int p = 0; p < 2; ++p) {
         Program& program = programs_[p];
         program.id = compile_program(fragment_shaders[p]);
-        program.model = gl_.GetUniformLocation(program.id, "u_model");
-        program.view_projection = gl_.GetUniformLocation(program.id, "u_view_projection");
-        program.normal = gl_.GetUniformLocation(program.id, "u_normal_matrix");
-        program.scale = gl_.GetUniformLocation(program.id, "u_scale");
-        program.colour = gl_.GetUniformLocation(program.id, "u_colour");
-        program.body_id = gl_.GetUniformLocation(program.id, "u_body_id");
-        program.pattern = gl_.GetUniformLocation(program.id, "u_pattern_size");
-        program.light = gl_.GetUniformLocation(program.id, "u_light_direction");
-        program.projected = gl_.GetUniformLocation(program.id, "u_projected");
-        program.texture_size = gl_.GetUniformLocation(program.id, "u_texture_size");
+        program.model = gl_->GetUniformLocation(program.id, "u_model");
+        program.view_projection = gl_->GetUniformLocation(program.id, "u_view_projection");
+        program.normal = gl_->GetUniformLocation(program.id, "u_normal_matrix");
+        program.scale = gl_->GetUniformLocation(program.id, "u_scale");
+        program.colour = gl_->GetUniformLocation(program.id, "u_colour");
+        program.body_id = gl_->GetUniformLocation(program.id, "u_body_id");
+        program.pattern = gl_->GetUniformLocation(program.id, "u_pattern_size");
+        program.light = gl_->GetUniformLocation(program.id, "u_light_direction");
+        program.projected = gl_->GetUniformLocation(program.id, "u_projected");
+        program.texture_size = gl_->GetUniformLocation(program.id, "u_texture_size");
     }
-    gl_.UseProgram(programs_[1].id);
-    gl_.Uniform1i(gl_.GetUniformLocation(programs_[1].id, "u_texture"), 0);  // texture unit 0
+    gl_->UseProgram(programs_[1].id);
+    gl_->Uniform1i(gl_->GetUniformLocation(programs_[1].id, "u_texture"), 0);  // texture unit 0
 
     // Each texture once, with mipmaps so that a distant textured wall averages rather than aliases.
     textures_.assign(texture_sources_.size(), 0);
     for (size_t t = 0; t < texture_sources_.size(); ++t) {
         const Texture& image = *texture_sources_[t];
-        gl_.GenTextures(1, &textures_[t]);
-        gl_.BindTexture(GL_TEXTURE_2D, textures_[t]);
-        gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-        gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+        gl_->GenTextures(1, &textures_[t]);
+        gl_->BindTexture(GL_TEXTURE_2D, textures_[t]);
+        gl_->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        gl_->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
                        image.rgba.data());
-        gl_.GenerateMipmap(GL_TEXTURE_2D);
-        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+        gl_->GenerateMipmap(GL_TEXTURE_2D);
+        gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+        gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+        gl_->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
     }
-    gl_.BindTexture(GL_TEXTURE_2D, 0);
+    gl_->BindTexture(GL_TEXTURE_2D, 0);
 
     meshes_.assign(sources.size(), Mesh{});
     for (size_t m = 0; m < sources.size(); ++m) {
         Mesh& mesh = meshes_[m];
-        gl_.GenVertexArrays(1, &mesh.vertex_array);
-        gl_.BindVertexArray(mesh.vertex_array);
-        gl_.GenBuffers(1, &mesh.vertex_buffer);
-        gl_.BindBuffer(GL_ARRAY_BUFFER, mesh.vertex_buffer);
-        gl_.BufferData(GL_ARRAY_BUFFER, sources[m].vertices.size() * sizeof(float), sources[m].vertices.data(),
+        gl_->GenVertexArrays(1, &mesh.vertex_array);
+        gl_->BindVertexArray(mesh.vertex_array);
+        gl_->GenBuffers(1, &mesh.vertex_buffer);
+        gl_->BindBuffer(GL_ARRAY_BUFFER, mesh.vertex_buffer);
+        gl_->BufferData(GL_ARRAY_BUFFER, sources[m].vertices.size() * sizeof(float), sources[m].vertices.data(),
                        GL_STATIC_DRAW);
-        gl_.GenBuffers(1, &mesh.index_buffer);
-        gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh.index_buffer);
-        gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, sources[m].indices.size() * sizeof(uint32_t),
+        gl_->GenBuffers(1, &mesh.index_buffer);
+        gl_->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh.index_buffer);
+        gl_->BufferData(GL_ELEMENT_ARRAY_BUFFER, sources[m].indices.size() * sizeof(uint32_t),
                        sources[m].indices.data(), GL_STATIC_DRAW);
         const GLsizei stride = PrimitiveMesh::kFloatsPerVertex * sizeof(float);
         const int sizes[4] = {3, 3, 2, 3};  // position, normal, uv, colour
         size_t offset = 0;
         for (GLuint attribute = 0; attribute < 4; ++attribute) {
-            gl_.VertexAttribPointer(attribute, sizes[attribute], GL_FLOAT, GL_FALSE, stride,
+            gl_->VertexAttribPointer(attribute, sizes[attribute], GL_FLOAT, GL_FALSE, stride,
                                     reinterpret_cast<void*>(offset * sizeof(float)));
-            gl_.EnableVertexAttribArray(attribute);
+            gl_->EnableVertexAttribArray(attribute);
             offset += sizes[attribute];
         }
         mesh.index_count = static_cast<int>(sources[m].indices.size());
     }
-    gl_.BindVertexArray(0);
+    gl_->BindVertexArray(0);
 
-    gl_.GenFramebuffers(1, &framebuffer_);
-    gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    gl_->GenFramebuffers(1, &framebuffer_);
+    gl_->BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
     auto attach = [this](unsigned& buffer, GLenum format, GLenum attachment) {
-        gl_.GenRenderbuffers(1, &buffer);
-        gl_.BindRenderbuffer(GL_RENDERBUFFER, buffer);
-        gl_.RenderbufferStorage(GL_RENDERBUFFER, format, options_.width, options_.height);
-        gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, buffer);
+        gl_->GenRenderbuffers(1, &buffer);
+        gl_->BindRenderbuffer(GL_RENDERBUFFER, buffer);
+        gl_->RenderbufferStorage(GL_RENDERBUFFER, format, options_.width, options_.height);
+        gl_->FramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, buffer);
     };
     attach(colour_buffer_, GL_RGBA8, GL_COLOR_ATTACHMENT0);
     attach(id_buffer_, GL_R32I, GL_COLOR_ATTACHMENT1);
     attach(depth_buffer_, GL_DEPTH_COMPONENT24, GL_DEPTH_ATTACHMENT);
-    const GLenum status = gl_.CheckFramebufferStatus(GL_FRAMEBUFFER);
+    const GLenum status = gl_->CheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE)
         fail(SCP_ERR_GL, "renderer: framebuffer incomplete (status 0x" + std::to_string(status) + ")");
     const GLenum buffers[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-    gl_.DrawBuffers(2, buffers);
+    gl_->DrawBuffers(2, buffers);
     check_gl("creating GL objects");
 }
 
 void Renderer::destroy_gl_objects() {
-    if (!gl_.DeleteBuffers) return;
+    if (!gl_->DeleteBuffers) return;
     for (Mesh& mesh : meshes_) {
-        if (mesh.vertex_buffer) gl_.DeleteBuffers(1, &mesh.vertex_buffer);
-        if (mesh.index_buffer) gl_.DeleteBuffers(1, &mesh.index_buffer);
-        if (mesh.vertex_array) gl_.DeleteVertexArrays(1, &mesh.vertex_array);
+        if (mesh.vertex_buffer) gl_->DeleteBuffers(1, &mesh.vertex_buffer);
+        if (mesh.index_buffer) gl_->DeleteBuffers(1, &mesh.index_buffer);
+        if (mesh.vertex_array) gl_->DeleteVertexArrays(1, &mesh.vertex_array);
         mesh = Mesh{};
     }
     for (unsigned* buffer : {&colour_buffer_, &id_buffer_, &depth_buffer_})
-        if (*buffer) gl_.DeleteRenderbuffers(1, buffer);
+        if (*buffer) gl_->DeleteRenderbuffers(1, buffer);
     for (unsigned& texture : textures_)
-        if (texture) gl_.DeleteTextures(1, &texture);
+        if (texture) gl_->DeleteTextures(1, &texture);
     textures_.clear();
-    if (framebuffer_) gl_.DeleteFramebuffers(1, &framebuffer_);
+    if (framebuffer_) gl_->DeleteFramebuffers(1, &framebuffer_);
     for (Program& program : programs_) {
-        if (program.id) gl_.DeleteProgram(program.id);
+        if (program.id) gl_->DeleteProgram(program.id);
         program = Program{};
     }
     colour_buffer_ = id_buffer_ = depth_buffer_ = framebuffer_ = 0;
 }
 
 void Renderer::check_gl(const char* what) {
-    const GLenum error = gl_.GetError();
+    const GLenum error = gl_->GetError();
     if (error != GL_NO_ERROR) fail(SCP_ERR_GL, std::string("renderer: GL error 0x") + std::to_string(error) + " while " + what);
 }
 
@@ -422,14 +424,14 @@ void Renderer::render(const World& world, uint8_t* rgb, int32_t* body_ids) {
         perspective(options_.fov_y_deg, static_cast<double>(width) / height, options_.near_clip, options_.far_clip) *
         look_along(camera.translation(), camera.linear().col(0), Eigen::Vector3d::UnitZ());
 
-    gl_.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-    gl_.Viewport(0, 0, width, height);
-    gl_.Enable(GL_DEPTH_TEST);
-    gl_.DepthFunc(GL_LESS);
-    gl_.ClearBufferfv(GL_COLOR, 0, kBackground);
+    gl_->BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    gl_->Viewport(0, 0, width, height);
+    gl_->Enable(GL_DEPTH_TEST);
+    gl_->DepthFunc(GL_LESS);
+    gl_->ClearBufferfv(GL_COLOR, 0, kBackground);
     const GLint no_body[4] = {0, 0, 0, 0};
-    gl_.ClearBufferiv(GL_COLOR, 1, no_body);
-    gl_.Clear(GL_DEPTH_BUFFER_BIT);
+    gl_->ClearBufferiv(GL_COLOR, 1, no_body);
+    gl_->Clear(GL_DEPTH_BUFFER_BIT);
     const Eigen::Vector3f light = Eigen::Vector3f(-0.45f, -0.3f, -0.84f).normalized();
     // Untextured parts first, in the order of the model (as before textures existed, so that a scene without
     // any renders the same bytes), then the textured ones.
@@ -440,9 +442,9 @@ void Renderer::render(const World& world, uint8_t* rgb, int32_t* body_ids) {
         for (const Instance& instance : instances_) {
             if ((instance.texture_mode != 0) != (pass == 1)) continue;
             if (!used) {
-                gl_.UseProgram(program.id);
-                gl_.UniformMatrix4fv(program.view_projection, 1, GL_FALSE, view_projection.data());
-                gl_.Uniform3fv(program.light, 1, light.data());
+                gl_->UseProgram(program.id);
+                gl_->UniformMatrix4fv(program.view_projection, 1, GL_FALSE, view_projection.data());
+                gl_->Uniform3fv(program.light, 1, light.data());
                 used = true;
             }
             const Eigen::Isometry3d pose = body_poses_[instance.body_id] * instance.in_body;
@@ -451,47 +453,47 @@ void Renderer::render(const World& world, uint8_t* rgb, int32_t* body_ids) {
             const Eigen::Matrix3f normal_matrix =
                 pose.linear().cast<float>() * instance.scale.cwiseInverse().asDiagonal();
             if (instance.mesh != bound_mesh) {
-                gl_.BindVertexArray(meshes_[instance.mesh].vertex_array);
+                gl_->BindVertexArray(meshes_[instance.mesh].vertex_array);
                 bound_mesh = instance.mesh;
             }
-            gl_.UniformMatrix4fv(program.model, 1, GL_FALSE, model_matrix.data());
-            gl_.UniformMatrix3fv(program.normal, 1, GL_FALSE, normal_matrix.data());
-            gl_.Uniform3fv(program.scale, 1, instance.scale.data());
+            gl_->UniformMatrix4fv(program.model, 1, GL_FALSE, model_matrix.data());
+            gl_->UniformMatrix3fv(program.normal, 1, GL_FALSE, normal_matrix.data());
+            gl_->Uniform3fv(program.scale, 1, instance.scale.data());
             if (instance.colour_schedule) {
                 // Each part goes from its own colour to the schedule's and back (model/schedule.h).
                 const float w = static_cast<float>(schedule_colour_weight(*instance.colour_schedule, world.time()));
                 const Eigen::Vector3f target(instance.colour_schedule->colour[0], instance.colour_schedule->colour[1],
                                              instance.colour_schedule->colour[2]);
                 const Eigen::Vector3f colour = (1.0f - w) * instance.colour + w * target;
-                gl_.Uniform3fv(program.colour, 1, colour.data());
+                gl_->Uniform3fv(program.colour, 1, colour.data());
             } else {
-                gl_.Uniform3fv(program.colour, 1, instance.colour.data());
+                gl_->Uniform3fv(program.colour, 1, instance.colour.data());
             }
-            gl_.Uniform1i(program.body_id, instance.body_id);
+            gl_->Uniform1i(program.body_id, instance.body_id);
             if (pass == 0) {
-                gl_.Uniform1f(program.pattern, instance.pattern_size);
+                gl_->Uniform1f(program.pattern, instance.pattern_size);
             } else {
-                gl_.Uniform1i(program.projected, instance.texture_mode == 1 ? 1 : 0);
-                gl_.Uniform1f(program.texture_size, instance.texture_size);
-                gl_.ActiveTexture(GL_TEXTURE0);
-                gl_.BindTexture(GL_TEXTURE_2D, textures_[instance.texture]);
+                gl_->Uniform1i(program.projected, instance.texture_mode == 1 ? 1 : 0);
+                gl_->Uniform1f(program.texture_size, instance.texture_size);
+                gl_->ActiveTexture(GL_TEXTURE0);
+                gl_->BindTexture(GL_TEXTURE_2D, textures_[instance.texture]);
             }
-            gl_.DrawElements(GL_TRIANGLES, meshes_[instance.mesh].index_count, GL_UNSIGNED_INT, nullptr);
+            gl_->DrawElements(GL_TRIANGLES, meshes_[instance.mesh].index_count, GL_UNSIGNED_INT, nullptr);
         }
     }
-    gl_.BindVertexArray(0);
+    gl_->BindVertexArray(0);
 
     // GL rows run bottom-up; callers get row 0 at the top.
-    gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
-    gl_.ReadBuffer(GL_COLOR_ATTACHMENT0);
-    gl_.ReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, rgb_rows_.data());
+    gl_->PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl_->ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl_->ReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, rgb_rows_.data());
     const size_t rgb_row = static_cast<size_t>(width) * 3;
     for (int y = 0; y < height; ++y)
         std::memcpy(rgb + static_cast<size_t>(y) * rgb_row, rgb_rows_.data() + static_cast<size_t>(height - 1 - y) * rgb_row,
                     rgb_row);
     if (body_ids) {
-        gl_.ReadBuffer(GL_COLOR_ATTACHMENT1);
-        gl_.ReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_INT, id_rows_.data());
+        gl_->ReadBuffer(GL_COLOR_ATTACHMENT1);
+        gl_->ReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_INT, id_rows_.data());
         for (int y = 0; y < height; ++y)
             std::memcpy(body_ids + static_cast<size_t>(y) * width, id_rows_.data() + static_cast<size_t>(height - 1 - y) * width,
                         static_cast<size_t>(width) * sizeof(int32_t));

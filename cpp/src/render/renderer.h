@@ -11,13 +11,13 @@
 #include <vector>
 
 #include "model/model.h"
-#include "render/gl_api.h"
 #include "render/gl_context.h"
 #include "render/primitive_mesh.h"
 
 namespace scp {
 
 class World;
+struct GlApi;  // render/gl_api.h: GL's own headers stay inside the render layer
 
 struct RendererOptions {
     int width = 128;
@@ -73,7 +73,7 @@ private:
     std::shared_ptr<const Model> model_;
     RendererOptions options_;
     std::unique_ptr<GlContext> context_;
-    GlApi gl_;
+    std::unique_ptr<GlApi> gl_;
     std::string vendor_, renderer_, version_;
     std::vector<Instance> instances_;
     std::vector<Mesh> meshes_;

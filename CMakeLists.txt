@@ -146,8 +146,6 @@ if(SKBUILD)
   install(TARGETS scpcore LIBRARY DESTINATION scpcore)
   install(FILES cpp/include/scpcore/scpcore.h DESTINATION scpcore/include/scpcore)
   install(DIRECTORY assets/ DESTINATION scpcore/assets)
-  install(FILES benchmarks/throughput.py benchmarks/peers.py benchmarks/engine_bench.py benchmarks/solver_accuracy.py
-          DESTINATION scpcore/benchmarks)
 endif()
 
 if(SCPCORE_BUILD_TESTS)

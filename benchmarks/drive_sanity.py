@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import scpcore
 
-from creep import hold_or_swing
+from scpcore.bench.creep import hold_or_swing
 
 PROFILES = ["urdf", "paper", "real"]
 # The deepest overlap allowed of the robot with the scene (furniture, walls, objects) or with itself while a

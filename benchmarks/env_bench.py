@@ -1,7 +1,7 @@
 """Environment steps per second of the push task (or reach) on: scpcore's vector environment (one C call steps N
 worlds on the engine's threads) at 1 thread and at all cores; gymnasium's SyncVectorEnv over the single scpcore
 environment (N Python step calls); and the same task built on pybullet (benchmarks/pybullet_push_env.py over
-peers.py's PybulletPeer) in a SyncVectorEnv (one process) and an AsyncVectorEnv (one process per core). Same
+scpcore.bench.peers' PybulletPeer) in a SyncVectorEnv (one process) and an AsyncVectorEnv (one process per core). Same
 DOFs (the 7 arm joints), episode length and goal range as `scp-bench rl`; random actions from one seed; alternating
 rounds, median. Per-core figures divide by the cores used. Before any ratio, scpcore and the pybullet peer are
 checked as in the SC benchmark (peers.sanity: 1 s of holding still from the starts moves nothing by 1 mm).
@@ -38,7 +38,7 @@ def main() -> int:
 
     import gymnasium
     import scpcore
-    from peers import SANITY_BOUNDS_MM, ScpcoreProbe, sane, sanity
+    from scpcore.bench.peers import SANITY_BOUNDS_MM, ScpcoreProbe, sane, sanity
     from pybullet_push_env import PybulletPushEnv, reach_starts
     from scpcore.envs.gym import ScpEnv, ScpVectorEnv
 

@@ -1,5 +1,5 @@
 """The push task of scpcore.envs built on pybullet, as a pybullet user would write it: a gymnasium.Env over one
-pybullet client (benchmarks/peers.py's PybulletPeer: the same URDF and scene, self-collision with scpcore's
+pybullet client (scpcore.bench.peers' PybulletPeer: the same URDF and scene, self-collision with scpcore's
 never-colliding pairs excluded, velocity motors holding at the URDF effort, objects asleep at the start),
 stepped by stepSimulation from Python, vectorised with gymnasium's SyncVectorEnv or AsyncVectorEnv.
 
@@ -20,7 +20,7 @@ import gymnasium
 import numpy as np
 import scpcore
 from gymnasium import spaces
-from peers import STEPS_PER_ACTION, PybulletPeer, start_poses
+from scpcore.bench.peers import STEPS_PER_ACTION, PybulletPeer, start_poses
 from scpcore.engine.starts import START_DISTRIBUTIONS
 
 APPROACH_WEIGHT = 0.1

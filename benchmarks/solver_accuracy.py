@@ -11,7 +11,7 @@ a quarter of the default time step (1/960 s). For each setting it reports, at th
 distance from the reference: base position and yaw, arm and torso joints (the wheels are continuous and left
 out), objects; then how many of the 2 x n end views decide "commutes" otherwise than the reference's (pixel
 distance, threshold 0.05 x the median distance between views of different starts: the pipeline's calibration
-rule on this plan); the base creep under the hold and swing protocols of benchmarks/creep.py (with the
+rule on this plan); the base creep under the hold and swing protocols of scpcore.bench.creep (with the
 setting's own start sampling and settle); the share of island solves where the direct solve failed and Bullet
 fell back to sequential impulse; iterations per solve and physics time per step (noisy: a shared machine).
 
@@ -33,10 +33,10 @@ from pathlib import Path
 
 import numpy as np
 import scpcore
-from creep import creep
+from scpcore.bench.creep import creep
+from scpcore.bench.throughput import make_plan, restamped
 from scpcore.distances import PixelDistance
 from scpcore.engine.pool import Pool
-from throughput import make_plan, restamped
 
 CONVERGED = {"solver_iterations": 1000, "solver_residual": 1e-14, "solver_warm_start": 0.0}
 FINE_STEP = {"physics_dt": 1 / 960, "steps_per_action": 96}

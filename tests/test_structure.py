@@ -20,8 +20,7 @@ PACKAGE = Path(scpcore.__file__).resolve().parent
 
 
 def modules() -> dict[str, Path]:
-    """Every module of the package: the .py files in folders that are packages (the installed benchmarks/ folder
-    holds scripts, not a package)."""
+    """Every module of the package: the .py files in folders that are packages."""
     found = {}
     for path in sorted(PACKAGE.rglob("*.py")):
         folders = path.relative_to(PACKAGE).parent.parts
@@ -64,7 +63,9 @@ FLOORS: dict[str, set[str]] = {
     "sc": {"errors", "stats", "engine", "distances", "runs"},
     "objects": {"errors", "stats", "engine", "distances", "runs", "sc"},
     "rl": {"errors", "stats", "engine", "envs", "runs", "sc"},
-    "cli": {"errors", "stats", "engine", "scpcore", "distances", "runs", "cluster", "envs", "sc", "objects", "rl"},
+    "bench": {"errors", "stats", "engine", "distances", "sc"},  # scp-bench bench and its peers
+    "cli": {"errors", "stats", "engine", "scpcore", "distances", "runs", "cluster", "envs", "sc", "objects", "rl",
+            "bench"},
 }
 
 

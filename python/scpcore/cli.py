@@ -298,18 +298,9 @@ def command_compare(args: argparse.Namespace) -> int:
     return 0
 
 
-def _benchmarks_dir() -> Path:
-    here = Path(__file__).resolve().parent
-    for candidate in (here / "benchmarks", here.parent.parent / "benchmarks"):
-        if (candidate / "throughput.py").is_file():
-            return candidate
-    raise ScpError(f"benchmark code not found beside {here} (reinstall the package)")
-
-
 def command_bench(bench_args: list[str]) -> int:
-    """Runs benchmarks/throughput.py (installed inside the package) with the remaining arguments."""
-    sys.path.insert(0, str(_benchmarks_dir()))  # throughput.py imports peers.py from beside it
-    import throughput
+    """Runs scpcore.bench.throughput with the remaining arguments."""
+    from .bench import throughput
 
     return int(throughput.main(bench_args))
 
@@ -535,7 +526,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     arguments = list(sys.argv[1:] if argv is None else argv)
     previous_handler = signal.getsignal(signal.SIGINT)
     try:
-        if arguments[:1] == ["bench"]:  # its options belong to benchmarks/throughput.py
+        if arguments[:1] == ["bench"]:  # its options belong to scpcore.bench.throughput
             return command_bench(arguments[1:])
         args = build_parser().parse_args(arguments)
         if args.command in ("run", "objects", "rl", "compare") and threading.current_thread() is threading.main_thread():

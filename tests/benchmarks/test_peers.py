@@ -8,11 +8,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scpcore
+from scpcore.bench import peers
 from scpcore.engine.pool import Pool
 from scpcore.engine.starts import start_seed
 
+# benchmarks/ holds the benchmark studies' scripts (env_bench's pybullet push env among them), not a package.
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
-import peers  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -14,7 +14,7 @@ from scpcore.engine.pool import Pool
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
 import solver_accuracy  # noqa: E402
-from throughput import make_plan  # noqa: E402
+from scpcore.bench.throughput import make_plan  # noqa: E402
 
 
 @pytest.fixture(scope="module")

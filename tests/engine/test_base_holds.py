@@ -4,15 +4,13 @@ what friction holds still slides it (the base is held by friction, not welded)."
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 import scpcore
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
-from creep import (FETCH_ARM, IDLE_BOUND_M, IDLE_YAW_BOUND_RAD, SWING_BOUND_M, hold_or_swing,  # noqa: E402
+from scpcore.bench.creep import (FETCH_ARM, IDLE_BOUND_M, IDLE_YAW_BOUND_RAD, SWING_BOUND_M, hold_or_swing,
                    touched_only_the_floor)
 
 

@@ -5,7 +5,6 @@ one-by-one runs: test_batch.py; a fresh process replaying a state: test_determin
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -13,8 +12,7 @@ import pytest
 import scpcore
 from robot_files import TWO_JOINT_ARM
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
-from creep import IDLE_YAW_BOUND_RAD, SWING_BOUND_M, creep, hold_or_swing, touched_only_the_floor  # noqa: E402
+from scpcore.bench.creep import IDLE_YAW_BOUND_RAD, SWING_BOUND_M, creep, hold_or_swing, touched_only_the_floor
 
 # The start in which the shoulder pan slid the base most while the friction rows were rigid (test_base_holds.py).
 WORST_PAN_START = 19

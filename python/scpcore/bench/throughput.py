@@ -93,7 +93,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     systems = set(args.systems.split(","))
 
-    from peers import (
+    from .peers import (
         DT,
         SANITY_BOUNDS_MM,
         MujocoPeer,

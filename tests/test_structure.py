@@ -93,8 +93,8 @@ def test_each_floor_imports_only_the_floors_below_it_that_the_table_allows() -> 
     graph = {name: imports_of(name, path, known) for name, path in known.items()}
     assert not floor_violations(graph), "imports against FLOORS: " + "; ".join(floor_violations(graph))
     # The check sees a planted import against the table (engine reaching up into rl).
-    planted = {**graph, "scpcore.engine.core": graph["scpcore.engine.core"] | {"scpcore.rl.parameters"}}
-    assert floor_violations(planted) == ["scpcore.engine.core -> scpcore.rl.parameters"]
+    planted = {**graph, "scpcore.engine.model": graph["scpcore.engine.model"] | {"scpcore.rl.parameters"}}
+    assert floor_violations(planted) == ["scpcore.engine.model -> scpcore.rl.parameters"]
 
 
 def test_no_module_imports_one_that_imports_it_back() -> None:

@@ -9,7 +9,10 @@ from .engine import assets
 from .engine.binding import ffi as _ffi_module_ffi
 from .engine.binding import lib as _lib
 from .engine.binding import library_path
-from .engine.core import DofInfo, Model, Renderer, SamplerOptions, World
+from .engine.model import DofInfo, Model
+from .engine.options import SamplerOptions
+from .engine.renderer import Renderer
+from .engine.world import World
 from .errors import (
     GLError,
     InternalError,

@@ -21,7 +21,10 @@ import numpy as np
 from . import __version__, library_path
 from .distances import DISTANCES
 from .distances.vgg16 import DEVICES, PRECISIONS
-from .engine.core import ACTION_INTERFACES, DRIVE_PROFILES, GL_BACKENDS, SOLVERS, Model, Renderer, World
+from .engine.model import Model
+from .engine.options import ACTION_INTERFACES, DRIVE_PROFILES, GL_BACKENDS, SOLVERS
+from .engine.renderer import Renderer
+from .engine.world import World
 from .engine.starts import START_DISTRIBUTIONS, sample_trial_start, sampler_options
 from .errors import InvalidArgumentError, ScpError
 from .objects.discover import DEFAULT_TRIALS

@@ -41,7 +41,7 @@ def test_an_option_left_unset_is_the_c_default() -> None:
     import dataclasses
 
     import scpcore
-    from scpcore.engine.core import c_defaults, sampler_options_struct
+    from scpcore.engine.options import c_defaults, sampler_options_struct
 
     c_sampler = c_defaults("scp_sampler_options")
     for field in dataclasses.fields(scpcore.SamplerOptions):

@@ -15,7 +15,7 @@ gymnasium = pytest.importorskip("gymnasium")
 import scpcore  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 from scpcore.engine import task_names  # noqa: E402
-from scpcore.engine.core import goal_conditioned_task_names  # noqa: E402
+from scpcore.engine.options import goal_conditioned_task_names  # noqa: E402
 from scpcore.envs import EnvBatch  # noqa: E402
 from scpcore.envs.gym import ENV_IDS, ROBOTS, ScpEnv, ScpVectorEnv, engine_seed  # noqa: E402
 

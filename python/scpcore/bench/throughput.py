@@ -29,7 +29,7 @@ from typing import Any, Callable
 import numpy as np
 import scpcore
 from scpcore.distances import Vgg16Distance
-from scpcore.engine.core import SOLVERS
+from scpcore.engine.options import SOLVERS
 from scpcore.engine.pool import Pool
 from scpcore.engine.starts import start_seed
 from scpcore.sc.experiment import sample_sequence

@@ -5,19 +5,10 @@ environments) is built on these calls."""
 from __future__ import annotations
 
 from . import assets
-from .core import (
-                   ACTION_INTERFACES,
-                   DRIVE_PROFILES,
-                   CONTACT_DTYPE,
-                   SCENE_CONTENTS,
-                   DofInfo,
-                   Model,
-                   PhysicsCounters,
-                   Renderer,
-                   SamplerOptions,
-                   World,
-                   task_names,
-)
+from .model import DofInfo, Model
+from .options import ACTION_INTERFACES, DRIVE_PROFILES, SCENE_CONTENTS, SamplerOptions, task_names
+from .renderer import Renderer
+from .world import CONTACT_DTYPE, PhysicsCounters, World
 from .pool import BatchResult, Pool, StageTimes
 from .starts import START_DISTRIBUTIONS, start_seed
 

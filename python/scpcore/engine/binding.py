@@ -15,10 +15,11 @@ from pathlib import Path
 from typing import Any, Callable
 
 import cffi
+import numpy as np
 
 from ..errors import STATUS_ERRORS, InternalError, InvalidArgumentError, LibraryNotFoundError
 
-__all__ = ["ffi", "lib", "library_path", "check"]
+__all__ = ["ffi", "lib", "library_path", "check", "checked_array", "pointer"]
 
 _log = logging.getLogger("scpcore")
 
@@ -134,3 +135,21 @@ class OwnedHandle:
 
     def __del__(self) -> None:
         self.close()
+
+
+def checked_array(value: Any, dtype: np.dtype, shape: tuple[int, ...], name: str) -> np.ndarray:
+    """An output array the C side may write into: exact dtype, shape, C order, writeable."""
+    if not isinstance(value, np.ndarray):
+        raise InvalidArgumentError(f"{name}: expected a numpy array, got {type(value).__name__}")
+    if value.dtype != dtype:
+        raise InvalidArgumentError(f"{name}: expected dtype {np.dtype(dtype).name}, got {value.dtype.name}")
+    if value.shape != shape:
+        raise InvalidArgumentError(f"{name}: expected shape {shape}, got {value.shape}")
+    if not value.flags.c_contiguous or not value.flags.writeable:
+        raise InvalidArgumentError(f"{name}: must be C-contiguous and writeable")
+    return value
+
+
+def pointer(array: np.ndarray, ctype: str) -> Any:
+    """A C pointer of type ctype into the array's own buffer (no copy)."""
+    return ffi.cast(ctype, ffi.from_buffer(array, require_writable=array.flags.writeable))

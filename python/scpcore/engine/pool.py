@@ -9,17 +9,10 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..errors import InvalidArgumentError
-from .binding import OwnedHandle, check, ffi, lib
-from .core import (
-    CONTACT_DTYPE,
-    Model,
-    PhysicsCounters,
-    SamplerOptions,
-    _pointer,
-    c_defaults,
-    renderer_options,
-    sampler_options_struct,
-)
+from .binding import OwnedHandle, check, ffi, lib, pointer
+from .model import Model
+from .options import c_defaults, renderer_options, sampler_options_struct, SamplerOptions
+from .world import CONTACT_DTYPE, PhysicsCounters
 
 __all__ = ["Pool", "BatchResult", "StageTimes", "DEFAULT_SETTLE_S"]
 
@@ -95,7 +88,7 @@ class Pool(OwnedHandle):
         c_options = sampler_options_struct(options or SamplerOptions())
         out = np.empty((seed_array.size, self.model.state_size), dtype=np.uint8)
         check(lib.scp_pool_sample_starts(self.handle, ffi.cast("const uint64_t*", ffi.from_buffer(seed_array)),
-                                         seed_array.size, c_options, _pointer(out, "uint8_t*"), out.size))
+                                         seed_array.size, c_options, pointer(out, "uint8_t*"), out.size))
         return out
 
     def run(self, starts: np.ndarray, start_index: Sequence[int], dofs: Sequence[int], values: np.ndarray,
@@ -167,7 +160,7 @@ class Pool(OwnedHandle):
         for name, ctype in outputs:  # an output left None stays NULL with size 0
             array = getattr(result, name)
             if array is not None:
-                setattr(batch, name, _pointer(array, ctype))
+                setattr(batch, name, pointer(array, ctype))
                 setattr(batch, f"{name}_size", array.size)
         check(lib.scp_pool_run(self.handle, batch))
         result.reached_limit = result.reached_limit.astype(bool)

@@ -9,7 +9,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..errors import InvalidArgumentError
-from .core import SamplerOptions
+from .options import SamplerOptions
 
 # docs/scp_run.md, "Start states".
 START_DISTRIBUTIONS = {"furniture": SamplerOptions(), "reach": SamplerOptions(reach=True),

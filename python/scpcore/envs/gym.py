@@ -35,7 +35,8 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 
-from ..engine.core import Model, goal_conditioned_task_names, task_names
+from ..engine.model import Model
+from ..engine.options import goal_conditioned_task_names, task_names
 from ..engine.starts import START_DISTRIBUTIONS
 from ..errors import InvalidArgumentError
 from .pool import EnvBatch

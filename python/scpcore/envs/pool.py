@@ -10,8 +10,9 @@ from typing import Sequence
 
 import numpy as np
 
-from ..engine.binding import OwnedHandle, check, ffi, lib
-from ..engine.core import Model, SamplerOptions, _pointer, c_defaults, renderer_options, sampler_options_struct
+from ..engine.binding import OwnedHandle, check, ffi, lib, pointer
+from ..engine.model import Model
+from ..engine.options import c_defaults, renderer_options, sampler_options_struct, SamplerOptions
 from ..errors import InvalidArgumentError
 
 AUTORESETS = {"next_step": 0, "same_step": 1}
@@ -143,9 +144,9 @@ class EnvBatch(OwnedHandle):
             seed_pointer, seed_count = ffi.cast("const uint64_t*", ffi.from_buffer(seed_array)), seed_array.size
         observations = np.empty((self.count, self.observation_size))
         images = self._image_buffer()
-        check(lib.scp_env_pool_reset(self.handle, seed_pointer, seed_count, _pointer(observations, "double*"),
+        check(lib.scp_env_pool_reset(self.handle, seed_pointer, seed_count, pointer(observations, "double*"),
                                      observations.size,
-                                     _pointer(images, "uint8_t*") if images is not None else ffi.NULL,
+                                     pointer(images, "uint8_t*") if images is not None else ffi.NULL,
                                      images.size if images is not None else 0))
         return observations, images
 
@@ -160,17 +161,17 @@ class EnvBatch(OwnedHandle):
                             np.empty(self.count, np.uint8), self._image_buffer())
         step = ffi.new("scp_env_step*")
         step.actions, step.actions_size = ffi.cast("const double*", ffi.from_buffer(array)), array.size
-        step.observations = _pointer(result.observations, "double*")
+        step.observations = pointer(result.observations, "double*")
         step.observations_size = result.observations.size
-        step.rewards, step.rewards_size = _pointer(result.rewards, "double*"), self.count
-        step.terminated, step.terminated_size = _pointer(result.terminated, "uint8_t*"), self.count
-        step.truncated, step.truncated_size = _pointer(result.truncated, "uint8_t*"), self.count
-        step.success, step.success_size = _pointer(result.success, "uint8_t*"), self.count
+        step.rewards, step.rewards_size = pointer(result.rewards, "double*"), self.count
+        step.terminated, step.terminated_size = pointer(result.terminated, "uint8_t*"), self.count
+        step.truncated, step.truncated_size = pointer(result.truncated, "uint8_t*"), self.count
+        step.success, step.success_size = pointer(result.success, "uint8_t*"), self.count
         if result.images is not None:
-            step.images, step.images_size = _pointer(result.images, "uint8_t*"), result.images.size
+            step.images, step.images_size = pointer(result.images, "uint8_t*"), result.images.size
         if self.autoreset == "same_step":
             result.final_observations = np.full((self.count, self.observation_size), np.nan)
-            step.final_observations = _pointer(result.final_observations, "double*")
+            step.final_observations = pointer(result.final_observations, "double*")
             step.final_observations_size = result.final_observations.size
         check(lib.scp_env_pool_step(self.handle, step))
         result.terminated = result.terminated.astype(bool)
@@ -199,7 +200,7 @@ class EnvBatch(OwnedHandle):
         count = int(np.prod(batch, dtype=np.int64))
         rewards = np.empty(count)
         success = np.empty(count, np.uint8)
-        check(lib.scp_env_pool_compute_reward(self.handle, _pointer(achieved, "const double*"),
-                                              _pointer(desired, "const double*"), achieved.size, count,
-                                              _pointer(rewards, "double*"), _pointer(success, "uint8_t*")))
+        check(lib.scp_env_pool_compute_reward(self.handle, pointer(achieved, "const double*"),
+                                              pointer(desired, "const double*"), achieved.size, count,
+                                              pointer(rewards, "double*"), pointer(success, "uint8_t*")))
         return rewards.reshape(batch), success.astype(bool).reshape(batch)

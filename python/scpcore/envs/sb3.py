@@ -12,7 +12,8 @@ import numpy as np
 from gymnasium import spaces
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
-from ..engine.core import Model, SamplerOptions
+from ..engine.model import Model
+from ..engine.options import SamplerOptions
 from ..errors import InvalidArgumentError
 from .gym import (action_space, clipped, engine_seed, failures, flat_observation_space, goal_observation_space,
                   goal_observations)

@@ -22,7 +22,8 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..engine import assets
-from ..engine.core import Model, SamplerOptions
+from ..engine.model import Model
+from ..engine.options import SamplerOptions
 from ..engine.starts import START_DISTRIBUTIONS
 from ..errors import InvalidArgumentError
 from .pool import EnvBatch

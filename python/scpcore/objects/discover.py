@@ -17,7 +17,8 @@ from pathlib import Path
 from typing import Any, Callable, Iterator, Sequence
 
 from .. import __version__
-from ..engine.core import Model, SamplerOptions
+from ..engine.model import Model
+from ..engine.options import SamplerOptions
 from ..engine.pool import DEFAULT_SETTLE_S
 from ..engine.starts import sampler_options
 from ..errors import InvalidArgumentError

@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from .. import __version__
-from ..engine.core import Model
+from ..engine.model import Model
 from ..engine.pool import DEFAULT_SETTLE_S
 from ..errors import InvalidArgumentError
 from ..runs.files import software_versions, write_json

@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..engine.core import Model
+from ..engine.model import Model
 from .classify import METHODS, Prediction, classify
 from .rollouts import TrialRecord
 from .scoring import ObjectTruth, object_truths, score

@@ -10,7 +10,7 @@ from typing import Any, Iterable, Sequence
 
 import numpy as np
 
-from ..engine.core import Model
+from ..engine.model import Model
 from .classify import Prediction
 from .rollouts import TrialRecord
 

@@ -14,7 +14,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..engine.core import Model
+from ..engine.model import Model
 from ..envs.pool import EnvBatch
 
 DIFFERENCE = 1e-4  # rad or m: the forward-kinematics step of the Jacobian

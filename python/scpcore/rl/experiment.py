@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any, Callable, Iterator
 
 from .. import __version__
-from ..engine.core import Model
+from ..engine.model import Model
 from ..errors import InvalidArgumentError
 from ..runs.files import software_versions
 from ..runs.run import ResumableRun

@@ -13,7 +13,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from ..engine.core import Model
+from ..engine.model import Model
 from ..engine.starts import START_DISTRIBUTIONS
 from ..envs.gym import engine_seed, goal_observations
 from ..envs.pool import EnvBatch

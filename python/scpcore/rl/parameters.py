@@ -21,7 +21,7 @@ ALGORITHMS = ("sac", "tqc")
 class RlParameters:
     robot: str = "fetch"
     scene: str = "apartment"
-    task: str = "reach_point"      # a goal-conditioned task (scpcore.engine.core.goal_conditioned_task_names)
+    task: str = "reach_point"      # a goal-conditioned task (scpcore.engine.options.goal_conditioned_task_names)
     reward_type: str = "sparse"
     k: int = 4                     # DOFs in conditions (b)-(e)
     steps: int = 30_000            # environment steps per run (v2's reach: where the fixed-start pilot passes)
@@ -91,7 +91,7 @@ class RlParameters:
 
     def make_model(self) -> Any:
         """The model every run of these parameters steps."""
-        from ..engine.core import Model
+        from ..engine.model import Model
 
         return Model(self.robot, self.scene, drives=self.drives, actions=self.actions, solver=self.model_solver)
 

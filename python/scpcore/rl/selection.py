@@ -8,7 +8,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from ..engine.core import Model
+from ..engine.model import Model
 from ..engine.starts import START_DISTRIBUTIONS
 from ..envs.gym import engine_seed
 from ..envs.pool import EnvBatch

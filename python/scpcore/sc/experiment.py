@@ -13,7 +13,10 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from ..engine.core import Model, Renderer, SamplerOptions, World
+from ..engine.model import Model
+from ..engine.options import SamplerOptions
+from ..engine.renderer import Renderer
+from ..engine.world import World
 from ..engine.pool import DEFAULT_SETTLE_S, BatchResult, Pool
 from ..engine.starts import sample_trial_start, sample_trial_starts
 from ..errors import InvalidArgumentError

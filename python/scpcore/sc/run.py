@@ -24,7 +24,8 @@ import numpy as np
 
 from .. import __version__
 from ..distances import check_distance, make_distance
-from ..engine.core import ACTION_INTERFACES, DRIVE_PROFILES, SOLVERS, Model, SamplerOptions
+from ..engine.model import Model
+from ..engine.options import ACTION_INTERFACES, DRIVE_PROFILES, SOLVERS, SamplerOptions
 from ..engine.pool import DEFAULT_SETTLE_S
 from ..engine.starts import StartSamplingError, sampler_options
 from ..errors import InvalidArgumentError, ScpIOError
@@ -70,7 +71,7 @@ class RunParameters:
     action_scale: float = 1.0  # action values uniform in [-action_scale, action_scale]
     # Per DOF name, a further scale (an RL environment's grip-limited scales, scpcore.envs.scales); None: 1 each.
     dof_action_scales: dict[str, float] | None = None
-    solver: str = "sequential_impulse"  # engine.core.SOLVERS: sequential_impulse or direct (docs/physics.md)
+    solver: str = "sequential_impulse"  # engine.options.SOLVERS: sequential_impulse or direct (docs/physics.md)
     camera_offset: list[float] | None = None  # the camera's pose in its link's frame (Model's camera_offset)
     start_attempts: int | None = None  # the sampler's max_attempts (None: the start distribution's)
     joint_limit_margin_s: float | None = None  # the sampler's joint-limit margin (None: the distribution's)

@@ -1,0 +1,285 @@
+"""Model: an immutable robot + scene + physics options over its C handle, shareable by many worlds and renderers;
+its DOFs (DofInfo), bodies, grip point and forward kinematics."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from ..errors import InvalidArgumentError
+from . import assets
+from .binding import OwnedHandle, check, ffi, lib
+from .options import ACTION_INTERFACES, BODY_KINDS, DRIVE_PROFILES, JOINT_TYPES, SCENE_CONTENTS, SOLVERS
+
+__all__ = ["Model", "DofInfo"]
+
+
+@dataclass(frozen=True)
+class DofInfo:
+    name: str
+    type: str
+    has_limits: bool
+    lower: float
+    upper: float
+    max_velocity: float
+    max_effort: float
+    body_id: int
+
+
+class Model(OwnedHandle):
+    """An immutable robot + scene + physics options; shareable by many worlds and renderers.
+
+    robot and scene are bundled names ("fetch", "apartment") or file paths; scene=None gives a bare floor.
+    scene_content keeps "all" of the scene, its "static" elements (no movable objects) or its "floor" alone;
+    actions chooses what an action value commands ("velocity" targets or "position" displacements, see
+    scp_action_interface). drives picks how the joints are driven: "urdf" (the robot file's drives), "paper"
+    (the paper's simulator, with its robot variant where the robot has one) or "real" (the real robot's
+    controllers, for robots with a description of them); see docs/drives.md. grip_link and grip_offset (m, in
+    that link's frame) set the grip point the RL tasks measure the gripper by; by default the robot's grip
+    description (<robot>.grip.json beside the file) or the deepest link's origin. Model.with_scene_content gives
+    the same robot and physics with less of the scene.
+    """
+
+    _kind = "model"
+
+    def __init__(
+        self,
+        robot: str | Path = "fetch",
+        scene: str | Path | None = "apartment",
+        *,
+        camera_link: str = "eyes",
+        dofs: Sequence[str] | None = None,
+        physics_dt: float | None = None,
+        steps_per_action: int | None = None,
+        solver: str = "sequential_impulse",
+        solver_iterations: int | None = None,
+        solver_residual: float | None = None,
+        solver_warm_start: float | None = None,
+        solver_motor_sweeps: int | None = None,
+        friction_cfm: float | None = None,
+        contact_cfm: float | None = None,
+        gravity: float | None = None,
+        motor_effort_scale: float | None = None,
+        self_collision: bool | None = None,
+        scene_seed: int = 0,
+        fixed_base: bool | None = None,
+        base_pose: Sequence[float] | None = None,
+        scene_content: str = "all",
+        actions: str = "velocity",
+        camera_offset: Sequence[float] | None = None,
+        drives: str = "urdf",
+        grip_link: str | None = None,
+        grip_offset: Sequence[float] | None = None,
+    ) -> None:
+        self._arguments = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
+        if scene_content not in SCENE_CONTENTS:
+            raise InvalidArgumentError(f"scene_content: expected one of {', '.join(SCENE_CONTENTS)}, "
+                                       f"got {scene_content!r}")
+        if actions not in ACTION_INTERFACES:
+            raise InvalidArgumentError(f"actions: expected one of {', '.join(ACTION_INTERFACES)}, got {actions!r}")
+        if solver not in SOLVERS:
+            raise InvalidArgumentError(f"solver: expected one of {', '.join(SOLVERS)}, got {solver!r}")
+        if drives not in DRIVE_PROFILES:
+            raise InvalidArgumentError(f"drives: expected one of {', '.join(DRIVE_PROFILES)}, got {drives!r}")
+        self.drives = drives
+        self.scene_content = scene_content
+        self.actions = actions
+        self.robot_path = assets.robot_path(robot)
+        self.scene_path = assets.scene_path(scene) if scene is not None else None
+        options = ffi.new("scp_model_options*")
+        lib.scp_model_options_default(options)
+        keep = [ffi.new("char[]", str(self.robot_path).encode()), ffi.new("char[]", camera_link.encode())]
+        options.robot_path = keep[0]
+        options.camera_link = keep[1]
+        if self.scene_path is not None:
+            keep.append(ffi.new("char[]", str(self.scene_path).encode()))
+            options.scene_path = keep[-1]
+        if dofs is not None:
+            if isinstance(dofs, str):
+                raise InvalidArgumentError("dofs: expected a sequence of joint names, got one string")
+            keep.append(ffi.new("char[]", ",".join(dofs).encode()))
+            options.dofs = keep[-1]
+        for field, value in (
+            ("physics_dt", physics_dt),
+            ("steps_per_action", steps_per_action),
+            ("solver_iterations", solver_iterations),
+            ("solver_residual", solver_residual),
+            ("solver_warm_start", solver_warm_start),
+            ("solver_motor_sweeps", solver_motor_sweeps),
+            ("friction_cfm", friction_cfm),
+            ("contact_cfm", contact_cfm),
+            ("gravity", gravity),
+            ("motor_effort_scale", motor_effort_scale),
+        ):
+            if value is not None:
+                setattr(options, field, value)
+        if self_collision is not None:
+            options.self_collision = 1 if self_collision else 0
+        if not isinstance(scene_seed, int) or not 0 <= scene_seed < 2**64:
+            raise InvalidArgumentError(f"scene_seed: expected an integer in [0, 2**64), got {scene_seed!r}")
+        options.scene_seed = scene_seed
+        self.scene_seed = scene_seed
+        if fixed_base is not None:
+            options.fixed_base = 1 if fixed_base else 0
+        if base_pose is not None:
+            pose = np.asarray(base_pose, dtype=np.float64)
+            if pose.shape != (4,):
+                raise InvalidArgumentError(f"base_pose: expected (x, y, z, yaw), got {base_pose!r}")
+            for i in range(4):
+                options.base_pose[i] = float(pose[i])
+        if camera_offset is not None:
+            offset = np.asarray(camera_offset, dtype=np.float64)
+            if offset.shape != (6,):
+                raise InvalidArgumentError(f"camera_offset: expected (x, y, z, roll, pitch, yaw), got {camera_offset!r}")
+            for i in range(6):
+                options.camera_offset[i] = float(offset[i])
+        self.camera_offset = tuple(float(options.camera_offset[i]) for i in range(6))
+        if grip_offset is not None and grip_link is None:
+            raise InvalidArgumentError("grip_offset: given without grip_link (the link it is measured in)")
+        if grip_link is not None:
+            keep.append(ffi.new("char[]", str(grip_link).encode()))
+            options.grip_link = keep[-1]
+            offset = np.asarray(grip_offset if grip_offset is not None else (0.0, 0.0, 0.0), dtype=np.float64)
+            if offset.shape != (3,):
+                raise InvalidArgumentError(f"grip_offset: expected (x, y, z) in m, got {grip_offset!r}")
+            for i in range(3):
+                options.grip_offset[i] = float(offset[i])
+        options.scene_content = SCENE_CONTENTS[scene_content]
+        options.action_interface = ACTION_INTERFACES[actions]
+        options.solver = SOLVERS[solver]
+        options.drives = DRIVE_PROFILES[drives]
+        self.solver = solver
+        self.physics_dt = float(options.physics_dt)
+        self.steps_per_action = int(options.steps_per_action)
+        out = ffi.new("scp_model**")
+        check(lib.scp_model_create(options, out))
+        self._own(out[0], lib.scp_model_free)
+        info = ffi.new("scp_model_info*")
+        check(lib.scp_model_get_info(self._handle, info))
+        self.dof_count = int(info.dof_count)
+        self.body_count = int(info.body_count)
+        self.robot_link_count = int(info.robot_link_count)
+        self.object_count = int(info.object_count)
+        self.static_count = int(info.static_count)
+        self.fixed_base = bool(info.fixed_base)
+        self.camera_body_id = int(info.camera_body_id)
+        self.state_size = int(info.state_size)
+        self.room_count = int(info.room_count)
+        self.root_body_id = int(info.root_body_id)
+        self.gripper_body_id = int(info.gripper_body_id)  # the deepest link: what reach starts put near a target
+        # The grip point (where the RL tasks measure the gripper): a point fixed in one link, and where it came from.
+        self.grip_body_id = int(info.grip_body_id)
+        self.grip_offset = tuple(float(info.grip_offset[i]) for i in range(3))
+        self.grip_source = ffi.string(lib.scp_model_grip_source(self._handle)).decode()
+        self.fingerprint = f"{int(info.fingerprint):016x}"  # robot, scene and physics options, hashed
+        self.robot_fingerprint = f"{int(info.robot_fingerprint):016x}"  # the same without the scene
+        # What the engine filled in for what the robot file leaves out, and movable joints it left out of the DOFs.
+        self.warnings = [ffi.string(lib.scp_model_warning(self._handle, i)).decode()
+                         for i in range(int(info.warning_count))]
+        # The robot variant the drive profile loaded ("" for none) and what its numbers rest on.
+        self.robot_variant = ffi.string(lib.scp_model_robot_variant(self._handle)).decode()
+        self.drive_notes = [ffi.string(lib.scp_model_drive_note(self._handle, i)).decode()
+                            for i in range(lib.scp_model_drive_note_count(self._handle))]
+        self.dof_names = [ffi.string(lib.scp_model_dof_name(self._handle, d)).decode() for d in range(self.dof_count)]
+        self.body_names = [""] + [
+            ffi.string(lib.scp_model_body_name(self._handle, b)).decode() for b in range(1, self.body_count + 1)
+        ]
+        self.body_categories = [""] + [
+            ffi.string(lib.scp_model_body_category(self._handle, b)).decode() for b in range(1, self.body_count + 1)
+        ]
+        kind = ffi.new("scp_body_kind*")
+        self.body_kinds = [""]
+        for b in range(1, self.body_count + 1):
+            check(lib.scp_model_get_body_kind(self._handle, b, kind))
+            self.body_kinds.append(BODY_KINDS[int(kind[0])])
+        body_id = ffi.new("int32_t*")
+        self.object_body_ids = []
+        for i in range(self.object_count):
+            check(lib.scp_model_object_body_id(self._handle, i, body_id))
+            self.object_body_ids.append(int(body_id[0]))
+        mass = ffi.new("double*")
+        self.body_masses = [0.0]  # kg per body id: objects' from the scene, links' from the URDF, 0 for statics
+        for b in range(1, self.body_count + 1):
+            check(lib.scp_model_get_body_mass(self._handle, b, mass))
+            self.body_masses.append(float(mass[0]))
+        self.dofs = [self._dof_info(d) for d in range(self.dof_count)]
+        self.dof_links = [self._dof_links(d) for d in range(self.dof_count)]
+        self.never_colliding_link_pairs = self._never_colliding_link_pairs()
+        # Scene elements that change on a schedule of simulated time whatever the robot does (a scene file's
+        # "schedule"): static by ground truth. body_schedules: "none", "colour", "slide" or "swing" per body id.
+        self.scheduled_body_ids = self._scheduled_body_ids()
+        self.body_schedules = [""] + [
+            ffi.string(lib.scp_model_body_schedule(self._handle, b)).decode() for b in range(1, self.body_count + 1)
+        ]
+
+    def grip_point(self, dof_positions: Sequence[float] | np.ndarray) -> np.ndarray:
+        """The grip point (x, y, z, m) in the root link's frame with the DOFs at dof_positions (one per DOF, other
+        joints at zero): the robot file's forward kinematics, no simulation."""
+        positions = np.ascontiguousarray(dof_positions, dtype=np.float64)
+        if positions.shape != (self.dof_count,):
+            raise InvalidArgumentError(f"dof_positions: expected {self.dof_count} values (one per DOF), got shape "
+                                       f"{positions.shape}")
+        out = np.empty(3)
+        check(lib.scp_model_grip_point(self._handle, ffi.cast("const double*", ffi.from_buffer(positions)),
+                                       positions.size, ffi.cast("double*", ffi.from_buffer(out))))
+        return out
+
+    def _dof_links(self, dof: int) -> list[int]:
+        """Body ids of the robot links the DOF moves (its child link and all below it)."""
+        count = ffi.new("size_t*")
+        buffer = ffi.new("int32_t[]", self.robot_link_count)
+        check(lib.scp_model_get_dof_links(self._handle, dof, buffer, self.robot_link_count, count))
+        return [int(buffer[i]) for i in range(int(count[0]))]
+
+    def _never_colliding_link_pairs(self) -> list[tuple[int, int]]:
+        """Robot link pairs (body ids, first < second) that never collide: touching in the zero pose, or on the
+        two sides of one moving joint."""
+        count = ffi.new("size_t*")
+        check(lib.scp_model_get_never_colliding_pairs(self._handle, ffi.NULL, 0, count))
+        pairs = np.empty((count[0], 2), dtype=np.int32)
+        check(lib.scp_model_get_never_colliding_pairs(self._handle, ffi.cast("int32_t*", ffi.from_buffer(pairs)),
+                                                      count[0], count))
+        return [(int(a), int(b)) for a, b in pairs]
+
+    def _scheduled_body_ids(self) -> list[int]:
+        count = ffi.new("size_t*")
+        check(lib.scp_model_get_scheduled_bodies(self._handle, ffi.NULL, 0, count))
+        buffer = ffi.new("int32_t[]", max(int(count[0]), 1))
+        check(lib.scp_model_get_scheduled_bodies(self._handle, buffer, count[0], count))
+        return [int(buffer[i]) for i in range(int(count[0]))]
+
+    def _dof_info(self, index: int) -> DofInfo:
+        info = ffi.new("scp_dof_info*")
+        check(lib.scp_model_get_dof_info(self._handle, index, info))
+        return DofInfo(
+            name=self.dof_names[index],
+            type=JOINT_TYPES[int(info.type)],
+            has_limits=bool(info.has_limits),
+            lower=float(info.lower),
+            upper=float(info.upper),
+            max_velocity=float(info.max_velocity),
+            max_effort=float(info.max_effort),
+            body_id=int(info.body_id),
+        )
+
+    def with_scene_content(self, scene_content: str) -> "Model":
+        """The same robot, physics and scene file with only some of its elements ("all", "static" or "floor"):
+        a control world that takes this model's robot states (World.set_robot_state)."""
+        return Model(**{**self._arguments, "scene_content": scene_content})
+
+    @property
+    def object_names(self) -> list[str]:
+        return [self.body_names[b] for b in self.object_body_ids]
+
+    def dof_index(self, name: str) -> int:
+        out = ffi.new("int32_t*")
+        check(lib.scp_model_find_dof(self.handle, name.encode(), out))
+        return int(out[0])
+
+    def body_id(self, name: str) -> int:
+        out = ffi.new("int32_t*")
+        check(lib.scp_model_find_body(self.handle, name.encode(), out))
+        return int(out[0])

@@ -1,0 +1,91 @@
+"""What the engine's options are, as the C library defines them: the enumerations' names (solvers, drive
+profiles, action interfaces, scene contents, GL backends, body kinds, joint types), the C options structs filled by
+their scp_*_default() (the one place each default lives), the start-state distribution's options, and the
+environments' task names."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from ..errors import InvalidArgumentError
+from .binding import ffi, lib
+
+__all__ = ["BODY_KINDS", "JOINT_TYPES", "GL_BACKENDS", "SCENE_CONTENTS", "SOLVERS", "ACTION_INTERFACES",
+           "DRIVE_PROFILES", "SamplerOptions", "c_defaults", "sampler_options_struct", "renderer_options",
+           "task_names", "goal_conditioned_task_names"]
+
+BODY_KINDS = {0: "robot_link", 1: "static", 2: "movable"}
+JOINT_TYPES = {0: "revolute", 1: "continuous", 2: "prismatic"}
+GL_BACKENDS = {"auto": 0, "egl": 1, "osmesa": 2}
+# Which scene elements a model keeps (scp_scene_content): every one, the static ones (movable objects removed),
+# or the floor alone. The reduced scenes are the controls of an SC-experiment.
+SCENE_CONTENTS = {"all": 0, "static": 1, "floor": 2}
+# How each island's constraint rows are solved (scp_solver_kind).
+SOLVERS = {"sequential_impulse": 0, "direct": 1}
+# What an action commands (scp_action_interface): a velocity target, or a displacement of the commanded position.
+ACTION_INTERFACES = {"velocity": 0, "position": 1}
+# How the joints are driven (scp_drive_profile): the robot file's own drives, the simulator the SCP paper used
+# (pybullet's velocity control at its default force of 100,000), or the real robot's controllers (docs/drives.md).
+DRIVE_PROFILES = {"urdf": 0, "paper": 1, "real": 2}
+
+
+def task_names() -> list[str]:
+    """The environments' tasks, as the library lists them (scp_task_name): what EnvBatch's task= takes."""
+    return [ffi.string(lib.scp_task_name(i)).decode() for i in range(lib.scp_task_count())]
+
+
+def goal_conditioned_task_names() -> list[str]:
+    """The tasks that run with the sparse and dense (goal-conditioned) rewards (scp_task_goal_conditioned)."""
+    return [name for i, name in enumerate(task_names()) if lib.scp_task_goal_conditioned(i) == 1]
+
+
+def c_defaults(struct: str) -> Any:
+    """A C options struct as its scp_*_default() fills it (scp_sampler_options: scp_sampler_options_default): the
+    one place each default lives."""
+    options = ffi.new(f"{struct}*")
+    getattr(lib, f"{struct}_default")(options)
+    return options
+
+
+_SAMPLER = c_defaults("scp_sampler_options")
+
+
+@dataclass(frozen=True)
+class SamplerOptions:
+    """Start-state distribution (docs/scp_run.md, "Start states"); every default is scp_sampler_options_default's."""
+
+    near_furniture: bool = bool(_SAMPLER.near_furniture)
+    min_gap: float = _SAMPLER.min_gap
+    max_gap: float = _SAMPLER.max_gap
+    yaw_noise_deg: float = _SAMPLER.yaw_noise_deg
+    joint_limit_margin_s: float = _SAMPLER.joint_limit_margin_s
+    settle_s: float = _SAMPLER.settle_s
+    max_attempts: int = _SAMPLER.max_attempts
+    # Reach starts: the gripper begins reach_min_m to reach_max_m from an object, a fixture or a furniture top edge.
+    reach: bool = bool(_SAMPLER.reach)
+    reach_min_m: float = _SAMPLER.reach_min_m
+    reach_max_m: float = _SAMPLER.reach_max_m
+
+
+def sampler_options_struct(options: SamplerOptions) -> Any:
+    """The C scp_sampler_options for these options (the fields have the C names)."""
+    c_options = c_defaults("scp_sampler_options")
+    for name, value in asdict(options).items():
+        setattr(c_options, name, int(value) if isinstance(value, bool) else value)
+    return c_options
+
+
+def renderer_options(options: Any, *, width: int | None = None, height: int | None = None,
+                     fov_y_deg: float | None = None, near_clip: float | None = None, far_clip: float | None = None,
+                     backend: str = "auto") -> Any:
+    """Sets the given fields of a scp_renderer_options already filled with its defaults; None leaves the C
+    default."""
+    if backend not in GL_BACKENDS:
+        raise InvalidArgumentError(f"backend: expected one of {sorted(GL_BACKENDS)}, got {backend!r}")
+    for name, value in (("width", width), ("height", height), ("fov_y_deg", fov_y_deg), ("near_clip", near_clip),
+                        ("far_clip", far_clip)):
+        if value is not None:
+            setattr(options, name, value)
+    options.backend = GL_BACKENDS[backend]
+    return options

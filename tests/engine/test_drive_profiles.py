@@ -17,7 +17,7 @@ import scpcore
 from scpcore.errors import InvalidArgumentError, ParseError
 from scpcore.sc.run import RunParameters, ScpRun
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "studies" / "drives"))
 from scpcore.bench.creep import IDLE_BOUND_M, IDLE_YAW_BOUND_RAD, hold_or_swing  # noqa: E402
 from drive_sanity import SCENE_PENETRATION_BOUND_M, full_speed_probe  # noqa: E402
 

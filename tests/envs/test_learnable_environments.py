@@ -198,7 +198,7 @@ def test_the_reach_goals_are_points_the_arm_reached_and_the_controller_reaches_t
     from scpcore.rl.ceiling import run_ceiling
     from scpcore.rl.parameters import RlParameters
 
-    committed = json.loads((Path(__file__).parents[2] / "results" / "rl_v2_0.14.0" / "ceiling_all.json").read_text())
+    committed = json.loads((Path(__file__).parents[2] / "studies" / "rl" / "results" / "v2" / "ceiling_all.json").read_text())
     p = RlParameters()
     model = p.make_model()
     dofs = list(model.dof_names)

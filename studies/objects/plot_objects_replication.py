@@ -1,7 +1,7 @@
 """The replication's figure: per condition, each method's movable F1 and movable / immovable precision with their
-95 % cluster-bootstrap intervals (results/objects_replication/replication.json -> replication.png).
+95 % cluster-bootstrap intervals (studies/objects/results/replication.json -> replication.png).
 
-  python scripts/plot_objects_replication.py [results/objects_replication]
+  python studies/objects/plot_objects_replication.py [studies/objects/results]
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ PANELS = (("movable_f1", "movable F1"), ("movable_precision", "movable precision
 
 
 def main() -> int:
-    directory = Path(sys.argv[1] if len(sys.argv) > 1 else "results/objects_replication")
+    directory = Path(sys.argv[1] if len(sys.argv) > 1 else "studies/objects/results")
     summary = json.loads((directory / "replication.json").read_text())
     conditions = list(summary["conditions"])
     figure, axes = plt.subplots(1, len(PANELS), figsize=(4.2 * len(PANELS), 3.6), sharey=True)

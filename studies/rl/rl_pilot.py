@@ -7,7 +7,7 @@ SAC + HER by default), on one rung of the pilot ladder (issue 38), one seed, eva
   bank_all    the bank, every DOF (condition (a) of the experiment)
   fixed_all   the fixed start, every DOF (exploratory: FetchReach's own set-up, one initial state)
 
-    python scripts/rl_pilot.py --rung fixed_arm [--task reach_point] [--steps 20000] [--seed 0]
+    python studies/rl/rl_pilot.py --rung fixed_arm [--task reach_point] [--steps 20000] [--seed 0]
         [--interval 2000] [--set name=value ...]
 
 Prints JSON lines: the settings first, then one line per checkpoint (evaluation success, median final distance,
@@ -65,7 +65,7 @@ def main() -> int:
     model = parameters.make_model()
     parameters.validate(len(model.dof_names))
     acting = list(dofs) if dofs is not None else list(model.dof_names)
-    command = " ".join(["python scripts/rl_pilot.py", f"--rung {args.rung}", f"--task {args.task}",
+    command = " ".join(["python studies/rl/rl_pilot.py", f"--rung {args.rung}", f"--task {args.task}",
                         f"--steps {args.steps}", f"--seed {args.seed}", f"--interval {args.interval}",
                         *(f"--set {text}" for text in args.set)])
     print(json.dumps({"rung": args.rung, "task": args.task, "dofs": acting, "start_bank_size": bank,

@@ -3,7 +3,7 @@ experiment's task and DOFs) and SAC's gradient step (the zoo's FetchReach settin
 with torch at 1 thread and at its default, to show whether torch's threads and the engine's compete
 (issue 38: 7 ms and 12 ms were measured on 2 cores).
 
-    python benchmarks/rl_step_cost.py [--env-steps 500] [--gradient-steps 200] [--out FILE.json]
+    python studies/rl/rl_step_cost.py [--env-steps 500] [--gradient-steps 200] [--out FILE.json]
 
 Medians of --rounds rounds; prints JSON (the machine's CPU and torch's thread counts included)."""
 

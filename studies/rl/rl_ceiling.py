@@ -3,7 +3,7 @@ RL experiment's evaluation starts (the held-out fresh starts 1,000,000 + j, or f
 goals: v2's experiment evaluates seed s from the fixed start of seed s), with the registered environment's drives, solver and grip-limited action scales. The gate is read
 against it: a learner's success is bounded by what the DOFs can reach.
 
-    python scripts/rl_ceiling.py [--dofs all|arm|name,name,...] [--starts 100] [--fixed [--start-seeds N]]
+    python studies/rl/rl_ceiling.py [--dofs all|arm|name,name,...] [--starts 100] [--fixed [--start-seeds N]]
         [--out FILE.json]
 
 Prints the rate with its Wilson 95 % interval; --out keeps every start's success and distances."""
@@ -59,7 +59,7 @@ def main() -> int:
               "start_distance_m": np.concatenate([r.start_distance_m for r in results]).tolist(),
               "final_distance_m": np.concatenate([r.final_distance_m for r in results]).tolist(),
               "median_final_distance_m": float(np.median(np.concatenate([r.final_distance_m for r in results]))),
-              "command": "python scripts/rl_ceiling.py " + " ".join(
+              "command": "python studies/rl/rl_ceiling.py " + " ".join(
                   [f"--dofs {args.dofs}", f"--starts {args.starts}"]
                   + ([f"--fixed --start-seeds {args.start_seeds}"] if args.fixed else []))}
     if per_start:

@@ -3,7 +3,7 @@ older scpcore (its library and Python package, given by path) on the flat apartm
 and on the textured apartment, measured side by side: rounds interleave the configurations, each in a process
 of its own (one process loads one scpcore), and medians over rounds are compared.
 
-Usage: python benchmarks/render_cost.py --before-python OLD/python --before-library OLD/build/libscpcore.so
+Usage: python studies/textures/render_cost.py --before-python OLD/python --before-library OLD/build/libscpcore.so
        [--rounds 7] [--renders 200] [--backend auto] [--json out.json]
 """
 

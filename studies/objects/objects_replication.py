@@ -2,7 +2,7 @@
 condition on every scene, the paired comparison and the predictions. Resumable: rerun the same command and the
 scenes already written are kept.
 
-  python scripts/objects_replication.py [--out results/objects_replication] [--scene-seeds 1-10] [--trials 100]
+  python studies/objects/objects_replication.py [--out studies/objects/results] [--scene-seeds 1-10] [--trials 100]
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ def seeds(text: str) -> list[int]:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--out", default="results/objects_replication")
+    parser.add_argument("--out", default="studies/objects/results")
     parser.add_argument("--robot", default="fetch")
     parser.add_argument("--layouts", default="apartment,office")
     parser.add_argument("--scene-seeds", default="1-10", type=seeds)

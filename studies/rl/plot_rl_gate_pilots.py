@@ -1,8 +1,8 @@
 """The RL experiment's gate pilots in one figure: evaluation success and median final goal distance against
-training steps for each pilot log of a folder (one JSON line per checkpoint, as scripts/rl_pilot.py (before 0.14 scripts/rl_gate_pilot.py) prints
+training steps for each pilot log of a folder (one JSON line per checkpoint, as studies/rl/rl_pilot.py (before 0.14 scripts/rl_gate_pilot.py) prints
 them), beside two references measured on the same 100 held-out starts: holding every DOF still, and the gate.
 
-    python scripts/plot_rl_gate_pilots.py results/rl_gate_pilots [--measure-hold-still]
+    python studies/rl/plot_rl_gate_pilots.py studies/rl/results/v1_gate_pilots [--measure-hold-still]
 
 --measure-hold-still runs the zero-action policy on the held-out starts and stores hold_still.json in the folder
 (the figure reads it from there).

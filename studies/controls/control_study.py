@@ -1,14 +1,14 @@
 """The control study of docs/controls.md ("Protocol"): SCP runs with the empty control for the decomposition
 (Fetch and JackRabbot, apartment, furniture and reach starts, seeds 0 and 2026, velocity and position actions),
 the sensitivity to action scale and sequence length, and one 400-trial run; then a compact summary of every run
-(results/controls_<version>/study.json, study.md and each run's scp.csv).
+(studies/controls/results/study.json, study.md and each run's scp.csv).
 
-    python scripts/control_study.py [--part decomposition|sensitivity|static|power|all] [--refresh]
-    python scripts/control_study.py --part profiles --drives urdf|paper|real [--refresh]
+    python studies/controls/control_study.py [--part decomposition|sensitivity|static|power|all] [--refresh]
+    python studies/controls/control_study.py --part profiles --drives urdf|paper|real [--refresh]
 
 --part profiles is the drive-profile study of docs/drives.md (its protocol: studies/drives/protocol.md): under one
 drive profile, the velocity-action decomposition runs (empty control, both seeds), the static-control runs
-(seed 0) and the 400-trial run; its summary goes to results/drives_<version>/<profile>.
+(seed 0) and the 400-trial run; its summary goes to studies/drives/results/<profile>.
 
 Finished runs in --out are reused, interrupted ones resumed, so the study can be stopped and started again."""
 
@@ -24,11 +24,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import scpcore
 from scpcore.stats import wilson_interval
 from scpcore.sc.run import RunParameters, ScpRun
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def profile_runs(drives: str) -> dict[str, RunParameters]:
@@ -274,13 +273,13 @@ def main() -> int:
                                                      "scp_runs/drives_study/PROFILE for --part profiles)")
     parser.add_argument("--refresh", action="store_true",
                         help="recompute the summaries of finished runs from their trial logs with this code")
-    parser.add_argument("--results", default=None, help="where the summary goes (default: results/controls_VERSION, "
-                                                         "or results/drives_VERSION/PROFILE for --part profiles)")
+    parser.add_argument("--results", default=None, help="where the summary goes (default: studies/controls/results, "
+                                                         "or studies/drives/results/PROFILE for --part profiles)")
     args = parser.parse_args()
     profiles = args.part == "profiles"
     out = Path(args.out or (f"scp_runs/drives_study/{args.drives}" if profiles else "scp_runs/control_study"))
-    results = Path(args.results or ROOT / "results" / (f"drives_{scpcore.__version__}/{args.drives}" if profiles
-                                                       else f"controls_{scpcore.__version__}"))
+    results = Path(args.results or ROOT / "studies" / (f"drives/results/{args.drives}" if profiles
+                                                       else "controls/results"))
     (results / "runs").mkdir(parents=True, exist_ok=True)
     study_path = results / "study.json"
     study = json.loads(study_path.read_text()) if study_path.is_file() else {}

@@ -4,7 +4,7 @@ records with the registered decision rules. The registered runs drove JackRabbot
 tilt included), which the 0.7.0 runs, made before the head was a DOF, did not have; every SC-experiment depends
 only on its run seed, trial and DOF, so dropping two DOFs leaves the other seven's experiments as they are.
 
-    python scripts/drives_posthoc.py [--runs scp_runs/drives_study] [--results results/drives_VERSION]
+    python studies/drives/drives_posthoc.py [--runs scp_runs/drives_study] [--results studies/drives/results]
 
 Writes posthoc_jackrabbot_7dofs.json and .md beside the claims table and prints the markdown."""
 
@@ -16,10 +16,9 @@ import sys
 from pathlib import Path
 from typing import Any
 
-import scpcore
 from scpcore.sc.replay import recompute
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 PAPER_DOFS = ["left_wheel", "right_wheel"] + [f"m1n6s200_joint_{i}" for i in range(1, 6)]
 PROFILES = ["urdf", "paper", "real"]
 
@@ -35,7 +34,7 @@ def claims_on_paper_dofs(directory: Path) -> dict[str, Any]:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--runs", default="scp_runs/drives_study")
-    parser.add_argument("--results", default=str(ROOT / "results" / f"drives_{scpcore.__version__}"))
+    parser.add_argument("--results", default=str(ROOT / "studies" / "drives" / "results"))
     args = parser.parse_args()
     runs, results = Path(args.runs), Path(args.results)
     table: dict[str, dict[str, Any]] = {}

@@ -1,8 +1,8 @@
 """The pre-registered flat-versus-textured comparison (README, "Flat colours or textures"): Fetch and JackRabbot
 in the apartment and in the textured apartment, the same experiments, and what the textures change.
 
-Runs (resumable, one directory each) and the analysis go to results/textures_<version>/: textures.json,
-textures.md, textures.png. Run from the repository root: python scripts/texture_comparison.py
+Runs (resumable, one directory each) and the analysis go to studies/textures/results/: textures.json,
+textures.md, textures.png. Run from the repository root: python studies/textures/texture_comparison.py
 """
 
 from __future__ import annotations
@@ -191,7 +191,7 @@ def screenshot(page: Path, path: Path) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--out", default=f"results/textures_{__version__}")
+    parser.add_argument("--out", default="studies/textures/results")
     out = Path(parser.parse_args().out)
     out.mkdir(parents=True, exist_ok=True)
     summaries = {(robot, scene): run(out / f"{robot}_{scene}", robot, scene) for robot in ROBOTS for scene in SCENES}

@@ -1,8 +1,8 @@
 """Robots nobody here wrote, as their packages ship them: a 30-trial SCP run each of Stretch (hello-robot-stretch-urdf,
 SE3 with the DW3 wrist and SG3 gripper, head camera), pybullet_data's husky (expanded by xacro; camera on the base,
 offset forward and up) and r2d2 (head camera; the joint-limit margin at 0, which its gripper needs).
-Results in results/shipped_robots_<version>/<robot>/ (each with its index.html) and shipped_robots.md.
-Run from the repository root with the test extra installed: python scripts/shipped_robots.py
+Results in studies/shipped_robots/results/<robot>/ (each with its index.html) and shipped_robots.md.
+Run from the repository root with the test extra installed: python studies/shipped_robots/shipped_robots.py
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ import stretch_urdf
 from scpcore import __version__
 from scpcore.sc.run import RunParameters, ScpRun
 
-OUT = Path(f"results/shipped_robots_{__version__}")
+OUT = Path("studies/shipped_robots/results")
 
 
 def husky_urdf() -> Path:

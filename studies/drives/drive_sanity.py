@@ -3,7 +3,7 @@ with the deepest overlap of the robot with the scene or itself (its support on t
 overlap of any pair with the support included (while it moves, and after a 1 s hold: where it exceeds the first, a
 wheel or caster in the floor), whether any object left the floor plan, and the creep of a robot holding still.
 
-    python benchmarks/drive_sanity.py [--seeds 6] [--out results/drives_0.13.0/sanity.json]
+    python studies/drives/drive_sanity.py [--seeds 6] [--out studies/drives/results/sanity.json]
 
 tests/engine/test_drive_profiles.py asserts the bound below and the floor plan on the same probe.
 """

@@ -1,9 +1,9 @@
 """The drive-profile study's claims table (studies/drives/protocol.md) from each profile's study.json
-(scripts/control_study.py --part profiles --drives PROFILE): per profile, each claim of the paper for the SCP and for
+(studies/controls/control_study.py --part profiles --drives PROFILE): per profile, each claim of the paper for the SCP and for
 its environmental part, counted over the eight empty-control decomposition runs and tested on the 400-trial run, and
 the 400-trial run's SCP per DOF with its Wilson interval.
 
-    python scripts/drives_table.py [--results results/drives_VERSION]
+    python studies/drives/drives_table.py [--results studies/drives/results]
 
 Writes claims.md and claims.json beside the profiles' folders and prints the markdown."""
 
@@ -15,9 +15,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-import scpcore
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 PROFILES = ["urdf", "paper", "real"]
 ORDERINGS = ["wheels below every other DOF", "shoulder group below hand group"]
 POWER_RUN = "fetch_reach_s0_velocity_400"
@@ -145,7 +144,7 @@ def markdown(summaries: dict[str, dict[str, Any]]) -> str:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--results", default=str(ROOT / "results" / f"drives_{scpcore.__version__}"))
+    parser.add_argument("--results", default=str(ROOT / "studies" / "drives" / "results"))
     results = Path(parser.parse_args().results)
     summaries = {p: summarise(json.loads((results / p / "study.json").read_text()))
                  for p in PROFILES if (results / p / "study.json").is_file()}

@@ -2,7 +2,7 @@
 branch of each experiment of a discovery's first trials (the same starts, DOFs and sequences as the run), played
 on one world. A diagnostic for a robot whose discovery finds little (docs/objects.md, JackRabbot).
 
-  python scripts/discovery_reach_diagnostic.py [--robot jackrabbot] [--trials 30] [--length 10]
+  python studies/objects/discovery_reach_diagnostic.py [--robot jackrabbot] [--trials 30] [--length 10]
 """
 
 from __future__ import annotations

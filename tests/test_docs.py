@@ -1,0 +1,87 @@
+"""What README and docs name exists: every repository path they mention (in backticks or as a link) and every
+`scpcore.…` Python name. A page that names a file after it moved, or a function after it was renamed, fails here."""
+
+from __future__ import annotations
+
+import importlib
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+# The reference pages and the studies' pages; a pre-registration (protocol*.md) is kept as it was committed, so it
+# may name a path of its day.
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md")),
+         *sorted(p for p in (ROOT / "studies").glob("*/*.md") if not p.name.startswith("protocol"))]
+TOP_FOLDERS = ("cpp/", "python/", "assets/", "scripts/", "studies/", "benchmarks/", "docs/", "tests/", "results/",
+               ".ci/")
+BACKTICKED = re.compile(r"`([^`\s]+)`")
+LINK = re.compile(r"\]\(([^)\s#]+)(?:#[^)]*)?\)")
+PYTHON_NAME = re.compile(r"^scpcore(\.[A-Za-z_][A-Za-z0-9_]*)+$(?<!\.h)(?<!\.so)(?<!\.py)(?<!\.json)")
+# Placeholders a page writes for a family of paths (PROFILE/study.md, ROBOT.grip.json, <robot>_<scene>, *.csv).
+PLACEHOLDER = re.compile(r"[A-Z]{3,}|[<>*{}]|\.\.\.")
+
+
+def page_paths(page: Path) -> list[tuple[str, Path]]:
+    """(as written, resolved) for each repository path a page names: backticked from the repository root or the
+    page's folder (a study's page names its own results/), links from the page's folder."""
+    text = page.read_text()
+    found = []
+    for token in BACKTICKED.findall(text):
+        token = token.rstrip(".,:;)")
+        if token.startswith(TOP_FOLDERS) and not PLACEHOLDER.search(token):
+            path = token.split(":")[0]
+            found.append((token, page.parent / path if (page.parent / path).exists() else ROOT / path))
+    for target in LINK.findall(text):
+        if not re.match(r"^[a-z]+:", target) and not PLACEHOLDER.search(target):
+            found.append((target, (page.parent / target).resolve()))
+    return found
+
+
+def test_every_path_the_pages_name_exists() -> None:
+    missing = [f"{page.relative_to(ROOT)}: {written}" for page in PAGES for written, path in page_paths(page)
+               if not path.exists()]
+    assert not missing, "named but not there:\n" + "\n".join(missing)
+
+
+def python_name_exists(name: str) -> bool:
+    parts = name.split(".")
+    for split in range(len(parts), 0, -1):
+        try:
+            target = importlib.import_module(".".join(parts[:split]))
+        except ImportError:
+            continue
+        for attribute in parts[split:]:
+            if not hasattr(target, attribute):
+                return False
+            target = getattr(target, attribute)
+        return True
+    return False
+
+
+def test_every_scpcore_name_the_pages_mention_exists() -> None:
+    pytest.importorskip("stable_baselines3")  # the names of scpcore.rl and scpcore.envs.sb3 import it
+    missing = [f"{page.relative_to(ROOT)}: {token}" for page in PAGES for token in BACKTICKED.findall(page.read_text())
+               if PYTHON_NAME.match(token.rstrip(".,:;()")) and not python_name_exists(token.rstrip(".,:;()"))]
+    assert not missing, "named but not importable:\n" + "\n".join(missing)
+
+
+def test_the_check_sees_a_path_and_a_name_that_are_not_there(tmp_path: Path) -> None:
+    page = tmp_path / "page.md"
+    page.write_text("See `scripts/no_such_script.py` and [this](nowhere.md); `scpcore.stats.no_such_test`.")
+    assert [written for written, path in page_paths(page) if not path.exists()] == ["scripts/no_such_script.py",
+                                                                                    "nowhere.md"]
+    assert not python_name_exists("scpcore.stats.no_such_test") and python_name_exists("scpcore.stats.holm")
+
+
+def test_each_study_page_is_what_its_study_json_and_results_give() -> None:
+    shallow = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--is-shallow-repository"], capture_output=True,
+                             text=True)
+    if shallow.returncode != 0 or shallow.stdout.strip() != "false":
+        pytest.skip("the pages name commits from the history, which this checkout does not have in full")
+    done = subprocess.run([sys.executable, str(ROOT / "scripts" / "study_pages.py"), "--check"], capture_output=True,
+                          text=True)
+    assert done.returncode == 0, done.stdout + done.stderr

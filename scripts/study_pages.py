@@ -70,19 +70,21 @@ def committed_at(paths: list[Path | str]) -> list[tuple[str, str, str]]:
     relative = [str(p.relative_to(ROOT)) if isinstance(p, Path) else p for p in paths]
     if not relative:
         return []
-    log = git("log", "--reverse", "--format=%h%x09%ad%x09%s", "--date=short", "--", *relative) or ""
-    return [tuple(line.split("\t", 2)) for line in log.splitlines() if line.count("\t") == 2]  # type: ignore[misc]
+    log = git("log", "--reverse", "--format=%H%x09%ad%x09%s", "--date=short", "--", *relative) or ""
+    # Full hashes cut to 10 characters: %h's length grows with the repository, a page must not.
+    return [(commit[:10], date, subject) for commit, date, subject in
+            (line.split("\t", 2) for line in log.splitlines() if line.count("\t") == 2)]
 
 
 def first_written(entry: dict[str, str], folder: Path) -> str:
     """When a pre-registration was first committed: the commit that added its phrase to the file it was written in
     (README.md or a docs page, before the studies had folders), else the first commit of its own file."""
     if entry.get("written_in"):
-        log = git("log", "--reverse", "-S", entry["phrase"], "--format=%h %ad", "--date=short", "--",
+        log = git("log", "--reverse", "-S", entry["phrase"], "--format=%H %ad", "--date=short", "--",
                   entry["written_in"]) or ""
         if log:
             commit, date = log.splitlines()[0].split()
-            return f"first committed {commit} ({date}) in `{entry['written_in']}`"
+            return f"first committed {commit[:10]} ({date}) in `{entry['written_in']}`"
         return f"not found in the history of `{entry['written_in']}`"
     commits = committed_at([folder / entry["file"]])
     return f"first committed {commits[0][0]} ({commits[0][1]})" if commits else "not committed yet"

@@ -21,6 +21,7 @@ import numpy as np
 from . import __version__, library_path
 from .distances import DISTANCES
 from .distances.vgg16 import DEVICES, PRECISIONS
+from .engine import assets
 from .engine.model import Model
 from .engine.options import ACTION_INTERFACES, DRIVE_PROFILES, GL_BACKENDS, SOLVERS
 from .engine.renderer import Renderer
@@ -344,11 +345,12 @@ def _add_run_settings(parser: argparse.ArgumentParser) -> None:
 
 def _add_robot_and_scene(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--robot", default="fetch",
-                        help="bundled robot (fetch, jackrabbot) or a URDF path (default: fetch)")
+                        help=f"bundled robot ({', '.join(assets.bundled_robots())}) or a URDF path (default: fetch)")
     parser.add_argument("--camera-link", default="eyes",
                         help="link whose +x axis the camera looks along (default: eyes)")
     parser.add_argument("--scene", default="apartment",
-                        help="bundled scene (apartment, office) or a scene JSON path (default: apartment)")
+                        help=f"bundled scene ({', '.join(assets.bundled_scenes())}) or a scene JSON path (default: "
+                             "apartment)")
     parser.add_argument("--scene-seed", type=int, default=0,
                         help="0: objects where the scene puts them; else moved at random on their surfaces")
     parser.add_argument("--fixed-base", action="store_true",

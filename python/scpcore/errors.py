@@ -1,4 +1,7 @@
-"""Typed exceptions for scpcore, one per C status code, each carrying the C library's message."""
+"""Typed exceptions for scpcore: one per C status code, each carrying the C library's message (STATUS_ERRORS maps
+the codes), and the Python layers' own: WeightsError (VGG16 weights), LibraryNotFoundError (the library lookup),
+ProvenanceError (a resumed run on another setup) and ReplayMismatchError (a replay that differs
+from its log)."""
 
 from __future__ import annotations
 

@@ -37,11 +37,23 @@ def test_two_threads_running_one_pool_at_once_get_the_bytes_of_a_single_call(apa
         assert np.array_equal(result.final_states, expected.final_states)
 
 
-def test_freeing_null_is_a_no_op_for_every_handle_type() -> None:
+def test_freeing_null_is_a_no_op_for_every_handle_type(tmp_path) -> None:
+    # A failed call leaves its message; freeing null handles touches neither it nor the library's use afterwards.
+    options = ffi.new("scp_model_options*")
+    lib.scp_model_options_default(options)
+    path = ffi.new("char[]", str(tmp_path / "missing.urdf").encode())
+    options.robot_path = path
+    model = ffi.new("scp_model**")
+    assert lib.scp_model_create(options, model) != 0 and model[0] == ffi.NULL
+    message = ffi.string(lib.scp_last_error())
+    assert b"missing.urdf" in message
     lib.scp_model_free(ffi.NULL)
     lib.scp_world_free(ffi.NULL)
     lib.scp_renderer_free(ffi.NULL)
     lib.scp_pool_free(ffi.NULL)
+    lib.scp_env_pool_free(ffi.NULL)
+    assert ffi.string(lib.scp_last_error()) == message
+    assert scpcore.Model("fetch").dof_count == 10
 
 
 def test_a_renderer_made_on_one_thread_renders_and_is_freed_on_others(apartment: scpcore.Model) -> None:

@@ -1,2 +1,2 @@
-"""The SCP-guided RL experiment (scp-bench rl): PPO runs on all, SCP-selected and random DOF subsets, and its
-report."""
+"""The SCP-guided RL experiment (scp-bench rl): SAC (or TQC) with hindsight experience replay on all DOFs, the
+SCP-lowest and -highest, the fastest-gripper and random DOF subsets; the ceiling controller and the report."""

@@ -93,6 +93,19 @@ def test_a_resumed_run_classifies_as_an_uninterrupted_one(tmp_path: Path, bench_
     assert discovery.objects() == reference.objects()
     stored = json.loads((tmp_path / "run" / "objects.json").read_text())
     assert stored["objects"] == reference.objects()
+    # SC against each baseline on the same touched objects: the scores' own movable F1s, and McNemar's counts of
+    # the objects only one of the two got right.
+    touched = [o for o in stored["objects"] if o["touched"] and o["truth"] in ("movable", "immovable")]
+    for comparison in stored["comparisons"]["touched"]:
+        second = comparison["second"]
+        assert comparison["objects"] == len(touched)
+        for key, method in (("f1_first", "sc"), ("f1_second", second)):
+            assert comparison[key] == pytest.approx(stored["scores"][method]["touched"]["movable"]["f1"])
+        only_sc = sum(o["sc"]["predicted"] == o["truth"] != o[second]["predicted"] for o in touched)
+        only_baseline = sum(o[second]["predicted"] == o["truth"] != o["sc"]["predicted"] for o in touched)
+        assert (comparison["mcnemar"]["only_first_right"], comparison["mcnemar"]["only_second_right"]) == (
+            only_sc, only_baseline)
+    assert [c["second"] for c in stored["comparisons"]["touched"]] == ["baseline", "interaction"]
     rows = (tmp_path / "run" / "objects.csv").read_text().splitlines()
     assert len(rows) == 1 + len(reference.objects()) and rows[0].startswith("segment_id,name,category,truth")
     assert (tmp_path / "run" / "objects.png").stat().st_size > 10_000
@@ -258,6 +271,8 @@ def test_the_command_line_prints_both_methods_and_refuses_a_second_run_in_one_di
     assert "6 trials, 12 SC-experiments on shoulder, elbow from anywhere starts" in printed
     assert "SC method                  movable" in printed and "single-sequence baseline   immovable" in printed
     assert "On all objects seen:" in printed
+    assert "SC against the single-sequence baseline on the same" in printed
+    assert "SC against the interaction baseline on the same" in printed and "(bootstrap over objects)" in printed
     assert main(arguments) == 2
     assert "already holds a run" in capsys.readouterr().err
     assert main(["objects", "--out", str(tmp_path / "cli"), "--resume"]) == 0

@@ -125,17 +125,20 @@ def paired_comparison(objects: Sequence[PairedObject], seed: int = 0,
             "mcnemar": mcnemar_exact(first == truth, second == truth)}
 
 
-def paired_objects(records: Sequence[dict[str, Any]], cluster: str, subset: str = "touched", *,
+def paired_objects(records: Sequence[dict[str, Any]], cluster: str | None, subset: str = "touched", *,
                    first: str = "sc", second: str = "baseline") -> list[PairedObject]:
     """The scored objects of one discovery (its `objects()` records, or objects.json's "objects") as two of its
     methods called them: those the arm touched ("touched") or every one seen ("seen"), truth movable or immovable
-    (a movable object the arm never moved and the floor are left out, as the scores leave them out)."""
+    (a movable object the arm never moved and the floor are left out, as the scores leave them out). cluster: the
+    scene they all belong to, or None for each object its own cluster (a bootstrap over the objects of one
+    scene)."""
     if subset not in ("touched", "seen"):
         raise InvalidArgumentError(f"subset: expected 'touched' or 'seen', got {subset!r}")
     for name, method in (("first", first), ("second", second)):
         if not records or method not in records[0]:
             raise InvalidArgumentError(f"{name}: the records hold no method {method!r}")
-    return [PairedObject(cluster, r["truth"], r[first]["predicted"], r[second]["predicted"]) for r in records
+    return [PairedObject(cluster if cluster is not None else f"object {r['segment_id']}", r["truth"],
+                         r[first]["predicted"], r[second]["predicted"]) for r in records
             if r.get("truth") in SCORED_CLASSES and r[subset]]
 
 

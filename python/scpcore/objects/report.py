@@ -14,6 +14,7 @@ from ..engine.starts import sample_trial_starts
 from ..runs import page
 from ..runs.files import write_json
 from .classify import METHODS
+from .paired import paired_comparison, paired_objects
 from .scoring import NOT_MOVED
 
 if TYPE_CHECKING:
@@ -123,6 +124,8 @@ def format_summary(summary: dict[str, Any]) -> str:
                 lines.append(f"  {METHOD_NAMES[method]:<26} {label:<10} {entry['support']:>3} {entry['predicted']:>4}  "
                              f"{_interval(entry, 'precision'):>19}  {_interval(entry, 'recall'):>19}  "
                              f"{_interval(entry, 'f1'):>19}")
+        for comparison in summary.get("comparisons", {}).get(subset, []):
+            lines.append("  " + format_comparison(comparison))
         not_moved = summary["scores"]["sc"][subset]["not_moved"]
         if not_moved:
             calls = {m: summary["scores"][m][subset]["not_moved"] for m in METHODS}
@@ -132,12 +135,43 @@ def format_summary(summary: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def comparisons(objects: list[dict[str, Any]]) -> dict[str, list[dict[str, Any]]]:
+    """SC against each baseline on the same objects, per subset: movable F1 of both, their difference with a 95 %
+    percentile bootstrap over objects, and McNemar's exact test on per-object correctness (objects.paired; the
+    replication does the same over scenes)."""
+    found: dict[str, list[dict[str, Any]]] = {}
+    for subset in ("touched", "seen"):
+        found[subset] = []
+        for baseline in (m for m in METHODS if m != "sc"):
+            paired = paired_objects(objects, None, subset, first="sc", second=baseline)
+            if paired:
+                result = paired_comparison(paired)
+                for key in ("f1_first", "f1_second", "f1_difference"):  # undefined (nan) F1: null in JSON
+                    result[key] = None if np.isnan(result[key]) else result[key]
+                found[subset].append({"first": "sc", "second": baseline, **result})
+    return found
+
+
+def format_comparison(c: dict[str, Any]) -> str:
+    def ci(values: list[float | None]) -> str:
+        return "[-, -]" if values[0] is None else f"[{values[0]:+.2f}, {values[1]:+.2f}]"
+
+    def value(v: float | None, sign: str = "") -> str:
+        return "-" if v is None else f"{v:{sign}.2f}"
+
+    m = c["mcnemar"]
+    return (f"SC against the {METHOD_NAMES[c['second']]} on the same {c['objects']} objects: movable F1 "
+            f"{value(c['f1_first'])} vs {value(c['f1_second'])}, difference {value(c['f1_difference'], '+')} "
+            f"{ci(c['f1_difference_ci95'])} (bootstrap over objects); McNemar {m['only_first_right']} only SC right, "
+            f"{m['only_second_right']} only the baseline, p = {m['p']:.2g}")
+
+
 def write_outputs(directory: Path, discovery: "Discovery", views: list[tuple[np.ndarray, np.ndarray]],
                   header: dict[str, Any]) -> dict[str, Any]:
     objects = discovery.objects()
     summary = {**header, "trials": len(discovery.trials),
                "experiments": sum(len(t.experiments) for t in discovery.trials),
-               "scores": discovery.scores, "objects": objects,
+               "scores": discovery.scores, "objects": objects, "comparisons": comparisons(objects),
                "definitions": {
                    "movable": "some experiment showed the segment moving (outside the robot's own pixels)",
                    "immovable": "no experiment showed it moving, and some showed the arm held back against it",
@@ -147,6 +181,9 @@ def write_outputs(directory: Path, discovery: "Discovery", views: list[tuple[np.
                             "touched and never moved 1 cm or 5 degrees, left out of both classes' scores, as is the floor",
                    "touched": "the robot touched it in some experiment (contact log, support left out)",
                    "intervals": "95 % percentile bootstrap over objects, 2000 resamples",
+                   "comparisons": "SC minus each baseline on the same objects: movable F1 difference with a 95 % "
+                                  "percentile bootstrap over objects (4000 resamples, seed 0), exact McNemar on "
+                                  "per-object correctness",
                    "methods": {
                        "sc": "the two end views of an SC-experiment compared with each other",
                        "baseline": "each branch's end view against the start view, and the acting joint against "

@@ -117,7 +117,10 @@ target_link_libraries(scpcore_envs PUBLIC scpcore_batch)
 add_library(scpcore_engine INTERFACE)
 target_link_libraries(scpcore_engine INTERFACE scpcore_envs)
 
-add_library(scpcore SHARED cpp/src/capi/scpcore_capi.cpp)
+# The C ABI, one source per section of scpcore.h.
+set(SCPCORE_CAPI_SOURCES cpp/src/capi/common_api.cpp cpp/src/capi/model_api.cpp cpp/src/capi/world_api.cpp
+    cpp/src/capi/renderer_api.cpp cpp/src/capi/pool_api.cpp cpp/src/capi/envs_api.cpp)
+add_library(scpcore SHARED ${SCPCORE_CAPI_SOURCES})
 target_compile_options(scpcore PRIVATE ${SCPCORE_WARNINGS})
 target_link_libraries(scpcore PRIVATE scpcore_engine)
 # Export only the scp_ C ABI; the engine and its dependencies stay internal.
@@ -171,7 +174,7 @@ if(SCPCORE_FUZZ)
   set_target_properties(scpcore PROPERTIES EXCLUDE_FROM_ALL ON)
   # Each target drives the C ABI (compiled in, so coverage reaches it) with bytes from libFuzzer.
   foreach(fuzz_name fuzz_state fuzz_model fuzz_batch)
-    add_executable(${fuzz_name} cpp/fuzz/${fuzz_name}.cpp cpp/src/capi/scpcore_capi.cpp)
+    add_executable(${fuzz_name} cpp/fuzz/${fuzz_name}.cpp ${SCPCORE_CAPI_SOURCES})
     target_compile_options(${fuzz_name} PRIVATE ${SCPCORE_WARNINGS})
     target_compile_definitions(${fuzz_name} PRIVATE SCPCORE_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/assets")
     target_link_libraries(${fuzz_name} PRIVATE scpcore_engine)

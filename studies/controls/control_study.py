@@ -1,4 +1,4 @@
-"""The control study of docs/controls.md ("Protocol"): SCP runs with the empty control for the decomposition
+"""The control study (its protocol: studies/controls/protocol.md): SCP runs with the empty control for the decomposition
 (Fetch and JackRabbot, apartment, furniture and reach starts, seeds 0 and 2026, velocity and position actions),
 the sensitivity to action scale and sequence length, and one 400-trial run; then a compact summary of every run
 (studies/controls/results/study.json, study.md and each run's scp.csv).
@@ -6,11 +6,13 @@ the sensitivity to action scale and sequence length, and one 400-trial run; then
     python studies/controls/control_study.py [--part decomposition|sensitivity|static|power|all] [--refresh]
     python studies/controls/control_study.py --part profiles --drives urdf|paper|real [--refresh]
 
---part profiles is the drive-profile study of docs/drives.md (its protocol: studies/drives/protocol.md): under one
+--part profiles is the drive-profile study (its protocol: studies/drives/protocol.md): under one
 drive profile, the velocity-action decomposition runs (empty control, both seeds), the static-control runs
 (seed 0) and the 400-trial run; its summary goes to studies/drives/results/<profile>.
 
-Finished runs in --out are reused, interrupted ones resumed, so the study can be stopped and started again."""
+Finished runs in --out are reused, interrupted ones resumed, so the study can be stopped and started again; from a
+clean clone (no --out yet) it reruns every run. --refresh recomputes the summaries with this code from the run
+directories of an earlier rerun (they hold the trial logs and images, and are not committed)."""
 
 from __future__ import annotations
 

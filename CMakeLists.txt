@@ -109,7 +109,7 @@ scpcore_layer(scpcore_envs
   cpp/src/envs/tasks/reach.cpp
   cpp/src/envs/tasks/push.cpp
   cpp/src/envs/tasks/reach_point.cpp
-  cpp/src/envs/env_pool.cpp
+  cpp/src/envs/env_batch.cpp
   cpp/src/envs/start_bank.cpp)
 target_link_libraries(scpcore_envs PUBLIC scpcore_batch)
 

@@ -70,7 +70,7 @@ def main() -> int:
     print(f"objects.json       {json_hash(objects / 'objects.json')}")
     print(f"trials.jsonl       {lines_hash(objects / 'trials.jsonl')}")
 
-    from scpcore.envs.pool import EnvBatch
+    from scpcore.envs.batch import EnvBatch
 
     model = scpcore.Model("fetch", "apartment", **drives)
     pool = EnvBatch(model, 4, num_threads=2)

@@ -212,17 +212,17 @@ TEST(CApi, EnvOptionsNameTheirTaskFromTheTaskList) {
     scp_env_options_default(&options);
     EXPECT_STREQ(options.task, "push");
     options.num_threads = 1;
-    scp_env_pool* pool = reinterpret_cast<scp_env_pool*>(0x1);
+    scp_env_batch* pool = reinterpret_cast<scp_env_batch*>(0x1);
     options.task = "fly";
-    EXPECT_EQ(scp_env_pool_create(model, &options, 1, &pool), SCP_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(scp_env_batch_create(model, &options, 1, &pool), SCP_ERR_INVALID_ARGUMENT);
     EXPECT_EQ(pool, nullptr);
     EXPECT_NE(std::string(scp_last_error()).find("expected one of reach, push"), std::string::npos)
         << scp_last_error();
     options.task = nullptr;
-    EXPECT_EQ(scp_env_pool_create(model, &options, 1, &pool), SCP_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(scp_env_batch_create(model, &options, 1, &pool), SCP_ERR_INVALID_ARGUMENT);
     options.task = "reach";
-    ASSERT_EQ(scp_env_pool_create(model, &options, 1, &pool), SCP_OK) << scp_last_error();
-    scp_env_pool_free(pool);
+    ASSERT_EQ(scp_env_batch_create(model, &options, 1, &pool), SCP_OK) << scp_last_error();
+    scp_env_batch_free(pool);
     scp_model_free(model);
 }
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "envs/env_pool.h"
+#include "envs/env_batch.h"
 #include "envs/start_bank.h"
 #include "envs/task_registry.h"
 #include "model/kinematics.h"
@@ -18,8 +18,8 @@ using scp::testing::make_model;
 
 namespace {
 
-scp::EnvPoolOptions arm_options(const scp::Model& model, int threads) {
-    scp::EnvPoolOptions options;
+scp::EnvBatchOptions arm_options(const scp::Model& model, int threads) {
+    scp::EnvBatchOptions options;
     options.num_threads = threads;
     options.task.max_steps = 4;  // every environment ends and auto-resets within the test
     for (const char* name : {"shoulder_pan_joint", "elbow_flex_joint", "wrist_flex_joint"})
@@ -30,7 +30,7 @@ scp::EnvPoolOptions arm_options(const scp::Model& model, int threads) {
 struct Outputs {
     std::vector<double> observations, rewards;
     std::vector<uint8_t> terminated, truncated, success;
-    explicit Outputs(const scp::EnvPool& pool)
+    explicit Outputs(const scp::EnvBatch& pool)
         : observations(pool.count() * pool.observation_size()), rewards(pool.count()), terminated(pool.count()),
           truncated(pool.count()), success(pool.count()) {}
     scp::EnvStepSpec spec(const std::vector<double>& actions) {
@@ -53,12 +53,12 @@ struct Outputs {
 
 }  // namespace
 
-TEST(EnvPool, ManyEnvironmentsInOnePoolGiveTheBytesOfEachAlone) {
+TEST(EnvBatch, ManyEnvironmentsInOnePoolGiveTheBytesOfEachAlone) {
     auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
     const size_t count = 3, steps = 10;
-    scp::EnvPool together(model, arm_options(*model, 2), count);
-    std::vector<std::unique_ptr<scp::EnvPool>> alone;
-    for (size_t e = 0; e < count; ++e) alone.push_back(std::make_unique<scp::EnvPool>(model, arm_options(*model, 1), 1));
+    scp::EnvBatch together(model, arm_options(*model, 2), count);
+    std::vector<std::unique_ptr<scp::EnvBatch>> alone;
+    for (size_t e = 0; e < count; ++e) alone.push_back(std::make_unique<scp::EnvBatch>(model, arm_options(*model, 1), 1));
     const std::vector<uint64_t> seeds = {11, 12, 13};
     Outputs all(together);
     together.reset(seeds.data(), seeds.size(), all.observations.data(), all.observations.size(), nullptr, 0);
@@ -86,9 +86,9 @@ TEST(EnvPool, ManyEnvironmentsInOnePoolGiveTheBytesOfEachAlone) {
     EXPECT_GE(ends, static_cast<int>(count));
 }
 
-TEST(EnvPool, ARefusedStepMovesNoEnvironment) {
+TEST(EnvBatch, ARefusedStepMovesNoEnvironment) {
     auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
-    scp::EnvPool refused(model, arm_options(*model, 2), 2), clean(model, arm_options(*model, 2), 2);
+    scp::EnvBatch refused(model, arm_options(*model, 2), 2), clean(model, arm_options(*model, 2), 2);
     const std::vector<uint64_t> seeds = {5, 6};
     Outputs a(refused), b(clean);
     refused.reset(seeds.data(), 2, a.observations.data(), a.observations.size(), nullptr, 0);
@@ -103,7 +103,7 @@ TEST(EnvPool, ARefusedStepMovesNoEnvironment) {
     EXPECT_EQ(a.observations, b.observations);
 }
 
-TEST(EnvPool, ThePushGoalLiesOnTheObjectsSurfaceAtTheDrawnDistance) {
+TEST(EnvBatch, ThePushGoalLiesOnTheObjectsSurfaceAtTheDrawnDistance) {
     auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
     scp::World world(model);
     scp::TaskOptions options = scp::default_task_options();
@@ -120,7 +120,7 @@ TEST(EnvPool, ThePushGoalLiesOnTheObjectsSurfaceAtTheDrawnDistance) {
     }
 }
 
-TEST(EnvPool, TheReachGoalIsWhereTheObjectStarts) {
+TEST(EnvBatch, TheReachGoalIsWhereTheObjectStarts) {
     auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
     scp::World world(model);
     scp::TaskOptions options = scp::default_task_options();
@@ -192,12 +192,12 @@ TEST(StartBank, ABankedPoolGivesTheSameBytesOnAnyThreadsDrawnAheadOrOnDemand) {
     std::vector<std::vector<double>> runs;
     for (int run = 0; run < 3; ++run) {
         const int threads = run == 0 ? 1 : 2;
-        scp::EnvPoolOptions options = arm_options(*model, threads);
+        scp::EnvBatchOptions options = arm_options(*model, threads);
         options.task.name = "reach_point";
         options.task.reward_type = scp::RewardType::Sparse;
         options.start_bank_size = 3;
         options.start_bank_seed = 7;
-        scp::EnvPool pool(model, options, 4);
+        scp::EnvBatch pool(model, options, 4);
         if (run == 2) pool.draw_start_bank();
         const std::vector<uint64_t> seeds = {1, 2, 3, 4};
         Outputs out(pool);

@@ -40,7 +40,7 @@ def measure_hold_still(folder: Path) -> dict[str, Any]:
     import scpcore
     from scpcore.engine.starts import START_DISTRIBUTIONS
     from scpcore.envs.gym import engine_seed, goal_observations
-    from scpcore.envs.pool import EnvBatch
+    from scpcore.envs.batch import EnvBatch
     from scpcore.rl.learner import EPISODE_STEPS
     from scpcore.rl.parameters import RlParameters
 

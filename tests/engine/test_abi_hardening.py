@@ -51,7 +51,7 @@ def test_freeing_null_is_a_no_op_for_every_handle_type(tmp_path) -> None:
     lib.scp_world_free(ffi.NULL)
     lib.scp_renderer_free(ffi.NULL)
     lib.scp_pool_free(ffi.NULL)
-    lib.scp_env_pool_free(ffi.NULL)
+    lib.scp_env_batch_free(ffi.NULL)
     assert ffi.string(lib.scp_last_error()) == message
     assert scpcore.Model("fetch").dof_count == 10
 

@@ -521,8 +521,9 @@ void scp_pool_reset_stage_times(scp_pool* pool);
 /* N task environments stepped in one call on worker threads (a vector environment), each with its own world:
  * actions in, observations, rewards and end flags out, in caller buffers. An environment whose episode ended is
  * reset by the next step call (gymnasium's next-step auto-reset: that call returns its first observation with
- * reward 0 and no end flag), or with SCP_AUTORESET_SAME_STEP by the step that ended it. Results depend only on each environment's seed and actions, not on threads. */
-typedef struct scp_env_pool scp_env_pool;
+ * reward 0 and no end flag), or with SCP_AUTORESET_SAME_STEP by the step that ended it. Results depend only on
+ * each environment's seed and actions, not on threads. */
+typedef struct scp_env_batch scp_env_batch;
 
 /* The tasks an environment can run ("reach", "push", ...), index 0 .. scp_task_count() - 1: each one's name (what
  * scp_env_options.task takes) and a one-line description of its goal, reward, success and failure. The strings
@@ -614,33 +615,33 @@ typedef struct scp_env_step {
 } scp_env_step;
 
 void scp_env_options_default(scp_env_options* options);
-scp_status scp_env_pool_create(const scp_model* model, const scp_env_options* options, size_t env_count,
-                               scp_env_pool** out_pool);
-void scp_env_pool_free(scp_env_pool* pool);
-scp_status scp_env_pool_get_info(const scp_env_pool* pool, scp_env_info* out_info);
+scp_status scp_env_batch_create(const scp_model* model, const scp_env_options* options, size_t env_count,
+                               scp_env_batch** out_pool);
+void scp_env_batch_free(scp_env_batch* pool);
+scp_status scp_env_batch_get_info(const scp_env_batch* pool, scp_env_info* out_info);
 /* New episodes: seeds[env_count] (episode 0 of each), or seeds NULL and seeds_size 0: each environment starts the
  * next episode of its seed, as an auto-reset would; observations[env_count * observation_size]; images as in
  * scp_env_step. */
-scp_status scp_env_pool_reset(scp_env_pool* pool, const uint64_t* seeds, size_t seeds_size, double* observations,
+scp_status scp_env_batch_reset(scp_env_batch* pool, const uint64_t* seeds, size_t seeds_size, double* observations,
                               size_t observations_size, uint8_t* images, size_t images_size);
-/* The observation's named parts in order, index 0 .. scp_env_pool_observation_field_count() - 1: "joint_positions",
+/* The observation's named parts in order, index 0 .. scp_env_batch_observation_field_count() - 1: "joint_positions",
  * "joint_velocities", "drive_lags", "base_pose", "base_velocity", "grip", then with a task object
  * "object_position", "object_quaternion", "grip_to_object", "object_linear_velocity", "object_angular_velocity",
  * then "goal" and "object_to_goal" or "grip_to_goal" (shaped) or "achieved_goal" and "desired_goal"
  * (goal-conditioned); each with its first double and count (scp_env_info.observation_size). Names are static. */
-int32_t scp_env_pool_observation_field_count(const scp_env_pool* pool);
-scp_status scp_env_pool_get_observation_field(const scp_env_pool* pool, int32_t index, const char** out_name,
+int32_t scp_env_batch_observation_field_count(const scp_env_batch* pool);
+scp_status scp_env_batch_get_observation_field(const scp_env_batch* pool, int32_t index, const char** out_name,
                                               size_t* out_offset, size_t* out_size);
 /* Every action is checked before any environment moves. */
-scp_status scp_env_pool_step(scp_env_pool* pool, const scp_env_step* step);
+scp_status scp_env_batch_step(scp_env_batch* pool, const scp_env_step* step);
 /* Draws every start of the pool's start bank not drawn yet, on its threads (otherwise each is drawn when an episode
  * first picks it), so that no later reset pays for one; the environments are left as they are. Refused without a
  * bank. */
-scp_status scp_env_pool_draw_start_bank(scp_env_pool* pool);
+scp_status scp_env_batch_draw_start_bank(scp_env_batch* pool);
 /* The goal-conditioned reward and success of count pairs of goals (goal_size doubles each; goals_size =
  * count * goal_size), exactly as a step computes them (hindsight relabelling); success may be NULL. Refused for a
  * pool with the shaped reward. */
-scp_status scp_env_pool_compute_reward(const scp_env_pool* pool, const double* achieved, const double* desired,
+scp_status scp_env_batch_compute_reward(const scp_env_batch* pool, const double* achieved, const double* desired,
                                        size_t goals_size, size_t count, double* out_rewards, uint8_t* out_success);
 
 #ifdef __cplusplus

@@ -1,4 +1,4 @@
-// The C ABI, environments: the scp_env_pool_* entry points of scpcore.h (see common_api.cpp for
+// The C ABI, environments: the scp_env_batch_* entry points of scpcore.h (see common_api.cpp for
 // the conventions).
 #include "capi/internal.h"
 
@@ -51,14 +51,14 @@ void scp_env_options_default(scp_env_options* options) {
     options->action_scales_size = 0;
 }
 
-scp_status scp_env_pool_create(const scp_model* model, const scp_env_options* options, size_t env_count,
-                               scp_env_pool** out_pool) {
+scp_status scp_env_batch_create(const scp_model* model, const scp_env_options* options, size_t env_count,
+                               scp_env_batch** out_pool) {
     if (out_pool) *out_pool = nullptr;
     return guarded([&] {
         const scp::Model& m = model_of(model);
         require(options, "options");
         require(out_pool, "out_pool");
-        scp::EnvPoolOptions parsed;
+        scp::EnvBatchOptions parsed;
         require(options->task, "env options.task");
         parsed.task.name = options->task;  // checked against the registry by the tasks
         if (options->dofs && *options->dofs) {
@@ -106,17 +106,17 @@ scp_status scp_env_pool_create(const scp_model* model, const scp_env_options* op
         } else if (options->action_scales) {
             scp::fail(SCP_ERR_INVALID_ARGUMENT, "env options.action_scales: given with action_scales_size 0");
         }
-        *out_pool = new scp_env_pool{std::make_unique<scp::EnvPool>(model->model, parsed, env_count)};
+        *out_pool = new scp_env_batch{std::make_unique<scp::EnvBatch>(model->model, parsed, env_count)};
     });
 }
 
-void scp_env_pool_free(scp_env_pool* pool) { delete pool; }
+void scp_env_batch_free(scp_env_batch* pool) { delete pool; }
 
-scp_status scp_env_pool_get_info(const scp_env_pool* pool, scp_env_info* out_info) {
+scp_status scp_env_batch_get_info(const scp_env_batch* pool, scp_env_info* out_info) {
     return guarded([&] {
         require(pool, "pool");
         require(out_info, "out_info");
-        const scp::EnvPool& p = *pool->pool;
+        const scp::EnvBatch& p = *pool->pool;
         out_info->env_count = p.count();
         out_info->observation_size = p.observation_size();
         out_info->action_size = p.action_size();
@@ -130,7 +130,7 @@ scp_status scp_env_pool_get_info(const scp_env_pool* pool, scp_env_info* out_inf
     });
 }
 
-int32_t scp_env_pool_observation_field_count(const scp_env_pool* pool) {
+int32_t scp_env_batch_observation_field_count(const scp_env_batch* pool) {
     int32_t count = -1;
     guarded([&] {
         require(pool, "pool");
@@ -139,7 +139,7 @@ int32_t scp_env_pool_observation_field_count(const scp_env_pool* pool) {
     return count;
 }
 
-scp_status scp_env_pool_get_observation_field(const scp_env_pool* pool, int32_t index, const char** out_name,
+scp_status scp_env_batch_get_observation_field(const scp_env_batch* pool, int32_t index, const char** out_name,
                                               size_t* out_offset, size_t* out_size) {
     return guarded([&] {
         require(pool, "pool");
@@ -156,14 +156,14 @@ scp_status scp_env_pool_get_observation_field(const scp_env_pool* pool, int32_t 
     });
 }
 
-scp_status scp_env_pool_draw_start_bank(scp_env_pool* pool) {
+scp_status scp_env_batch_draw_start_bank(scp_env_batch* pool) {
     return guarded([&] {
         require(pool, "pool");
         pool->pool->draw_start_bank();
     });
 }
 
-scp_status scp_env_pool_compute_reward(const scp_env_pool* pool, const double* achieved, const double* desired,
+scp_status scp_env_batch_compute_reward(const scp_env_batch* pool, const double* achieved, const double* desired,
                                        size_t goals_size, size_t count, double* out_rewards, uint8_t* out_success) {
     return guarded([&] {
         require(pool, "pool");
@@ -171,7 +171,7 @@ scp_status scp_env_pool_compute_reward(const scp_env_pool* pool, const double* a
     });
 }
 
-scp_status scp_env_pool_reset(scp_env_pool* pool, const uint64_t* seeds, size_t seeds_size, double* observations,
+scp_status scp_env_batch_reset(scp_env_batch* pool, const uint64_t* seeds, size_t seeds_size, double* observations,
                               size_t observations_size, uint8_t* images, size_t images_size) {
     return guarded([&] {
         require(pool, "pool");
@@ -179,7 +179,7 @@ scp_status scp_env_pool_reset(scp_env_pool* pool, const uint64_t* seeds, size_t 
     });
 }
 
-scp_status scp_env_pool_step(scp_env_pool* pool, const scp_env_step* step) {
+scp_status scp_env_batch_step(scp_env_batch* pool, const scp_env_step* step) {
     return guarded([&] {
         require(pool, "pool");
         require(step, "step");

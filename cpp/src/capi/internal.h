@@ -12,7 +12,7 @@
 #include <string>
 
 #include "batch/pool.h"
-#include "envs/env_pool.h"
+#include "envs/env_batch.h"
 #include "envs/task_registry.h"
 #include "common/error.h"
 #include "common/pose_array.h"
@@ -36,8 +36,8 @@ struct scp_pool {
     std::unique_ptr<scp::Pool> pool;
 };
 
-struct scp_env_pool {
-    std::unique_ptr<scp::EnvPool> pool;
+struct scp_env_batch {
+    std::unique_ptr<scp::EnvBatch> pool;
 };
 
 namespace scp::capi {

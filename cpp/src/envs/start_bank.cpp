@@ -4,7 +4,7 @@
 
 #include "common/error.h"
 #include "common/random.h"
-#include "envs/env_pool.h"
+#include "envs/env_batch.h"
 
 namespace scp {
 

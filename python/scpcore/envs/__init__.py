@@ -7,7 +7,7 @@ from __future__ import annotations
 import warnings
 from typing import Any
 
-from .pool import EnvBatch, StepResult
+from .batch import EnvBatch, StepResult
 
 __all__ = ["EnvBatch", "StepResult"]
 

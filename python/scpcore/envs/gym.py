@@ -39,7 +39,7 @@ from ..engine.model import Model
 from ..engine.options import goal_conditioned_task_names, task_names
 from ..engine.starts import START_DISTRIBUTIONS
 from ..errors import InvalidArgumentError
-from .pool import EnvBatch
+from .batch import EnvBatch
 from .scales import action_scales_for
 
 ROBOTS = {"Fetch": "fetch", "JackRabbot": "jackrabbot"}

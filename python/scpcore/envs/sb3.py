@@ -17,7 +17,7 @@ from ..engine.options import SamplerOptions
 from ..errors import InvalidArgumentError
 from .gym import (action_space, clipped, engine_seed, failures, flat_observation_space, goal_observation_space,
                   goal_observations)
-from .pool import EnvBatch
+from .batch import EnvBatch
 
 
 class Sb3VecEnv(VecEnv):

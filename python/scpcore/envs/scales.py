@@ -26,7 +26,7 @@ from ..engine.model import Model
 from ..engine.options import SamplerOptions
 from ..engine.starts import START_DISTRIBUTIONS
 from ..errors import InvalidArgumentError
-from .pool import EnvBatch
+from .batch import EnvBatch
 
 GRIP_STEP_M = 0.05   # the most a full action may move the grip point (the rule's bound)
 SCALE_STARTS = 32    # bank entries the median runs over

@@ -15,7 +15,7 @@ from typing import Sequence
 import numpy as np
 
 from ..engine.model import Model
-from ..envs.pool import EnvBatch
+from ..envs.batch import EnvBatch
 
 DIFFERENCE = 1e-4  # rad or m: the forward-kinematics step of the Jacobian
 DAMPING = 1e-3     # of the damped least squares, m^2

@@ -16,7 +16,7 @@ import numpy as np
 from ..engine.model import Model
 from ..engine.starts import START_DISTRIBUTIONS
 from ..envs.gym import engine_seed, goal_observations
-from ..envs.pool import EnvBatch
+from ..envs.batch import EnvBatch
 from .parameters import RlParameters
 
 EPISODE_STEPS = 50  # the registered ids' max_episode_steps

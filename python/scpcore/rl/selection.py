@@ -11,7 +11,7 @@ import numpy as np
 from ..engine.model import Model
 from ..engine.starts import START_DISTRIBUTIONS
 from ..envs.gym import engine_seed
-from ..envs.pool import EnvBatch
+from ..envs.batch import EnvBatch
 
 
 def tie_order(names: Sequence[str]) -> list[int]:

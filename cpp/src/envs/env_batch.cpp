@@ -1,4 +1,4 @@
-#include "envs/env_pool.h"
+#include "envs/env_batch.h"
 
 #include <string>
 
@@ -23,7 +23,7 @@ uint64_t episode_seed(uint64_t seed, uint64_t episode) {
     return random.next_u64();
 }
 
-EnvPool::EnvPool(std::shared_ptr<const Model> model, const EnvPoolOptions& options, size_t count)
+EnvBatch::EnvBatch(std::shared_ptr<const Model> model, const EnvBatchOptions& options, size_t count)
     : model_(std::move(model)), options_(options) {
     if (count == 0 || count > 65536)
         fail(SCP_ERR_INVALID_ARGUMENT, "env pool: env_count must lie in [1, 65536], got " + std::to_string(count));
@@ -44,7 +44,7 @@ EnvPool::EnvPool(std::shared_ptr<const Model> model, const EnvPoolOptions& optio
     pool_ = std::make_unique<Pool>(model_, pool_options);
 }
 
-void EnvPool::check_images(const uint8_t* images, size_t images_size) const {
+void EnvBatch::check_images(const uint8_t* images, size_t images_size) const {
     const size_t expected = checked_product({envs_.size(), static_cast<size_t>(options_.renderer.width),
                                              static_cast<size_t>(options_.renderer.height), 3}, "env images");
     if (!options_.images) {
@@ -55,7 +55,7 @@ void EnvPool::check_images(const uint8_t* images, size_t images_size) const {
     check_buffer(images, images_size, expected, "images");
 }
 
-void EnvPool::start_episode(Env& env) {
+void EnvBatch::start_episode(Env& env) {
     const uint64_t seed = episode_seed(env.seed, env.episode);
     if (!bank_) {
         env.task->reset(*env.world, seed);
@@ -67,7 +67,7 @@ void EnvPool::start_episode(Env& env) {
     env.ended = false;
 }
 
-void EnvPool::draw_start_bank() {
+void EnvBatch::draw_start_bank() {
     if (!bank_) fail(SCP_ERR_INVALID_ARGUMENT, "env: draw_start_bank needs a start bank (options.start_bank_size > 0)");
     pool_->for_each_world(bank_->size(), "start bank entry", [&](World& world, size_t index) {
         Task task(model_, options_.task);
@@ -75,7 +75,7 @@ void EnvPool::draw_start_bank() {
     });
 }
 
-void EnvPool::compute_rewards(const double* achieved, const double* desired, size_t goal_values, double* rewards,
+void EnvBatch::compute_rewards(const double* achieved, const double* desired, size_t goal_values, double* rewards,
                               uint8_t* success, size_t count) const {
     if (options_.task.reward_type == RewardType::Shaped)
         fail(SCP_ERR_INVALID_ARGUMENT, "compute_reward: the shaped reward depends on more than the goals; make the "
@@ -89,7 +89,7 @@ void EnvPool::compute_rewards(const double* achieved, const double* desired, siz
     goal_rewards(options_.task.reward_type, options_.task.success_radius, achieved, desired, count, rewards, success);
 }
 
-void EnvPool::reset(const uint64_t* seeds, size_t seeds_size, double* observations, size_t observations_size,
+void EnvBatch::reset(const uint64_t* seeds, size_t seeds_size, double* observations, size_t observations_size,
                     uint8_t* images, size_t images_size) {
     if (seeds || seeds_size) {
         check_buffer(seeds, seeds_size, envs_.size(), "seeds");
@@ -118,7 +118,7 @@ void EnvPool::reset(const uint64_t* seeds, size_t seeds_size, double* observatio
     });
 }
 
-void EnvPool::step(const EnvStepSpec& s) {
+void EnvBatch::step(const EnvStepSpec& s) {
     const size_t n = envs_.size(), actions = action_size();
     check_buffer(s.actions, s.actions_size, checked_product({n, actions}, "actions"), "actions");
     check_buffer(s.observations, s.observations_size, checked_product({n, observation_size_}, "observations"),

@@ -1,7 +1,7 @@
-// N task environments (vector environment) stepped in one call on the pool's worker threads, EnvPool-style:
-// caller buffers in and out, per-environment seeds, and gymnasium's next-step auto-reset (an environment whose
-// episode ended is reset by the next step call, which returns its first observation with reward 0). Each
-// environment depends only on its seed and actions, so results are the bytes of N environments stepped alone.
+// N task environments (vector environment) stepped in one call on the pool's worker threads, as sail-sg/envpool does
+// it: caller buffers in and out, per-environment seeds, and gymnasium's next-step auto-reset (an environment whose
+// episode ended is reset by the next step call, which returns its first observation with reward 0). Each environment
+// depends only on its seed and actions, so results are the bytes of N environments stepped alone.
 #pragma once
 
 #include <cstdint>
@@ -17,10 +17,10 @@ namespace scp {
 
 // When an environment whose episode ended is reset: by the next step call (gymnasium's vector default), or by the
 // step that ended it, which then returns the new episode's first observation and the last one apart
-// (stable-baselines3's and EnvPool's convention).
+// (stable-baselines3's and sail-sg/envpool's convention).
 enum class Autoreset { NextStep, SameStep };
 
-struct EnvPoolOptions {
+struct EnvBatchOptions {
     TaskOptions task = default_task_options();
     Autoreset autoreset = Autoreset::NextStep;
     int num_threads = 0;
@@ -33,7 +33,7 @@ struct EnvPoolOptions {
     uint64_t start_bank_seed = 0;
 };
 
-// One step's buffers; sizes are element counts. images only with EnvPoolOptions::images.
+// One step's buffers; sizes are element counts. images only with EnvBatchOptions::images.
 struct EnvStepSpec {
     const double* actions = nullptr;   // [count * action_size]
     size_t actions_size = 0;
@@ -56,16 +56,16 @@ struct EnvStepSpec {
 // The seed of an environment's episode k (0 at reset): what its start state and goal are drawn from.
 uint64_t episode_seed(uint64_t seed, uint64_t episode);
 
-class EnvPool {
+class EnvBatch {
 public:
-    EnvPool(std::shared_ptr<const Model> model, const EnvPoolOptions& options, size_t count);
+    EnvBatch(std::shared_ptr<const Model> model, const EnvBatchOptions& options, size_t count);
 
     size_t count() const { return envs_.size(); }
     // The observation layout (envs/task.h), the same for every environment of the pool.
     const Task& layout() const { return *envs_.front().task; }
     size_t observation_size() const { return observation_size_; }
     size_t action_size() const { return options_.task.dofs.size(); }
-    const EnvPoolOptions& options() const { return options_; }
+    const EnvBatchOptions& options() const { return options_; }
     int thread_count() const { return pool_->thread_count(); }
 
     // seeds[count]: episode 0 of each seed; seeds null (seeds_size 0): each environment's next episode of the seed
@@ -96,7 +96,7 @@ private:
     void start_episode(Env& env);
 
     std::shared_ptr<const Model> model_;
-    EnvPoolOptions options_;
+    EnvBatchOptions options_;
     size_t observation_size_ = 0;
     std::vector<Env> envs_;
     std::unique_ptr<StartBank> bank_;

@@ -1,4 +1,4 @@
-"""The engine's vector environment (scp_env_pool): N task environments stepped in one C call on worker threads,
+"""The engine's vector environment (scp_env_batch): N task environments stepped in one C call on worker threads,
 into numpy buffers, with the GIL released. gymnasium's classes (scpcore.envs.gym) and stable-baselines3's VecEnv
 (scpcore.envs.sb3) sit on top of it. (The class was EnvPool before 0.9, a name sail-sg/envpool's users know for
 another API.)"""
@@ -103,11 +103,11 @@ class EnvBatch(OwnedHandle):
         self.reward_type = reward_type
         self.start_bank_size = int(start_bank_size)
         self.start_bank_seed = int(start_bank_seed)
-        out = ffi.new("scp_env_pool**")
-        check(lib.scp_env_pool_create(model.handle, options, int(count), out))
-        self._own(out[0], lib.scp_env_pool_free)
+        out = ffi.new("scp_env_batch**")
+        check(lib.scp_env_batch_create(model.handle, options, int(count), out))
+        self._own(out[0], lib.scp_env_batch_free)
         info = ffi.new("scp_env_info*")
-        check(lib.scp_env_pool_get_info(self._handle, info))
+        check(lib.scp_env_batch_get_info(self._handle, info))
         self.count = int(info.env_count)
         self.observation_size = int(info.observation_size)
         self.action_size = int(info.action_size)
@@ -120,11 +120,11 @@ class EnvBatch(OwnedHandle):
         achieved, desired = int(info.achieved_goal_offset), int(info.desired_goal_offset)
         self.achieved_goal_slice = slice(achieved, achieved + self.goal_size)
         self.desired_goal_slice = slice(desired, desired + self.goal_size)
-        # The observation's named parts (scp_env_pool_get_observation_field), e.g. "grip", "joint_positions".
+        # The observation's named parts (scp_env_batch_get_observation_field), e.g. "grip", "joint_positions".
         self.observation_fields: dict[str, slice] = {}
         name, offset, size = ffi.new("const char**"), ffi.new("size_t*"), ffi.new("size_t*")
-        for i in range(lib.scp_env_pool_observation_field_count(self._handle)):
-            check(lib.scp_env_pool_get_observation_field(self._handle, i, name, offset, size))
+        for i in range(lib.scp_env_batch_observation_field_count(self._handle)):
+            check(lib.scp_env_batch_get_observation_field(self._handle, i, name, offset, size))
             self.observation_fields[ffi.string(name[0]).decode()] = slice(int(offset[0]), int(offset[0] + size[0]))
         # The part of a goal-conditioned observation that is not a goal (gymnasium-robotics' "observation").
         self.observation_slice = slice(0, achieved if self.goal_size else self.observation_size)
@@ -144,7 +144,7 @@ class EnvBatch(OwnedHandle):
             seed_pointer, seed_count = ffi.cast("const uint64_t*", ffi.from_buffer(seed_array)), seed_array.size
         observations = np.empty((self.count, self.observation_size))
         images = self._image_buffer()
-        check(lib.scp_env_pool_reset(self.handle, seed_pointer, seed_count, pointer(observations, "double*"),
+        check(lib.scp_env_batch_reset(self.handle, seed_pointer, seed_count, pointer(observations, "double*"),
                                      observations.size,
                                      pointer(images, "uint8_t*") if images is not None else ffi.NULL,
                                      images.size if images is not None else 0))
@@ -173,7 +173,7 @@ class EnvBatch(OwnedHandle):
             result.final_observations = np.full((self.count, self.observation_size), np.nan)
             step.final_observations = pointer(result.final_observations, "double*")
             step.final_observations_size = result.final_observations.size
-        check(lib.scp_env_pool_step(self.handle, step))
+        check(lib.scp_env_batch_step(self.handle, step))
         result.terminated = result.terminated.astype(bool)
         result.truncated = result.truncated.astype(bool)
         result.success = result.success.astype(bool)
@@ -183,7 +183,7 @@ class EnvBatch(OwnedHandle):
     def draw_start_bank(self) -> None:
         """Draws every bank start not drawn yet, on the batch's threads, so that no later reset pays for one
         (otherwise each is drawn when an episode first picks it)."""
-        check(lib.scp_env_pool_draw_start_bank(self.handle))
+        check(lib.scp_env_batch_draw_start_bank(self.handle))
 
     def compute_reward(self, achieved_goal: np.ndarray, desired_goal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The goal-conditioned reward and success of goal pairs of shape (..., goal_size), as a step computes them:
@@ -200,7 +200,7 @@ class EnvBatch(OwnedHandle):
         count = int(np.prod(batch, dtype=np.int64))
         rewards = np.empty(count)
         success = np.empty(count, np.uint8)
-        check(lib.scp_env_pool_compute_reward(self.handle, pointer(achieved, "const double*"),
+        check(lib.scp_env_batch_compute_reward(self.handle, pointer(achieved, "const double*"),
                                               pointer(desired, "const double*"), achieved.size, count,
                                               pointer(rewards, "double*"), pointer(success, "uint8_t*")))
         return rewards.reshape(batch), success.astype(bool).reshape(batch)

@@ -97,7 +97,8 @@ def page(folder: Path) -> str:
     software = recorded_software(results)
     lines += ["## Provenance", "", "| | |", "| --- | --- |"]
     for entry in spec.get("protocol", []):
-        lines.append(f"| pre-registration | [{entry['file']}]({entry['file']}), {first_written(entry, folder)} |")
+        note = f"; {entry['note']}" if entry.get("note") else ""
+        lines.append(f"| pre-registration | [{entry['file']}]({entry['file']}), {first_written(entry, folder)}{note} |")
     if not spec.get("protocol"):
         lines.append("| pre-registration | none |")
     result_commits = committed_at([results, *spec.get("results_before_0.15", [])])

@@ -8,6 +8,7 @@ Run from the repository root with the test extra installed: python studies/shipp
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -19,6 +20,11 @@ from scpcore import __version__
 from scpcore.sc.run import RunParameters, ScpRun
 
 OUT = Path("studies/shipped_robots/results")
+
+
+def installed_path(text: str) -> str:
+    """A warning's file path from the package's install folder on (site-packages/...), not this machine's."""
+    return re.sub(r"/\S*/site-packages/", "site-packages/", text)
 
 
 def husky_urdf() -> Path:
@@ -65,7 +71,7 @@ def main() -> None:
             f"{agreement['tau']:+.3f} [{agreement['ci95'][0]:+.3f}, {agreement['ci95'][1]:+.3f}]"
         lines += ["", f"- Kendall tau-b (SCP, fraction of experiments without scene contact): {tau}",
                   f"- threshold {summary['threshold']:.4g}, weights {summary['weights']['kind']}"]
-        lines += [f"- model warning: {w}" for w in summary["model_warnings"]] + \
+        lines += [f"- model warning: {installed_path(w)}" for w in summary["model_warnings"]] + \
                  [f"- result warning: {w}" for w in summary["warnings"]] + [""]
     (OUT / "shipped_robots.md").write_text("\n".join(lines))
     print("\n".join(lines))

@@ -113,8 +113,9 @@ def page(folder: Path) -> str:
     lines.append("")
     if spec.get("note"):
         lines += [spec["note"], ""]
-    lines += ["## Rerun", "", "From the repository root, in the environment `bash scripts/bootstrap.sh` makes (with the "
-              "extras a command names):", "", "```"] + spec["commands"] + ["```", ""]
+    rerun = ("From the repository root, in the environment `bash scripts/bootstrap.sh` makes (with the extras a "
+             "command names):")
+    lines += ["## Rerun", "", rerun, "", "```"] + spec["commands"] + ["```", ""]
     if spec.get("links"):
         lines += ["## Results", ""] + [f"- {label}: [{target}]({target})" for label, target in spec["links"].items()]
         lines.append("")
@@ -126,7 +127,9 @@ def page(folder: Path) -> str:
         lines += [f"## `{table}`", "", text, ""]
     if spec.get("discussion"):
         lines += [(folder / spec["discussion"]).read_text().strip(), ""]
-    files = sorted(p.relative_to(folder) for p in folder.iterdir() if p.name != "README.md")
+    # What the repository holds, not what a run left beside it (__pycache__, ignored outputs).
+    files = sorted(p.relative_to(folder) for p in folder.iterdir() if p.name != "README.md"
+                   and git("check-ignore", "-q", str(p)) is None)
     lines += ["## Files", ""] + [f"- `{f}{'/' if (folder / f).is_dir() else ''}`" for f in files] + [""]
     return "\n".join(lines)
 

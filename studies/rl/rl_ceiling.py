@@ -1,7 +1,8 @@
 """The reach task's ceiling (issue 38): the scripted controller (scpcore.rl.ceiling) through a set of DOFs on the
 RL experiment's evaluation starts (the held-out fresh starts 1,000,000 + j, or fixed starts with held-out
-goals: v2's experiment evaluates seed s from the fixed start of seed s), with the registered environment's drives, solver and grip-limited action scales. The gate is read
-against it: a learner's success is bounded by what the DOFs can reach.
+goals: v2's experiment evaluates seed s from the fixed start of seed s), with the registered environment's
+drives, solver and grip-limited action scales. The gate is read against it: a learner's success is bounded by
+what the DOFs can reach.
 
     python studies/rl/rl_ceiling.py [--dofs all|arm|name,name,...] [--starts 100] [--fixed [--start-seeds N]]
         [--out FILE.json]
@@ -48,6 +49,7 @@ def main() -> int:
                            start_bank_size=1 if args.fixed else 0, start_bank_seed=start_seed)
                for start_seed in start_seeds]
     success = np.concatenate([r.success for r in results])
+    final_distance = np.concatenate([r.final_distance_m for r in results])
     reached, episodes = int(success.sum()), len(success)
     low, high = wilson_interval(reached, episodes)
     per_start = {str(s): float(r.success.mean()) for s, r in zip(start_seeds, results)} if args.fixed else None
@@ -57,8 +59,8 @@ def main() -> int:
               "eval_seeds": f"engine_seed({p.eval_seed} + j), j < {args.starts}", "rate": reached / episodes,
               "wilson95": [low, high], "success": success.tolist(),
               "start_distance_m": np.concatenate([r.start_distance_m for r in results]).tolist(),
-              "final_distance_m": np.concatenate([r.final_distance_m for r in results]).tolist(),
-              "median_final_distance_m": float(np.median(np.concatenate([r.final_distance_m for r in results]))),
+              "final_distance_m": final_distance.tolist(),
+              "median_final_distance_m": float(np.median(final_distance)),
               "command": "python studies/rl/rl_ceiling.py " + " ".join(
                   [f"--dofs {args.dofs}", f"--starts {args.starts}"]
                   + ([f"--fixed --start-seeds {args.start_seeds}"] if args.fixed else []))}

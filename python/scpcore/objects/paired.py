@@ -108,7 +108,8 @@ def paired_comparison(objects: Sequence[PairedObject], seed: int = 0,
                       resamples: int = BOOTSTRAP_RESAMPLES) -> dict[str, Any]:
     """Movable F1 of each method, their difference (first minus second) with a 95 % percentile cluster-bootstrap
     interval (clusters drawn with replacement, every object of a drawn cluster kept, F1 pooled), and McNemar's
-    exact test. Resamples where either F1 is undefined are left out of the interval and counted."""
+    exact test. Resamples where either F1 is undefined are left out of the interval and counted; an undefined
+    point F1 (no movable call and no movable object) is None, as an undefined interval is."""
     _check(objects, resamples)
     truth = np.array([o.truth for o in objects], dtype=object)
     first = np.array([o.first for o in objects], dtype=object)
@@ -117,10 +118,11 @@ def paired_comparison(objects: Sequence[PairedObject], seed: int = 0,
     point_first, firsts = _pooled_and_resampled(objects, "first", "movable", "f1", weights)
     point_second, seconds = _pooled_and_resampled(objects, "second", "movable", "f1", weights)
     differences = firsts - seconds
+    defined = lambda value: None if np.isnan(value) else value  # noqa: E731
     return {"objects": len(objects), "clusters": weights.shape[1],
-            "f1_first": point_first, "f1_first_ci95": _interval(firsts),
-            "f1_second": point_second, "f1_second_ci95": _interval(seconds),
-            "f1_difference": point_first - point_second, "f1_difference_ci95": _interval(differences),
+            "f1_first": defined(point_first), "f1_first_ci95": _interval(firsts),
+            "f1_second": defined(point_second), "f1_second_ci95": _interval(seconds),
+            "f1_difference": defined(point_first - point_second), "f1_difference_ci95": _interval(differences),
             "resamples": resamples, "resamples_undefined": int(np.isnan(differences).sum()),
             "mcnemar": mcnemar_exact(first == truth, second == truth)}
 

@@ -145,10 +145,7 @@ def comparisons(objects: list[dict[str, Any]]) -> dict[str, list[dict[str, Any]]
         for baseline in (m for m in METHODS if m != "sc"):
             paired = paired_objects(objects, None, subset, first="sc", second=baseline)
             if paired:
-                result = paired_comparison(paired)
-                for key in ("f1_first", "f1_second", "f1_difference"):  # undefined (nan) F1: null in JSON
-                    result[key] = None if np.isnan(result[key]) else result[key]
-                found[subset].append({"first": "sc", "second": baseline, **result})
+                found[subset].append({"first": "sc", "second": baseline, **paired_comparison(paired)})
     return found
 
 

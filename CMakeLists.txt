@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(scpcore VERSION 0.15.0 LANGUAGES CXX)
+project(scpcore VERSION 0.16.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -87,7 +87,10 @@ scpcore_layer(scpcore_physics
   cpp/src/physics/start_sampler.cpp
   cpp/src/physics/direct_solver.cpp
   cpp/src/physics/friction_pruning_solver.cpp
-  cpp/src/physics/solver_counters.cpp)
+  cpp/src/physics/solver_counters.cpp
+  cpp/src/physics/tree_dynamics.cpp
+  cpp/src/physics/constraint_newton.cpp
+  cpp/src/physics/generalized_stepper.cpp)
 target_link_libraries(scpcore_physics PUBLIC scpcore_model PkgConfig::BULLET)
 
 scpcore_layer(scpcore_render
@@ -155,7 +158,7 @@ if(SCPCORE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   foreach(test_name test_model test_meshes_and_scenes test_physics test_determinism test_render test_capi test_pool
-                    test_envs test_schedules test_shipped_urdfs)
+                    test_envs test_schedules test_shipped_urdfs test_generalized)
     add_executable(${test_name} cpp/tests/${test_name}.cpp)
     target_compile_options(${test_name} PRIVATE ${SCPCORE_WARNINGS})
     target_compile_definitions(${test_name} PRIVATE SCPCORE_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/assets")

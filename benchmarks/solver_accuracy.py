@@ -61,7 +61,11 @@ SETTINGS = {
                                           "steps_per_action": 12},
     "direct, contact_cfm 1e-9, dt 1/80": {"solver": "direct", "contact_cfm": 1e-9, "physics_dt": 1 / 80,
                                          "steps_per_action": 8},
+    "generalized": {"solver": "generalized"},
+    "generalized, dt 1/120": {"solver": "generalized", "physics_dt": 1 / 120, "steps_per_action": 12},
+    "generalized, dt 1/80": {"solver": "generalized", "physics_dt": 1 / 80, "steps_per_action": 8},
 }
+DEFAULT = "sequential impulse, warm, 50 iterations (default)"
 COMMUTE_FRACTION = 0.05  # of the calibration scale, as scpcore.sc.estimate.DEFAULT_FRACTION
 ERROR_KEYS = ("base_mm", "yaw_mrad", "joints_mrad_or_mm", "objects_mm")
 
@@ -131,7 +135,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--experiments", type=int, default=60)
     parser.add_argument("--seed", type=int, default=7)
     parser.add_argument("--json", default="solver_accuracy.json")
-    parser.add_argument("--only", default="", help="run only the settings whose names contain this text")
+    parser.add_argument("--only", default="",
+                        help="run only the settings whose names contain this text (and the floors and the default)")
     parser.add_argument("--no-creep", action="store_true", help="skip the hold and swing protocols")
     args = parser.parse_args(argv)
 
@@ -148,7 +153,7 @@ def main(argv: list[str] | None = None) -> int:
     threshold = commute_threshold(reference, plan["start_index"])
     reference_commutes = commutes(reference, threshold)
     rows = {**FLOORS, **SETTINGS}
-    rows = {name: options for name, options in rows.items() if args.only in name or name in FLOORS}
+    rows = {name: options for name, options in rows.items() if args.only in name or name in FLOORS or name == DEFAULT}
     report: dict[str, dict[str, object]] = {}
     print(f"scpcore {scpcore.__version__} ({cpu_model()}): {n} SC-experiments x 2 "
           f"branches from {len(starts)} starts, against the reference (sequential impulse, residual < 1e-14, at "

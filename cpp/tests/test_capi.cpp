@@ -123,6 +123,26 @@ TEST(CApi, ModelOptionsDefaultToTheWholeSceneAndVelocityActions) {
     EXPECT_EQ(model, nullptr);
 }
 
+TEST(CApi, AnUnknownSolverIsRefusedNamingTheKnownOnes) {
+    scp_model_options options;
+    scp_model_options_default(&options);
+    EXPECT_EQ(options.solver, SCP_SOLVER_SEQUENTIAL_IMPULSE);
+    const std::string urdf = asset("robots/fetch.urdf");
+    options.robot_path = urdf.c_str();
+    scp_model* model = nullptr;
+    for (const int32_t unknown : {3, -1}) {
+        options.solver = unknown;
+        EXPECT_EQ(scp_model_create(&options, &model), SCP_ERR_INVALID_ARGUMENT);
+        const std::string message = scp_last_error();
+        EXPECT_NE(message.find("options.solver"), std::string::npos) << message;
+        EXPECT_NE(message.find("SCP_SOLVER_GENERALIZED (2)"), std::string::npos) << message;
+        EXPECT_EQ(model, nullptr);
+    }
+    options.solver = SCP_SOLVER_GENERALIZED;
+    ASSERT_EQ(scp_model_create(&options, &model), SCP_OK) << scp_last_error();
+    scp_model_free(model);
+}
+
 TEST(CApi, TheSceneSeedDefaultsToTheFilePlacementAndMovesObjectsWhenSet) {
     const std::string urdf = asset("robots/fetch.urdf"), scene = asset("scenes/office.json");
     auto object_poses = [&](uint64_t seed) {

@@ -91,7 +91,7 @@ def test_a_contact_cfm_outside_zero_to_one_is_refused_naming_the_option(value: f
 
 
 def test_an_unknown_solver_is_refused_by_name() -> None:
-    with pytest.raises(scpcore.InvalidArgumentError, match="solver: expected one of sequential_impulse, direct"):
+    with pytest.raises(scpcore.InvalidArgumentError, match="solver: expected one of sequential_impulse, direct, generalized"):
         scpcore.Model("fetch", None, solver="pgs")
 
 

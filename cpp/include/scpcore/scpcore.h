@@ -74,10 +74,16 @@ const char* scp_robot_format_extension(int32_t index);
 typedef enum scp_solver_kind {
     SCP_SOLVER_SEQUENTIAL_IMPULSE = 0, /* Bullet's projected Gauss-Seidel: solver_iterations sweeps over the rows
                                           (with an early exit at solver_residual) */
-    SCP_SOLVER_DIRECT = 1              /* each island's rows as one mixed LCP, solved by Dantzig pivoting (Bullet's
+    SCP_SOLVER_DIRECT = 1,             /* each island's rows as one mixed LCP, solved by Dantzig pivoting (Bullet's
                                           MLCP solver; every row keeps its own CFM); where pivoting fails, that
                                           island step falls back to sequential impulse (counted in
                                           scp_physics_counters.solver_fallbacks) */
+    SCP_SOLVER_GENERALIZED = 2         /* the robot in generalized coordinates (floating base + joints, mass matrix
+                                          by composite rigid bodies) and each object as a free body, on Bullet's
+                                          collision detection; each island's motor, limit and contact rows solved
+                                          by Newton's method on the soft-constraint problem with Bullet's row
+                                          targets and CFM (physics/generalized_stepper.h). No rolling or spinning
+                                          friction. solver_iterations and solver_residual do not apply */
 } scp_solver_kind;
 
 /* How the robot's joints are driven (scp_model_options.drives). Each profile but the first reads the robot's drive

@@ -64,9 +64,11 @@ scp_status scp_model_create(const scp_model_options* options, scp_model** out_mo
         parsed.dof_names = split_names(options->dofs);
         parsed.physics_dt = options->physics_dt;
         parsed.steps_per_action = options->steps_per_action;
-        if (options->solver != SCP_SOLVER_SEQUENTIAL_IMPULSE && options->solver != SCP_SOLVER_DIRECT)
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.solver: expected SCP_SOLVER_SEQUENTIAL_IMPULSE (0) or "
-                                                "SCP_SOLVER_DIRECT (1), got " + std::to_string(options->solver));
+        if (options->solver != SCP_SOLVER_SEQUENTIAL_IMPULSE && options->solver != SCP_SOLVER_DIRECT &&
+            options->solver != SCP_SOLVER_GENERALIZED)
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.solver: expected SCP_SOLVER_SEQUENTIAL_IMPULSE (0), "
+                                                "SCP_SOLVER_DIRECT (1) or SCP_SOLVER_GENERALIZED (2), got " +
+                                                    std::to_string(options->solver));
         parsed.solver = static_cast<scp_solver_kind>(options->solver);
         parsed.solver_iterations = options->solver_iterations;
         parsed.solver_residual = options->solver_residual;

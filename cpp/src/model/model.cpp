@@ -114,13 +114,16 @@ Model load_model(const ModelOptions& options) {
     model.grip = resolve_grip_point(model.robot, options.robot_path, options.grip_link,
                                     Eigen::Vector3d(options.grip_offset[0], options.grip_offset[1],
                                                     options.grip_offset[2]));
-    // Bullet's MLCP path gathers no rolling or spinning friction rows: such a link would lose them silently.
-    if (options.solver == SCP_SOLVER_DIRECT)
+    // Bullet's MLCP path gathers no rolling or spinning friction rows, nor does the generalized solver: such a
+    // link would lose them silently.
+    if (options.solver == SCP_SOLVER_DIRECT || options.solver == SCP_SOLVER_GENERALIZED)
         for (const RobotLink& link : model.robot.links)
             if (link.rolling_friction != 0.0 || link.spinning_friction != 0.0)
-                fail(SCP_ERR_INVALID_ARGUMENT, "solver direct: link " + link.name + " of " + options.robot_path +
-                                                   " has rolling or spinning friction, which the direct solver "
-                                                   "does not model; use solver sequential_impulse");
+                fail(SCP_ERR_INVALID_ARGUMENT,
+                     std::string("solver ") + (options.solver == SCP_SOLVER_DIRECT ? "direct" : "generalized") +
+                         ": link " + link.name + " of " + options.robot_path +
+                         " has rolling or spinning friction, which that solver does not model; use solver "
+                         "sequential_impulse");
     const bool pose_given =
         std::any_of(options.base_pose.begin(), options.base_pose.end(), [](double v) { return v != 0.0; });
     if (pose_given && !model.robot.fixed_base)

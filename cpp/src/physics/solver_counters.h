@@ -75,6 +75,14 @@ public:
     PhysicsCounters* counters = nullptr;
 
     void performDiscreteCollisionDetection() override;
+
+    // The parts of a step the generalized solver takes from Bullet: building the islands and putting those
+    // that stay still to sleep (and waking those touched), then the sleep timers after the step.
+    void update_islands() {
+        calculateSimulationIslands();
+        getSimulationIslandManager()->buildIslands(getDispatcher(), this);
+    }
+    void update_sleeping(double dt) { updateActivationState(dt); }
 };
 
 }  // namespace scp

@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "model/schedule.h"
 #include "model/shape_geometry.h"
+#include "physics/generalized_stepper.h"
 #include "physics/world_impl.h"
 
 namespace scp {
@@ -143,6 +144,7 @@ World::Impl::Impl(std::shared_ptr<const Model> model_in)
     set_robot_configuration(model->robot.fixed_base ? model->robot.fixed_base_origin : Eigen::Isometry3d::Identity(),
                             zero_joint_positions(model->robot));
     canonicalize_caches();
+    if (options.solver == SCP_SOLVER_GENERALIZED) generalized = std::make_unique<GeneralizedStepper>(*this);
 }
 
 World::Impl::~Impl() {
@@ -252,7 +254,7 @@ void World::Impl::build_robot() {
         const int mb = link_to_multibody[joint.child_link];
         const double max_impulse = joint.max_effort * model->options.motor_effort_scale * dt;
         // Finalized now rather than at the first step, so their impulse memory exists and can be cleared.
-        motors[j] = std::make_unique<btMultiBodyJointMotor>(multibody.get(), mb, 0.0, max_impulse);
+        motors[j] = std::make_unique<DriveMotor>(multibody.get(), mb, 0.0, max_impulse);
         motors[j]->finalizeMultiDof();
         dynamics->addMultiBodyConstraint(motors[j].get());
         if (joint.has_limits) {
@@ -527,7 +529,8 @@ void World::Impl::step_physics(int steps) {
         const auto started = std::chrono::steady_clock::now();
         if (!kinematics.empty()) pose_kinematics(time, time + dt);
         advance_motor_tracking();
-        dynamics->stepSimulation(dt, 0, dt);  // maxSubSteps = 0: exactly one fixed step, no accumulator
+        if (generalized) generalized->step(dt);
+        else dynamics->stepSimulation(dt, 0, dt);  // maxSubSteps = 0: exactly one fixed step, no accumulator
         move_riders();
         log_contacts();
         time += dt;

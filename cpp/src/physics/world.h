@@ -109,6 +109,8 @@ public:
     void reset_physics_counters();
 
     struct Impl;
+    // The Bullet objects behind this world (physics/world_impl.h): for the physics layer and its own tests.
+    Impl& internals() { return *impl_; }
 
 private:
     std::unique_ptr<Impl> impl_;

@@ -22,6 +22,17 @@
 
 namespace scp {
 
+class GeneralizedStepper;
+
+// Bullet's joint motor with its commands readable: the generalized solver forms its rows from them.
+class DriveMotor : public btMultiBodyJointMotor {
+public:
+    using btMultiBodyJointMotor::btMultiBodyJointMotor;
+    double desired_velocity() const { return m_desiredVelocity; }
+    double desired_position() const { return m_desiredPosition; }
+    double velocity_gain() const { return m_kd; }
+    double position_gain() const { return m_kp; }
+};
 
 // Robot link pairs named by the model never reach the narrow phase; everything else follows group/mask.
 class PairFilter : public btOverlapFilterCallback {
@@ -43,6 +54,9 @@ struct World::Impl {
     std::unique_ptr<btDbvtBroadphase> broadphase;
     std::unique_ptr<btMultiBodyConstraintSolver> solver;  // SequentialImpulseSolver or CountingDirectSolver
     std::unique_ptr<CountingDynamicsWorld> dynamics;
+    // SCP_SOLVER_GENERALIZED: steps the world in place of dynamics->stepSimulation (built last, it reads the
+    // robot and the objects).
+    std::unique_ptr<GeneralizedStepper> generalized;
     PhysicsCounters counters;  // not part of the state
     std::unique_ptr<PairFilter> filter;
 
@@ -60,7 +74,7 @@ struct World::Impl {
     std::vector<int> link_to_multibody;     // robot link -> multibody link of its carrier, -1 for the root
     std::vector<std::pair<btMultiBodyLinkCollider*, btMultiBodyLinkCollider*>> riders;  // (rider, carrier's slot)
     std::vector<std::unique_ptr<btMultiBodyLinkCollider>> link_colliders;  // per robot link, may be null
-    std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;             // per robot joint, null if fixed
+    std::vector<std::unique_ptr<DriveMotor>> motors;                       // per robot joint, null if fixed
     std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;   // per robot joint, may be null
     std::vector<double> motor_targets;      // per robot joint: the velocity target now set (state)
     // per robot joint: the commanded position (state). Velocity actions: the velocity target integrated over

@@ -90,6 +90,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--direct-too", action="store_true",
                         help="also time scpcore at 1 thread with the direct solver (contact_cfm 1e-9), side by "
                              "side with the default and the peers")
+    parser.add_argument("--generalized-too", action="store_true",
+                        help="also time scpcore at 1 thread with the generalized-coordinate solver, side by side "
+                             "with the default and the peers")
     args = parser.parse_args(argv)
     systems = set(args.systems.split(","))
 
@@ -137,6 +140,8 @@ def main(argv: list[str] | None = None) -> int:
         variants["scpcore 1 thread, 0.3 solver"] = {"solver_iterations": 50, "solver_warm_start": 0.0}
     if args.direct_too:
         variants["scpcore 1 thread, direct"] = {"solver": "direct", "contact_cfm": 1e-9}
+    if args.generalized_too:
+        variants["scpcore 1 thread, generalized"] = {"solver": "generalized"}
     variant_pools: dict[str, Pool] = {}
     variant_sanity: dict[str, Any] = {}
     for variant, options in variants.items():
@@ -251,6 +256,8 @@ def main(argv: list[str] | None = None) -> int:
              ("scpcore 1 thread", "pybullet"), ("scpcore 1 thread", "mujoco"),
              ("scpcore 1 thread, direct", "scpcore 1 thread"),
              ("scpcore 1 thread, direct", "pybullet"), ("scpcore 1 thread, direct", "mujoco"),
+             ("scpcore 1 thread, generalized", "scpcore 1 thread"),
+             ("scpcore 1 thread, generalized", "pybullet"), ("scpcore 1 thread, generalized", "mujoco"),
              (f"scpcore {max(pools)} threads", f"pybullet {max(pools)} processes"),
              (f"scpcore {max(pools)} threads", f"mujoco {max(pools)} processes"),
              ("scpcore pipeline (VGG16)", "pybullet + torch loop (VGG16)")]

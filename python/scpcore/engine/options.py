@@ -22,7 +22,7 @@ GL_BACKENDS = {"auto": 0, "egl": 1, "osmesa": 2}
 # or the floor alone. The reduced scenes are the controls of an SC-experiment.
 SCENE_CONTENTS = {"all": 0, "static": 1, "floor": 2}
 # How each island's constraint rows are solved (scp_solver_kind).
-SOLVERS = {"sequential_impulse": 0, "direct": 1}
+SOLVERS = {"sequential_impulse": 0, "direct": 1, "generalized": 2}
 # What an action commands (scp_action_interface): a velocity target, or a displacement of the commanded position.
 ACTION_INTERFACES = {"velocity": 0, "position": 1}
 # How the joints are driven (scp_drive_profile): the robot file's own drives, the simulator the SCP paper used

@@ -1,0 +1,282 @@
+#include "physics/constraint_newton.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace scp {
+
+namespace {
+
+// A row's impulse and cost at velocity error x (see the header); quadratic: whether x is in the zone whose
+// cost is x^2 / (2 R).
+double row_impulse(RowKind kind, double x, double regularization, double bound, char& quadratic, double& cost) {
+    if (kind == RowKind::Unilateral) {
+        quadratic = x < 0.0;
+        cost = quadratic ? 0.5 * x * x / regularization : 0.0;
+        return quadratic ? -x / regularization : 0.0;
+    }
+    if (bound <= 0.0) {
+        quadratic = 0;
+        cost = 0.0;
+        return 0.0;
+    }
+    if (std::fabs(x) <= regularization * bound) {
+        quadratic = 1;
+        cost = 0.5 * x * x / regularization;
+        return -x / regularization;
+    }
+    quadratic = 0;
+    cost = bound * std::fabs(x) - 0.5 * regularization * bound * bound;
+    return x > 0.0 ? -bound : bound;
+}
+
+}  // namespace
+
+void ConstraintRows::clear(int dofs) {
+    jacobian.resize(0, dofs);
+    kind.clear();
+    target.resize(0);
+    regularization.resize(0);
+    bound.resize(0);
+    warm_impulse.resize(0);
+}
+
+int ConstraintRows::add(RowKind row_kind, double row_target, double row_regularization, double row_bound,
+                        double warm) {
+    const int index = rows();
+    const int capacity = static_cast<int>(jacobian.rows());
+    if (index >= capacity) {
+        // Grow by doubling; conservativeResize keeps the rows written so far.
+        const int grown = std::max(8, 2 * capacity);
+        jacobian.conservativeResize(grown, Eigen::NoChange);
+        target.conservativeResize(grown);
+        regularization.conservativeResize(grown);
+        bound.conservativeResize(grown);
+        warm_impulse.conservativeResize(grown);
+    }
+    jacobian.row(index).setZero();
+    target[index] = row_target;
+    regularization[index] = row_regularization;
+    bound[index] = row_bound;
+    warm_impulse[index] = warm;
+    kind.push_back(row_kind);
+    return index;
+}
+
+void ConstraintRows::index_nonzeros() {
+    const int m = rows();
+    nonzero_begin.resize(m + 1);
+    nonzero_column.clear();
+    for (int i = 0; i < m; ++i) {
+        nonzero_begin[i] = static_cast<int>(nonzero_column.size());
+        for (int c = 0; c < jacobian.cols(); ++c)
+            if (jacobian(i, c) != 0.0) nonzero_column.push_back(c);
+    }
+    nonzero_begin[m] = static_cast<int>(nonzero_column.size());
+}
+
+void ConstraintNewton::multiply(const ConstraintRows& rows, const Eigen::VectorXd& v, Eigen::VectorXd& out) const {
+    const int m = rows.rows();
+    out.resize(m);
+    for (int i = 0; i < m; ++i) {
+        double sum = 0.0;
+        for (int k = rows.nonzero_begin[i]; k < rows.nonzero_begin[i + 1]; ++k) {
+            const int c = rows.nonzero_column[k];
+            sum += rows.jacobian(i, c) * v[c];
+        }
+        out[i] = sum;
+    }
+}
+
+void ConstraintNewton::multiply_transpose(const ConstraintRows& rows, const Eigen::VectorXd& lambda,
+                                          Eigen::VectorXd& out) const {
+    out.setZero(rows.jacobian.cols());
+    for (int i = 0; i < rows.rows(); ++i) {
+        if (lambda[i] == 0.0) continue;
+        for (int k = rows.nonzero_begin[i]; k < rows.nonzero_begin[i + 1]; ++k) {
+            const int c = rows.nonzero_column[k];
+            out[c] += rows.jacobian(i, c) * lambda[i];
+        }
+    }
+}
+
+void ConstraintNewton::prepare(const Eigen::MatrixXd& mass) {
+    mass_ = &mass;
+    mass_factor_.compute(mass);
+}
+
+double ConstraintNewton::inverse_effective_mass(const RowMatrixXd& jacobian, int row) {
+    scratch_ = jacobian.row(row).transpose();
+    mass_factor_.matrixL().solveInPlace(scratch_);
+    return scratch_.squaredNorm();
+}
+
+double ConstraintNewton::cost_and_impulses(const Eigen::VectorXd& v, const Eigen::VectorXd& v_free,
+                                           const ConstraintRows& rows, Eigen::VectorXd& impulse,
+                                           std::vector<char>& quadratic) {
+    const int m = rows.rows();
+    scratch_ = v - v_free;
+    double cost = 0.5 * scratch_.dot(*mass_ * scratch_);
+    multiply(rows, v, error_);
+    error_ -= rows.target.head(m);
+    impulse.resize(m);
+    quadratic.resize(m);
+    for (int i = 0; i < m; ++i) {
+        double row_cost = 0.0;
+        impulse[i] = row_impulse(rows.kind[i], error_[i], rows.regularization[i], rows.bound[i], quadratic[i],
+                                 row_cost);
+        cost += row_cost;
+    }
+    return cost;
+}
+
+double ConstraintNewton::line_search(const Eigen::VectorXd& v, const Eigen::VectorXd& d, const Eigen::VectorXd& v_free,
+                                     const ConstraintRows& rows) {
+    // phi'(alpha) = alpha d'Md + d'M(v - v_free) - sum_i lambda_i(x_i + alpha delta_i) delta_i is nondecreasing and
+    // piecewise linear: each row adds a linear piece per zone, changing where x_i + alpha delta_i crosses a zone
+    // edge. Walking the pieces in the order of those crossings finds its root exactly.
+    const int m = rows.rows();
+    m_direction_.noalias() = *mass_ * d;
+    double slope = d.dot(m_direction_);
+    scratch_ = v - v_free;
+    double intercept = scratch_.dot(m_direction_);
+    multiply(rows, d, slope_);
+    multiply(rows, v, error_);
+    error_ -= rows.target.head(m);
+    events_.clear();
+    // A row's piece in a zone: (slope, intercept) of its term -lambda(x + alpha delta) delta.
+    auto piece = [&](int i, int zone, double& s, double& c) {
+        const double x = error_[i], delta = slope_[i], r = rows.regularization[i];
+        if (zone == 0) {  // quadratic
+            s = delta * delta / r;
+            c = x * delta / r;
+        } else {  // zone -1 / +1: saturated at impulse +F / -F (bounded rows); inactive unilateral rows: zero
+            s = 0.0;
+            c = rows.kind[i] == RowKind::Bounded ? zone * rows.bound[i] * delta : 0.0;
+        }
+    };
+    auto zone_at = [&](int i, double value) {  // -1 below the quadratic zone, 0 in it, +1 above
+        if (rows.kind[i] == RowKind::Unilateral) return value < 0.0 ? 0 : 1;
+        const double edge = rows.regularization[i] * rows.bound[i];
+        return value < -edge ? -1 : (value > edge ? 1 : 0);
+    };
+    for (int i = 0; i < m; ++i) {
+        const double delta = slope_[i];
+        if (delta == 0.0) continue;
+        if (rows.kind[i] == RowKind::Bounded && rows.bound[i] <= 0.0) continue;
+        const double x = error_[i];
+        // The zone just after alpha = 0 (ties broken by the direction of travel).
+        int zone = zone_at(i, x + 1e-300 * delta);
+        if (x == 0.0 && rows.kind[i] == RowKind::Unilateral) zone = delta < 0.0 ? 0 : 1;
+        double s = 0.0, c = 0.0;
+        piece(i, zone, s, c);
+        slope += s;
+        intercept += c;
+        // Zone edges ahead, in the order they are met.
+        double edges[2];
+        int count = 0;
+        if (rows.kind[i] == RowKind::Unilateral) {
+            edges[count++] = 0.0;
+        } else {
+            const double edge = rows.regularization[i] * rows.bound[i];
+            if (delta > 0.0) {
+                edges[count++] = -edge;
+                edges[count++] = edge;
+            } else {
+                edges[count++] = edge;
+                edges[count++] = -edge;
+            }
+        }
+        for (int k = 0; k < count; ++k) {
+            const double alpha = (edges[k] - x) / delta;
+            if (!(alpha > 0.0)) continue;
+            const int next = rows.kind[i] == RowKind::Unilateral ? (delta < 0.0 ? 0 : 1)
+                                                                 : zone + (delta > 0.0 ? 1 : -1);
+            if (next == zone || next < -1 || next > 1) continue;
+            double s_next = 0.0, c_next = 0.0;
+            piece(i, next, s_next, c_next);
+            events_.push_back({alpha, s_next - s, c_next - c});
+            s = s_next;
+            c = c_next;
+            zone = next;
+        }
+    }
+    if (intercept >= 0.0) return 0.0;  // not a descent direction (at the minimum already)
+    std::sort(events_.begin(), events_.end(), [](const Event& a, const Event& b) { return a.alpha < b.alpha; });
+    for (const Event& event : events_) {
+        if (slope > 0.0 && -intercept / slope <= event.alpha) return -intercept / slope;
+        slope += event.slope;
+        intercept += event.intercept;
+    }
+    return slope > 0.0 ? -intercept / slope : 0.0;
+}
+
+NewtonResult ConstraintNewton::solve(const Eigen::VectorXd& v_free, const ConstraintRows& rows,
+                                     const NewtonOptions& options, Eigen::VectorXd& v, Eigen::VectorXd& impulse) {
+    NewtonResult result;
+    const int m = rows.rows();
+    const Eigen::MatrixXd& mass = *mass_;
+    v = v_free;
+    double cost = cost_and_impulses(v, v_free, rows, impulse, quadratic_);
+    if (m > 0 && rows.warm_impulse.head(m).any()) {
+        // Start from last step's impulses where that is better than from none (MuJoCo's warm start rule).
+        multiply_transpose(rows, rows.warm_impulse, direction_);
+        mass_factor_.solveInPlace(direction_);
+        Eigen::VectorXd warm = v_free + direction_;
+        const double warm_cost = cost_and_impulses(warm, v_free, rows, impulse, quadratic_);
+        if (warm_cost < cost) {
+            v = warm;
+            cost = warm_cost;
+        } else {
+            cost = cost_and_impulses(v, v_free, rows, impulse, quadratic_);
+        }
+    }
+    if (m == 0) {
+        result.converged = true;
+        return result;
+    }
+
+    // Newton steps. A step that kept every row in its zone and went the full Newton length has landed on the
+    // minimum (the cost is quadratic there), so no further step is needed to confirm it.
+    std::vector<char>& zones = previous_quadratic_;
+    while (result.iterations < options.max_iterations) {
+        multiply_transpose(rows, impulse, gradient_);
+        scratch_ = v - v_free;
+        gradient_ = mass * scratch_ - gradient_;
+        // M + sum J_i' J_i / R_i over the quadratic rows, from each row's nonzero entries (lower triangle).
+        hessian_ = mass;
+        for (int i = 0; i < m; ++i) {
+            if (!quadratic_[i]) continue;
+            const double weight = 1.0 / rows.regularization[i];
+            for (int k = rows.nonzero_begin[i]; k < rows.nonzero_begin[i + 1]; ++k) {
+                const int a = rows.nonzero_column[k];
+                const double scaled = rows.jacobian(i, a) * weight;
+                for (int l = rows.nonzero_begin[i]; l < rows.nonzero_begin[i + 1]; ++l) {
+                    const int b = rows.nonzero_column[l];
+                    if (b <= a) hessian_(a, b) += scaled * rows.jacobian(i, b);
+                }
+            }
+        }
+        hessian_factor_.compute(hessian_);
+        direction_ = -hessian_factor_.solve(gradient_);
+        ++result.iterations;
+        const double alpha = line_search(v, direction_, v_free, rows);
+        v += alpha * direction_;
+        zones = quadratic_;
+        const double next_cost = cost_and_impulses(v, v_free, rows, impulse, quadratic_);
+        const double improvement = cost - next_cost;
+        cost = next_cost;
+        // The Newton system is stiff (rows nearly rigid), so the step lands on the minimum only to a few digits: a
+        // step within 5 % of its full length that kept every zone is taken as exact.
+        const bool exact = std::fabs(alpha - 1.0) <= 0.05 && zones == quadratic_;
+        const bool stalled = alpha <= 0.0 || improvement <= options.tolerance * std::max(next_cost, 1e-300);
+        if (exact || stalled) {
+            result.converged = true;
+            break;
+        }
+    }
+    cost_and_impulses(v, v_free, rows, impulse, quadratic_);
+    return result;
+}
+
+}  // namespace scp

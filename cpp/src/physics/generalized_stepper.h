@@ -1,0 +1,84 @@
+// The generalized-coordinate solver (scp_model_options.solver = SCP_SOLVER_GENERALIZED): one physics step of a
+// World with the robot in its generalized coordinates (TreeDynamics) and each awake movable object as a 6-DOF
+// free body, on Bullet's collision detection, island bookkeeping and sleeping. Per island (the robot with what
+// it touches, or objects touching each other) the contact, joint-limit and motor rows form one Jacobian in those
+// coordinates, solved by ConstraintNewton, warm-started from the last step's impulses. The rows follow what
+// Bullet's multibody solver asks of each (targets, error reduction, constraint force mixing, friction boxes),
+// so the two approximate the same physics; the velocities are integrated semi-implicitly, as Bullet does.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <vector>
+
+#include "physics/constraint_newton.h"
+#include "physics/tree_dynamics.h"
+#include "physics/world.h"
+
+class btCollisionObject;
+class btPersistentManifold;
+class btManifoldPoint;
+
+namespace scp {
+
+class GeneralizedStepper {
+public:
+    // The model has no rolling or spinning friction (load_model refuses it under this solver).
+    explicit GeneralizedStepper(World::Impl& world);
+    void step(double dt);
+
+private:
+    struct Body {       // where a collision object's motion lives in this step
+        int node = -1;  // -1: static or kinematic (its velocity known); 0: the robot; 1 + i: object i
+        int link = -1;  // robot: multibody link (-1 the base)
+    };
+    Body body_of(const btCollisionObject* object) const;
+    int find(int node);
+    void solve_island(const std::vector<int>& nodes, double dt);
+    void add_contact_rows(btPersistentManifold& manifold, double dt);
+    // Adds +scale times the generalized force of a unit force along `direction` at `point` to row `row`.
+    void add_force(const Body& body, const Eigen::Vector3d& point, const Eigen::Vector3d& direction, double scale,
+                   int row);
+    Eigen::Vector3d known_velocity(const btCollisionObject* object, const Eigen::Vector3d& point) const;
+    void integrate(double dt);
+
+    World::Impl& world_;
+    TreeDynamics tree_;
+    ConstraintNewton newton_;
+    NewtonOptions newton_options_;
+    Eigen::LLT<Eigen::MatrixXd> robot_factor_;
+    std::vector<int> object_of_body_id_;  // body id -> object index, -1 for others
+
+    // Per step.
+    int robot_dofs_ = 0;
+    Eigen::VectorXd robot_velocity_;        // after the step
+    std::vector<Eigen::Matrix<double, 6, 1>> object_velocity_;  // (omega, v_com) after the step
+    std::vector<char> object_awake_;
+    std::vector<int> union_parent_;
+    std::vector<btPersistentManifold*> manifolds_;
+    std::vector<int> manifold_island_;
+
+    // Per island.
+    std::vector<int> node_offset_;  // per node: first dof in the island, -1 if not in it
+    Eigen::MatrixXd mass_;
+    Eigen::VectorXd free_velocity_;
+    Eigen::VectorXd velocity_;
+    Eigen::VectorXd impulse_;
+    ConstraintRows rows_;
+    struct PointRows {  // the rows of one contact point, to hand the impulses back
+        btManifoldPoint* point;
+        int first;     // its normal row, or the first of its four cone edges
+        bool pyramid;  // with friction: four edges
+        double mu;
+    };
+    std::vector<PointRows> point_rows_;
+    struct JointRows {
+        int joint;
+        int motor;        // -1 if none
+        int lower_limit;  // -1 if inactive
+        int upper_limit;
+    };
+    std::vector<JointRows> joint_rows_;
+};
+
+}  // namespace scp

@@ -1,0 +1,90 @@
+"""The generalized-coordinate solver (solver="generalized": the robot in its joint space, objects as free bodies,
+each island's rows solved by Newton's method): the base holds and does not creep, the contact log and its causes
+read as under the default, batches on 1, 2 and 4 threads give the same bytes, a link it does not model is refused.
+(Its dynamics against Bullet's, free fall, resting, a pendulum's energy, limits and motors: cpp/tests/
+test_generalized.cpp; a fresh process replaying a state: test_determinism.py.)"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scpcore
+from robot_files import TWO_JOINT_ARM
+
+from scpcore.bench.creep import IDLE_BOUND_M, IDLE_YAW_BOUND_RAD, SWING_BOUND_M, creep, hold_or_swing, touched_only_the_floor
+from scpcore.sc.experiment import ExperimentRunner
+
+WORST_PAN_START = 19  # test_base_holds.py: where rigid friction rows let the shoulder pan slide the base most
+
+
+@pytest.fixture(scope="module")
+def generalized() -> scpcore.Model:
+    return scpcore.Model("fetch", "apartment", solver="generalized")
+
+
+@pytest.mark.parametrize("robot", ["fetch", "jackrabbot"])
+def test_a_robot_holding_still_does_not_creep_for_ten_seconds(robot: str) -> None:
+    world = scpcore.World(scpcore.Model(robot, "apartment", solver="generalized"))
+    for seed in (0, 1):
+        world.sample_start(seed)
+        moved, turned = hold_or_swing(world, None)
+        assert moved < IDLE_BOUND_M and turned < IDLE_YAW_BOUND_RAD, (seed, moved, turned)
+
+
+def test_the_base_does_not_creep_holding_still_or_swinging_the_arm_in_free_space(generalized) -> None:
+    figures = creep(generalized)
+    assert figures["free_swings"] >= 6, figures
+    assert figures["within_bounds"], figures
+    assert figures["hold_yaw_mrad"] < IDLE_YAW_BOUND_RAD * 1e3
+
+
+def test_the_shoulder_pan_does_not_slide_the_base_from_the_start_where_it_slid_most(generalized) -> None:
+    world = scpcore.World(generalized)
+    world.sample_start(WORST_PAN_START)
+    moved, turned = hold_or_swing(world, "shoulder_pan_joint")
+    assert touched_only_the_floor(world)
+    assert moved < SWING_BOUND_M and turned < IDLE_YAW_BOUND_RAD, (moved, turned)
+
+
+def explain(runner: ExperimentRunner, dof: str, values: list[float]) -> tuple[str, str]:
+    world = runner.world
+    world.reset()
+    start = world.get_state()
+    record, _, _ = runner.compare(start, runner.model.dof_index(dof), np.array(values), np.arange(len(values))[::-1])
+    return record.explain()
+
+
+def test_scripted_collisions_get_the_cause_they_should(table_scene_path: Path) -> None:
+    table = ExperimentRunner(scpcore.Model("fetch", table_scene_path, solver="generalized"))
+    assert explain(table, "shoulder_pan_joint", [1.0] * 6 + [0.2, -0.3, 0.1, 0.0]) == ("moved object", "box")
+    assert explain(table, "shoulder_lift_joint", [1.0] * 8 + [-0.2, 0.1]) == ("blocked by static", "table (furniture)")
+    table.close()
+    floor = ExperimentRunner(scpcore.Model("fetch", None, solver="generalized"))
+    cause, which = explain(floor, "elbow_flex_joint", [1.0] * 18 + [0.5, 0.8])
+    assert cause == "self-collision" and "base_link" in which
+    assert explain(floor, "torso_lift_joint", [-1.0] * 4 + [0.5, 0.2, -0.3, 0.4, 0.1, 0.6]) == (
+        "joint limit", "torso_lift_joint")
+    floor.close()
+
+
+def test_experiments_are_byte_equal_across_thread_counts(generalized) -> None:
+    runs = {}
+    for threads in (1, 2, 4):
+        runner = ExperimentRunner(generalized, num_threads=threads)
+        records = [r for trial in runner.run_trials(11, [0, 1]) for r in trial.records]
+        runs[threads] = json.dumps([(r.contacts, r.state_digests) for r in records])
+        runner.close()
+    assert runs[1] == runs[2] == runs[4]
+    assert any(contacts for contacts, _ in json.loads(runs[1])), "no contact logged at all"
+
+
+def test_a_link_with_rolling_friction_is_refused_naming_the_link(tmp_path: Path) -> None:
+    urdf = TWO_JOINT_ARM.replace('<link name="short_arm">',
+                                 '<link name="short_arm"><contact><rolling_friction value="0.01"/></contact>')
+    path = tmp_path / "rolling.urdf"
+    path.write_text(urdf)
+    with pytest.raises(scpcore.InvalidArgumentError, match="solver generalized: link short_arm .* rolling or spinning"):
+        scpcore.Model(path, None, camera_link="eye", solver="generalized")

@@ -105,6 +105,15 @@ void expect_mass_matrix_inverts_bullets_dynamics(const std::string& robot) {
     EXPECT_LT(residual.norm(), 1e-4 * (1.0 + tree.bias().norm())) << robot << " bias " << residual.transpose();
 }
 
+// A 10 m floor and one box (its mass, position and size as JSON arrays) far from the robot at the origin.
+std::string floor_and_box(double mass, const std::string& position, const std::string& size) {
+    return R"({"schema": "scpcore-scene/1", "name": "box", "rooms": [{"name": "room", "min": [-5, -5], "max": [5, 5]}],
+  "elements": [
+    {"name": "floor", "category": "floor", "pos": [0, 0, 0], "parts": [{"shape": "box", "size": [10, 10, 0.1], "offset": [0, 0, -0.05]}]},
+    {"name": "box", "category": "object", "mass": )" + std::to_string(mass) + R"(, "pos": )" + position +
+           R"(, "parts": [{"shape": "box", "size": )" + size + "}]}]}";
+}
+
 // A pendulum on a fixed stand: a 1 kg bob 0.5 m below a hinge about y, no collision shapes. Its drive is there
 // because a robot needs one, with an effort (1e-9 N m) that cannot matter.
 const char* kPendulum = R"(<robot name="pendulum">
@@ -125,11 +134,7 @@ TEST(Generalized, MassMatrixInvertsBulletsForwardDynamicsOnJackRabbot) {
 }
 
 TEST(Generalized, AnObjectInTheAirFallsAsSemiImplicitEulerSays) {
-    TempFile scene(".json", R"({"schema": "scpcore-scene/1", "name": "drop",
-  "rooms": [{"name": "room", "min": [-5, -5], "max": [5, 5]}],
-  "elements": [
-    {"name": "floor", "category": "floor", "pos": [0, 0, 0], "parts": [{"shape": "box", "size": [10, 10, 0.1], "offset": [0, 0, -0.05]}]},
-    {"name": "box", "category": "object", "mass": 0.5, "pos": [3, 3, 4], "parts": [{"shape": "box", "size": [0.1, 0.1, 0.1]}]}]})");
+    TempFile scene(".json", floor_and_box(0.5, "[3, 3, 4]", "[0.1, 0.1, 0.1]"));
     auto model = make_model(asset("robots/fetch.urdf"), scene.path(), generalized());
     World world(model);
     const int box = body(*model, "box");
@@ -144,11 +149,7 @@ TEST(Generalized, AnObjectInTheAirFallsAsSemiImplicitEulerSays) {
 }
 
 TEST(Generalized, ABoxOnTheFloorRestsAtItsHeightWithoutSliding) {
-    TempFile scene(".json", R"({"schema": "scpcore-scene/1", "name": "rest",
-  "rooms": [{"name": "room", "min": [-5, -5], "max": [5, 5]}],
-  "elements": [
-    {"name": "floor", "category": "floor", "pos": [0, 0, 0], "parts": [{"shape": "box", "size": [10, 10, 0.1], "offset": [0, 0, -0.05]}]},
-    {"name": "box", "category": "object", "mass": 2.0, "pos": [3, 3, 0.1005], "parts": [{"shape": "box", "size": [0.3, 0.2, 0.2]}]}]})");
+    TempFile scene(".json", floor_and_box(2.0, "[3, 3, 0.1005]", "[0.3, 0.2, 0.2]"));
     auto model = make_model(asset("robots/fetch.urdf"), scene.path(), generalized());
     World world(model);
     const int box = body(*model, "box");

@@ -88,3 +88,19 @@ def test_a_link_with_rolling_friction_is_refused_naming_the_link(tmp_path: Path)
     path.write_text(urdf)
     with pytest.raises(scpcore.InvalidArgumentError, match="solver generalized: link short_arm .* rolling or spinning"):
         scpcore.Model(path, None, camera_link="eye", solver="generalized")
+
+
+@pytest.mark.parametrize("value", [0.0, 1e-13, 2.0, float("nan"), float("inf")])
+def test_a_generalized_softness_outside_its_range_is_refused_naming_the_option(value: float) -> None:
+    with pytest.raises(scpcore.InvalidArgumentError, match="generalized_softness"):
+        scpcore.Model("fetch", None, solver="generalized", generalized_softness=value)
+
+
+def test_the_softness_is_part_of_the_generalized_fingerprint_and_of_no_other() -> None:
+    default = scpcore.Model("fetch", None)
+    assert default.fingerprint == scpcore.Model("fetch", None, generalized_softness=1e-3).fingerprint
+    generalized = scpcore.Model("fetch", None, solver="generalized")
+    assert generalized.fingerprint == scpcore.Model("fetch", None, solver="generalized",
+                                                    generalized_softness=1e-6).fingerprint
+    assert generalized.fingerprint != scpcore.Model("fetch", None, solver="generalized",
+                                                    generalized_softness=1e-3).fingerprint

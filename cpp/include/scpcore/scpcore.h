@@ -140,6 +140,11 @@ typedef struct scp_model_options {
                                      pivoting fails and falls back; a small compliance makes it regular.
                                      Default SCP_CONTACT_CFM_SOLVER_DEFAULT: 0 under sequential impulse, 1e-9
                                      under the direct solver */
+    double generalized_softness;  /* SCP_SOLVER_GENERALIZED only: the regularisation of the rows Bullet solves without
+                                     constraint force mixing (motors, limits, rigid contacts), as a fraction of
+                                     each row's inverse effective mass, in [1e-12, 1]. Smaller is closer to rigid
+                                     rows and needs more Newton steps per solve (studies/generalized_solver).
+                                     Default 1e-6 */
     double gravity;               /* m/s^2 along -z; default 9.81 */
     double motor_effort_scale;    /* multiplies each URDF effort limit used as motor force; default 1 */
     int32_t self_collision;       /* 1: robot links collide with each other (adjacent and initially touching

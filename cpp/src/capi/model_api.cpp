@@ -35,6 +35,7 @@ void scp_model_options_default(scp_model_options* options) {
     options->solver_motor_sweeps = defaults.solver_motor_sweeps;
     options->solver = defaults.solver;
     options->friction_cfm = defaults.friction_cfm;
+    options->generalized_softness = defaults.generalized_softness;
     options->contact_cfm = defaults.contact_cfm;
     options->gravity = defaults.gravity;
     options->motor_effort_scale = defaults.motor_effort_scale;
@@ -75,6 +76,7 @@ scp_status scp_model_create(const scp_model_options* options, scp_model** out_mo
         parsed.solver_warm_start = options->solver_warm_start;
         parsed.solver_motor_sweeps = options->solver_motor_sweeps;
         parsed.friction_cfm = options->friction_cfm;
+        parsed.generalized_softness = options->generalized_softness;
         parsed.contact_cfm = options->contact_cfm;
         parsed.gravity = options->gravity;
         parsed.motor_effort_scale = options->motor_effort_scale;

@@ -35,6 +35,10 @@ void check_options(const ModelOptions& options) {
                                            std::to_string(options.solver_motor_sweeps));
     if (!(std::isfinite(options.friction_cfm) && options.friction_cfm >= 0.0 && options.friction_cfm <= 1.0))
         fail(SCP_ERR_INVALID_ARGUMENT, "friction_cfm must be a finite number in [0, 1]");
+    if (!(std::isfinite(options.generalized_softness) && options.generalized_softness >= 1e-12 &&
+          options.generalized_softness <= 1.0))
+        fail(SCP_ERR_INVALID_ARGUMENT, "generalized_softness must be a finite number in [1e-12, 1], got " +
+                                           std::to_string(options.generalized_softness));
     if (!(options.contact_cfm == SCP_CONTACT_CFM_SOLVER_DEFAULT ||
           (std::isfinite(options.contact_cfm) && options.contact_cfm >= 0.0 && options.contact_cfm <= 1.0)))
         fail(SCP_ERR_INVALID_ARGUMENT, "contact_cfm must be a finite number in [0, 1], or -1 for the solver's default, "
@@ -240,6 +244,7 @@ Model load_model(const ModelOptions& options) {
     // Options added after results were published hash only where they change the physics from what it was
     // without them, so those results keep their fingerprints (and stay reproducible by the same states).
     if (options.solver != SCP_SOLVER_SEQUENTIAL_IMPULSE) robot_hash.add_value(static_cast<int32_t>(options.solver));
+    if (options.solver == SCP_SOLVER_GENERALIZED) robot_hash.add_value(options.generalized_softness);
     if (model.options.contact_cfm != 0.0) robot_hash.add_value(model.options.contact_cfm);
     robot_hash.add_value(options.gravity);
     robot_hash.add_value(options.motor_effort_scale);

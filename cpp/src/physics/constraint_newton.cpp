@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace scp {
 
@@ -33,12 +34,11 @@ double row_impulse(RowKind kind, double x, double regularization, double bound, 
 }  // namespace
 
 void ConstraintRows::clear(int dofs) {
-    jacobian.resize(0, dofs);
+    // The buffers keep their capacity (their length) from island to island and step to step.
     kind.clear();
-    target.resize(0);
-    regularization.resize(0);
-    bound.resize(0);
-    warm_impulse.resize(0);
+    bound_by.clear();
+    friction.clear();
+    if (jacobian.cols() != dofs) jacobian.resize(jacobian.rows(), dofs);
 }
 
 int ConstraintRows::add(RowKind row_kind, double row_target, double row_regularization, double row_bound,
@@ -100,6 +100,16 @@ void ConstraintNewton::multiply_transpose(const ConstraintRows& rows, const Eige
     }
 }
 
+int ConstraintRows::add_friction(double row_target, double row_regularization, double mu, int normal_row,
+                                 double warm) {
+    const int index = add(RowKind::Bounded, row_target, row_regularization, 0.0, warm);
+    bound_by.resize(index + 1, -1);
+    friction.resize(index + 1, 0.0);
+    bound_by[index] = normal_row;
+    friction[index] = mu;
+    return index;
+}
+
 void ConstraintNewton::prepare(const Eigen::MatrixXd& mass) {
     mass_ = &mass;
     mass_factor_.compute(mass);
@@ -111,38 +121,36 @@ double ConstraintNewton::inverse_effective_mass(const RowMatrixXd& jacobian, int
     return scratch_.squaredNorm();
 }
 
-double ConstraintNewton::cost_and_impulses(const Eigen::VectorXd& v, const Eigen::VectorXd& v_free,
-                                           const ConstraintRows& rows, Eigen::VectorXd& impulse,
-                                           std::vector<char>& quadratic) {
-    const int m = rows.rows();
-    scratch_ = v - v_free;
-    double cost = 0.5 * scratch_.dot(*mass_ * scratch_);
+void ConstraintNewton::set_point(const Eigen::VectorXd& v, const Eigen::VectorXd& v_free, const ConstraintRows& rows) {
+    displacement_ = v - v_free;
+    residual_.noalias() = *mass_ * displacement_;
     multiply(rows, v, error_);
-    error_ -= rows.target.head(m);
+    error_ -= rows.target.head(rows.rows());
+}
+
+double ConstraintNewton::evaluate(const ConstraintRows& rows, Eigen::VectorXd& impulse, std::vector<char>& quadratic) {
+    const int m = rows.rows();
+    double cost = 0.5 * displacement_.dot(residual_);
     impulse.resize(m);
     quadratic.resize(m);
     for (int i = 0; i < m; ++i) {
         double row_cost = 0.0;
-        impulse[i] = row_impulse(rows.kind[i], error_[i], rows.regularization[i], rows.bound[i], quadratic[i],
+        impulse[i] = row_impulse(rows.kind[i], error_[i], rows.regularization[i], bound_[i], quadratic[i],
                                  row_cost);
         cost += row_cost;
     }
     return cost;
 }
 
-double ConstraintNewton::line_search(const Eigen::VectorXd& v, const Eigen::VectorXd& d, const Eigen::VectorXd& v_free,
-                                     const ConstraintRows& rows) {
+double ConstraintNewton::line_search(const Eigen::VectorXd& d, const ConstraintRows& rows) {
     // phi'(alpha) = alpha d'Md + d'M(v - v_free) - sum_i lambda_i(x_i + alpha delta_i) delta_i is nondecreasing and
     // piecewise linear: each row adds a linear piece per zone, changing where x_i + alpha delta_i crosses a zone
     // edge. Walking the pieces in the order of those crossings finds its root exactly.
     const int m = rows.rows();
     m_direction_.noalias() = *mass_ * d;
     double slope = d.dot(m_direction_);
-    scratch_ = v - v_free;
-    double intercept = scratch_.dot(m_direction_);
+    double intercept = displacement_.dot(m_direction_);
     multiply(rows, d, slope_);
-    multiply(rows, v, error_);
-    error_ -= rows.target.head(m);
     events_.clear();
     // A row's piece in a zone: (slope, intercept) of its term -lambda(x + alpha delta) delta.
     auto piece = [&](int i, int zone, double& s, double& c) {
@@ -152,18 +160,18 @@ double ConstraintNewton::line_search(const Eigen::VectorXd& v, const Eigen::Vect
             c = x * delta / r;
         } else {  // zone -1 / +1: saturated at impulse +F / -F (bounded rows); inactive unilateral rows: zero
             s = 0.0;
-            c = rows.kind[i] == RowKind::Bounded ? zone * rows.bound[i] * delta : 0.0;
+            c = rows.kind[i] == RowKind::Bounded ? zone * bound_[i] * delta : 0.0;
         }
     };
     auto zone_at = [&](int i, double value) {  // -1 below the quadratic zone, 0 in it, +1 above
         if (rows.kind[i] == RowKind::Unilateral) return value < 0.0 ? 0 : 1;
-        const double edge = rows.regularization[i] * rows.bound[i];
+        const double edge = rows.regularization[i] * bound_[i];
         return value < -edge ? -1 : (value > edge ? 1 : 0);
     };
     for (int i = 0; i < m; ++i) {
         const double delta = slope_[i];
         if (delta == 0.0) continue;
-        if (rows.kind[i] == RowKind::Bounded && rows.bound[i] <= 0.0) continue;
+        if (rows.kind[i] == RowKind::Bounded && bound_[i] <= 0.0) continue;
         const double x = error_[i];
         // The zone just after alpha = 0 (ties broken by the direction of travel).
         int zone = zone_at(i, x + 1e-300 * delta);
@@ -178,7 +186,7 @@ double ConstraintNewton::line_search(const Eigen::VectorXd& v, const Eigen::Vect
         if (rows.kind[i] == RowKind::Unilateral) {
             edges[count++] = 0.0;
         } else {
-            const double edge = rows.regularization[i] * rows.bound[i];
+            const double edge = rows.regularization[i] * bound_[i];
             if (delta > 0.0) {
                 edges[count++] = -edge;
                 edges[count++] = edge;
@@ -202,6 +210,10 @@ double ConstraintNewton::line_search(const Eigen::VectorXd& v, const Eigen::Vect
         }
     }
     if (intercept >= 0.0) return 0.0;  // not a descent direction (at the minimum already)
+    // Most steps end on their first piece: no sorting then.
+    double first_event = std::numeric_limits<double>::infinity();
+    for (const Event& event : events_) first_event = std::min(first_event, event.alpha);
+    if (slope > 0.0 && -intercept / slope <= first_event) return -intercept / slope;
     std::sort(events_.begin(), events_.end(), [](const Event& a, const Event& b) { return a.alpha < b.alpha; });
     for (const Event& event : events_) {
         if (slope > 0.0 && -intercept / slope <= event.alpha) return -intercept / slope;
@@ -211,24 +223,44 @@ double ConstraintNewton::line_search(const Eigen::VectorXd& v, const Eigen::Vect
     return slope > 0.0 ? -intercept / slope : 0.0;
 }
 
+double ConstraintNewton::refresh_friction_bounds(const ConstraintRows& rows, const Eigen::VectorXd& impulse) {
+    double change = 0.0, scale = 0.0;
+    for (size_t i = 0; i < rows.bound_by.size(); ++i) {
+        if (rows.bound_by[i] < 0) continue;
+        const double bound = rows.friction[i] * std::max(0.0, impulse[rows.bound_by[i]]);
+        change = std::max(change, std::fabs(bound - bound_[i]));
+        scale = std::max(scale, bound);
+        bound_[i] = bound;
+    }
+    return scale > 0.0 ? change / scale : 0.0;
+}
+
 NewtonResult ConstraintNewton::solve(const Eigen::VectorXd& v_free, const ConstraintRows& rows,
                                      const NewtonOptions& options, Eigen::VectorXd& v, Eigen::VectorXd& impulse) {
     NewtonResult result;
     const int m = rows.rows();
     const Eigen::MatrixXd& mass = *mass_;
+    // Bounds: a motor's own; a friction row's, mu times its normal's impulse, from the warm start at first.
+    bound_ = rows.bound.head(m);
+    const bool any_friction = !rows.bound_by.empty();
+    if (any_friction) refresh_friction_bounds(rows, rows.warm_impulse);
     v = v_free;
-    double cost = cost_and_impulses(v, v_free, rows, impulse, quadratic_);
+    set_point(v, v_free, rows);
+    double cost = evaluate(rows, impulse, quadratic_);
     if (m > 0 && rows.warm_impulse.head(m).any()) {
         // Start from last step's impulses where that is better than from none (MuJoCo's warm start rule).
         multiply_transpose(rows, rows.warm_impulse, direction_);
         mass_factor_.solveInPlace(direction_);
-        Eigen::VectorXd warm = v_free + direction_;
-        const double warm_cost = cost_and_impulses(warm, v_free, rows, impulse, quadratic_);
+        warm_ = v_free + direction_;
+        set_point(warm_, v_free, rows);
+        const double warm_cost = evaluate(rows, scratch_impulse_, previous_quadratic_);
         if (warm_cost < cost) {
-            v = warm;
+            v = warm_;
             cost = warm_cost;
+            impulse = scratch_impulse_;
+            quadratic_ = previous_quadratic_;
         } else {
-            cost = cost_and_impulses(v, v_free, rows, impulse, quadratic_);
+            set_point(v, v_free, rows);
         }
     }
     if (m == 0) {
@@ -241,8 +273,7 @@ NewtonResult ConstraintNewton::solve(const Eigen::VectorXd& v_free, const Constr
     std::vector<char>& zones = previous_quadratic_;
     while (result.iterations < options.max_iterations) {
         multiply_transpose(rows, impulse, gradient_);
-        scratch_ = v - v_free;
-        gradient_ = mass * scratch_ - gradient_;
+        gradient_ = residual_ - gradient_;
         // M + sum J_i' J_i / R_i over the quadratic rows, from each row's nonzero entries (lower triangle).
         hessian_ = mass;
         for (int i = 0; i < m; ++i) {
@@ -260,11 +291,21 @@ NewtonResult ConstraintNewton::solve(const Eigen::VectorXd& v_free, const Constr
         hessian_factor_.compute(hessian_);
         direction_ = -hessian_factor_.solve(gradient_);
         ++result.iterations;
-        const double alpha = line_search(v, direction_, v_free, rows);
+        const double alpha = line_search(direction_, rows);  // also forms M d and J d
+        // Move along the step, keeping M (v - v_free) and J v - r current.
         v += alpha * direction_;
+        displacement_ += alpha * direction_;
+        residual_ += alpha * m_direction_;
+        error_ += alpha * slope_;
         zones = quadratic_;
-        const double next_cost = cost_and_impulses(v, v_free, rows, impulse, quadratic_);
+        double next_cost = evaluate(rows, impulse, quadratic_);
         const double improvement = cost - next_cost;
+        // Friction bounds follow the normal impulses (a fixed point, the one sequential impulse approaches).
+        if (any_friction && refresh_friction_bounds(rows, impulse) > options.friction_tolerance) {
+            next_cost = evaluate(rows, impulse, quadratic_);
+            cost = next_cost;
+            continue;
+        }
         cost = next_cost;
         // The Newton system is stiff (rows nearly rigid), so the step lands on the minimum only to a few digits: a
         // step within 5 % of its full length that kept every zone is taken as exact.
@@ -275,7 +316,6 @@ NewtonResult ConstraintNewton::solve(const Eigen::VectorXd& v_free, const Constr
             break;
         }
     }
-    cost_and_impulses(v, v_free, rows, impulse, quadratic_);
     return result;
 }
 

@@ -17,15 +17,12 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-// Rows Bullet solves without constraint force mixing (motors, limits, contacts at contact_cfm 0) still get a
-// regularisation this small relative to their inverse effective mass: a velocity error of 1e-6 of the
-// velocity change their impulse makes. It keeps the Newton system positive definite whatever the rows.
-constexpr double kRelativeSoftness = 1e-6;
 
 }  // namespace
 
 GeneralizedStepper::GeneralizedStepper(World::Impl& world) : world_(world), tree_(*world.multibody) {
     robot_dofs_ = tree_.dofs();
+
     int max_id = 0;
     for (const auto& object : world.objects) max_id = std::max(max_id, object->getUserIndex());
     object_of_body_id_.assign(max_id + 1, -1);
@@ -106,41 +103,36 @@ void GeneralizedStepper::add_contact_rows(btPersistentManifold& manifold, double
         // A point still apart may close its gap in this step but not overshoot; an overlap is pushed out at erp.
         const double distance = point.getDistance() + info.m_linearSlop;
         const double normal_target = (distance > 0.0 ? -distance / dt : -distance * erp / dt) - normal.dot(known);
+        const int normal_row = rows_.add(RowKind::Unilateral, normal_target, cfm / dt, 0.0,
+                                         warm * std::max(0.0, static_cast<double>(point.m_appliedImpulse)));
+        add_force(a, on_a, normal, 1.0, normal_row);
+        add_force(b, on_b, normal, -1.0, normal_row);
+        ++world_.counters.contact_rows;
         const double mu = point.m_combinedFriction;
-        if (mu <= 0.0) {
-            const int row = rows_.add(RowKind::Unilateral, normal_target, cfm / dt, 0.0, warm * point.m_appliedImpulse);
-            add_force(a, on_a, normal, 1.0, row);
-            add_force(b, on_b, normal, -1.0, row);
-            point_rows_.push_back({&point, row, false, 0.0});
-            ++world_.counters.contact_rows;
+        if (mu <= 0.0) {  // frictionless (the casters): no friction rows at all
+            point_rows_.push_back({&point, normal_row, -1});
             continue;
         }
-        // Friction as MuJoCo's pyramidal cone: four unilateral rows along n +- mu t_k (Bullet's two friction
-        // directions t_1, t_2), whose impulses sum to the normal impulse. The rows' compliance is the normal's
-        // plus mu^2 times the friction's (friction_cfm: what keeps two wheels on one axle from fighting).
+        // Bullet's friction: two directions (btPlaneSpace1 of the normal), each bounded by mu times the normal's
+        // impulse, with the friction rows' compliance (friction_cfm: what keeps two wheels on one axle from
+        // fighting) and, where a link asks for it, a friction anchor pulling the point back at frictionERP.
         btPlaneSpace1(point.m_normalWorldOnB, point.m_lateralFrictionDir1, point.m_lateralFrictionDir2);
         point.m_lateralFrictionDir1.normalize();
         point.m_lateralFrictionDir2.normalize();
         const bool anchor = point.m_contactPointFlags & BT_CONTACT_FLAG_FRICTION_ANCHOR;
-        const double edge_cfm = (cfm + mu * mu * info.m_frictionCFM) / dt;
-        const double previous_normal = std::max(0.0, static_cast<double>(point.m_appliedImpulse));
-        const int first = rows_.rows();
+        const double previous[2] = {point.m_appliedImpulseLateral1, point.m_appliedImpulseLateral2};
+        int first_friction = -1;
         for (int k = 0; k < 2; ++k) {
             const Eigen::Vector3d tangent = to_eigen(k == 0 ? point.m_lateralFrictionDir1 : point.m_lateralFrictionDir2);
             const double drift = anchor ? (on_a - on_b).dot(tangent) : 0.0;
-            const double tangent_target = -drift * info.m_frictionERP / dt - tangent.dot(known);
-            const double previous = k == 0 ? point.m_appliedImpulseLateral1 : point.m_appliedImpulseLateral2;
-            for (const double side : {1.0, -1.0}) {
-                const double edge_warm = std::max(0.0, 0.25 * previous_normal + side * previous / (2.0 * mu));
-                const int row = rows_.add(RowKind::Unilateral, normal_target + side * mu * tangent_target, edge_cfm,
-                                          0.0, warm * edge_warm);
-                const Eigen::Vector3d edge = normal + side * mu * tangent;
-                add_force(a, on_a, edge, 1.0, row);
-                add_force(b, on_b, edge, -1.0, row);
-            }
+            const double target = -drift * info.m_frictionERP / dt - tangent.dot(known);
+            const int row = rows_.add_friction(target, info.m_frictionCFM / dt, mu, normal_row, warm * previous[k]);
+            add_force(a, on_a, tangent, 1.0, row);
+            add_force(b, on_b, tangent, -1.0, row);
+            if (k == 0) first_friction = row;
         }
-        world_.counters.contact_rows += 4;
-        point_rows_.push_back({&point, first, true, mu});
+        world_.counters.friction_rows += 2;
+        point_rows_.push_back({&point, normal_row, first_friction});
     }
 }
 
@@ -216,9 +208,13 @@ void GeneralizedStepper::solve_island(const std::vector<int>& nodes, double dt) 
 
     rows_.index_nonzeros();
     newton_.prepare(mass_);
+    // Rows Bullet solves without constraint force mixing (motors, limits, contacts at contact_cfm 0) still get
+    // a regularisation, a small fraction of their inverse effective mass (a velocity error of that fraction of
+    // the velocity change their impulse makes): it keeps the Newton system positive definite whatever the rows.
+    const double softness = world_.model->options.generalized_softness;
     for (int i = 0; i < rows_.rows(); ++i)
         rows_.regularization[i] =
-            std::max(rows_.regularization[i], kRelativeSoftness * newton_.inverse_effective_mass(rows_.jacobian, i));
+            std::max(rows_.regularization[i], softness * newton_.inverse_effective_mass(rows_.jacobian, i));
     world_.counters.setup_s += seconds_since(setup_started);
 
     const auto solve_started = Clock::now();
@@ -235,15 +231,9 @@ void GeneralizedStepper::solve_island(const std::vector<int>& nodes, double dt) 
     // read them there.
     for (const PointRows& entry : point_rows_) {
         btManifoldPoint& point = *entry.point;
-        if (!entry.pyramid) {
-            point.m_appliedImpulse = impulse_[entry.first];
-            point.m_appliedImpulseLateral1 = point.m_appliedImpulseLateral2 = 0.0;
-            continue;
-        }
-        const double* edges = &impulse_[entry.first];  // t1+, t1-, t2+, t2-
-        point.m_appliedImpulse = edges[0] + edges[1] + edges[2] + edges[3];
-        point.m_appliedImpulseLateral1 = entry.mu * (edges[0] - edges[1]);
-        point.m_appliedImpulseLateral2 = entry.mu * (edges[2] - edges[3]);
+        point.m_appliedImpulse = impulse_[entry.normal];
+        point.m_appliedImpulseLateral1 = entry.friction >= 0 ? impulse_[entry.friction] : 0.0;
+        point.m_appliedImpulseLateral2 = entry.friction >= 0 ? impulse_[entry.friction + 1] : 0.0;
     }
     for (const JointRows& entry : joint_rows_) {
         world_.motors[entry.joint]->internalSetAppliedImpulse(0, entry.motor >= 0 ? impulse_[entry.motor] : 0.0);

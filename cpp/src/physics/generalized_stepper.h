@@ -2,9 +2,10 @@
 // World with the robot in its generalized coordinates (TreeDynamics) and each awake movable object as a 6-DOF
 // free body, on Bullet's collision detection, island bookkeeping and sleeping. Per island (the robot with what
 // it touches, or objects touching each other) the contact, joint-limit and motor rows form one Jacobian in those
-// coordinates, solved by ConstraintNewton, warm-started from the last step's impulses. The rows follow what
-// Bullet's multibody solver asks of each (targets, error reduction, constraint force mixing, friction boxes),
-// so the two approximate the same physics; the velocities are integrated semi-implicitly, as Bullet does.
+// coordinates, solved by ConstraintNewton, warm-started from the last step's impulses. The rows are the ones
+// Bullet's multibody solver forms (targets, error reduction, constraint force mixing, its friction box), so the
+// two solve the same complementarity problem, up to the regularisation of the rows Bullet keeps rigid
+// (generalized_softness); the velocities are integrated semi-implicitly, as Bullet does.
 #pragma once
 
 #include <Eigen/Core>
@@ -67,9 +68,8 @@ private:
     ConstraintRows rows_;
     struct PointRows {  // the rows of one contact point, to hand the impulses back
         btManifoldPoint* point;
-        int first;     // its normal row, or the first of its four cone edges
-        bool pyramid;  // with friction: four edges
-        double mu;
+        int normal;
+        int friction;  // the first of its two friction rows, -1 if frictionless
     };
     std::vector<PointRows> point_rows_;
     struct JointRows {

@@ -72,6 +72,7 @@ TreeDynamics::TreeDynamics(const btMultiBody& body) {
     dofs_ = base_dofs_ + joint_dofs;
     linear_damping_ = body.getLinearDamping();
     angular_damping_ = body.getAngularDamping();
+    world_to_local_.resize(links_ + 1);
     rotation_.resize(links_ + 1);
     com_.resize(links_ + 1);
     inertia_.resize(links_ + 1);
@@ -96,7 +97,7 @@ Vector6d TreeDynamics::base_force_to_generalized(const Vector6d& force) const {
 
 void TreeDynamics::update(const btMultiBody& body, const Eigen::Vector3d& gravity) {
     // Positions, as btMultiBody::forwardKinematics composes them.
-    std::vector<Eigen::Quaterniond> world_to_local(links_ + 1);
+    std::vector<Eigen::Quaterniond>& world_to_local = world_to_local_;
     world_to_local[0] = to_eigen_quaternion(body.getWorldToBaseRot());
     com_[0] = to_eigen(body.getBasePos());
     for (int k = 0; k < links_; ++k) {

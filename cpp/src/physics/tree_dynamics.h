@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <vector>
 
@@ -61,6 +62,7 @@ private:
     double angular_damping_ = 0.0;
 
     // Per body (0: base, k + 1: link k), at the last update.
+    std::vector<Eigen::Quaterniond> world_to_local_;
     std::vector<Eigen::Matrix3d> rotation_;  // body COM frame -> world
     std::vector<Eigen::Vector3d> com_;
     std::vector<Matrix6d> inertia_;         // spatial inertia about the world origin

@@ -93,6 +93,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--generalized-too", action="store_true",
                         help="also time scpcore at 1 thread with the generalized-coordinate solver, side by side "
                              "with the default and the peers")
+    parser.add_argument("--generalized-softness", type=float, default=None,
+                        help="the generalized solver's generalized_softness (default: the model's, 1e-6)")
     args = parser.parse_args(argv)
     systems = set(args.systems.split(","))
 
@@ -141,7 +143,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.direct_too:
         variants["scpcore 1 thread, direct"] = {"solver": "direct", "contact_cfm": 1e-9}
     if args.generalized_too:
-        variants["scpcore 1 thread, generalized"] = {"solver": "generalized"}
+        variants["scpcore 1 thread, generalized"] = {"solver": "generalized",
+                                                     "generalized_softness": args.generalized_softness}
     variant_pools: dict[str, Pool] = {}
     variant_sanity: dict[str, Any] = {}
     for variant, options in variants.items():

@@ -8,6 +8,10 @@ namespace scp {
 
 namespace {
 
+// How close to its full length a step that kept every zone must come to count as landing on the minimum (5 %
+// stopped short enough to move a 1 s drive by 3 mm; 1e-3 and 1e-6 take the same steps).
+constexpr double kExactStep = 1e-3;
+
 // A row's impulse and cost at velocity error x (see the header); quadratic: whether x is in the zone whose
 // cost is x^2 / (2 R).
 double row_impulse(RowKind kind, double x, double regularization, double bound, char& quadratic, double& cost) {
@@ -300,16 +304,29 @@ NewtonResult ConstraintNewton::solve(const Eigen::VectorXd& v_free, const Constr
         zones = quadratic_;
         double next_cost = evaluate(rows, impulse, quadratic_);
         const double improvement = cost - next_cost;
-        // Friction bounds follow the normal impulses (a fixed point, the one sequential impulse approaches).
-        if (any_friction && refresh_friction_bounds(rows, impulse) > options.friction_tolerance) {
+        // Friction bounds follow the normal impulses (a fixed point, the one sequential impulse approaches). A
+        // new bound matters only to a row at its bound, before or after: a sticking row that stays within it
+        // keeps its impulse, so the point stays the minimum.
+        if (any_friction) {
+            stepped_zones_ = quadratic_;
+            old_bound_ = bound_;
+            refresh_friction_bounds(rows, impulse);
             next_cost = evaluate(rows, impulse, quadratic_);
-            cost = next_cost;
-            continue;
+            double change = 0.0, scale = 0.0;
+            for (size_t i = 0; i < rows.bound_by.size(); ++i) {
+                if (rows.bound_by[i] < 0) continue;
+                scale = std::max(scale, bound_[i]);
+                if (!stepped_zones_[i] || !quadratic_[i]) change = std::max(change, std::fabs(bound_[i] - old_bound_[i]));
+            }
+            if (stepped_zones_ != quadratic_ || change > options.friction_tolerance * scale) {
+                cost = next_cost;
+                continue;
+            }
         }
         cost = next_cost;
         // The Newton system is stiff (rows nearly rigid), so the step lands on the minimum only to a few digits: a
-        // step within 5 % of its full length that kept every zone is taken as exact.
-        const bool exact = std::fabs(alpha - 1.0) <= 0.05 && zones == quadratic_;
+        // step within kExactStep of its full length that kept every zone is taken as exact.
+        const bool exact = std::fabs(alpha - 1.0) <= kExactStep && zones == quadratic_;
         const bool stalled = alpha <= 0.0 || improvement <= options.tolerance * std::max(next_cost, 1e-300);
         if (exact || stalled) {
             result.converged = true;

@@ -98,6 +98,8 @@ private:
     const Eigen::MatrixXd* mass_ = nullptr;
     Eigen::MatrixXd hessian_;
     Eigen::VectorXd bound_;         // per row: its bound now (Bounded rows)
+    Eigen::VectorXd old_bound_;
+    std::vector<char> stepped_zones_;
     Eigen::VectorXd displacement_;  // v - v_free
     Eigen::VectorXd residual_;      // M (v - v_free)
     Eigen::VectorXd warm_;

@@ -6,7 +6,7 @@ DOFs (the 7 arm joints), episode length and goal range as `scp-bench rl`; random
 rounds, median. Per-core figures divide by the cores used. Before any ratio, scpcore and the pybullet peer are
 checked as in the SC benchmark (peers.sanity: 1 s of holding still from the starts moves nothing by 1 mm).
 
-    python benchmarks/env_bench.py [--envs 8] [--steps 200] [--rounds 3] [--task push] [--max-steps 30]
+    python benchmarks/env_bench.py [--envs 8] [--steps 200] [--rounds 3] [--task push] [--max-steps 30] [--solver S]
 
 --max-steps longer than --steps measures stepping alone: no episode ends, so no environment resets. scpcore runs
 twice: with a fresh reach start per reset (a sampled state and its settle), and with a start bank of as many starts
@@ -34,6 +34,8 @@ def main() -> int:
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--task", default="push", choices=task_names())
     parser.add_argument("--max-steps", type=int, default=MAX_STEPS, help="actions per episode")
+    parser.add_argument("--solver", default="sequential_impulse",
+                        help="scpcore's solver (sequential_impulse, direct, generalized); the peer is unchanged")
     args = parser.parse_args()
 
     import gymnasium
@@ -42,7 +44,7 @@ def main() -> int:
     from pybullet_push_env import PybulletPushEnv, reach_starts
     from scpcore.envs.gym import ScpEnv, ScpVectorEnv
 
-    model = scpcore.Model("fetch", "apartment")
+    model = scpcore.Model("fetch", "apartment", solver=args.solver)
     arm = [d for d in model.dof_names if d not in ("r_wheel_joint", "l_wheel_joint", "torso_lift_joint")]
     actions = np.random.default_rng(0).uniform(-1, 1, (args.steps, args.envs, len(arm)))
     cores = os.cpu_count() or 1
@@ -93,8 +95,8 @@ def main() -> int:
                 env.step(actions[k])
             rates[name].append(args.envs * args.steps / (time.perf_counter() - started))
             env.close()
-    print(f"{args.task}, Fetch in the apartment, {len(arm)} arm DOFs, {args.envs} envs x {args.steps} steps, "
-          f"episodes of {args.max_steps} actions, median of {args.rounds} alternating rounds ({cores} cores)")
+    print(f"{args.task}, Fetch in the apartment (scpcore solver {args.solver}), {len(arm)} arm DOFs, "
+          f"{args.envs} envs x {args.steps} steps, episodes of {args.max_steps} actions, median of {args.rounds} alternating rounds ({cores} cores)")
     per_core = {name: float(np.median(rates[name])) / used for name, (_make, used) in systems.items()}
     pybullet_per_core = max((v for k, v in per_core.items() if k.startswith("pybullet")), default=None)
     if pybullet_per_core is not None and not all(sane(v) for v in figures.values()):

@@ -94,7 +94,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="also time scpcore at 1 thread with the generalized-coordinate solver, side by side "
                              "with the default and the peers")
     parser.add_argument("--generalized-softness", type=float, default=None,
-                        help="the generalized solver's generalized_softness (default: the model's, 1e-6)")
+                        help="also time the generalized solver with this generalized_softness (its default: 1e-6)")
     args = parser.parse_args(argv)
     systems = set(args.systems.split(","))
 
@@ -143,8 +143,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.direct_too:
         variants["scpcore 1 thread, direct"] = {"solver": "direct", "contact_cfm": 1e-9}
     if args.generalized_too:
-        variants["scpcore 1 thread, generalized"] = {"solver": "generalized",
-                                                     "generalized_softness": args.generalized_softness}
+        variants["scpcore 1 thread, generalized"] = {"solver": "generalized"}
+    if args.generalized_softness is not None:
+        variants[f"scpcore 1 thread, generalized {args.generalized_softness:g}"] = {
+            "solver": "generalized", "generalized_softness": args.generalized_softness}
     variant_pools: dict[str, Pool] = {}
     variant_sanity: dict[str, Any] = {}
     for variant, options in variants.items():
@@ -257,10 +259,8 @@ def main(argv: list[str] | None = None) -> int:
     ratios: dict[str, float] = {}
     pairs = [("scpcore 1 thread", "scpcore 1 thread, 0.3 solver"),
              ("scpcore 1 thread", "pybullet"), ("scpcore 1 thread", "mujoco"),
-             ("scpcore 1 thread, direct", "scpcore 1 thread"),
-             ("scpcore 1 thread, direct", "pybullet"), ("scpcore 1 thread, direct", "mujoco"),
-             ("scpcore 1 thread, generalized", "scpcore 1 thread"),
-             ("scpcore 1 thread, generalized", "pybullet"), ("scpcore 1 thread, generalized", "mujoco"),
+             *[(variant, theirs) for variant in variants if variant != "scpcore 1 thread, 0.3 solver"
+               for theirs in ("scpcore 1 thread", "pybullet", "mujoco")],
              (f"scpcore {max(pools)} threads", f"pybullet {max(pools)} processes"),
              (f"scpcore {max(pools)} threads", f"mujoco {max(pools)} processes"),
              ("scpcore pipeline (VGG16)", "pybullet + torch loop (VGG16)")]

@@ -61,8 +61,8 @@ SETTINGS = {
                                           "steps_per_action": 12},
     "direct, contact_cfm 1e-9, dt 1/80": {"solver": "direct", "contact_cfm": 1e-9, "physics_dt": 1 / 80,
                                          "steps_per_action": 8},
-    "generalized": {"solver": "generalized"},
-    "generalized, softness 1e-3": {"solver": "generalized", "generalized_softness": 1e-3},
+    "generalized (softness 1e-3, its default)": {"solver": "generalized"},
+    "generalized, softness 1e-6": {"solver": "generalized", "generalized_softness": 1e-6},
     "generalized, dt 1/120": {"solver": "generalized", "physics_dt": 1 / 120, "steps_per_action": 12},
     "generalized, dt 1/80": {"solver": "generalized", "physics_dt": 1 / 80, "steps_per_action": 8},
 }

@@ -1,12 +1,13 @@
 """The SCP under the generalized solver against the default, per robot (protocol.md, "SCP under it").
 
-Usage: python studies/generalized_solver/scp_under_solvers.py [--results studies/generalized_solver/results/scp]
+Usage: python studies/generalized_solver/scp_under_solvers.py [--results DIR] [--generalized SUFFIX]
 
-Reads the finished runs ROBOT_sequential_impulse and ROBOT_generalized (scp-bench run ... --control empty) and
+Reads the finished runs ROBOT_sequential_impulse and ROBOT_SUFFIX (default ROBOT_generalized; scp-bench run ... --control empty) and
 prints, per robot: each DOF's SCP with its Wilson interval and its environmental rate under both solvers;
 Kendall's tau-b between the two solvers' per-DOF SCPs with a percentile bootstrap over trials (trial t under one
 solver paired with trial t under the other: the same start seed); each claim's verdict under both; and the
-protocol's call (agreement: the interval above 0.5 and no verdict differs). Writes comparison.json beside them.
+protocol's call (agreement: the interval above 0.5 and no verdict differs). Writes comparison_SUFFIX.json
+beside them.
 """
 
 from __future__ import annotations
@@ -47,8 +48,10 @@ def verdicts(summary: dict[str, Any]) -> dict[str, bool]:
     return found
 
 
-def compare(robot: str, results: Path) -> dict[str, Any]:
-    summaries = {solver: json.loads((results / f"{robot}_{solver}" / "scp.json").read_text()) for solver in SOLVERS}
+def compare(robot: str, results: Path, generalized: str) -> dict[str, Any]:
+    folders = {"sequential_impulse": "sequential_impulse", "generalized": generalized}
+    summaries = {solver: json.loads((results / f"{robot}_{folders[solver]}" / "scp.json").read_text())
+                 for solver in SOLVERS}
     names = [d["name"] for d in summaries[SOLVERS[0]]["dofs"]]
     if names != [d["name"] for d in summaries[SOLVERS[1]]["dofs"]]:
         raise SystemExit(f"scp_under_solvers: {robot}'s runs have different DOFs")
@@ -66,7 +69,7 @@ def compare(robot: str, results: Path) -> dict[str, Any]:
     found = {solver: verdicts(summaries[solver]) for solver in SOLVERS}
     differing = sorted(claim for claim in found[SOLVERS[0]] if found[SOLVERS[0]][claim] != found[SOLVERS[1]].get(claim))
     agreement = bool(np.isfinite(interval[0]) and interval[0] > AGREEMENT_TAU and not differing)
-    return {"robot": robot, "trials": summaries[SOLVERS[0]]["parameters"]["trials"], "dofs": per_dof,
+    return {"robot": robot, "generalized_runs": f"{robot}_{generalized}", "trials": summaries[SOLVERS[0]]["parameters"]["trials"], "dofs": per_dof,
             "tau": tau, "tau_ci95": list(interval), "defined_resamples": defined, "verdicts": found,
             "differing_verdicts": differing, "agreement": agreement}
 
@@ -94,12 +97,16 @@ def print_report(report: dict[str, Any]) -> None:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--results", type=Path, default=Path(__file__).parent / "results" / "scp")
+    parser.add_argument("--generalized", default="generalized",
+                        help="the generalized runs' folder suffix (default: generalized; the first default's runs: "
+                             "generalized_softness1e-6)")
     args = parser.parse_args(argv)
-    reports = [compare(robot, args.results) for robot in ("fetch", "jackrabbot")]
+    reports = [compare(robot, args.results, args.generalized) for robot in ("fetch", "jackrabbot")]
     for report in reports:
         print_report(report)
-    (args.results / "comparison.json").write_text(json.dumps(reports, indent=1))
-    print(f"wrote {args.results / 'comparison.json'}")
+    out = args.results / f"comparison_{args.generalized}.json"
+    out.write_text(json.dumps(reports, indent=1))
+    print(f"wrote {out}")
     return 0
 
 

@@ -81,10 +81,10 @@ WALL_SCENE = {
 }
 
 
-def push_the_wall(scene: Path, effort_scale: float) -> tuple[float, bool]:
+def push_the_wall(scene: Path, effort_scale: float, solver: str = "sequential_impulse") -> tuple[float, bool]:
     """The arm, straight ahead, pans into a wall on the robot's left for 2 s: base displacement and whether
     the log shows the arm on the wall."""
-    model = scpcore.Model("fetch", scene, motor_effort_scale=effort_scale)
+    model = scpcore.Model("fetch", scene, motor_effort_scale=effort_scale, solver=solver)
     world = scpcore.World(model)
     for _ in range(5):
         world.step(np.zeros(model.dof_count))
@@ -99,12 +99,13 @@ def push_the_wall(scene: Path, effort_scale: float) -> tuple[float, bool]:
     return float(np.linalg.norm(end[:2] - start[:2])), on_wall
 
 
-def test_a_push_beyond_friction_slides_the_base_and_one_below_it_does_not(tmp_path: Path) -> None:
+@pytest.mark.parametrize("solver", ["sequential_impulse", "generalized"])
+def test_a_push_beyond_friction_slides_the_base_and_one_below_it_does_not(tmp_path: Path, solver: str) -> None:
     scene = tmp_path / "wall.json"
     scene.write_text(json.dumps(WALL_SCENE))
-    held, touched = push_the_wall(scene, 1.0)  # the pan's 34 N m is far below what the wheels' friction holds
+    held, touched = push_the_wall(scene, 1.0, solver)  # the pan's 34 N m is far below what the wheels' friction holds
     assert touched and held < SWING_BOUND_M
-    slid, touched = push_the_wall(scene, 5.0)  # five times the effort pushes harder than friction holds
+    slid, touched = push_the_wall(scene, 5.0, solver)  # five times the effort pushes harder than friction holds
     assert touched and slid > 0.01
 
 

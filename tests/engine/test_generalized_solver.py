@@ -98,9 +98,9 @@ def test_a_generalized_softness_outside_its_range_is_refused_naming_the_option(v
 
 def test_the_softness_is_part_of_the_generalized_fingerprint_and_of_no_other() -> None:
     default = scpcore.Model("fetch", None)
-    assert default.fingerprint == scpcore.Model("fetch", None, generalized_softness=1e-3).fingerprint
+    assert default.fingerprint == scpcore.Model("fetch", None, generalized_softness=1e-6).fingerprint
     generalized = scpcore.Model("fetch", None, solver="generalized")
     assert generalized.fingerprint == scpcore.Model("fetch", None, solver="generalized",
-                                                    generalized_softness=1e-6).fingerprint
-    assert generalized.fingerprint != scpcore.Model("fetch", None, solver="generalized",
                                                     generalized_softness=1e-3).fingerprint
+    assert generalized.fingerprint != scpcore.Model("fetch", None, solver="generalized",
+                                                    generalized_softness=1e-6).fingerprint

@@ -143,8 +143,10 @@ typedef struct scp_model_options {
     double generalized_softness;  /* SCP_SOLVER_GENERALIZED only: the regularisation of the rows Bullet solves without
                                      constraint force mixing (motors, limits, rigid contacts), as a fraction of
                                      each row's inverse effective mass, in [1e-12, 1]. Smaller is closer to rigid
-                                     rows and needs more Newton steps per solve (studies/generalized_solver).
-                                     Default 1e-6 */
+                                     rows and needs more Newton steps per solve; at 1e-6 an arm pushing a wall
+                                     below friction slid the base 0.47 mm in 2 s, at 1e-3 0.006 mm (as the
+                                     default solver), and 1e-3 was the closer to the accuracy reference
+                                     (studies/generalized_solver). Default 1e-3 */
     double gravity;               /* m/s^2 along -z; default 9.81 */
     double motor_effort_scale;    /* multiplies each URDF effort limit used as motor force; default 1 */
     int32_t self_collision;       /* 1: robot links collide with each other (adjacent and initially touching

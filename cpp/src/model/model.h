@@ -186,7 +186,7 @@ struct ModelOptions {
     double solver_warm_start = 1.0;  // see scp_model_options
     int solver_motor_sweeps = 1;     // see scp_model_options
     double friction_cfm = 1e-5;  // see scp_model_options
-    double generalized_softness = 1e-6;  // see scp_model_options
+    double generalized_softness = 1e-3;  // see scp_model_options
     double contact_cfm = SCP_CONTACT_CFM_SOLVER_DEFAULT;  // see scp_model_options; resolved by load_model
     double gravity = 9.81;
     double motor_effort_scale = 1.0;

@@ -94,7 +94,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="also time scpcore at 1 thread with the generalized-coordinate solver, side by side "
                              "with the default and the peers")
     parser.add_argument("--generalized-softness", type=float, default=None,
-                        help="also time the generalized solver with this generalized_softness (its default: 1e-6)")
+                        help="also time the generalized solver with this generalized_softness (its default: 1e-3)")
     args = parser.parse_args(argv)
     systems = set(args.systems.split(","))
 

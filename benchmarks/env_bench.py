@@ -41,6 +41,7 @@ def main() -> int:
     import gymnasium
     import scpcore
     from scpcore.bench.peers import SANITY_BOUNDS_MM, ScpcoreProbe, sane, sanity
+    from scpcore.bench.throughput import restamped
     from pybullet_push_env import PybulletPushEnv, reach_starts
     from scpcore.envs.gym import ScpEnv, ScpVectorEnv
 
@@ -49,7 +50,9 @@ def main() -> int:
     actions = np.random.default_rng(0).uniform(-1, 1, (args.steps, args.envs, len(arm)))
     cores = os.cpu_count() or 1
     task = dict(task=args.task, dofs=arm, max_steps=args.max_steps, goal_range_m=GOAL_RANGE_M)
-    starts = reach_starts(model, STARTS)
+    # The peer restores states of the default model (its poses are read from them); scpcore's probe gets the
+    # same states stamped for its own model.
+    starts = reach_starts(scpcore.Model("fetch", "apartment"), STARTS)
     autoreset = gymnasium.vector.AutoresetMode.NEXT_STEP
 
     def pybullet_env() -> PybulletPushEnv:
@@ -57,7 +60,8 @@ def main() -> int:
 
     checked = 8
     peer_env = pybullet_env()
-    figures = {"scpcore": sanity(ScpcoreProbe(model, starts), checked), "pybullet": sanity(peer_env.peer, checked)}
+    figures = {"scpcore": sanity(ScpcoreProbe(model, restamped(starts, model)), checked),
+               "pybullet": sanity(peer_env.peer, checked)}
     peer_env.close()
     print(f"sanity over 1 s of holding still from {checked} starts (bounds "
           f"{', '.join(f'{k} {v:g} mm' for k, v in SANITY_BOUNDS_MM.items())}):")

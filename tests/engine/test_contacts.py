@@ -79,9 +79,9 @@ def explain(runner: ExperimentRunner, dof: str, values: list[float]) -> tuple[st
     return record.explain()
 
 
-def test_scripted_collisions_get_the_cause_they_should(table_model: scpcore.Model,
-                                                       floor_runner: ExperimentRunner) -> None:
-    table_runner = ExperimentRunner(table_model)
+@pytest.mark.parametrize("solver", ["sequential_impulse", "generalized"])
+def test_scripted_collisions_get_the_cause_they_should(table_scene_path: Path, solver: str) -> None:
+    table_runner = ExperimentRunner(scpcore.Model("fetch", table_scene_path, solver=solver))
     # The arm swung left through the box on the table moves it.
     cause, which = explain(table_runner, "shoulder_pan_joint", [1.0] * 6 + [0.2, -0.3, 0.1, 0.0])
     assert (cause, which) == ("moved object", "box")
@@ -89,12 +89,14 @@ def test_scripted_collisions_get_the_cause_they_should(table_model: scpcore.Mode
     cause, which = explain(table_runner, "shoulder_lift_joint", [1.0] * 8 + [-0.2, 0.1])
     assert (cause, which) == ("blocked by static", "table (furniture)")
     table_runner.close()
+    floor = ExperimentRunner(scpcore.Model("fetch", None, solver=solver))
     # The elbow, folding the arm held straight ahead downwards, drives the gripper into the robot's own base.
-    cause, which = explain(floor_runner, "elbow_flex_joint", [1.0] * 18 + [0.5, 0.8])
+    cause, which = explain(floor, "elbow_flex_joint", [1.0] * 18 + [0.5, 0.8])
     assert cause == "self-collision" and "base_link" in which
     # The torso, down at the bottom of its travel in the zero pose, driven further down sits at its limit.
-    cause, which = explain(floor_runner, "torso_lift_joint", [-1.0] * 4 + [0.5, 0.2, -0.3, 0.4, 0.1, 0.6])
+    cause, which = explain(floor, "torso_lift_joint", [-1.0] * 4 + [0.5, 0.2, -0.3, 0.4, 0.1, 0.6])
     assert (cause, which) == ("joint limit", "torso_lift_joint")
+    floor.close()
 
 
 def test_an_acceleration_limited_joint_ends_where_its_actions_sum_once_settled(floor_runner: ExperimentRunner) -> None:

@@ -1,15 +1,15 @@
 """The generalized-coordinate solver (solver="generalized": the robot in its joint space, objects as free bodies,
-each island's rows solved by Newton's method): the base holds and does not creep, the contact log and its causes
-read as under the default, batches on 1, 2 and 4 threads give the same bytes, a link it does not model is refused.
+each island's rows solved by Newton's method): the base holds and does not creep, batches on 1, 2 and 4 threads
+give the same bytes and contact logs, a link it does not model is refused.
 (Its dynamics against Bullet's, free fall, resting, a pendulum's energy, limits and motors: cpp/tests/
-test_generalized.cpp; a fresh process replaying a state: test_determinism.py.)"""
+test_generalized.cpp; a fresh process replaying a state: test_determinism.py; the scripted contact causes:
+test_contacts.py; a push below and above friction: test_base_holds.py.)"""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
-import numpy as np
 import pytest
 import scpcore
 from robot_files import TWO_JOINT_ARM
@@ -47,27 +47,6 @@ def test_the_shoulder_pan_does_not_slide_the_base_from_the_start_where_it_slid_m
     moved, turned = hold_or_swing(world, "shoulder_pan_joint")
     assert touched_only_the_floor(world)
     assert moved < SWING_BOUND_M and turned < IDLE_YAW_BOUND_RAD, (moved, turned)
-
-
-def explain(runner: ExperimentRunner, dof: str, values: list[float]) -> tuple[str, str]:
-    world = runner.world
-    world.reset()
-    start = world.get_state()
-    record, _, _ = runner.compare(start, runner.model.dof_index(dof), np.array(values), np.arange(len(values))[::-1])
-    return record.explain()
-
-
-def test_scripted_collisions_get_the_cause_they_should(table_scene_path: Path) -> None:
-    table = ExperimentRunner(scpcore.Model("fetch", table_scene_path, solver="generalized"))
-    assert explain(table, "shoulder_pan_joint", [1.0] * 6 + [0.2, -0.3, 0.1, 0.0]) == ("moved object", "box")
-    assert explain(table, "shoulder_lift_joint", [1.0] * 8 + [-0.2, 0.1]) == ("blocked by static", "table (furniture)")
-    table.close()
-    floor = ExperimentRunner(scpcore.Model("fetch", None, solver="generalized"))
-    cause, which = explain(floor, "elbow_flex_joint", [1.0] * 18 + [0.5, 0.8])
-    assert cause == "self-collision" and "base_link" in which
-    assert explain(floor, "torso_lift_joint", [-1.0] * 4 + [0.5, 0.2, -0.3, 0.4, 0.1, 0.6]) == (
-        "joint limit", "torso_lift_joint")
-    floor.close()
 
 
 def test_experiments_are_byte_equal_across_thread_counts(generalized) -> None:

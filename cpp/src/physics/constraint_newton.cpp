@@ -167,19 +167,21 @@ double ConstraintNewton::line_search(const Eigen::VectorXd& d, const ConstraintR
             c = rows.kind[i] == RowKind::Bounded ? zone * bound_[i] * delta : 0.0;
         }
     };
-    auto zone_at = [&](int i, double value) {  // -1 below the quadratic zone, 0 in it, +1 above
-        if (rows.kind[i] == RowKind::Unilateral) return value < 0.0 ? 0 : 1;
+    // The zone a row is in just after alpha = 0, moving by delta: -1 below the quadratic zone, 0 in it, +1 above
+    // (unilateral rows: 0 or +1); a row on a zone's edge is in the zone it moves into.
+    auto zone_after = [&](int i, double x, double delta) {
+        if (rows.kind[i] == RowKind::Unilateral) return x < 0.0 || (x == 0.0 && delta < 0.0) ? 0 : 1;
         const double edge = rows.regularization[i] * bound_[i];
-        return value < -edge ? -1 : (value > edge ? 1 : 0);
+        if (x < -edge || (x == -edge && delta < 0.0)) return -1;
+        if (x > edge || (x == edge && delta > 0.0)) return 1;
+        return 0;
     };
     for (int i = 0; i < m; ++i) {
         const double delta = slope_[i];
         if (delta == 0.0) continue;
         if (rows.kind[i] == RowKind::Bounded && bound_[i] <= 0.0) continue;
         const double x = error_[i];
-        // The zone just after alpha = 0 (ties broken by the direction of travel).
-        int zone = zone_at(i, x + 1e-300 * delta);
-        if (x == 0.0 && rows.kind[i] == RowKind::Unilateral) zone = delta < 0.0 ? 0 : 1;
+        int zone = zone_after(i, x, delta);
         double s = 0.0, c = 0.0;
         piece(i, zone, s, c);
         slope += s;
@@ -227,16 +229,9 @@ double ConstraintNewton::line_search(const Eigen::VectorXd& d, const ConstraintR
     return slope > 0.0 ? -intercept / slope : 0.0;
 }
 
-double ConstraintNewton::refresh_friction_bounds(const ConstraintRows& rows, const Eigen::VectorXd& impulse) {
-    double change = 0.0, scale = 0.0;
-    for (size_t i = 0; i < rows.bound_by.size(); ++i) {
-        if (rows.bound_by[i] < 0) continue;
-        const double bound = rows.friction[i] * std::max(0.0, impulse[rows.bound_by[i]]);
-        change = std::max(change, std::fabs(bound - bound_[i]));
-        scale = std::max(scale, bound);
-        bound_[i] = bound;
-    }
-    return scale > 0.0 ? change / scale : 0.0;
+void ConstraintNewton::refresh_friction_bounds(const ConstraintRows& rows, const Eigen::VectorXd& impulse) {
+    for (size_t i = 0; i < rows.bound_by.size(); ++i)
+        if (rows.bound_by[i] >= 0) bound_[i] = rows.friction[i] * std::max(0.0, impulse[rows.bound_by[i]]);
 }
 
 NewtonResult ConstraintNewton::solve(const Eigen::VectorXd& v_free, const ConstraintRows& rows,

@@ -83,8 +83,8 @@ private:
     // out = J v, J' lambda, over the rows' nonzero entries.
     void multiply(const ConstraintRows& rows, const Eigen::VectorXd& v, Eigen::VectorXd& out) const;
     void multiply_transpose(const ConstraintRows& rows, const Eigen::VectorXd& lambda, Eigen::VectorXd& out) const;
-    // Sets the friction rows' bounds from these impulses; returns their largest change over the largest bound.
-    double refresh_friction_bounds(const ConstraintRows& rows, const Eigen::VectorXd& impulse);
+    // Sets the friction rows' bounds from these impulses.
+    void refresh_friction_bounds(const ConstraintRows& rows, const Eigen::VectorXd& impulse);
     // Moves the solve to velocity v: its displacement from v_free, M times that, and J v - r.
     void set_point(const Eigen::VectorXd& v, const Eigen::VectorXd& v_free, const ConstraintRows& rows);
     // The cost at the current point, each row's impulse and whether it is in its quadratic zone.

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <string>
 
 #include "physics/world_impl.h"
 
@@ -14,9 +13,6 @@ namespace scp {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
 
 }  // namespace
 
@@ -136,7 +132,7 @@ void GeneralizedStepper::add_contact_rows(btPersistentManifold& manifold, double
     }
 }
 
-void GeneralizedStepper::solve_island(const std::vector<int>& nodes, double dt) {
+void GeneralizedStepper::solve_island(const std::vector<int>& nodes, int root, double dt) {
     const auto setup_started = Clock::now();
     const btContactSolverInfo& info = world_.dynamics->getSolverInfo();
     int dofs = 0;
@@ -204,7 +200,7 @@ void GeneralizedStepper::solve_island(const std::vector<int>& nodes, double dt) 
         }
     }
     for (size_t m = 0; m < manifolds_.size(); ++m)
-        if (manifold_island_[m] == find(nodes.front())) add_contact_rows(*manifolds_[m], dt);
+        if (manifold_island_[m] == root) add_contact_rows(*manifolds_[m], dt);
 
     rows_.index_nonzeros();
     newton_.prepare(mass_);
@@ -306,6 +302,7 @@ void GeneralizedStepper::step(double dt) {
     for (int n = 0; n < nodes; ++n) union_parent_[n] = n;
     node_offset_.assign(nodes, -1);
     manifolds_.clear();
+    manifold_island_.clear();
     btDispatcher& dispatcher = *dynamics.getDispatcher();
     for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
         btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
@@ -313,25 +310,29 @@ void GeneralizedStepper::step(double dt) {
         const Body a = body_of(manifold->getBody0()), b = body_of(manifold->getBody1());
         if (a.node < 0 && b.node < 0) continue;
         manifolds_.push_back(manifold);
+        manifold_island_.push_back(a.node >= 0 ? a.node : b.node);  // a node of it for now, its root below
         if (a.node >= 0 && b.node >= 0) union_parent_[find(a.node)] = find(b.node);
     }
-    manifold_island_.resize(manifolds_.size());
-    std::vector<char> has_rows(nodes, 0);
-    for (size_t m = 0; m < manifolds_.size(); ++m) {
-        const Body a = body_of(manifolds_[m]->getBody0()), b = body_of(manifolds_[m]->getBody1());
-        manifold_island_[m] = find(a.node >= 0 ? a.node : b.node);
-        has_rows[manifold_island_[m]] = 1;
+    // An island is solved where it has rows: contacts, or the robot's motors and limits.
+    has_rows_.assign(nodes, 0);
+    for (int& island : manifold_island_) has_rows_[island = find(island)] = 1;
+    if (robot_dofs_ > 0) has_rows_[find(0)] = 1;
+    // Its members: the robot and the awake objects with its root, in root order and within it in node order.
+    island_order_.clear();
+    for (int n = 0; n < nodes; ++n) {
+        const int root = find(n);
+        if (has_rows_[root] && (n == 0 ? robot_dofs_ > 0 : object_awake_[n - 1] != 0)) island_order_.push_back({root, n});
     }
-    if (robot_dofs_ > 0) has_rows[find(0)] = 1;
+    std::sort(island_order_.begin(), island_order_.end());
     world_.counters.setup_s += seconds_since(setup_started);
 
-    std::vector<int> members;
-    for (int root = 0; root < nodes; ++root) {
-        if (!has_rows[root] || find(root) != root) continue;
-        members.clear();
-        for (int n = 0; n < nodes; ++n)
-            if (find(n) == root && (n == 0 ? robot_dofs_ > 0 : object_awake_[n - 1] != 0)) members.push_back(n);
-        if (!members.empty()) solve_island(members, dt);
+    for (size_t first = 0; first < island_order_.size();) {
+        size_t last = first;
+        members_.clear();
+        while (last < island_order_.size() && island_order_[last].first == island_order_[first].first)
+            members_.push_back(island_order_[last++].second);
+        solve_island(members_, island_order_[first].first, dt);
+        first = last;
     }
     integrate(dt);
     dynamics.update_sleeping(dt);

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include <utility>
 #include <vector>
 
 #include "physics/constraint_newton.h"
@@ -35,7 +36,8 @@ private:
     };
     Body body_of(const btCollisionObject* object) const;
     int find(int node);
-    void solve_island(const std::vector<int>& nodes, double dt);
+    // nodes: the island's members, in node order; root: its union-find root.
+    void solve_island(const std::vector<int>& nodes, int root, double dt);
     void add_contact_rows(btPersistentManifold& manifold, double dt);
     // Adds +scale times the generalized force of a unit force along `direction` at `point` to row `row`.
     void add_force(const Body& body, const Eigen::Vector3d& point, const Eigen::Vector3d& direction, double scale,
@@ -56,8 +58,11 @@ private:
     std::vector<Eigen::Matrix<double, 6, 1>> object_velocity_;  // (omega, v_com) after the step
     std::vector<char> object_awake_;
     std::vector<int> union_parent_;
-    std::vector<btPersistentManifold*> manifolds_;
-    std::vector<int> manifold_island_;
+    std::vector<btPersistentManifold*> manifolds_;  // those with contacts and a dynamic body
+    std::vector<int> manifold_island_;              // per manifold: its island's root
+    std::vector<char> has_rows_;                    // per root
+    std::vector<std::pair<int, int>> island_order_;  // (root, node) of every node solved this step, sorted
+    std::vector<int> members_;
 
     // Per island.
     std::vector<int> node_offset_;  // per node: first dof in the island, -1 if not in it

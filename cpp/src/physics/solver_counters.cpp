@@ -4,16 +4,6 @@
 
 namespace scp {
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-    return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-}  // namespace
-
 PhysicsCounters& PhysicsCounters::operator+=(const PhysicsCounters& other) {
     steps += other.steps;
     island_solves += other.island_solves;
@@ -30,7 +20,7 @@ PhysicsCounters& PhysicsCounters::operator+=(const PhysicsCounters& other) {
 }
 
 void CountingDynamicsWorld::performDiscreteCollisionDetection() {
-    const auto started = Clock::now();
+    const auto started = std::chrono::steady_clock::now();
     btMultiBodyDynamicsWorld::performDiscreteCollisionDetection();
     if (counters) counters->collision_s += seconds_since(started);
 }

@@ -15,6 +15,11 @@
 
 namespace scp {
 
+// Seconds of wall time since start: the stage timings of PhysicsCounters.
+inline double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 template <class Solver>
 class Counting : public Solver {
 public:
@@ -29,7 +34,7 @@ protected:
         const auto started = Clock::now();
         const btScalar result = Solver::solveGroupCacheFriendlySetup(bodies, body_count, manifolds, manifold_count,
                                                                      constraints, constraint_count, info, debug);
-        if (counters) counters->setup_s += std::chrono::duration<double>(Clock::now() - started).count();
+        if (counters) counters->setup_s += seconds_since(started);
         return result;
     }
 
@@ -44,7 +49,7 @@ protected:
         const btScalar result = Solver::solveGroupCacheFriendlyIterations(
             bodies, body_count, manifolds, manifold_count, constraints, constraint_count, info, debug);
         if (!counters) return result;
-        counters->iterate_s += std::chrono::duration<double>(Clock::now() - started).count();
+        counters->iterate_s += seconds_since(started);
         ++counters->island_solves;
         counters->iterations += this->m_analyticsData.m_numIterationsUsed;
         counters->solver_fallbacks += fallbacks_of(*this) - fallbacks_before;

@@ -143,6 +143,26 @@ TEST(CApi, AnUnknownSolverIsRefusedNamingTheKnownOnes) {
     scp_model_free(model);
 }
 
+TEST(CApi, AnUnknownFrictionShapeIsRefusedNamingTheKnownOnes) {
+    scp_model_options options;
+    scp_model_options_default(&options);
+    EXPECT_EQ(options.friction_shape, SCP_FRICTION_SOLVER_DEFAULT);
+    const std::string urdf = asset("robots/fetch.urdf");
+    options.robot_path = urdf.c_str();
+    scp_model* model = nullptr;
+    for (const int32_t unknown : {2, -1}) {
+        options.friction_shape = unknown;
+        EXPECT_EQ(scp_model_create(&options, &model), SCP_ERR_INVALID_ARGUMENT);
+        const std::string message = scp_last_error();
+        EXPECT_NE(message.find("options.friction_shape"), std::string::npos) << message;
+        EXPECT_NE(message.find("SCP_FRICTION_BOX (1)"), std::string::npos) << message;
+        EXPECT_EQ(model, nullptr);
+    }
+    options.friction_shape = SCP_FRICTION_BOX;
+    ASSERT_EQ(scp_model_create(&options, &model), SCP_OK) << scp_last_error();
+    scp_model_free(model);
+}
+
 TEST(CApi, TheSceneSeedDefaultsToTheFilePlacementAndMovesObjectsWhenSet) {
     const std::string urdf = asset("robots/fetch.urdf"), scene = asset("scenes/office.json");
     auto object_poses = [&](uint64_t seed) {

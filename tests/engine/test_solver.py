@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 import scpcore
 from scpcore.engine.assets import robot_path
 
@@ -33,3 +34,38 @@ def test_dropping_the_frictionless_caster_rows_changes_no_bit_of_the_result(tmp_
     assert dropped.friction_rows < kept_counters.friction_rows == 2 * kept_counters.contact_rows
     header = 24  # magic, version, model fingerprint (the URDF text differs), size
     assert dropped_state[header:] == kept_state[header:]
+
+
+def _pivot_on_one_wheel(**options: object) -> tuple[bytes, np.ndarray]:
+    """Fetch on a bare floor turning about its right wheel for 1 s (the left wheel alone driven): a turn the
+    wheels' contacts resist by sliding, so the friction limit's shape shows in the path."""
+    model = scpcore.Model("fetch", None, **options)
+    world = scpcore.World(model)
+    actions = np.zeros(model.dof_count)
+    actions[model.dof_index("l_wheel_joint")] = 1.0
+    for _ in range(10):
+        world.step(actions)
+    return world.get_state()[16:], world.body_pose(model.root_body_id)
+
+
+def test_a_box_friction_limit_changes_the_robot_contacts_under_sequential_impulse_and_not_the_generalized_solver() -> None:
+    circle_state, circle_pose = _pivot_on_one_wheel()
+    box_state, box_pose = _pivot_on_one_wheel(friction_shape="box")
+    assert np.linalg.norm(circle_pose[:2] - box_pose[:2]) > 1e-3, "the box left the turning base's path unchanged"
+    generalized_state, _ = _pivot_on_one_wheel(solver="generalized")
+    assert _pivot_on_one_wheel(solver="generalized", friction_shape="box")[0] == generalized_state
+
+
+def test_the_friction_shape_is_part_of_the_fingerprint_only_where_it_changes_the_physics() -> None:
+    def fingerprint(**options: object) -> str:
+        return scpcore.Model("fetch", None, **options).fingerprint
+
+    assert fingerprint(friction_shape="solver_default") == fingerprint()
+    assert fingerprint(friction_shape="box") != fingerprint()
+    assert fingerprint(solver="direct", friction_shape="box") != fingerprint(solver="direct")
+    assert fingerprint(solver="generalized", friction_shape="box") == fingerprint(solver="generalized")
+
+
+def test_an_unknown_friction_shape_is_refused_naming_the_option_and_the_shapes() -> None:
+    with pytest.raises(scpcore.InvalidArgumentError, match="friction_shape: expected one of solver_default, box"):
+        scpcore.Model("fetch", None, friction_shape="cone")

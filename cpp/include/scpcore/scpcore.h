@@ -86,6 +86,19 @@ typedef enum scp_solver_kind {
                                           friction. solver_iterations and solver_residual do not apply */
 } scp_solver_kind;
 
+/* The shape of the friction limit on a contact (scp_model_options.friction_shape). */
+typedef enum scp_friction_shape {
+    SCP_FRICTION_SOLVER_DEFAULT = 0, /* each solver's own: under sequential impulse the robot's contacts have
+                                        Bullet's implicit circular cone (both friction impulses scaled back onto
+                                        the circle of radius mu times the normal impulse) and the other contacts a
+                                        box; the direct solver's pivoting and the generalized solver bound each
+                                        of the two friction directions on its own (a box) on every contact (the
+                                        direct solver's fallback to sequential impulse has the circle) */
+    SCP_FRICTION_BOX = 1             /* a box on every contact, the robot's too (Bullet's
+                                        SOLVER_DISABLE_IMPLICIT_CONE_FRICTION under sequential impulse and the
+                                        direct solver's fallback; what the generalized solver always does) */
+} scp_friction_shape;
+
 /* How the robot's joints are driven (scp_model_options.drives). Each profile but the first reads the robot's drive
  * description, a JSON file beside the robot file with its extension replaced by ".drives.json" (schema and sources:
  * docs/drives.md); its text is part of the model's fingerprint. */
@@ -147,6 +160,10 @@ typedef struct scp_model_options {
                                      below friction slid the base 0.47 mm in 2 s, at 1e-3 0.006 mm (as the
                                      default solver), and 1e-3 was the closer to the accuracy reference
                                      (studies/generalized_solver). Default 1e-3 */
+    int32_t friction_shape;       /* an scp_friction_shape; default SCP_FRICTION_SOLVER_DEFAULT. A box lets a
+                                     contact hold up to sqrt(2) times mu times its normal force along a diagonal
+                                     of its friction directions (which Bullet picks from the normal alone), a
+                                     circle the same in every direction (studies/generalized_solver) */
     double gravity;               /* m/s^2 along -z; default 9.81 */
     double motor_effort_scale;    /* multiplies each URDF effort limit used as motor force; default 1 */
     int32_t self_collision;       /* 1: robot links collide with each other (adjacent and initially touching

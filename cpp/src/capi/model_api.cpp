@@ -36,6 +36,7 @@ void scp_model_options_default(scp_model_options* options) {
     options->solver = defaults.solver;
     options->friction_cfm = defaults.friction_cfm;
     options->generalized_softness = defaults.generalized_softness;
+    options->friction_shape = defaults.friction_shape;
     options->contact_cfm = defaults.contact_cfm;
     options->gravity = defaults.gravity;
     options->motor_effort_scale = defaults.motor_effort_scale;
@@ -77,6 +78,11 @@ scp_status scp_model_create(const scp_model_options* options, scp_model** out_mo
         parsed.solver_motor_sweeps = options->solver_motor_sweeps;
         parsed.friction_cfm = options->friction_cfm;
         parsed.generalized_softness = options->generalized_softness;
+        if (options->friction_shape != SCP_FRICTION_SOLVER_DEFAULT && options->friction_shape != SCP_FRICTION_BOX)
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.friction_shape: expected SCP_FRICTION_SOLVER_DEFAULT (0) or "
+                                                "SCP_FRICTION_BOX (1), got " +
+                                                    std::to_string(options->friction_shape));
+        parsed.friction_shape = static_cast<scp_friction_shape>(options->friction_shape);
         parsed.contact_cfm = options->contact_cfm;
         parsed.gravity = options->gravity;
         parsed.motor_effort_scale = options->motor_effort_scale;

@@ -245,6 +245,10 @@ Model load_model(const ModelOptions& options) {
     // without them, so those results keep their fingerprints (and stay reproducible by the same states).
     if (options.solver != SCP_SOLVER_SEQUENTIAL_IMPULSE) robot_hash.add_value(static_cast<int32_t>(options.solver));
     if (options.solver == SCP_SOLVER_GENERALIZED) robot_hash.add_value(options.generalized_softness);
+    // A box is what the generalized solver always does; it changes sequential impulse, and the direct solver's
+    // fallback to it.
+    if (options.friction_shape == SCP_FRICTION_BOX && options.solver != SCP_SOLVER_GENERALIZED)
+        robot_hash.add_value(static_cast<int32_t>(options.friction_shape));
     if (model.options.contact_cfm != 0.0) robot_hash.add_value(model.options.contact_cfm);
     robot_hash.add_value(options.gravity);
     robot_hash.add_value(options.motor_effort_scale);

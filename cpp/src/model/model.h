@@ -181,6 +181,7 @@ struct ModelOptions {
     double physics_dt = 1.0 / 240.0;
     int steps_per_action = 24;
     scp_solver_kind solver = SCP_SOLVER_SEQUENTIAL_IMPULSE;  // see scp_model_options
+    scp_friction_shape friction_shape = SCP_FRICTION_SOLVER_DEFAULT;  // see scp_model_options
     int solver_iterations = 50;
     double solver_residual = 1e-7;
     double solver_warm_start = 1.0;  // see scp_model_options

@@ -126,6 +126,9 @@ World::Impl::Impl(std::shared_ptr<const Model> model_in)
     info.m_globalCfm = options.contact_cfm;
     info.m_numNonContactInnerIterations = options.solver_motor_sweeps;
     info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // randomised order would make replays diverge
+    // Bullet's multibody world bounds the robot contacts' two friction impulses jointly by a circle unless told
+    // otherwise; the rigid-body contacts always get a box.
+    if (options.friction_shape == SCP_FRICTION_BOX) info.m_solverMode |= SOLVER_DISABLE_IMPLICIT_CONE_FRICTION;
     // Bullet batches islands of fewer than 128 rows into one solve. Sequential impulse is cheap per row, but a
     // pivoting solve costs about the cube of its rows: a settle with every scene object awake (500 rows in one
     // batch) took 20 ms a step. The direct solver takes each island on its own.

@@ -12,7 +12,7 @@ import numpy as np
 from ..errors import InvalidArgumentError
 from . import assets
 from .binding import OwnedHandle, check, ffi, lib
-from .options import ACTION_INTERFACES, BODY_KINDS, DRIVE_PROFILES, JOINT_TYPES, SCENE_CONTENTS, SOLVERS
+from .options import ACTION_INTERFACES, BODY_KINDS, DRIVE_PROFILES, FRICTION_SHAPES, JOINT_TYPES, SCENE_CONTENTS, SOLVERS
 
 __all__ = ["Model", "DofInfo"]
 
@@ -39,7 +39,9 @@ class Model(OwnedHandle):
     (the paper's simulator, with its robot variant where the robot has one) or "real" (the real robot's
     controllers, for robots with a description of them); see docs/drives.md. grip_link and grip_offset (m, in
     that link's frame) set the grip point the RL tasks measure the gripper by; by default the robot's grip
-    description (<robot>.grip.json beside the file) or the deepest link's origin. Model.with_scene_content gives
+    description (<robot>.grip.json beside the file) or the deepest link's origin. friction_shape="box" bounds
+    each friction direction of every contact on its own where sequential impulse gives the robot's contacts a
+    circle (scp_friction_shape; the other solvers always use a box). Model.with_scene_content gives
     the same robot and physics with less of the scene.
     """
 
@@ -61,6 +63,7 @@ class Model(OwnedHandle):
         solver_motor_sweeps: int | None = None,
         friction_cfm: float | None = None,
         generalized_softness: float | None = None,
+        friction_shape: str = "solver_default",
         contact_cfm: float | None = None,
         gravity: float | None = None,
         motor_effort_scale: float | None = None,
@@ -83,6 +86,9 @@ class Model(OwnedHandle):
             raise InvalidArgumentError(f"actions: expected one of {', '.join(ACTION_INTERFACES)}, got {actions!r}")
         if solver not in SOLVERS:
             raise InvalidArgumentError(f"solver: expected one of {', '.join(SOLVERS)}, got {solver!r}")
+        if friction_shape not in FRICTION_SHAPES:
+            raise InvalidArgumentError(f"friction_shape: expected one of {', '.join(FRICTION_SHAPES)}, "
+                                       f"got {friction_shape!r}")
         if drives not in DRIVE_PROFILES:
             raise InvalidArgumentError(f"drives: expected one of {', '.join(DRIVE_PROFILES)}, got {drives!r}")
         self.drives = drives
@@ -152,6 +158,8 @@ class Model(OwnedHandle):
         options.scene_content = SCENE_CONTENTS[scene_content]
         options.action_interface = ACTION_INTERFACES[actions]
         options.solver = SOLVERS[solver]
+        options.friction_shape = FRICTION_SHAPES[friction_shape]
+        self.friction_shape = friction_shape
         options.drives = DRIVE_PROFILES[drives]
         self.solver = solver
         self.physics_dt = float(options.physics_dt)

@@ -11,7 +11,7 @@ from typing import Any
 from ..errors import InvalidArgumentError
 from .binding import ffi, lib
 
-__all__ = ["BODY_KINDS", "JOINT_TYPES", "GL_BACKENDS", "SCENE_CONTENTS", "SOLVERS", "ACTION_INTERFACES",
+__all__ = ["BODY_KINDS", "JOINT_TYPES", "GL_BACKENDS", "SCENE_CONTENTS", "SOLVERS", "FRICTION_SHAPES", "ACTION_INTERFACES",
            "DRIVE_PROFILES", "SamplerOptions", "c_defaults", "sampler_options_struct", "renderer_options",
            "task_names", "goal_conditioned_task_names"]
 
@@ -23,6 +23,9 @@ GL_BACKENDS = {"auto": 0, "egl": 1, "osmesa": 2}
 SCENE_CONTENTS = {"all": 0, "static": 1, "floor": 2}
 # How each island's constraint rows are solved (scp_solver_kind).
 SOLVERS = {"sequential_impulse": 0, "direct": 1, "generalized": 2}
+# The friction limit on a contact (scp_friction_shape): each solver's own (sequential impulse: a circle on the
+# robot's contacts), or a box on every contact.
+FRICTION_SHAPES = {"solver_default": 0, "box": 1}
 # What an action commands (scp_action_interface): a velocity target, or a displacement of the commanded position.
 ACTION_INTERFACES = {"velocity": 0, "position": 1}
 # How the joints are driven (scp_drive_profile): the robot file's own drives, the simulator the SCP paper used

@@ -1,6 +1,7 @@
 """How far each solver setting lands from a tight reference solve, and what it costs.
 
 Usage: python benchmarks/solver_accuracy.py [--experiments 60] [--json solver_accuracy.json] [--only TEXT]
+       [--friction-shape box] [--no-creep]
 
 Every setting approximates the same physics: Bullet's sequential impulse stops after a fixed number of
 iterations before it has converged (the motor rows of a long arm converge slowly), the direct solver solves
@@ -20,6 +21,10 @@ Two floors come first, below which no setting can be judged: a second converged 
 differ, and the converged solve at the default 1/240 s, which shows what the default time step alone costs.
 
 The starts are re-stamped for each setting's model (throughput.restamped) so that all play the same start.
+Each setting's errors are also given for the wheel experiments and for the others (arm and torso) on their own:
+the base and yaw percentiles of the whole table come from the wheels' experiments. --friction-shape box plays
+the whole table, reference and floors included, with a friction box on every contact (Model friction_shape),
+where sequential impulse gives the robot's contacts a circle: the generalized solver's friction.
 """
 
 from __future__ import annotations
@@ -65,6 +70,12 @@ SETTINGS = {
     "generalized, softness 1e-6": {"solver": "generalized", "generalized_softness": 1e-6},
     "generalized, dt 1/120": {"solver": "generalized", "physics_dt": 1 / 120, "steps_per_action": 12},
     "generalized, dt 1/80": {"solver": "generalized", "physics_dt": 1 / 80, "steps_per_action": 8},
+    # Finer steps than the default's: how far the model itself moves with the step (the drives' tracking and
+    # the contacts' and friction anchors' error reduction act per step), beside what a solver leaves unsolved.
+    "generalized, dt 1/480": {"solver": "generalized", "physics_dt": 1 / 480, "steps_per_action": 48},
+    "generalized, dt 1/960": {"solver": "generalized", **FINE_STEP},
+    "converged solve, dt 1/480": {**CONVERGED, "physics_dt": 1 / 480, "steps_per_action": 48},
+    "converged solve, dt 1/1920": {**CONVERGED, "physics_dt": 1 / 1920, "steps_per_action": 192},
 }
 DEFAULT = "sequential impulse, warm, 50 iterations (default)"
 COMMUTE_FRACTION = 0.05  # of the calibration scale, as scpcore.sc.estimate.DEFAULT_FRACTION
@@ -92,6 +103,7 @@ def play(options: dict[str, object], starts: np.ndarray, plan: dict[str, np.ndar
             "images": result.images, "model": model,
             "iterations_per_solve": counters.iterations / max(1, counters.island_solves),
             "fallback_share": counters.solver_fallbacks / max(1, counters.island_solves),
+            "unconverged_share": counters.unconverged_solves / max(1, counters.island_solves),
             "physics_us_per_step": counters.step_s / max(1, counters.steps) * 1e6,
             "physics_ms_per_experiment": counters.step_s / len(plan["dofs"]) * 1e3}
 
@@ -99,6 +111,10 @@ def play(options: dict[str, object], starts: np.ndarray, plan: dict[str, np.ndar
 def yaw(poses: np.ndarray) -> np.ndarray:
     x, y, z, w = (poses[..., i] for i in range(3, 7))
     return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def percentiles(values: np.ndarray) -> dict[str, float]:
+    return {"median": float(np.median(values)), "p90": float(np.percentile(values, 90)), "max": float(values.max())}
 
 
 def distances(run: dict[str, object], reference: dict[str, object], held_joints: np.ndarray) -> dict[str, np.ndarray]:
@@ -137,9 +153,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=7)
     parser.add_argument("--json", default="solver_accuracy.json")
     parser.add_argument("--only", default="",
-                        help="run only the settings whose names contain this text (and the floors and the default)")
+                        help="run only the settings whose names contain this text, or one of several separated "
+                             "by | (and the floors and the default)")
     parser.add_argument("--no-creep", action="store_true", help="skip the hold and swing protocols")
+    parser.add_argument("--friction-shape", choices=("solver_default", "box"), default="solver_default",
+                        help="every model's friction_shape, the reference's too (default: each solver's own)")
     args = parser.parse_args(argv)
+    shape = {} if args.friction_shape == "solver_default" else {"friction_shape": args.friction_shape}
 
     model = scpcore.Model("fetch", "apartment")
     plan = make_plan(model, args.experiments, args.seed)
@@ -149,38 +169,47 @@ def main(argv: list[str] | None = None) -> int:
     held = np.array([d.type != "continuous" for d in model.dofs])
 
     started = time.perf_counter()
-    reference = play(REFERENCE, starts, plan)
+    reference = play({**REFERENCE, **shape}, starts, plan)
+    wheels = np.repeat(np.array([model.dofs[d].type == "continuous" for d in plan["dofs"]]), 2)
     reference_s = time.perf_counter() - started
     threshold = commute_threshold(reference, plan["start_index"])
     reference_commutes = commutes(reference, threshold)
     rows = {**FLOORS, **SETTINGS}
-    rows = {name: options for name, options in rows.items() if args.only in name or name in FLOORS or name == DEFAULT}
+    wanted = args.only.split("|")
+    rows = {name: options for name, options in rows.items()
+            if any(text in name for text in wanted) or name in FLOORS or name == DEFAULT}
     report: dict[str, dict[str, object]] = {}
     print(f"scpcore {scpcore.__version__} ({cpu_model()}): {n} SC-experiments x 2 "
           f"branches from {len(starts)} starts, against the reference (sequential impulse, residual < 1e-14, at "
           f"most 1000 cold iterations, dt 1/960 s; {reference_s:.0f} s); {reference_commutes.sum()} of {n} "
-          f"commute there (pixel threshold {threshold:.3g})")
+          f"commute there (pixel threshold {threshold:.3g}); friction shape: {args.friction_shape}")
     print("  errors at the end of each branch: median / 90th percentile / max")
     for name, options in rows.items():
         started = time.perf_counter()
+        options = {**options, **shape}
         run = play(options, starts, plan)
         figures = distances(run, reference, held)
         flips = int((commutes(run, threshold) != reference_commutes).sum())
         creep_figures = {} if args.no_creep or name in FLOORS else creep(run["model"])
         elapsed = time.perf_counter() - started
         report[name] = {"options": options, "iterations_per_solve": run["iterations_per_solve"],
-                        "fallback_share": run["fallback_share"], "physics_us_per_step": run["physics_us_per_step"],
+                        "fallback_share": run["fallback_share"], "unconverged_share": run["unconverged_share"],
+                        "physics_us_per_step": run["physics_us_per_step"],
                         "physics_ms_per_experiment": run["physics_ms_per_experiment"],
                         "commute_flips": flips, "decisions": n, "creep": creep_figures,
-                        **{k: {"median": float(np.median(v)), "p90": float(np.percentile(v, 90)),
-                               "max": float(v.max())} for k, v in figures.items()}}
+                        **{k: percentiles(v) for k, v in figures.items()},
+                        "wheel_experiments": {k: percentiles(v[wheels]) for k, v in figures.items()},
+                        "other_experiments": {k: percentiles(v[~wheels]) for k, v in figures.items()}}
         print(f"  {name}  ({elapsed:.0f} s)")
         print(f"      {run['iterations_per_solve']:.1f} iterations/solve, fallbacks {run['fallback_share']:.3f}, "
+              f"unconverged {run['unconverged_share']:.4f}, "
               f"physics {run['physics_us_per_step']:.0f} us/step = {run['physics_ms_per_experiment']:.1f} "
               f"ms/experiment; commute decisions unlike the reference's: {flips} of {n}")
         for key in ERROR_KEYS:
             values = figures[key]
-            print(f"      {key:<20} {np.median(values):9.3f} / {np.percentile(values, 90):8.3f} / {values.max():8.3f}")
+            print(f"      {key:<20} {np.median(values):9.3f} / {np.percentile(values, 90):8.3f} / {values.max():8.3f}"
+                  f"   p90 wheel experiments {np.percentile(values[wheels], 90):8.3f}, "
+                  f"others {np.percentile(values[~wheels], 90):8.3f}")
         if creep_figures:
             c = creep_figures
             print(f"      creep over 10 s: hold {c['hold_mm']:.5f} mm {c['hold_yaw_mrad']:.4f} mrad, free swing "
@@ -190,7 +219,7 @@ def main(argv: list[str] | None = None) -> int:
     Path(args.json).write_text(json.dumps({"scpcore": scpcore.__version__, "experiments": n,
                                            "reference": REFERENCE, "commute_threshold": threshold,
                                            "reference_commutes": int(reference_commutes.sum()),
-                                           "cpu": cpu_model(),
+                                           "cpu": cpu_model(), "friction_shape": args.friction_shape,
                                            "settings": report}, indent=1))
     print(f"  wrote {args.json}")
     return 0

@@ -83,3 +83,18 @@ def test_the_softness_is_part_of_the_generalized_fingerprint_and_of_no_other() -
                                                     generalized_softness=1e-3).fingerprint
     assert generalized.fingerprint != scpcore.Model("fetch", None, solver="generalized",
                                                     generalized_softness=1e-6).fingerprint
+
+
+def test_a_robot_holding_still_converges_every_newton_solve_and_the_counters_say_so(generalized) -> None:
+    world = scpcore.World(generalized)
+    world.sample_start(0)
+    world.reset_physics_counters()
+    hold_or_swing(world, None)
+    counters = world.physics_counters()
+    assert counters.island_solves > 0
+    assert counters.unconverged_solves == 0, counters
+    sequential = scpcore.World(scpcore.Model("fetch", "apartment"))
+    sequential.sample_start(0)
+    sequential.reset_physics_counters()
+    hold_or_swing(sequential, "shoulder_pan_joint")
+    assert sequential.physics_counters().unconverged_solves == 0  # not a Newton solve

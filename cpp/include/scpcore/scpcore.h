@@ -386,6 +386,8 @@ typedef struct scp_physics_counters {
     double step_s;           /* whole steps: the above, integration and the engine's own per-step work */
     int64_t solver_fallbacks;  /* direct solver: island solves whose pivoting failed and fell back to sequential
                                   impulse (0 under sequential impulse) */
+    int64_t unconverged_solves; /* generalized solver: island solves whose Newton steps reached their limit (50)
+                                   before converging; the last iterate is used (0 under the other solvers) */
 } scp_physics_counters;
 
 scp_status scp_world_get_physics_counters(const scp_world* world, scp_physics_counters* out_counters);

@@ -161,6 +161,7 @@ inline void write_counters(const scp::PhysicsCounters& counters, scp_physics_cou
     out->iterate_s = counters.iterate_s;
     out->step_s = counters.step_s;
     out->solver_fallbacks = counters.solver_fallbacks;
+    out->unconverged_solves = counters.unconverged_solves;
 }
 
 inline const scp::TaskDefinition& task_definition(int32_t index) {

@@ -218,6 +218,7 @@ void GeneralizedStepper::solve_island(const std::vector<int>& nodes, int root, d
     world_.counters.iterate_s += seconds_since(solve_started);
     ++world_.counters.island_solves;
     world_.counters.iterations += result.iterations;
+    if (!result.converged) ++world_.counters.unconverged_solves;
 
     for (int node : nodes) {
         if (node == 0) robot_velocity_ = velocity_.head(robot_dofs_);

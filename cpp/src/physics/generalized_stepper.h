@@ -3,9 +3,11 @@
 // free body, on Bullet's collision detection, island bookkeeping and sleeping. Per island (the robot with what
 // it touches, or objects touching each other) the contact, joint-limit and motor rows form one Jacobian in those
 // coordinates, solved by ConstraintNewton, warm-started from the last step's impulses. The rows are the ones
-// Bullet's multibody solver forms (targets, error reduction, constraint force mixing, its friction box), so the
-// two solve the same complementarity problem, up to the regularisation of the rows Bullet keeps rigid
-// (generalized_softness); the velocities are integrated semi-implicitly, as Bullet does.
+// Bullet's multibody solver forms (targets, error reduction, constraint force mixing), so the two solve the same
+// complementarity problem up to the regularisation of the rows Bullet keeps rigid (generalized_softness) and the
+// friction limit: a box on every contact here, where sequential impulse bounds a robot contact's two friction
+// impulses jointly by a circle (the same problem as sequential impulse with friction_shape box); the velocities
+// are integrated semi-implicitly, as Bullet does.
 #pragma once
 
 #include <Eigen/Core>

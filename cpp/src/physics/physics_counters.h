@@ -17,6 +17,7 @@ struct PhysicsCounters {
     double setup_s = 0.0;        // solver setup: Jacobians, effective masses, warm start
     double iterate_s = 0.0;      // solver iterations
     int64_t solver_fallbacks = 0;  // direct solver: island solves that fell back to sequential impulse
+    int64_t unconverged_solves = 0;  // generalized solver: Newton solves stopped at their step limit
     double step_s = 0.0;         // whole physics steps (collision, solver, integration, the engine's own work)
 
     PhysicsCounters& operator+=(const PhysicsCounters& other);

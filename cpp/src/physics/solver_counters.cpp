@@ -15,6 +15,7 @@ PhysicsCounters& PhysicsCounters::operator+=(const PhysicsCounters& other) {
     setup_s += other.setup_s;
     iterate_s += other.iterate_s;
     solver_fallbacks += other.solver_fallbacks;
+    unconverged_solves += other.unconverged_solves;
     step_s += other.step_s;
     return *this;
 }

@@ -303,7 +303,8 @@ def main(argv: list[str] | None = None) -> int:
             "setup_us": per_step(c.setup_s), "iterate_us": per_step(c.iterate_s),
             "other_us": per_step(c.step_s - c.collision_s - c.setup_s - c.iterate_s),
             "ns_per_row_iteration": c.iterate_s / max(1, c.iterations * rows) * 1e9,
-            "fallbacks_per_solve": c.solver_fallbacks / max(1, c.island_solves)}
+            "fallbacks_per_solve": c.solver_fallbacks / max(1, c.island_solves),
+            "unconverged_per_solve": c.unconverged_solves / max(1, c.island_solves)}
         f = solver[label]
         print(f"  {label} physics: {f['steps_per_experiment']:.0f} steps per experiment, {f['us_per_step']:.1f} us per "
               f"step = collision {f['collision_us']:.1f} + solver setup {f['setup_us']:.1f} + solve "
@@ -311,7 +312,8 @@ def main(argv: list[str] | None = None) -> int:
               f"{f['island_solves_per_step']:.1f} island solves per step, {f['rows_per_solve']:.1f} rows per solve "
               f"(per step: contact {f['contact_rows_per_step']:.1f}, friction {f['friction_rows_per_step']:.1f}, "
               f"motors and limits {f['joint_rows_per_step']:.1f}), {f['iterations_per_solve']:.1f} iterations per "
-              f"solve, fallbacks {f['fallbacks_per_solve']:.3f} per solve")
+              f"solve, fallbacks {f['fallbacks_per_solve']:.3f} and unconverged Newton solves "
+              f"{f['unconverged_per_solve']:.4f} per solve")
     for name, rounds in peer_stages.items():
         middle = sorted(rounds, key=lambda r: sum(r.values()))[len(rounds) // 2]
         stages[f"{name}_ms"] = {k: v / n * 1000.0 for k, v in middle.items()}

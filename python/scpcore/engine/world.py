@@ -38,12 +38,14 @@ class PhysicsCounters:
     iterate_s: float
     step_s: float
     solver_fallbacks: int
+    unconverged_solves: int
 
     @classmethod
     def from_struct(cls, out: Any) -> "PhysicsCounters":
         return cls(int(out.steps), int(out.island_solves), int(out.iterations), int(out.contact_rows),
                    int(out.friction_rows), int(out.joint_rows), float(out.collision_s), float(out.setup_s),
-                   float(out.iterate_s), float(out.step_s), int(out.solver_fallbacks))
+                   float(out.iterate_s), float(out.step_s), int(out.solver_fallbacks),
+                   int(out.unconverged_solves))
 
 
 class World(OwnedHandle):

@@ -9,19 +9,21 @@ each step's rows exactly but with box friction, and a longer time step integrate
 plays the same SC-experiments (Fetch in the apartment, the same start states and sequences) under each setting
 and under a reference: sequential impulse run until its residual is below 1e-14 (at most 1000 cold iterations) at
 a quarter of the default time step (1/960 s). For each setting it reports, at the end of every branch, the
-distance from the reference: base position and yaw, arm and torso joints (the wheels are continuous and left
-out), objects; then how many of the 2 x n end views decide "commutes" otherwise than the reference's (pixel
-distance, threshold 0.05 x the median distance between views of different starts: the pipeline's calibration
-rule on this plan); the base creep under the hold and swing protocols of scpcore.bench.creep (with the
-setting's own start sampling and settle); the share of island solves where the direct solve failed and Bullet
-fell back to sequential impulse; iterations per solve and physics time per step (noisy: a shared machine).
+distance from the reference: base position and yaw, the joints with limits (arm and torso; the wheels and
+Fetch's three continuous roll joints are left out), objects; then how many of the 2 x n end views decide
+"commutes" otherwise than the reference's (pixel distance, threshold 0.05 x the median distance between views
+of different starts: the pipeline's calibration rule on this plan); the base creep under the hold and swing
+protocols of scpcore.bench.creep (with the setting's own start sampling and settle); the share of island solves
+where the direct solve failed and Bullet fell back to sequential impulse, and where the generalized solver's
+Newton steps stopped at their limit; iterations per solve and physics time per step (noisy: a shared machine).
 
 Two floors come first, below which no setting can be judged: a second converged solve at 1/960 s (warm started,
 2000 iterations, residual 1e-16), which shows how far two equally valid solutions of these experiments already
 differ, and the converged solve at the default 1/240 s, which shows what the default time step alone costs.
 
 The starts are re-stamped for each setting's model (throughput.restamped) so that all play the same start.
-Each setting's errors are also given for the wheel experiments and for the others (arm and torso) on their own:
+Each setting's errors are also given for the experiments that drive a wheel (Fetch's r_ and l_wheel_joint) and
+for the others (arm and torso) on their own:
 the base and yaw percentiles of the whole table come from the wheels' experiments. --friction-shape box plays
 the whole table, reference and floors included, with a friction box on every contact (Model friction_shape),
 where sequential impulse gives the robot's contacts a circle: the generalized solver's friction.
@@ -170,7 +172,8 @@ def main(argv: list[str] | None = None) -> int:
 
     started = time.perf_counter()
     reference = play({**REFERENCE, **shape}, starts, plan)
-    wheels = np.repeat(np.array([model.dofs[d].type == "continuous" for d in plan["dofs"]]), 2)
+    wheel_dofs = {model.dof_index("r_wheel_joint"), model.dof_index("l_wheel_joint")}
+    wheels = np.repeat(np.isin(plan["dofs"], list(wheel_dofs)), 2)  # per end state: experiment-major, 2 branches
     reference_s = time.perf_counter() - started
     threshold = commute_threshold(reference, plan["start_index"])
     reference_commutes = commutes(reference, threshold)

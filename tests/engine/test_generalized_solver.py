@@ -10,10 +10,12 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 import scpcore
 from robot_files import TWO_JOINT_ARM
 
+from scpcore.engine.pool import Pool
 from scpcore.bench.creep import IDLE_BOUND_M, IDLE_YAW_BOUND_RAD, SWING_BOUND_M, creep, hold_or_swing, touched_only_the_floor
 from scpcore.sc.experiment import ExperimentRunner
 
@@ -85,7 +87,7 @@ def test_the_softness_is_part_of_the_generalized_fingerprint_and_of_no_other() -
                                                     generalized_softness=1e-6).fingerprint
 
 
-def test_a_robot_holding_still_converges_every_newton_solve_and_the_counters_say_so(generalized) -> None:
+def test_a_robot_holding_still_converges_every_newton_solve(generalized) -> None:
     world = scpcore.World(generalized)
     world.sample_start(0)
     world.reset_physics_counters()
@@ -93,8 +95,25 @@ def test_a_robot_holding_still_converges_every_newton_solve_and_the_counters_say
     counters = world.physics_counters()
     assert counters.island_solves > 0
     assert counters.unconverged_solves == 0, counters
-    sequential = scpcore.World(scpcore.Model("fetch", "apartment"))
-    sequential.sample_start(0)
-    sequential.reset_physics_counters()
-    hold_or_swing(sequential, "shoulder_pan_joint")
-    assert sequential.physics_counters().unconverged_solves == 0  # not a Newton solve
+
+
+def test_solves_stopped_at_the_step_limit_are_counted_in_worlds_and_pools(generalized) -> None:
+    # Driving a wheel from start 0 is where the friction bounds' fixed point cycles (studies/generalized_solver,
+    # "Where the accuracy gap comes from"): some solves stop at the limit and keep their last iterate.
+    values = np.array([[1.0, -1.0, 1.0, 1.0, -1.0]])
+    world = scpcore.World(generalized)
+    world.sample_start(0)
+    world.reset_physics_counters()
+    actions = np.zeros(generalized.dof_count)
+    for value in values[0]:
+        actions[generalized.dof_index("r_wheel_joint")] = value
+        world.step(actions)
+    counters = world.physics_counters()
+    assert 0 < counters.unconverged_solves < counters.island_solves, counters
+    with Pool(generalized, num_threads=2) as pool:
+        starts = pool.sample_starts(np.array([0, 0], dtype=np.uint64))
+        dof = generalized.dof_index("r_wheel_joint")
+        pool.run(starts, np.array([0, 1]), np.array([dof, dof]), np.repeat(values, 2, axis=0),
+                 np.tile(np.arange(5), (2, 1)))
+        summed = pool.physics_counters()
+    assert 0 < summed.unconverged_solves < summed.island_solves, summed  # summed over the pool's worlds

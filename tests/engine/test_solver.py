@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scpcore
+from robot_files import TWO_JOINT_ARM
 from scpcore.engine.assets import robot_path
 
 
@@ -48,7 +49,7 @@ def _pivot_on_one_wheel(**options: object) -> tuple[bytes, np.ndarray]:
     return world.get_state()[16:], world.body_pose(model.root_body_id)
 
 
-def test_a_box_friction_limit_changes_the_robot_contacts_under_sequential_impulse_and_not_the_generalized_solver() -> None:
+def test_a_friction_box_changes_sequential_impulse_robot_contacts_and_not_the_generalized_solver() -> None:
     circle_state, circle_pose = _pivot_on_one_wheel()
     box_state, box_pose = _pivot_on_one_wheel(friction_shape="box")
     assert np.linalg.norm(circle_pose[:2] - box_pose[:2]) > 1e-3, "the box left the turning base's path unchanged"
@@ -64,6 +65,19 @@ def test_the_friction_shape_is_part_of_the_fingerprint_only_where_it_changes_the
     assert fingerprint(friction_shape="box") != fingerprint()
     assert fingerprint(solver="direct", friction_shape="box") != fingerprint(solver="direct")
     assert fingerprint(solver="generalized", friction_shape="box") == fingerprint(solver="generalized")
+    # Not the bytes another option gives: the solver's value is hashed just before the shape.
+    assert fingerprint(friction_shape="box") != fingerprint(solver="direct", contact_cfm=0.0)
+    assert fingerprint(friction_shape="box", contact_cfm=1e-9) != fingerprint(solver="direct")
+
+
+def test_a_friction_box_is_refused_for_a_link_with_rolling_friction_naming_the_link(tmp_path: Path) -> None:
+    urdf = TWO_JOINT_ARM.replace('<link name="short_arm">',
+                                 '<link name="short_arm"><contact><rolling_friction value="0.01"/></contact>')
+    path = tmp_path / "rolling.urdf"
+    path.write_text(urdf)
+    scpcore.Model(path, None, camera_link="eye")  # the circle models it
+    with pytest.raises(scpcore.InvalidArgumentError, match="friction_shape box: link short_arm .* rolling or spinning"):
+        scpcore.Model(path, None, camera_link="eye", friction_shape="box")
 
 
 def test_an_unknown_friction_shape_is_refused_naming_the_option_and_the_shapes() -> None:

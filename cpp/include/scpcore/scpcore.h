@@ -160,10 +160,6 @@ typedef struct scp_model_options {
                                      below friction slid the base 0.47 mm in 2 s, at 1e-3 0.006 mm (as the
                                      default solver), and 1e-3 was the closer to the accuracy reference
                                      (studies/generalized_solver). Default 1e-3 */
-    int32_t friction_shape;       /* an scp_friction_shape; default SCP_FRICTION_SOLVER_DEFAULT. A box lets a
-                                     contact hold up to sqrt(2) times mu times its normal force along a diagonal
-                                     of its friction directions (which Bullet picks from the normal alone), a
-                                     circle the same in every direction (studies/generalized_solver) */
     double gravity;               /* m/s^2 along -z; default 9.81 */
     double motor_effort_scale;    /* multiplies each URDF effort limit used as motor force; default 1 */
     int32_t self_collision;       /* 1: robot links collide with each other (adjacent and initially touching
@@ -190,6 +186,11 @@ typedef struct scp_model_options {
                                      ("<robot file stem>.grip.json" beside it, docs/rl.md), else the origin of
                                      the deepest link */
     double grip_offset[3];        /* x, y, z (m) in grip_link's frame; only with grip_link; default 0 */
+    int32_t friction_shape;       /* an scp_friction_shape; default SCP_FRICTION_SOLVER_DEFAULT. A box lets a
+                                     contact hold up to sqrt(2) times mu times its normal force along a diagonal
+                                     of its friction directions (which Bullet picks from the normal alone), a
+                                     circle the same in every direction (studies/generalized_solver). With a
+                                     box, sequential impulse solves no rolling or spinning friction (refused) */
 } scp_model_options;
 
 typedef enum scp_joint_type {

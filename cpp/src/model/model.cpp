@@ -128,6 +128,14 @@ Model load_model(const ModelOptions& options) {
                          ": link " + link.name + " of " + options.robot_path +
                          " has rolling or spinning friction, which that solver does not model; use solver "
                          "sequential_impulse");
+    // Bullet's multibody solver iterates rolling and spinning friction rows only with its implicit cone.
+    if (options.friction_shape == SCP_FRICTION_BOX && options.solver != SCP_SOLVER_GENERALIZED)
+        for (const RobotLink& link : model.robot.links)
+            if (link.rolling_friction != 0.0 || link.spinning_friction != 0.0)
+                fail(SCP_ERR_INVALID_ARGUMENT, "friction_shape box: link " + link.name + " of " + options.robot_path +
+                                                   " has rolling or spinning friction, which Bullet solves only "
+                                                   "with its circular friction limit; use friction_shape "
+                                                   "solver_default");
     const bool pose_given =
         std::any_of(options.base_pose.begin(), options.base_pose.end(), [](double v) { return v != 0.0; });
     if (pose_given && !model.robot.fixed_base)
@@ -247,8 +255,9 @@ Model load_model(const ModelOptions& options) {
     if (options.solver == SCP_SOLVER_GENERALIZED) robot_hash.add_value(options.generalized_softness);
     // A box is what the generalized solver always does; it changes sequential impulse, and the direct solver's
     // fallback to it.
+    // A tag, not a bare number: the solver's value is hashed just before and could give the same bytes.
     if (options.friction_shape == SCP_FRICTION_BOX && options.solver != SCP_SOLVER_GENERALIZED)
-        robot_hash.add_value(static_cast<int32_t>(options.friction_shape));
+        robot_hash.add(std::string("friction_shape=box"));
     if (model.options.contact_cfm != 0.0) robot_hash.add_value(model.options.contact_cfm);
     robot_hash.add_value(options.gravity);
     robot_hash.add_value(options.motor_effort_scale);

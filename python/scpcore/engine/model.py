@@ -12,7 +12,8 @@ import numpy as np
 from ..errors import InvalidArgumentError
 from . import assets
 from .binding import OwnedHandle, check, ffi, lib
-from .options import ACTION_INTERFACES, BODY_KINDS, DRIVE_PROFILES, FRICTION_SHAPES, JOINT_TYPES, SCENE_CONTENTS, SOLVERS
+from .options import (ACTION_INTERFACES, BODY_KINDS, DRIVE_PROFILES, FRICTION_SHAPES, JOINT_TYPES, SCENE_CONTENTS,
+                      SOLVERS)
 
 __all__ = ["Model", "DofInfo"]
 

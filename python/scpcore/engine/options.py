@@ -11,9 +11,9 @@ from typing import Any
 from ..errors import InvalidArgumentError
 from .binding import ffi, lib
 
-__all__ = ["BODY_KINDS", "JOINT_TYPES", "GL_BACKENDS", "SCENE_CONTENTS", "SOLVERS", "FRICTION_SHAPES", "ACTION_INTERFACES",
-           "DRIVE_PROFILES", "SamplerOptions", "c_defaults", "sampler_options_struct", "renderer_options",
-           "task_names", "goal_conditioned_task_names"]
+__all__ = ["BODY_KINDS", "JOINT_TYPES", "GL_BACKENDS", "SCENE_CONTENTS", "SOLVERS", "FRICTION_SHAPES",
+           "ACTION_INTERFACES", "DRIVE_PROFILES", "SamplerOptions", "c_defaults", "sampler_options_struct",
+           "renderer_options", "task_names", "goal_conditioned_task_names"]
 
 BODY_KINDS = {0: "robot_link", 1: "static", 2: "movable"}
 JOINT_TYPES = {0: "revolute", 1: "continuous", 2: "prismatic"}

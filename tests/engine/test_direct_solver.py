@@ -5,12 +5,10 @@ one-by-one runs: test_batch.py; a fresh process replaying a state: test_determin
 
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 import pytest
 import scpcore
-from robot_files import TWO_JOINT_ARM
 
 from scpcore.bench.creep import IDLE_YAW_BOUND_RAD, SWING_BOUND_M, creep, hold_or_swing, touched_only_the_floor
 
@@ -93,13 +91,3 @@ def test_a_contact_cfm_outside_zero_to_one_is_refused_naming_the_option(value: f
 def test_an_unknown_solver_is_refused_by_name() -> None:
     with pytest.raises(scpcore.InvalidArgumentError, match="solver: expected one of sequential_impulse, direct, generalized"):
         scpcore.Model("fetch", None, solver="pgs")
-
-
-def test_a_link_with_rolling_friction_is_refused_under_the_direct_solver_naming_the_link(tmp_path: Path) -> None:
-    urdf = TWO_JOINT_ARM.replace('<link name="short_arm">',
-                                 '<link name="short_arm"><contact><rolling_friction value="0.01"/></contact>')
-    path = tmp_path / "rolling.urdf"
-    path.write_text(urdf)
-    scpcore.Model(path, None, camera_link="eye")  # sequential impulse models it
-    with pytest.raises(scpcore.InvalidArgumentError, match="link short_arm .* rolling or spinning friction"):
-        scpcore.Model(path, None, camera_link="eye", solver="direct")

@@ -1,19 +1,18 @@
 """The generalized-coordinate solver (solver="generalized": the robot in its joint space, objects as free bodies,
 each island's rows solved by Newton's method): the base holds and does not creep, batches on 1, 2 and 4 threads
-give the same bytes and contact logs, a link it does not model is refused.
+give the same bytes and contact logs, Newton solves stopped at their limit are counted.
 (Its dynamics against Bullet's, free fall, resting, a pendulum's energy, limits and motors: cpp/tests/
 test_generalized.cpp; a fresh process replaying a state: test_determinism.py; the scripted contact causes:
-test_contacts.py; a push below and above friction: test_base_holds.py.)"""
+test_contacts.py; a push below and above friction: test_base_holds.py; a link it does not model refused:
+test_solver.py.)"""
 
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
 import scpcore
-from robot_files import TWO_JOINT_ARM
 
 from scpcore.engine.pool import Pool
 from scpcore.bench.creep import IDLE_BOUND_M, IDLE_YAW_BOUND_RAD, SWING_BOUND_M, creep, hold_or_swing, touched_only_the_floor
@@ -60,15 +59,6 @@ def test_experiments_are_byte_equal_across_thread_counts(generalized) -> None:
         runner.close()
     assert runs[1] == runs[2] == runs[4]
     assert any(contacts for contacts, _ in json.loads(runs[1])), "no contact logged at all"
-
-
-def test_a_link_with_rolling_friction_is_refused_naming_the_link(tmp_path: Path) -> None:
-    urdf = TWO_JOINT_ARM.replace('<link name="short_arm">',
-                                 '<link name="short_arm"><contact><rolling_friction value="0.01"/></contact>')
-    path = tmp_path / "rolling.urdf"
-    path.write_text(urdf)
-    with pytest.raises(scpcore.InvalidArgumentError, match="solver generalized: link short_arm .* rolling or spinning"):
-        scpcore.Model(path, None, camera_link="eye", solver="generalized")
 
 
 @pytest.mark.parametrize("value", [0.0, 1e-13, 2.0, float("nan"), float("inf")])

@@ -1,4 +1,5 @@
-"""The solver's work: the rows it drops, and warm starting."""
+"""The solver's work: the rows it drops, warm starting, the friction limit's shape, and the links a solver or
+shape would leave unsolved (refused)."""
 
 from __future__ import annotations
 
@@ -70,14 +71,20 @@ def test_the_friction_shape_is_part_of_the_fingerprint_only_where_it_changes_the
     assert fingerprint(friction_shape="box", contact_cfm=1e-9) != fingerprint(solver="direct")
 
 
-def test_a_friction_box_is_refused_for_a_link_with_rolling_friction_naming_the_link(tmp_path: Path) -> None:
+@pytest.mark.parametrize(("options", "refusal"), [
+    ({"solver": "direct"}, "solver direct: link short_arm .* rolling or spinning friction"),
+    ({"solver": "generalized"}, "solver generalized: link short_arm .* rolling or spinning friction"),
+    ({"friction_shape": "box"}, "friction_shape box: link short_arm .* rolling or spinning friction"),
+])
+def test_a_link_with_rolling_friction_is_refused_where_it_would_go_unsolved_naming_the_link(
+        tmp_path: Path, options: dict[str, str], refusal: str) -> None:
     urdf = TWO_JOINT_ARM.replace('<link name="short_arm">',
                                  '<link name="short_arm"><contact><rolling_friction value="0.01"/></contact>')
     path = tmp_path / "rolling.urdf"
     path.write_text(urdf)
-    scpcore.Model(path, None, camera_link="eye")  # the circle models it
-    with pytest.raises(scpcore.InvalidArgumentError, match="friction_shape box: link short_arm .* rolling or spinning"):
-        scpcore.Model(path, None, camera_link="eye", friction_shape="box")
+    scpcore.Model(path, None, camera_link="eye")  # sequential impulse's circle models it
+    with pytest.raises(scpcore.InvalidArgumentError, match=refusal):
+        scpcore.Model(path, None, camera_link="eye", **options)
 
 
 def test_an_unknown_friction_shape_is_refused_naming_the_option_and_the_shapes() -> None:

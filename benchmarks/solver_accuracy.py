@@ -23,10 +23,10 @@ differ, and the converged solve at the default 1/240 s, which shows what the def
 
 The starts are re-stamped for each setting's model (throughput.restamped) so that all play the same start.
 Each setting's errors are also given for the experiments that drive a wheel (Fetch's r_ and l_wheel_joint) and
-for the others (arm and torso) on their own:
-the base and yaw percentiles of the whole table come from the wheels' experiments. --friction-shape box plays
-the whole table, reference and floors included, with a friction box on every contact (Model friction_shape),
-where sequential impulse gives the robot's contacts a circle: the generalized solver's friction.
+for the others (arm and torso) on their own: the base and yaw percentiles of the whole table come from the
+wheels' experiments. --friction-shape box plays the whole table, reference and floors included, with a friction
+box on every contact (Model friction_shape), where sequential impulse gives the robot's contacts a circle: the
+generalized solver's friction.
 """
 
 from __future__ import annotations
@@ -172,9 +172,10 @@ def main(argv: list[str] | None = None) -> int:
 
     started = time.perf_counter()
     reference = play({**REFERENCE, **shape}, starts, plan)
-    wheel_dofs = {model.dof_index("r_wheel_joint"), model.dof_index("l_wheel_joint")}
-    wheels = np.repeat(np.isin(plan["dofs"], list(wheel_dofs)), 2)  # per end state: experiment-major, 2 branches
     reference_s = time.perf_counter() - started
+    # Per end state (experiment-major, two branches each): whether its experiment drives a wheel.
+    wheel_dofs = [model.dof_index("r_wheel_joint"), model.dof_index("l_wheel_joint")]
+    wheels = np.repeat(np.isin(plan["dofs"], wheel_dofs), 2)
     threshold = commute_threshold(reference, plan["start_index"])
     reference_commutes = commutes(reference, threshold)
     rows = {**FLOORS, **SETTINGS}

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 import scpcore
+from scpcore.bench.creep import yaw
 
 STEPS = (240, 480, 960, 1920, 3840)
 CONVERGED = {"solver_iterations": 1000, "solver_residual": 1e-14, "solver_warm_start": 0.0}
@@ -40,16 +41,15 @@ def pivot(options: dict[str, object], rate: int) -> dict[str, float]:
     actions[model.dof_index("l_wheel_joint")] = 1.0
     for _ in range(10):
         world.step(actions)
-    x, y, _, qx, qy, qz, qw = world.body_pose(model.root_body_id)
-    yaw = float(np.arctan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz)))
-    return {"x": float(x), "y": float(y), "yaw": yaw,
+    pose = world.body_pose(model.root_body_id)
+    return {"x": float(pose[0]), "y": float(pose[1]), "yaw": yaw(pose),
             "left_wheel_rad": float(world.joint_positions()[model.dof_index("l_wheel_joint")])}
 
 
 def apart(a: dict[str, float], b: dict[str, float]) -> tuple[float, float]:
     """Base distance (mm) and yaw difference (mrad)."""
-    yaw = abs(np.angle(np.exp(1j * (a["yaw"] - b["yaw"]))))
-    return float(np.hypot(a["x"] - b["x"], a["y"] - b["y"]) * 1e3), float(yaw * 1e3)
+    turned = abs(np.angle(np.exp(1j * (a["yaw"] - b["yaw"]))))
+    return float(np.hypot(a["x"] - b["x"], a["y"] - b["y"]) * 1e3), float(turned * 1e3)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -118,24 +118,22 @@ Model load_model(const ModelOptions& options) {
     model.grip = resolve_grip_point(model.robot, options.robot_path, options.grip_link,
                                     Eigen::Vector3d(options.grip_offset[0], options.grip_offset[1],
                                                     options.grip_offset[2]));
-    // Bullet's MLCP path gathers no rolling or spinning friction rows, nor does the generalized solver: such a
-    // link would lose them silently.
-    if (options.solver == SCP_SOLVER_DIRECT || options.solver == SCP_SOLVER_GENERALIZED)
+    // A link's rolling and spinning friction would be lost silently where no rows solve them: Bullet's MLCP path
+    // and the generalized solver form none, and Bullet's multibody solver iterates them only with its implicit
+    // cone (not with a friction box).
+    std::string unsolved_by, remedy;
+    if (options.solver == SCP_SOLVER_DIRECT || options.solver == SCP_SOLVER_GENERALIZED) {
+        unsolved_by = std::string("solver ") + (options.solver == SCP_SOLVER_DIRECT ? "direct" : "generalized");
+        remedy = "that solver does not model; use solver sequential_impulse";
+    } else if (options.friction_shape == SCP_FRICTION_BOX) {
+        unsolved_by = "friction_shape box";
+        remedy = "Bullet solves only with its circular friction limit; use friction_shape solver_default";
+    }
+    if (!unsolved_by.empty())
         for (const RobotLink& link : model.robot.links)
             if (link.rolling_friction != 0.0 || link.spinning_friction != 0.0)
-                fail(SCP_ERR_INVALID_ARGUMENT,
-                     std::string("solver ") + (options.solver == SCP_SOLVER_DIRECT ? "direct" : "generalized") +
-                         ": link " + link.name + " of " + options.robot_path +
-                         " has rolling or spinning friction, which that solver does not model; use solver "
-                         "sequential_impulse");
-    // Bullet's multibody solver iterates rolling and spinning friction rows only with its implicit cone.
-    if (options.friction_shape == SCP_FRICTION_BOX && options.solver != SCP_SOLVER_GENERALIZED)
-        for (const RobotLink& link : model.robot.links)
-            if (link.rolling_friction != 0.0 || link.spinning_friction != 0.0)
-                fail(SCP_ERR_INVALID_ARGUMENT, "friction_shape box: link " + link.name + " of " + options.robot_path +
-                                                   " has rolling or spinning friction, which Bullet solves only "
-                                                   "with its circular friction limit; use friction_shape "
-                                                   "solver_default");
+                fail(SCP_ERR_INVALID_ARGUMENT, unsolved_by + ": link " + link.name + " of " + options.robot_path +
+                                                   " has rolling or spinning friction, which " + remedy);
     const bool pose_given =
         std::any_of(options.base_pose.begin(), options.base_pose.end(), [](double v) { return v != 0.0; });
     if (pose_given && !model.robot.fixed_base)
@@ -254,8 +252,8 @@ Model load_model(const ModelOptions& options) {
     if (options.solver != SCP_SOLVER_SEQUENTIAL_IMPULSE) robot_hash.add_value(static_cast<int32_t>(options.solver));
     if (options.solver == SCP_SOLVER_GENERALIZED) robot_hash.add_value(options.generalized_softness);
     // A box is what the generalized solver always does; it changes sequential impulse, and the direct solver's
-    // fallback to it.
-    // A tag, not a bare number: the solver's value is hashed just before and could give the same bytes.
+    // fallback to it. A tag, not a bare number: the solver's value is hashed just before and could give the same
+    // bytes.
     if (options.friction_shape == SCP_FRICTION_BOX && options.solver != SCP_SOLVER_GENERALIZED)
         robot_hash.add(std::string("friction_shape=box"));
     if (model.options.contact_cfm != 0.0) robot_hash.add_value(model.options.contact_cfm);

@@ -10,8 +10,8 @@
 // A row's impulse is lambda_i = -s_i'(x_i) and M (v - v_free) = J' lambda at the minimum: the solution of the
 // regularised complementarity problem (J M^-1 J' + R) lambda = r - J v_free within the bounds, which is what
 // sequential impulse and the direct solver approach. A friction row's bound is mu times its normal's impulse
-// (a friction box, as Bullet's rigid-body contacts have): held fixed in each Newton step and refreshed from its result, a fixed point as
-// sequential impulse reaches it; with the bounds fixed the problem is convex.
+// (a friction box, as Bullet's rigid-body contacts have): held fixed in each Newton step and refreshed from its
+// result, a fixed point as sequential impulse reaches it; with the bounds fixed the problem is convex.
 // The cost is piecewise quadratic: each Newton step solves the dofs x dofs system M + sum J_i' J_i / R_i over
 // the rows in their quadratic zone (a Cholesky factorisation), and an exact line search lands on the next
 // zone, so a solve ends after a few steps once the active rows are found.

@@ -1,6 +1,6 @@
 """Writes assets/rl/action_scales.json: the grip-limited action scales (scpcore.envs.scales) of the bundled robots
 in the apartment, for the drive profile the registered RL environments take (urdf), both action interfaces and
-both solvers, on reach starts; each entry keeps the per-start displacements the median was taken over, so that a
+the three solvers, on reach starts; each entry keeps the per-start displacements the median was taken over, so that a
 test can replay a few of them.
 
     python scripts/rl_action_scales.py [--only fetch/apartment/urdf/velocity/direct/reach] [--missing]
@@ -28,7 +28,7 @@ def main() -> int:
     entries = dict(table.get("entries", {}))
     for robot in ("fetch", "jackrabbot"):
         for actions in ("velocity", "position"):
-            for solver in ("direct", "sequential_impulse"):
+            for solver in ("direct", "sequential_impulse", "generalized"):
                 model = scpcore.Model(robot, "apartment", drives="urdf", actions=actions, solver=solver)
                 key = scales.table_key(model, "reach")
                 if (args.only and key != args.only) or (args.missing and key in entries):

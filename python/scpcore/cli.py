@@ -235,13 +235,17 @@ def command_rl(args: argparse.Namespace) -> int:
     def new_experiment() -> tuple[str | Path, RlParameters]:
         changes = {k: v for k, v in (("seeds", args.seeds), ("steps", args.steps), ("scp", args.scp),
                                      ("threads", args.threads), ("k", args.k), ("task", args.task),
-                                     ("gate_success", args.gate)) if v is not None}
+                                     ("gate_success", args.gate), ("algorithm", args.algorithm),
+                                     ("library", args.library), ("envs_per_learner", args.envs_per_learner),
+                                     ("gradient_steps", args.gradient_steps), ("solver", args.solver))
+                   if v is not None}
         return out, RlParameters.quick_version(**changes) if args.quick else RlParameters(**changes)
 
     args.out = str(out)  # an RL experiment has a default directory, so --resume needs no --out
     _, summary = _start_or_resume(args, RlExperiment, new_experiment, progress=report)
     p, chosen = summary["parameters"], summary["conditions"]
-    print(f"SAC + HER on {p['robot']} {p['task']} ({p['reward_type']}) in {p['scene']}: {p['seeds']} seeds x "
+    learner = f"{p.get('algorithm', 'sac').upper()} ({p.get('library', 'sb3')})"
+    print(f"{learner} + HER on {p['robot']} {p['task']} ({p['reward_type']}) in {p['scene']}: {p['seeds']} seeds x "
           f"{p['steps']} environment steps per condition, k = {p['k']}; lowest SCP: {', '.join(chosen['scp_low'])}; "
           f"highest: {', '.join(chosen['scp_high'])}; fastest gripper: {', '.join(chosen['kinematic'])} "
           f"(SCP from {chosen['scp_source']})")
@@ -446,6 +450,18 @@ def build_parser() -> argparse.ArgumentParser:
     rl.add_argument("--gate", type=float, default=None,
                     help="condition all's final success for the contrasts to be read (default: 0.8)")
     rl.add_argument("--threads", type=int, default=None, help="engine threads per run (default: 1)")
+    rl.add_argument("--algorithm", default=None, choices=("sac", "tqc", "crossq", "droq"),
+                    help="the learner, each with HER 'future' (default: sac); crossq and droq need --library sbx")
+    rl.add_argument("--library", default=None, choices=("sb3", "sbx"),
+                    help="sb3: stable-baselines3 and sb3-contrib on torch (.[rl], the default); sbx: sbx on jax "
+                         "(.[rl-jax])")
+    rl.add_argument("--envs-per-learner", type=int, default=None,
+                    help="environments stepped in one engine call per learner step, the gradient steps per call "
+                         "matched (default: 1)")
+    rl.add_argument("--gradient-steps", type=int, default=None,
+                    help="gradient steps per environment step (default: 1; DroQ's paper: 20)")
+    rl.add_argument("--solver", default=None, choices=("sequential_impulse", "direct", "generalized"),
+                    help="the environments' solver (default: the task's, scpcore.envs.gym.RL_SOLVERS)")
     rl.add_argument("--out", default=None, help="directory (default: scp_runs/rl or scp_runs/rl_quick)")
     rl.add_argument("--resume", action="store_true", help="continue the experiment in --out")
     rl.add_argument("--force", action="store_true",
@@ -497,7 +513,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 # The optional extras (pyproject.toml) by the top-level modules they bring.
 EXTRA_OF_MODULE = {"pybullet": "bench", "mujoco": "bench", "gymnasium": "rl", "stable_baselines3": "rl",
-                   "sb3_contrib": "rl", "tensorboard": "rl", "ray": "ray"}
+                   "sb3_contrib": "rl", "tensorboard": "rl", "ray": "ray",
+                   "sbx": "rl-jax", "jax": "rl-jax", "flax": "rl-jax"}
 
 
 def _interrupted(args: argparse.Namespace) -> None:

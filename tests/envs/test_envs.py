@@ -258,3 +258,16 @@ def test_the_stable_baselines3_vec_env_hands_over_the_last_observation_of_each_e
     assert all(np.array_equal(info["terminal_observation"], last.observations[i]) for i, info in enumerate(infos))
     assert np.array_equal(rewards, last.rewards.astype(np.float32))
     assert np.array_equal(observations, reference.step(hold).observations)  # the next episode's start
+
+
+def test_the_batchs_physics_counters_count_its_environments_physics_steps_and_reset(apartment: scpcore.Model) -> None:
+    batch = EnvBatch(apartment, 3, task="push", dofs=ARM, max_steps=10, num_threads=1)
+    batch.reset([1, 2, 3])
+    batch.reset_physics_counters()  # the starts' settling is not a step's
+    for _ in range(4):
+        batch.step(np.zeros((3, len(ARM))))
+    counters = batch.physics_counters()
+    assert counters.steps == 3 * 4 * apartment.steps_per_action and counters.step_s > 0.0
+    batch.reset_physics_counters()
+    assert batch.physics_counters().steps == 0 and batch.physics_counters().step_s == 0.0
+    batch.close()

@@ -134,7 +134,13 @@ def test_a_resumed_experiment_on_another_setup_is_refused_by_name_before_any_run
 
 
 def test_learner_options_out_of_range_are_refused_by_name() -> None:
-    for changes, message in ((dict(algorithm="ppo"), "algorithm: expected one of sac, tqc, got 'ppo'"),
+    for changes, message in ((dict(algorithm="ppo"), "algorithm: expected one of sac, tqc with library 'sb3', got "
+                                                     "'ppo'"),
+                             (dict(algorithm="crossq"), "algorithm: expected one of sac, tqc with library 'sb3'"),
+                             (dict(library="rllib"), "library: expected one of sb3, sbx, got 'rllib'"),
+                             (dict(envs_per_learner=0), "envs_per_learner: at least 1, got 0"),
+                             (dict(envs_per_learner=32), r"learning_starts: expected more than an episode per "
+                                                        r"environment \(50 x 32 steps\)"),
                              (dict(tau=0.0), "tau: expected 0 < tau <= 1"),
                              (dict(n_critics=0), "n_critics and gradient_steps: at least 1"),
                              (dict(gradient_steps=0), "n_critics and gradient_steps: at least 1")):
@@ -155,6 +161,46 @@ def test_each_seed_trains_on_its_own_bank_the_same_in_every_condition_and_old_ru
     assert RlParameters.from_stored(stored).start_bank_seed(5) == 0
     with pytest.raises(scpcore.InvalidArgumentError, match="start_bank_size: at least 1, got 0"):
         RlParameters(start_bank_size=0).validate(10)
+
+
+def test_the_gradient_steps_per_call_follow_the_environments_per_call_and_droq_is_sacs_dropout_form() -> None:
+    from scpcore.rl.learner import DROQ_DROPOUT, learner_arguments
+
+    sac = learner_arguments(RlParameters(envs_per_learner=8, gradient_steps=2))
+    assert sac["gradient_steps"] == 16 and sac["tau"] == 0.005 and "policy_delay" not in sac
+    droq = learner_arguments(RlParameters(library="sbx", algorithm="droq", gradient_steps=20))
+    assert droq["gradient_steps"] == 20 and droq["policy_delay"] == 20
+    assert droq["policy_kwargs"] == dict(net_arch=[64, 64], n_critics=2, dropout_rate=DROQ_DROPOUT, layer_norm=True)
+    assert "tau" not in learner_arguments(RlParameters(library="sbx", algorithm="crossq"))  # no target networks
+
+
+def test_a_run_stored_before_the_jax_learners_reads_as_stable_baselines3_with_one_environment() -> None:
+    stored = {**vars(RlParameters()), "net_arch": [64, 64]}
+    for field in ("library", "envs_per_learner"):
+        del stored[field]
+    old = RlParameters.from_stored(stored)
+    assert (old.library, old.algorithm, old.envs_per_learner) == ("sb3", "sac", 1)
+
+
+@pytest.mark.slow  # jax's compilation and training: 15-25 s each
+@pytest.mark.parametrize("algorithm", ["sac", "tqc", "crossq", "droq"])
+def test_sbx_learners_train_with_hindsight_replay_on_several_environments_per_call(algorithm: str) -> None:
+    pytest.importorskip("sbx")
+    from scpcore.rl.learner import make_learner
+
+    model = scpcore.Model("fetch", "apartment")
+    parameters = RlParameters(library="sbx", algorithm=algorithm, envs_per_learner=2, steps=300, checkpoints=2,
+                              learning_starts=120, batch_size=32, eval_starts=2,
+                              gradient_steps=2 if algorithm == "droq" else 1)
+    parameters.validate(len(model.dof_names))
+    dofs = ["shoulder_pan_joint", "elbow_flex_joint"]
+    learner, env = make_learner(model, parameters, dofs, 0)
+    assert env.num_envs == 2 and learner.gradient_steps == 2 * parameters.gradient_steps
+    env.close()
+    record = train_and_evaluate(model, parameters, dofs, 0)
+    assert record["checkpoints"] == [150, 300] and len(record["eval_success"]) == 2
+    assert all(0.0 < d < 2.0 for d in record["eval_distance_m"])
+    assert learner_class(algorithm, "sbx").__module__.startswith("sbx.")
 
 
 @pytest.mark.slow  # TQC training, 20 s

@@ -676,6 +676,10 @@ scp_status scp_env_batch_draw_start_bank(scp_env_batch* pool);
  * pool with the shaped reward. */
 scp_status scp_env_batch_compute_reward(const scp_env_batch* pool, const double* achieved, const double* desired,
                                        size_t goals_size, size_t count, double* out_rewards, uint8_t* out_success);
+/* The environments' physics counters, summed over their worlds (start-bank draws are not counted): with a timer
+ * around scp_env_batch_step, step_s tells the physics from the rest of a step (observations, rewards, resets). */
+scp_status scp_env_batch_get_physics_counters(const scp_env_batch* pool, scp_physics_counters* out_counters);
+void scp_env_batch_reset_physics_counters(scp_env_batch* pool);
 
 #ifdef __cplusplus
 }

@@ -171,6 +171,18 @@ scp_status scp_env_batch_compute_reward(const scp_env_batch* pool, const double*
     });
 }
 
+scp_status scp_env_batch_get_physics_counters(const scp_env_batch* pool, scp_physics_counters* out_counters) {
+    return guarded([&] {
+        require(pool, "pool");
+        require(out_counters, "out_counters");
+        write_counters(pool->pool->physics_counters(), out_counters);
+    });
+}
+
+void scp_env_batch_reset_physics_counters(scp_env_batch* pool) {
+    if (pool) pool->pool->reset_physics_counters();
+}
+
 scp_status scp_env_batch_reset(scp_env_batch* pool, const uint64_t* seeds, size_t seeds_size, double* observations,
                               size_t observations_size, uint8_t* images, size_t images_size) {
     return guarded([&] {

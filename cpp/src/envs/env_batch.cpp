@@ -89,6 +89,16 @@ void EnvBatch::compute_rewards(const double* achieved, const double* desired, si
     goal_rewards(options_.task.reward_type, options_.task.success_radius, achieved, desired, count, rewards, success);
 }
 
+PhysicsCounters EnvBatch::physics_counters() const {
+    PhysicsCounters total;
+    for (const Env& env : envs_) total += env.world->physics_counters();
+    return total;
+}
+
+void EnvBatch::reset_physics_counters() {
+    for (Env& env : envs_) env.world->reset_physics_counters();
+}
+
 void EnvBatch::reset(const uint64_t* seeds, size_t seeds_size, double* observations, size_t observations_size,
                     uint8_t* images, size_t images_size) {
     if (seeds || seeds_size) {

@@ -80,6 +80,10 @@ public:
     // step computes them; refused under the shaped reward, which depends on more than the goals.
     void compute_rewards(const double* achieved, const double* desired, size_t goal_values, double* rewards,
                          uint8_t* success, size_t count) const;
+    // The environments' worlds' physics counters, summed (start-bank draws on the pool's workers not counted), so
+    // that a caller can tell the physics from the rest of a step (observations, rewards, resets).
+    PhysicsCounters physics_counters() const;
+    void reset_physics_counters();
 
 private:
     struct Env {

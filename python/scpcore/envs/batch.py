@@ -13,6 +13,7 @@ import numpy as np
 from ..engine.binding import OwnedHandle, check, ffi, lib, pointer
 from ..engine.model import Model
 from ..engine.options import c_defaults, renderer_options, sampler_options_struct, SamplerOptions
+from ..engine.world import PhysicsCounters
 from ..errors import InvalidArgumentError
 
 AUTORESETS = {"next_step": 0, "same_step": 1}
@@ -179,6 +180,16 @@ class EnvBatch(OwnedHandle):
         result.success = result.success.astype(bool)
         return result
 
+    def physics_counters(self) -> PhysicsCounters:
+        """The environments' physics counters summed over their worlds since creation or the last
+        reset_physics_counters (start-bank draws not counted): step_s against a timer around step() tells the physics
+        from the rest of a step."""
+        out = ffi.new("scp_physics_counters*")
+        check(lib.scp_env_batch_get_physics_counters(self.handle, out))
+        return PhysicsCounters.from_struct(out)
+
+    def reset_physics_counters(self) -> None:
+        lib.scp_env_batch_reset_physics_counters(self.handle)
 
     def draw_start_bank(self) -> None:
         """Draws every bank start not drawn yet, on the batch's threads, so that no later reset pays for one

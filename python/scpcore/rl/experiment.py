@@ -27,7 +27,7 @@ from ..engine.model import Model
 from ..errors import InvalidArgumentError
 from ..runs.files import software_versions
 from ..runs.run import ResumableRun
-from .learner import train_and_evaluate
+from .learner import limit_jax_to_one_thread, train_and_evaluate
 from .parameters import CONDITIONS, RlParameters
 from .report import summarise, write_outputs
 from .selection import choose_conditions, gripper_speeds
@@ -59,14 +59,23 @@ def scp_ranking_parameters(p: RlParameters) -> Any:
                          dof_action_scales=scales)
 
 
-def rl_setup(model: Model) -> dict[str, Any]:
-    """What an RL run's results depend on beyond the parameters (cluster actors must match it)."""
+def rl_setup(model: Model, library: str = "sb3") -> dict[str, Any]:
+    """What an RL run's results depend on beyond the parameters (cluster actors must match it): with sbx's
+    learners also sbx's, jax's and flax's versions."""
     import sb3_contrib
     import stable_baselines3
     import torch
 
-    return {"scpcore_version": __version__, "model_fingerprint": model.fingerprint, "torch": torch.__version__,
-            "stable_baselines3": stable_baselines3.__version__, "sb3_contrib": sb3_contrib.__version__}
+    setup = {"scpcore_version": __version__, "model_fingerprint": model.fingerprint, "torch": torch.__version__,
+             "stable_baselines3": stable_baselines3.__version__, "sb3_contrib": sb3_contrib.__version__}
+    if library == "sbx":
+        limit_jax_to_one_thread()  # before jax's first import
+        import flax
+        import jax
+        import sbx
+
+        setup.update(sbx=sbx.__version__, jax=jax.__version__, flax=flax.__version__)
+    return setup
 
 
 def run_unit(model: Model, parameters: RlParameters, unit: RlUnit, tensorboard: Path | None = None) -> dict[str, Any]:
@@ -84,7 +93,7 @@ class RlRuns:
     def __init__(self, parameters: dict[str, Any], threads: int) -> None:
         self.parameters = replace(RlParameters.from_stored(parameters), threads=max(1, threads))
         self.model = self.parameters.make_model()
-        self.setup = rl_setup(self.model)
+        self.setup = rl_setup(self.model, self.parameters.library)
 
     def run(self, unit: RlUnit) -> dict[str, Any]:
         return run_unit(self.model, self.parameters, unit)
@@ -163,7 +172,7 @@ class RlExperiment(ResumableRun[RlParameters]):
 
     def _run(self) -> dict[str, Any]:
         p = self.parameters
-        setup = rl_setup(self.model)
+        setup = rl_setup(self.model, p.library)
         finished = self.finished_records()
         self.pin(setup, trials_done=len(finished))
         if not self.conditions:
@@ -200,7 +209,7 @@ class RlExperiment(ResumableRun[RlParameters]):
             run_units(units)
         summary = summarise(p, self.conditions, list(finished.values()))
         summary["executor"] = self.executor_description(p.threads)
-        summary["software"] = software_versions(rl_setup(self.model))
+        summary["software"] = software_versions(setup)
         summary["runtime_s_this_session"] = round(time.perf_counter() - started, 1)
         write_outputs(self.directory, summary)
         return summary

@@ -39,13 +39,76 @@ def evaluate(policy: Any, normalise: Any, batch: EnvBatch, seeds: list[int]) -> 
             "eval_base_turned_rad": float(np.median(np.abs(np.arctan2(base[:, 3], base[:, 2]))))}
 
 
-def learner_class(algorithm: str) -> Any:
-    """SB3's SAC or sb3-contrib's TQC (in the .[rl] extra)."""
+def learner_class(algorithm: str, library: str = "sb3") -> Any:
+    """The learner's class: stable-baselines3's SAC or sb3-contrib's TQC (torch, the .[rl] extra), or sbx's SAC,
+    TQC or CrossQ (jax, the .[rl-jax] extra; DroQ is sbx's SAC with dropout and layer norm)."""
+    if library == "sbx":
+        import sbx
+
+        return {"sac": sbx.SAC, "droq": sbx.SAC, "tqc": sbx.TQC, "crossq": sbx.CrossQ}[algorithm]
     if algorithm == "tqc":
         from sb3_contrib import TQC
         return TQC
     from stable_baselines3 import SAC
     return SAC
+
+
+def limit_jax_to_one_thread() -> None:
+    """XLA's CPU client runs its own thread pool unless told otherwise before jax is imported: a run is one core's
+    work, as torch's is at set_num_threads(1), so that runs go side by side instead."""
+    import os
+    import sys
+
+    if "jax" not in sys.modules and "XLA_FLAGS" not in os.environ:
+        os.environ["XLA_FLAGS"] = "--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1"
+
+
+DROQ_DROPOUT = 0.01  # DroQ's critic dropout rate (the paper's and sbx's example)
+
+
+def learner_arguments(p: RlParameters) -> dict[str, Any]:
+    """The learner's keyword arguments beyond the policy and the environment. The gradient steps per call are
+    p.gradient_steps per environment step times the environments stepped per call, so that the update-to-data
+    ratio does not depend on envs_per_learner. DroQ (Hiraoka et al. 2022) in sbx's form: SAC's critics with
+    dropout 0.01 and layer norm, the actor updated once per environment step (policy_delay = the gradient steps
+    per environment step). CrossQ: no target networks (no tau), its own policy delay (3)."""
+    from stable_baselines3 import HerReplayBuffer
+
+    arguments: dict[str, Any] = dict(
+        learning_rate=p.learning_rate, gamma=p.gamma, batch_size=p.batch_size, learning_starts=p.learning_starts,
+        buffer_size=p.buffer_size, gradient_steps=p.gradient_steps * p.envs_per_learner,
+        policy_kwargs=dict(net_arch=list(p.net_arch), n_critics=p.n_critics), replay_buffer_class=HerReplayBuffer,
+        replay_buffer_kwargs=dict(n_sampled_goal=p.n_sampled_goal, goal_selection_strategy="future"),
+        device="cpu", verbose=0)
+    if p.algorithm != "crossq":
+        arguments["tau"] = p.tau
+    if p.algorithm == "droq":
+        arguments["policy_kwargs"].update(dropout_rate=DROQ_DROPOUT, layer_norm=True)
+        arguments["policy_delay"] = p.gradient_steps
+    return arguments
+
+
+def make_learner(model: Model, p: RlParameters, dofs: list[str], seed: int) -> tuple[Any, Any]:
+    """(learner, its VecNormalize environment): envs_per_learner environments of the task from seed's training
+    bank, stepped in one engine call, observations and rewards normalised as the zoo does."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from ..envs.sb3 import Sb3VecEnv
+
+    if p.library == "sbx":
+        limit_jax_to_one_thread()
+    else:
+        import torch
+
+        torch.set_num_threads(1)  # a [64, 64] network gains nothing from more; runs go in parallel instead
+    env = VecNormalize(Sb3VecEnv(model, p.envs_per_learner, task=p.task, reward_type=p.reward_type, dofs=dofs,
+                                 max_steps=EPISODE_STEPS, seed=seed, num_threads=p.threads,
+                                 sampler=START_DISTRIBUTIONS["reach"], start_bank_size=p.start_bank_size,
+                                 start_bank_seed=p.start_bank_seed(seed), action_scales=p.scales_of(model, dofs),
+                                 **p.task_sizing()),
+                       norm_reward=p.norm_reward, gamma=p.gamma)
+    learner = learner_class(p.algorithm, p.library)("MultiInputPolicy", env, seed=seed, **learner_arguments(p))
+    return learner, env
 
 
 def train_and_evaluate(model: Model, parameters: RlParameters, dofs: list[str], seed: int,
@@ -55,29 +118,12 @@ def train_and_evaluate(model: Model, parameters: RlParameters, dofs: list[str], 
     on_checkpoint, if given, sees each checkpoint's figures as they come. tensorboard: (folder, run name) for
     SB3's TensorBoard events (its training statistics, and eval/success and eval/distance_m at each
     checkpoint); they change nothing the run computes."""
-    import torch
-    from stable_baselines3 import HerReplayBuffer
-    from stable_baselines3.common.vec_env import VecNormalize
-
-    from ..envs.sb3 import Sb3VecEnv
-
     p = parameters
-    torch.set_num_threads(1)  # a [64, 64] network gains nothing from more; runs go in parallel instead
     started = time.perf_counter()
     scales = p.scales_of(model, dofs)
     sizing = p.task_sizing()
     bank_seed = p.start_bank_seed(seed)
-    env = VecNormalize(Sb3VecEnv(model, 1, task=p.task, reward_type=p.reward_type, dofs=dofs,
-                                 max_steps=EPISODE_STEPS, seed=seed, num_threads=p.threads,
-                                 sampler=START_DISTRIBUTIONS["reach"], start_bank_size=p.start_bank_size,
-                                 start_bank_seed=bank_seed, action_scales=scales, **sizing),
-                       norm_reward=p.norm_reward, gamma=p.gamma)
-    learner = learner_class(p.algorithm)(
-        "MultiInputPolicy", env, learning_rate=p.learning_rate, gamma=p.gamma, batch_size=p.batch_size,
-        learning_starts=p.learning_starts, buffer_size=p.buffer_size, tau=p.tau, gradient_steps=p.gradient_steps,
-        policy_kwargs=dict(net_arch=list(p.net_arch), n_critics=p.n_critics), replay_buffer_class=HerReplayBuffer,
-        replay_buffer_kwargs=dict(n_sampled_goal=p.n_sampled_goal, goal_selection_strategy="future"),
-        seed=seed, device="cpu", verbose=0)
+    learner, env = make_learner(model, p, dofs, seed)
     if tensorboard:
         from stable_baselines3.common.logger import configure
 

@@ -13,8 +13,11 @@ from ..errors import InvalidArgumentError
 CONDITIONS = ("all", "scp_low", "scp_high", "kinematic", "random")
 # The contrasts tested, each (condition, reference): SCP's choice against each alternative.
 CONTRASTS = (("scp_low", "all"), ("scp_low", "scp_high"), ("scp_low", "kinematic"), ("scp_low", "random"))
-# The off-policy learners the runs may use, both with hindsight experience replay.
-ALGORITHMS = ("sac", "tqc")
+# The off-policy learners the runs may use, each with hindsight experience replay, by library: stable-baselines3
+# and sb3-contrib on torch (.[rl]); sbx on jax (.[rl-jax]): SAC, TQC, CrossQ (Bhatt et al. 2024: batch
+# renormalisation, no target networks) and DroQ (Hiraoka et al. 2022: SAC with dropout and layer norm in the
+# critics, made for many gradient steps per environment step).
+LEARNERS = {"sb3": ("sac", "tqc"), "sbx": ("sac", "tqc", "crossq", "droq")}
 
 
 @dataclass
@@ -43,7 +46,11 @@ class RlParameters:
     gate_success: float = 0.8      # condition (a)'s mean final success for the comparison to count
     equivalence_margin: float = 0.05  # TOST margin on the AUC difference
     # The learner: SAC + HER with rl-baselines3-zoo's FetchReach settings (TQC: sb3-contrib's, as the zoo runs it).
-    algorithm: str = "sac"         # "sac" (stable-baselines3) or "tqc" (sb3-contrib)
+    algorithm: str = "sac"         # one of LEARNERS[library]
+    library: str = "sb3"           # "sb3" (torch: stable-baselines3, sb3-contrib) or "sbx" (jax)
+    # Environments stepped in one engine call per learner step; the gradient steps per call grow with them, so
+    # that gradient_steps stays per environment step.
+    envs_per_learner: int = 1
     learning_rate: float = 1e-3
     gamma: float = 0.95
     batch_size: int = 256
@@ -126,13 +133,21 @@ class RlParameters:
             raise InvalidArgumentError(f"k: expected 1 <= k < {dof_count} (the robot's DOFs), got {self.k}")
         if self.checkpoints < 1 or self.steps < self.checkpoints:
             raise InvalidArgumentError(f"checkpoints: expected 1 <= checkpoints <= steps, got {self.checkpoints}")
-        if self.learning_starts < 51 or self.learning_starts >= self.steps // self.checkpoints * self.checkpoints:
-            raise InvalidArgumentError(f"learning_starts: expected more than an episode (50 steps) and fewer than "
-                                       f"steps, got {self.learning_starts}")
+        # HER samples finished episodes only: every environment of a learner must have ended one first.
+        episodes = 50 * self.envs_per_learner
+        if self.learning_starts <= episodes or self.learning_starts >= self.steps // self.checkpoints * self.checkpoints:
+            raise InvalidArgumentError(f"learning_starts: expected more than an episode per environment (50 x "
+                                       f"{self.envs_per_learner} steps) and fewer than steps, got "
+                                       f"{self.learning_starts}")
         if self.reward_type not in ("sparse", "dense"):
             raise InvalidArgumentError(f"reward_type: expected 'sparse' or 'dense', got {self.reward_type!r}")
-        if self.algorithm not in ALGORITHMS:
-            raise InvalidArgumentError(f"algorithm: expected one of {', '.join(ALGORITHMS)}, got {self.algorithm!r}")
+        if self.library not in LEARNERS:
+            raise InvalidArgumentError(f"library: expected one of {', '.join(LEARNERS)}, got {self.library!r}")
+        if self.algorithm not in LEARNERS[self.library]:
+            raise InvalidArgumentError(f"algorithm: expected one of {', '.join(LEARNERS[self.library])} with library "
+                                       f"{self.library!r}, got {self.algorithm!r}")
+        if self.envs_per_learner < 1:
+            raise InvalidArgumentError(f"envs_per_learner: at least 1, got {self.envs_per_learner}")
         if not 0.0 < self.tau <= 1.0:
             raise InvalidArgumentError(f"tau: expected 0 < tau <= 1, got {self.tau}")
         if self.n_critics < 1 or self.gradient_steps < 1:

@@ -44,19 +44,20 @@ class RlUnit:
 
 
 def scp_ranking_parameters(p: RlParameters) -> Any:
-    """The SCP run that ranks the DOFs: the scene's SCP on reach starts (no control), under the environments' drives
-    and at their grip-limited action scales (the table's entry for the SCP run's own solver, sequential impulse),
-    so that SCP is measured on the actions the learner takes."""
+    """The SCP run that ranks the DOFs: the scene's SCP on reach starts (no control), under the environments'
+    drives, solver and grip-limited action scales (the table's entry for that solver), so that SCP is measured on
+    the physics and the actions the learner has. (Until 0.18 the run took sequential impulse and its scales
+    whatever the task's solver: v2's ranking was made so.)"""
     from ..envs.scales import action_scales_for
     from ..sc.run import RunParameters
 
     scales = None
     if p.action_scales == "grip":
-        model = Model(p.robot, p.scene, drives=p.drives, actions=p.actions)
+        model = p.make_model()
         scales = dict(zip(model.dof_names, action_scales_for(model, None, "reach")))
     return RunParameters(robot=p.robot, scene=p.scene, trials=p.scp_trials, features=p.scp_features,
                          starts="reach", threads=0, control="none", drives=p.drives, actions=p.actions,
-                         dof_action_scales=scales)
+                         solver=p.model_solver, dof_action_scales=scales)
 
 
 def rl_setup(model: Model, library: str = "sb3") -> dict[str, Any]:

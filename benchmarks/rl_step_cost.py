@@ -209,6 +209,9 @@ def main() -> int:
     unknown = [path for path in paths if path not in PATHS]
     if unknown:
         parser.error(f"--paths: unknown {', '.join(unknown)}; expected some of {', '.join(PATHS)}")
+    from scpcore.runs.files import source_provenance
+
+    provenance = source_provenance()  # the code the children run: read before the first, not after the last
     rounds: dict[str, list[dict[str, Any]]] = {path: [] for path in paths}
     for round_index in range(args.rounds):
         for path in paths:
@@ -230,11 +233,10 @@ def main() -> int:
         from scpcore import __version__
         from scpcore.engine.model import Model
         from scpcore.rl.experiment import rl_setup
-        from scpcore.runs.files import software_versions, source_provenance
+        from scpcore.runs.files import software_versions
 
         first = rounds[paths[0]][0]
         library = "sbx" if any(PATHS[path][0].get("library") == "sbx" for path in paths) else "sb3"
-        provenance = source_provenance()
         summary = {"scpcore": __version__, "commit": provenance["commit"], "tree": provenance["tree"],
                    "software": software_versions(rl_setup(Model("fetch", "apartment"), library)),
                    "command": " ".join(sys.argv), "task": args.task, "steps": args.steps, "warm_up": args.warm_up,

@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 RESULTS = Path(__file__).parent / "results" / "v3" / "solver"
+ROOT = Path(__file__).resolve().parents[2]  # the repository, which the report's paths are relative to
 AGREEMENT_TAU = 0.5   # rule 1
 TIE_SCP = 0.98        # rule 3: DOFs at or above it under both solvers may swap in (c)
 K = 4                 # v2's k
@@ -76,7 +77,11 @@ def compare(default: Path, generalized: Path) -> dict[str, Any]:
             min(scp["default"][n], scp["generalized"][n]) >= TIE_SCP for n in swapped),
         "4 creep within bounds": bool(creep_figures["within_bounds"]),
     }
-    return {"default_run": str(default), "generalized_run": str(generalized),
+    def shown(path: Path) -> str:
+        resolved = path.resolve()
+        return str(resolved.relative_to(ROOT)) if resolved.is_relative_to(ROOT) else str(path)
+
+    return {"default_run": shown(default), "generalized_run": shown(generalized),
             "trials": summaries["default"]["parameters"]["trials"],
             "solvers": {run: summary["parameters"]["solver"] for run, summary in summaries.items()},
             "dofs": [{"dof": n, **{run: {"scp": scp[run][n], "ci95": summaries[run]["dofs"][i]["ci95"]}

@@ -20,7 +20,7 @@ calls a training step makes (each bucket gets its own time, less the time of the
                            the checkpoints per run, over the run's steps, for the schedules given (--schedules)
 Before the clock: learning_starts random steps, then --warm-up training steps (jax compiles its update there).
 
-    python benchmarks/rl_step_cost.py [--task push] [--paths v2,sbx,sbx-8,sbx-8-generalized] [--steps 2000]
+    python benchmarks/rl_step_cost.py [--task push] [--paths v2,sbx,sbx-8,sbx-8-generalized,...] [--steps 2000]
                                       [--rounds 3] [--core 1] [--json FILE]
 
 Needs .[rl,rl-jax]. Prints a table of medians over the rounds (ms per environment step) and writes JSON with the
@@ -45,6 +45,9 @@ PATHS: dict[str, tuple[dict[str, Any], str]] = {
               "sbx SAC, 8 environments per engine call and 8 gradient steps per call, the task's solver"),
     "sbx-8-generalized": (dict(library="sbx", envs_per_learner=8, solver="generalized"),
                           "sbx SAC, 8 environments per call, 8 gradient steps per call, the generalized solver"),
+    "sbx-32-generalized": (dict(library="sbx", envs_per_learner=32, solver="generalized", learning_starts=2000),
+                           "sbx SAC, 32 environments per call, 32 gradient steps per call, the generalized solver "
+                           "(2,000 learning starts: HER needs an ended episode in each environment)"),
 }
 BUCKETS = ("engine physics", "engine rest", "env wrapper", "normalisation", "policy inference", "gradient step",
            "replay and HER", "logging", "learner overhead")

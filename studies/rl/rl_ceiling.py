@@ -1,11 +1,12 @@
-"""The reach task's ceiling (issue 38): the scripted controller (scpcore.rl.ceiling) through a set of DOFs on the
-RL experiment's evaluation starts (the held-out fresh starts 1,000,000 + j, or fixed starts with held-out
-goals: v2's experiment evaluates seed s from the fixed start of seed s), with the registered environment's
-drives, solver and grip-limited action scales. The gate is read against it: a learner's success is bounded by
-what the DOFs can reach.
+"""A task's ceiling (issues 38 and 48): a scripted controller through a set of DOFs (reach_point: scpcore.rl.ceiling;
+push: scpcore.rl.push_controller) on the RL experiment's evaluation starts (the held-out fresh starts
+1,000,000 + j, the registered id's bank of 256 starts with those held-out episodes, or fixed starts with held-out
+goals: the experiment evaluates seed s from the fixed start of seed s), with the registered environment's drives,
+solver and grip-limited action scales. The gate is read against it: a learner's success is bounded by what the
+DOFs can do.
 
-    python studies/rl/rl_ceiling.py [--dofs all|arm|name,name,...] [--starts 100] [--fixed [--start-seeds N]]
-        [--out FILE.json]
+    python studies/rl/rl_ceiling.py [--task reach_point|push] [--solver S] [--dofs all|arm|name,name,...]
+        [--starts 100] [--fixed [--start-seeds N] [--first-start-seed F] | --bank 256] [--out FILE.json]
 
 Prints the rate with its Wilson 95 % interval; --out keeps every start's success and distances."""
 
@@ -13,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 
 ARM = ("shoulder_pan_joint", "shoulder_lift_joint", "upperarm_roll_joint", "elbow_flex_joint", "forearm_roll_joint",
        "wrist_flex_joint", "wrist_roll_joint")
@@ -20,6 +22,11 @@ ARM = ("shoulder_pan_joint", "shoulder_lift_joint", "upperarm_roll_joint", "elbo
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--task", default="reach_point", choices=("reach_point", "push"))
+    parser.add_argument("--solver", default=None, help="the environments' solver (default: the task's)")
+    parser.add_argument("--bank", type=int, default=0,
+                        help="episodes from a bank of this many starts (the registered ids: 256), held-out seeds")
+    parser.add_argument("--first-start-seed", type=int, default=0, help="with --fixed: the first fixed start's seed")
     parser.add_argument("--dofs", default="all")
     parser.add_argument("--starts", type=int, default=100)
     parser.add_argument("--fixed", action="store_true", help="the fixed start (bank seed 0) with held-out goals")
@@ -36,24 +43,30 @@ def main() -> int:
     from scpcore.envs.gym import engine_seed
     from scpcore.rl.ceiling import run_ceiling
     from scpcore.rl.parameters import RlParameters
+    from scpcore.rl.push_controller import run_push_ceiling
+    from scpcore.runs.files import software_versions
     from scpcore.stats import wilson_interval
 
-    p = RlParameters()
+    p = RlParameters(task=args.task, solver=args.solver)
     model = p.make_model()
     dofs = (list(model.dof_names) if args.dofs == "all" else list(ARM) if args.dofs == "arm"
             else args.dofs.split(","))
     scales = p.scales_of(model, dofs)
     seeds = [engine_seed(p.eval_seed + j) for j in range(args.starts)]
-    start_seeds = list(range(args.start_seeds)) if args.fixed else [0]
-    results = [run_ceiling(model, dofs, seeds, action_scales=scales, sampler=START_DISTRIBUTIONS["reach"],
-                           start_bank_size=1 if args.fixed else 0, start_bank_seed=start_seed)
+    first = args.first_start_seed
+    start_seeds = list(range(first, first + args.start_seeds)) if args.fixed else [0]
+    controller = run_push_ceiling if args.task == "push" else run_ceiling
+    results = [controller(model, dofs, seeds, action_scales=scales, sampler=START_DISTRIBUTIONS["reach"],
+                          start_bank_size=1 if args.fixed else args.bank, start_bank_seed=start_seed,
+                          **p.task_sizing())
                for start_seed in start_seeds]
     success = np.concatenate([r.success for r in results])
     final_distance = np.concatenate([r.final_distance_m for r in results])
     reached, episodes = int(success.sum()), len(success)
     low, high = wilson_interval(reached, episodes)
     per_start = {str(s): float(r.success.mean()) for s, r in zip(start_seeds, results)} if args.fixed else None
-    record = {"scpcore": scpcore.__version__, "task": p.task, "dofs": dofs, "fixed_start": args.fixed,
+    record = {"scpcore": scpcore.__version__, "software": software_versions(), "task": p.task, "dofs": dofs,
+              "fixed_start": args.fixed, "bank": args.bank, "model_fingerprint": model.fingerprint,
               "start_bank_seeds": start_seeds if args.fixed else None, "rate_per_start": per_start,
               "drives": p.drives, "solver": p.model_solver, "action_scales": scales,
               "eval_seeds": f"engine_seed({p.eval_seed} + j), j < {args.starts}", "rate": reached / episodes,
@@ -61,9 +74,8 @@ def main() -> int:
               "start_distance_m": np.concatenate([r.start_distance_m for r in results]).tolist(),
               "final_distance_m": final_distance.tolist(),
               "median_final_distance_m": float(np.median(final_distance)),
-              "command": "python studies/rl/rl_ceiling.py " + " ".join(
-                  [f"--dofs {args.dofs}", f"--starts {args.starts}"]
-                  + ([f"--fixed --start-seeds {args.start_seeds}"] if args.fixed else []))}
+              "task_sizing": p.task_sizing(),
+              "command": "python studies/rl/rl_ceiling.py " + " ".join(sys.argv[1:])}
     if per_start:
         print("per fixed start: " + ", ".join(f"seed {s} {rate:.2f}" for s, rate in per_start.items()))
     print(f"{args.dofs}{' (fixed starts)' if args.fixed else ''}: reached {reached} of {episodes} "

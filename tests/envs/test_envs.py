@@ -25,8 +25,8 @@ UPPER, FORE = 0.4, 0.35  # the bench arm's link lengths (robot_files.two_joint_a
 
 
 def test_the_tasks_and_their_gymnasium_ids_come_from_the_library() -> None:
-    assert task_names() == ["reach", "push", "reach_point"]
-    assert goal_conditioned_task_names() == ["push", "reach_point"]
+    assert task_names() == ["reach", "push", "reach_point", "push_clear"]
+    assert goal_conditioned_task_names() == ["push", "reach_point", "push_clear"]
     # Per robot: three rewards of each goal-conditioned task, the shaped one of reach.
     assert len(ENV_IDS) == len(ROBOTS) * (1 + 3 * 2)
     assert {"scpcore/ApartmentFetchReachShaped-v2", "scpcore/ApartmentFetchPush-v2",

@@ -226,3 +226,32 @@ def test_full_actions_into_a_joint_limit_stop_at_it_under_the_registered_drives(
         q = joint_positions(model, observation["observation"][q_field].astype(np.float64))[model.dof_index(name)]
         assert dof.lower - 0.01 <= q <= dof.upper + 0.01, (name, q, dof.lower, dof.upper)
     env.close()
+
+
+@pytest.mark.slow  # starts redrawn until one has such an object: 10-20 s
+def test_push_clear_draws_an_object_a_push_slides_on_a_raised_top_with_nothing_on_its_path(
+        apartment: scpcore.Model) -> None:
+    from scpcore.rl.push_controller import object_extents
+
+    extents = object_extents(apartment)
+    batch = EnvBatch(apartment, 4, task="push_clear", reward_type="sparse", max_steps=5, num_threads=1,
+                     sampler=scpcore.engine.starts.START_DISTRIBUTIONS["reach"], object_max_distance_m=0.25,
+                     goal_range_m=(0.10, 0.15))
+    observations, _ = batch.reset([11, 12, 13, 14])
+    chosen = batch.task_objects()
+    assert len(set(chosen.tolist())) > 1  # not one object every time
+    for body, row in zip(chosen, observations):
+        extent, mass = extents[int(body)], apartment.body_masses[int(body)]
+        height = extent.top_m + extent.bottom_m
+        assert height >= 0.05 and mass <= 2.0, apartment.body_names[body]
+        distance = np.linalg.norm(row[batch.achieved_goal_slice] - row[batch.desired_goal_slice])
+        assert 0.10 - 1e-5 <= distance <= 0.15 + 1e-5
+    # push's own draws from the same seeds take objects push_clear never would (a book, a remote, a bottle).
+    plain = EnvBatch(apartment, 16, task="push", reward_type="sparse", max_steps=5, num_threads=1,
+                     sampler=scpcore.engine.starts.START_DISTRIBUTIONS["reach"], object_max_distance_m=0.25,
+                     goal_range_m=(0.10, 0.15))
+    plain.reset(list(range(16)))
+    heights = [extents[int(b)].top_m + extents[int(b)].bottom_m for b in plain.task_objects()]
+    assert min(heights) < 0.05
+    batch.close()
+    plain.close()

@@ -680,6 +680,9 @@ scp_status scp_env_batch_compute_reward(const scp_env_batch* pool, const double*
  * around scp_env_batch_step, step_s tells the physics from the rest of a step (observations, rewards, resets). */
 scp_status scp_env_batch_get_physics_counters(const scp_env_batch* pool, scp_physics_counters* out_counters);
 void scp_env_batch_reset_physics_counters(scp_env_batch* pool);
+/* out_bodies[env_count]: each environment's task object in its current episode (a body id, as scp_model_body_name
+ * names it; 0 before the environment's first reset), for scripted controllers and analyses. */
+scp_status scp_env_batch_get_task_objects(const scp_env_batch* pool, int32_t* out_bodies, size_t out_size);
 
 #ifdef __cplusplus
 }

@@ -179,6 +179,13 @@ scp_status scp_env_batch_get_physics_counters(const scp_env_batch* pool, scp_phy
     });
 }
 
+scp_status scp_env_batch_get_task_objects(const scp_env_batch* pool, int32_t* out_bodies, size_t out_size) {
+    return guarded([&] {
+        require(pool, "pool");
+        pool->pool->task_objects(out_bodies, out_size);
+    });
+}
+
 void scp_env_batch_reset_physics_counters(scp_env_batch* pool) {
     if (pool) pool->pool->reset_physics_counters();
 }

@@ -95,6 +95,11 @@ PhysicsCounters EnvBatch::physics_counters() const {
     return total;
 }
 
+void EnvBatch::task_objects(int32_t* out, size_t out_size) const {
+    check_buffer(out, out_size, envs_.size(), "task objects");
+    for (size_t e = 0; e < envs_.size(); ++e) out[e] = envs_[e].ready ? envs_[e].task->episode().object_body : 0;
+}
+
 void EnvBatch::reset_physics_counters() {
     for (Env& env : envs_) env.world->reset_physics_counters();
 }

@@ -84,6 +84,8 @@ public:
     // that a caller can tell the physics from the rest of a step (observations, rewards, resets).
     PhysicsCounters physics_counters() const;
     void reset_physics_counters();
+    // out[count]: each environment's task object in its current episode (a body id; 0 before its first reset).
+    void task_objects(int32_t* out, size_t out_size) const;
 
 private:
     struct Env {

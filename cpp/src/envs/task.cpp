@@ -151,7 +151,7 @@ void Task::reset(World& world, uint64_t seed) {
         for (size_t o = 0; o < m.object_body_ids.size(); ++o) {
             const int body = m.object_body_ids[o];
             const double distance = (world.body_pose(body).translation() - hand).norm();
-            if (distance < nearest) {
+            if (distance < nearest && rules_->eligible(world, body)) {
                 nearest = distance;
                 best = body;
             }

@@ -98,6 +98,8 @@ public:
     virtual std::optional<Eigen::Vector3d> choose_goal(World& world, int object_body, uint64_t start_seed) const = 0;
     // What choose_goal needs of a start besides the object, for the message when no draw has it ("" if nothing).
     virtual std::string goal_requirement() const { return ""; }
+    // Whether a movable object may be an episode's task object in this start (the nearest one that may is taken).
+    virtual bool eligible(const World& world, int object_body) const { return true; }
     // This step's shaped reward; *success when the task is done (which ends the episode).
     virtual double reward(const World& world, const Episode& episode, bool* success) const = 0;
     // What the agent moves toward the goal (world frame; tasks whose definition is goal_conditioned).

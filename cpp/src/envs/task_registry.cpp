@@ -12,10 +12,11 @@ namespace scp {
 extern const TaskDefinition reach_task;
 extern const TaskDefinition push_task;
 extern const TaskDefinition reach_point_task;
+extern const TaskDefinition push_clear_task;
 
 namespace {
 
-const TaskDefinition* const kTasks[] = {&reach_task, &push_task, &reach_point_task};
+const TaskDefinition* const kTasks[] = {&reach_task, &push_task, &reach_point_task, &push_clear_task};
 
 }  // namespace
 

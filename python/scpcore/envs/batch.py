@@ -188,6 +188,13 @@ class EnvBatch(OwnedHandle):
         check(lib.scp_env_batch_get_physics_counters(self.handle, out))
         return PhysicsCounters.from_struct(out)
 
+    def task_objects(self) -> np.ndarray:
+        """(count,) int32: each environment's task object in its current episode (a body id of the model, 0 before
+        its first reset)."""
+        out = np.zeros(self.count, np.int32)
+        check(lib.scp_env_batch_get_task_objects(self.handle, pointer(out, "int32_t*"), out.size))
+        return out
+
     def reset_physics_counters(self) -> None:
         lib.scp_env_batch_reset_physics_counters(self.handle)
 

@@ -57,11 +57,16 @@ RL_DRIVES = "urdf"
 # the default step stays as close to the converged reference as the default in the joints (p90 13.3 against 11.2
 # mrad) and the grip point's error at that is far inside a 5 cm radius, at 0.65x the physics time; but it moves
 # pushed objects differently (max 120 against 4 mm), so push keeps sequential impulse.
-RL_SOLVERS = {"reach": "direct", "reach_point": "direct", "push": "sequential_impulse"}
+RL_SOLVERS = {"reach": "direct", "reach_point": "direct", "push": "sequential_impulse",
+              "push_clear": "sequential_impulse"}
 # The registered push task, sized as FetchPush is: the object within reach of the grip point (0.25 m, about five
 # full actions) and a goal 0.10-0.15 m from it (FetchPush: within 0.15 m), never within the 0.05 m success
 # radius at the start, so that success takes moving the object.
-TASK_SIZING: dict[str, dict[str, Any]] = {"push": {"object_max_distance_m": 0.25, "goal_range_m": (0.10, 0.15)}}
+TASK_SIZING: dict[str, dict[str, Any]] = {"push": {"object_max_distance_m": 0.25, "goal_range_m": (0.10, 0.15)},
+                                          "push_clear": {"object_max_distance_m": 0.25, "goal_range_m": (0.10, 0.15)}}
+# Engine tasks without gymnasium ids yet, and why: push_clear (push drawn as FetchPush is, issue 48) becomes
+# scpcore/Apartment<Robot>Push-v3 once a scripted controller is shown to push its objects to their goals.
+UNREGISTERED_TASKS = {"push_clear": "its scripted ceiling is not shown yet"}
 
 
 def _sampler(starts: str) -> Any:
@@ -421,7 +426,7 @@ def register_environments() -> list[str]:
     ids = []
     goal_tasks = set(goal_conditioned_task_names())
     for robot_name, robot in ROBOTS.items():
-        for task in task_names():
+        for task in (name for name in task_names() if name not in UNREGISTERED_TASKS):
             for reward_type in (("sparse", "dense", "shaped") if task in goal_tasks else ("shaped",)):
                 name = env_id(robot_name, task, reward_type)
                 goal = reward_type != "shaped"

@@ -59,11 +59,12 @@ def grip_jacobian(model: Model, q: np.ndarray, acting: Sequence[int]) -> np.ndar
     return np.stack(columns, axis=1)
 
 
-def controller_action(model: Model, batch: EnvBatch, observation: np.ndarray, acting: Sequence[int],
-                      travel: np.ndarray) -> np.ndarray:
-    """One environment's action: travel is each acting DOF's displacement under a full action (scale x velocity
-    limit x action time). The drives' lag (travel commanded but not made yet) counts as made; a DOF whose step
-    would cross its joint limit is dropped from the solve."""
+def grip_action(model: Model, batch: EnvBatch, observation: np.ndarray, acting: Sequence[int], travel: np.ndarray,
+                grip: np.ndarray, target: np.ndarray, gain: float = GAIN) -> np.ndarray:
+    """One environment's action moving the grip point (grip, in the episode's start frame) toward target (start
+    frame): travel is each acting DOF's displacement under a full action (scale x velocity limit x action time).
+    The drives' lag (travel commanded but not made yet) counts as made; a DOF whose step would cross its joint
+    limit is dropped from the solve."""
     fields = batch.observation_fields
     q = joint_positions(model, observation[fields["joint_positions"]])
     lag = observation[fields["drive_lags"]]
@@ -71,8 +72,7 @@ def controller_action(model: Model, batch: EnvBatch, observation: np.ndarray, ac
     yaw = np.array([[cos_yaw, -sin_yaw, 0.0], [sin_yaw, cos_yaw, 0.0], [0.0, 0.0, 1.0]])
     heading = q + lag  # where the drives are going
     jacobian = yaw @ grip_jacobian(model, heading, acting)
-    error = GAIN * (observation[batch.desired_goal_slice] - observation[batch.achieved_goal_slice]) \
-        - jacobian @ lag[list(acting)]
+    error = gain * (target - grip) - jacobian @ lag[list(acting)]
     free = np.ones(len(acting), bool)
     for _ in range(len(acting)):
         used = jacobian * free
@@ -87,6 +87,19 @@ def controller_action(model: Model, batch: EnvBatch, observation: np.ndarray, ac
     return action / largest if largest > 1.0 else action
 
 
+def controller_action(model: Model, batch: EnvBatch, observation: np.ndarray, acting: Sequence[int],
+                      travel: np.ndarray) -> np.ndarray:
+    """The reach controller's action: the grip point (reach_point's achieved goal) toward the desired goal."""
+    return grip_action(model, batch, observation, acting, travel, observation[batch.achieved_goal_slice],
+                       observation[batch.desired_goal_slice])
+
+
+def full_action_travel(model: Model, dofs: Sequence[str], scales: np.ndarray) -> np.ndarray:
+    """Each acting DOF's displacement under one full action: scale x velocity limit x the action's duration."""
+    acting = [model.dof_index(name) for name in dofs]
+    return scales * np.array([model.dofs[d].max_velocity for d in acting]) * model.physics_dt * model.steps_per_action
+
+
 def run_ceiling(model: Model, dofs: Sequence[str], seeds: Sequence[int], *, task: str = "reach_point",
                 steps: int = 50, action_scales: Sequence[float] | None = None, threads: int = 1,
                 sampler=None, start_bank_size: int = 0, start_bank_seed: int = 0) -> CeilingResult:
@@ -98,7 +111,7 @@ def run_ceiling(model: Model, dofs: Sequence[str], seeds: Sequence[int], *, task
                      num_threads=threads, sampler=sampler, action_scales=list(scales),
                      start_bank_size=start_bank_size, start_bank_seed=start_bank_seed)
     acting = [model.dof_index(name) for name in dofs]
-    travel = scales * np.array([model.dofs[d].max_velocity for d in acting]) * model.physics_dt * model.steps_per_action
+    travel = full_action_travel(model, dofs, scales)
     state, _ = batch.reset(list(seeds))
     start = np.linalg.norm(state[:, batch.achieved_goal_slice] - state[:, batch.desired_goal_slice], axis=1)
     for _ in range(steps):

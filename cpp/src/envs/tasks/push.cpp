@@ -1,4 +1,7 @@
-// Push: move the task object to a goal on the surface it stands on, without knocking it off.
+// Push: move the task object to a goal on the surface it stands on, without knocking it off. push_clear, the same
+// task drawn as FetchPush is (issue 48): an object that a push moves without tipping, on a raised top, and a goal
+// whose path is clear, so that a scripted controller can push every episode's object to its goal.
+#include <algorithm>
 #include <cmath>
 
 #include "common/random.h"
@@ -13,16 +16,45 @@ namespace {
 // object, small against the object's distance to the goal that the task is about.
 constexpr double kApproachWeight = 0.1;
 
+// push_clear's object: at least this tall (FetchPush's cube: 5 cm), at most this many times as tall as it is
+// wide (pushed at half its height it slides rather than tips), at most this heavy, on a top this high (not the
+// floor: the arm reaches a table's height).
+constexpr double kClearMinHeight = 0.05;
+constexpr double kClearMaxAspect = 2.0;
+constexpr double kClearMaxMass = 2.0;
+constexpr double kClearMinTopHeight = 0.3;
+// Its path: from the gripper's place behind it (kClearGripperRoom beyond its bounding circle, away from the goal)
+// to the goal, nothing but its own top within kClearGap of its bounding circle, up to kClearHeadroom above the
+// top (an upper shelf over it would block the arm).
+constexpr double kClearGripperRoom = 0.12;
+constexpr double kClearGap = 0.03;
+constexpr double kClearHeadroom = 0.4;
+
 Eigen::AlignedBox3d bounds_at(const SceneElement& element, const Eigen::Isometry3d& pose) {
     Eigen::AlignedBox3d bounds;
     for (const Shape& part : element.parts) bounds.extend(shape_bounds(pose, part));
     return bounds;
 }
 
+// The horizontal distance from point to an axis-aligned rectangle (0 inside).
+double distance_to_rectangle(const Eigen::Vector2d& point, const Eigen::Vector2d& low, const Eigen::Vector2d& high) {
+    return (point - point.cwiseMax(low).cwiseMin(high)).norm();
+}
+
 class Push final : public TaskRules {
 public:
-    Push(const Model& model, const TaskOptions& options)
-        : model_(model), options_(options), statics_(static_parts(model.scene)) {}
+    Push(const Model& model, const TaskOptions& options, bool clear)
+        : model_(model), options_(options), statics_(static_parts(model.scene)), clear_(clear) {}
+
+    bool eligible(const World& world, int object_body) const override {
+        if (!clear_) return true;
+        const SceneElement& element = model_.scene.elements[model_.bodies[object_body - 1].index];
+        const Eigen::AlignedBox3d bounds = bounds_at(element, world.body_pose(object_body));
+        const Eigen::Vector3d size = bounds.max() - bounds.min();
+        const std::optional<SupportTop> top = support_under(model_.scene, statics_, bounds);
+        return size.z() >= kClearMinHeight && size.z() <= kClearMaxAspect * std::min(size.x(), size.y()) &&
+               element.mass <= kClearMaxMass && top && !statics_[top->part].floor && top->z >= kClearMinTopHeight;
+    }
 
     // A point goal_min..goal_max from the object's centre where the whole object would still stand on the
     // top it stands on now.
@@ -44,12 +76,17 @@ public:
             if (goal.x() - radius < top->low.x() || goal.x() + radius > top->high.x() ||
                 goal.y() - radius < top->low.y() || goal.y() + radius > top->high.y())
                 continue;
+            if (clear_ && !path_clear(world, object_body, pose.translation().head<2>(), goal, radius, *top)) continue;
             return Eigen::Vector3d(goal.x(), goal.y(), pose.translation().z());
         }
         return std::nullopt;
     }
 
-    std::string goal_requirement() const override { return "room for a goal on its surface"; }
+    std::string goal_requirement() const override {
+        return clear_ ? "a goal on its surface with a clear path (push_clear: an object at least 5 cm tall, at most "
+                        "twice as tall as wide, at most 2 kg, on a top at least 0.3 m high)"
+                      : "room for a goal on its surface";
+    }
 
     // Success is judged on the table's plane; the reward uses the full distance so that an object knocked off
     // its table is far from the goal, never nearer than one left standing beside it.
@@ -69,9 +106,37 @@ public:
     }
 
 private:
+    // Nothing but the object's own top within kClearGap of its circle (radius) swept from the gripper's place
+    // behind it to the goal, from the top up to kClearHeadroom: no other object, no wall, shelf side or shelf.
+    bool path_clear(const World& world, int object_body, const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
+                    double radius, const SupportTop& top) const {
+        const Eigen::Vector2d direction = (goal - start).normalized();
+        const Eigen::Vector2d from = start - direction * (radius + kClearGripperRoom);
+        const double length = (goal - from).norm(), low = top.z + 0.005, high = top.z + kClearHeadroom;
+        const int samples = static_cast<int>(std::ceil(length / 0.01)) + 1;
+        auto blocks = [&](const Eigen::AlignedBox3d& box) {
+            if (box.max().z() <= low || box.min().z() >= high) return false;
+            for (int k = 0; k < samples; ++k) {
+                const Eigen::Vector2d point = from + (goal - from) * (static_cast<double>(k) / (samples - 1));
+                if (distance_to_rectangle(point, box.min().head<2>(), box.max().head<2>()) < radius + kClearGap)
+                    return true;
+            }
+            return false;
+        };
+        for (size_t p = 0; p < statics_.size(); ++p)
+            if (static_cast<int>(p) != top.part && blocks(statics_[p].bounds)) return false;
+        for (const int other : model_.object_body_ids) {
+            if (other == object_body) continue;
+            const SceneElement& element = model_.scene.elements[model_.bodies[other - 1].index];
+            if (blocks(bounds_at(element, world.body_pose(other)))) return false;
+        }
+        return true;
+    }
+
     const Model& model_;
     TaskOptions options_;
     std::vector<StaticPart> statics_;
+    bool clear_ = false;
 };
 
 }  // namespace
@@ -84,7 +149,18 @@ extern const TaskDefinition push_task{
     "in 3-D)",
     true, true,
     [](const Model& model, const TaskOptions& options) -> std::unique_ptr<TaskRules> {
-        return std::make_unique<Push>(model, options);
+        return std::make_unique<Push>(model, options, false);
+    }};
+
+extern const TaskDefinition push_clear_task{
+    "push_clear",
+    "push, drawn as FetchPush is: the nearest movable object that a push slides without tipping (at least 5 cm "
+    "tall, at most twice as tall as wide, at most 2 kg) on a raised top (at least 0.3 m), with a goal whose path "
+    "from the gripper's place behind the object is clear of other objects, walls and shelves; reward, success and "
+    "failure as push's",
+    true, true,
+    [](const Model& model, const TaskOptions& options) -> std::unique_ptr<TaskRules> {
+        return std::make_unique<Push>(model, options, true);
     }};
 
 }  // namespace scp

@@ -1,0 +1,162 @@
+"""A scripted pushing controller: what a policy through the same DOFs can do on the push task, the ceiling its
+learners are read against (issue 48). It knows the scene (the task object's extent from the scene file) and
+moves the grip point with the reach controller's damped least squares (scpcore.rl.ceiling.grip_action) through
+three waypoints per push, replanned every action from the observed object and goal:
+
+- above: over the point behind the object (seen from the goal), clear of its top;
+- behind: down to that point, at the push height (half the object's height, at least PUSH_HEIGHT_MIN_M above its
+  base, at most PUSH_HEIGHT_MAX_M);
+- push: along the object-to-goal line, the target PUSH_LEAD_M ahead of the contact point, until the object is
+  within HOLD_RADIUS_M of its goal; then it holds still.
+It goes back to "above" when the grip point leaves the line behind the object (more than LATERAL_LIMIT x the
+object's radius to the side, or past its centre). No learning: a lower bound on what the DOFs can do."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from ..engine.model import Model
+from ..envs.batch import EnvBatch
+from ..errors import InvalidArgumentError
+from .ceiling import CeilingResult, full_action_travel, grip_action
+
+STANDOFF_M = 0.04        # the grip point's distance from the object's bounding circle behind it
+CLEARANCE_M = 0.06       # over the object's top on the way behind it
+PUSH_HEIGHT_MIN_M = 0.03  # above the object's base
+PUSH_HEIGHT_MAX_M = 0.10
+PUSH_LEAD_M = 0.06       # how far ahead of the contact point the push aims
+HOLD_RADIUS_M = 0.015    # the object this near its goal (horizontally): hold
+ARRIVED_M = 0.02         # a waypoint this near is reached
+CONTACT_BELOW_TOP_M = 0.015  # behind the object, the grip point this far below its top meets it
+LATERAL_LIMIT = 0.7      # of the object's radius: farther to the side, start again from above
+PUSH_GAIN = 0.8          # of the error per action while pushing (the reach controller's 0.5 elsewhere)
+PHASES = ("above", "behind", "push", "hold")
+
+
+@dataclass(frozen=True)
+class ObjectExtent:
+    radius_m: float   # the horizontal bounding circle around the body's origin
+    bottom_m: float   # below the origin
+    top_m: float      # above the origin
+
+
+def object_extents(model: Model) -> dict[int, ObjectExtent]:
+    """Each movable object's extent from the scene file's parts (boxes, cylinders and spheres), by body id."""
+    if model.scene_path is None:
+        raise InvalidArgumentError("push controller: the model has no scene, so no task object")
+    elements = {element["name"]: element for element in json.loads(model.scene_path.read_text())["elements"]}
+    extents: dict[int, ObjectExtent] = {}
+    for body in model.object_body_ids:
+        element = elements[model.body_names[body]]
+        radius, bottom, top = 0.0, np.inf, -np.inf
+        for part in element["parts"]:
+            offset = np.asarray(part.get("offset", (0.0, 0.0, 0.0)), dtype=np.float64)
+            if part["shape"] == "box":
+                half = 0.5 * np.asarray(part["size"], dtype=np.float64)
+                across, up = float(np.hypot(half[0], half[1])), float(half[2])
+            elif part["shape"] == "cylinder":
+                across, up = float(part["radius"]), 0.5 * float(part["length"])
+            elif part["shape"] == "sphere":
+                across = up = float(part["radius"])
+            else:
+                raise InvalidArgumentError(f"push controller: object '{element['name']}' has a part of shape "
+                                           f"'{part['shape']}'; expected box, cylinder or sphere")
+            radius = max(radius, float(np.hypot(offset[0], offset[1])) + across)
+            bottom, top = min(bottom, offset[2] - up), max(top, offset[2] + up)
+        extents[body] = ObjectExtent(radius, -bottom, top)
+    return extents
+
+
+def grip_in_start_frame(batch: EnvBatch, observation: np.ndarray) -> np.ndarray:
+    """The grip point in the episode's start frame, from the base-frame grip and the base's planar pose."""
+    fields = batch.observation_fields
+    grip = observation[fields["grip"]]
+    x, y, cos_yaw, sin_yaw = observation[fields["base_pose"]]
+    return np.array([x + cos_yaw * grip[0] - sin_yaw * grip[1], y + sin_yaw * grip[0] + cos_yaw * grip[1], grip[2]])
+
+
+class PushController:
+    """The controller for one batch's environments (their phases kept between actions)."""
+
+    def __init__(self, model: Model, batch: EnvBatch, dofs: Sequence[str], scales: np.ndarray) -> None:
+        if batch.task not in ("push", "push_clear") or batch.goal_size == 0:
+            raise InvalidArgumentError("push controller: expected a goal-conditioned push batch")
+        self.model, self.batch = model, batch
+        self.acting = [model.dof_index(name) for name in dofs]
+        self.travel = full_action_travel(model, dofs, scales)
+        self.extents = object_extents(model)
+        self.phases = ["above"] * batch.count
+
+    def reset(self) -> None:
+        self.phases = ["above"] * self.batch.count
+
+    def actions(self, observations: np.ndarray) -> np.ndarray:
+        objects = self.batch.task_objects()
+        return np.stack([self._action(e, row, self.extents[int(objects[e])]) for e, row in enumerate(observations)])
+
+    def _action(self, e: int, observation: np.ndarray, extent: ObjectExtent) -> np.ndarray:
+        grip = grip_in_start_frame(self.batch, observation)
+        centre = observation[self.batch.achieved_goal_slice]
+        goal = observation[self.batch.desired_goal_slice]
+        to_goal = (goal - centre)[:2]
+        remaining = float(np.linalg.norm(to_goal))
+        if remaining < HOLD_RADIUS_M:
+            self.phases[e] = "hold"
+        elif self.phases[e] == "hold":
+            self.phases[e] = "above"
+        if self.phases[e] == "hold":
+            return np.zeros(len(self.acting))
+        direction = to_goal / remaining
+        height = float(np.clip(0.5 * (extent.top_m + extent.bottom_m), PUSH_HEIGHT_MIN_M, PUSH_HEIGHT_MAX_M))
+        push_z = centre[2] - extent.bottom_m + height
+        behind = np.array([*(centre[:2] - direction * (extent.radius_m + STANDOFF_M)), push_z])
+        above = np.array([*behind[:2], centre[2] + extent.top_m + CLEARANCE_M])
+        relative = (grip - centre)[:2]
+        along = float(relative @ direction)                      # < 0: behind the centre
+        aside = float(abs(relative[0] * direction[1] - relative[1] * direction[0]))
+        if self.phases[e] == "push" and (aside > LATERAL_LIMIT * extent.radius_m or along > 0.0):
+            self.phases[e] = "above"
+        if self.phases[e] == "above" and np.linalg.norm(grip - above) < ARRIVED_M:
+            self.phases[e] = "behind"
+        # Behind it and low enough to meet it (the hand's own links may keep the grip point above the push height).
+        if (self.phases[e] == "behind" and np.linalg.norm((grip - behind)[:2]) < ARRIVED_M
+                and grip[2] < centre[2] + extent.top_m - CONTACT_BELOW_TOP_M):
+            self.phases[e] = "push"
+        if self.phases[e] == "push":
+            target = np.array([*(centre[:2] - direction * extent.radius_m + direction * PUSH_LEAD_M), push_z])
+            return grip_action(self.model, self.batch, observation, self.acting, self.travel, grip, target, PUSH_GAIN)
+        target = above if self.phases[e] == "above" else behind
+        return grip_action(self.model, self.batch, observation, self.acting, self.travel, grip, target)
+
+
+def run_push_ceiling(model: Model, dofs: Sequence[str], seeds: Sequence[int], *, steps: int = 50,
+                     action_scales: Sequence[float] | None = None, threads: int = 1, sampler=None,
+                     start_bank_size: int = 0, start_bank_seed: int = 0, **task_options) -> CeilingResult:
+    """The controller on the push task from the episodes of the engine seeds `seeds` (one environment each;
+    start_bank_size B > 0: from a bank of B starts from start_bank_seed), for `steps` actions; success and
+    distances as the learners' evaluation reads them (the sparse reward's success at the episode's last step; an
+    episode that failed early, its object fallen, is a failure)."""
+    scales = np.ones(len(dofs)) if action_scales is None else np.asarray(action_scales, dtype=np.float64)
+    batch = EnvBatch(model, len(seeds), task="push", reward_type="sparse", dofs=dofs, max_steps=steps,
+                     num_threads=threads, sampler=sampler, action_scales=list(scales),
+                     start_bank_size=start_bank_size, start_bank_seed=start_bank_seed, **task_options)
+    controller = PushController(model, batch, dofs, scales)
+    state, _ = batch.reset(list(seeds))
+    start = np.linalg.norm(state[:, batch.achieved_goal_slice] - state[:, batch.desired_goal_slice], axis=1)
+    success = np.zeros(len(seeds), bool)
+    final = np.full(len(seeds), np.nan)
+    ended = np.zeros(len(seeds), bool)  # an episode that failed early (the object fell) counts as it ended
+    for _ in range(steps):
+        result = batch.step(np.where(ended[:, None], 0.0, controller.actions(state)))
+        state = result.observations
+        now = (result.terminated | result.truncated) & ~ended
+        success[now] = result.success[now]
+        final[now] = np.linalg.norm(state[now][:, batch.achieved_goal_slice] - state[now][:, batch.desired_goal_slice],
+                                    axis=1)
+        ended |= now
+    batch.close()
+    return CeilingResult(success=success, final_distance_m=final, start_distance_m=start)

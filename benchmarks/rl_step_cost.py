@@ -138,7 +138,7 @@ def measure(path: str, task: str, steps: int, warm_up: int) -> dict[str, Any]:
     per_step = {bucket: 1000.0 * seconds.get(bucket, 0.0) / steps for bucket in BUCKETS}
 
     evaluation = EnvBatch(model, p.eval_starts, task=p.task, reward_type=p.reward_type, dofs=dofs,
-                          max_steps=EPISODE_STEPS, num_threads=1, sampler=START_DISTRIBUTIONS["reach"],
+                          max_steps=EPISODE_STEPS, num_threads=1, sampler=START_DISTRIBUTIONS[p.starts],
                           action_scales=p.scales_of(model, dofs), start_bank_size=1, start_bank_seed=0,
                           **p.task_sizing())
     seeds = [engine_seed(p.eval_seed + j) for j in range(p.eval_starts)]

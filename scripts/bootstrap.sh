@@ -43,6 +43,6 @@ python=.venv/bin/python
 # pull a multi-GB CUDA build.
 "$python" -m pip install --quiet "torch==2.13.0"
 # Extras after torch, so that none of them pulls another torch: test (pytest and the shipped robots the tests
-# load) always; the test command adds rl (gymnasium, stable-baselines3), rl-jax (sbx's learners on jax), ray and
-# bench (pybullet and MuJoCo, the benchmark peers whose set-up the tests check) through SCPCORE_EXTRAS.
+# load) always; the test command adds rl (gymnasium, stable-baselines3), ray and bench (pybullet and MuJoCo, the
+# benchmark peers whose set-up the tests check) through SCPCORE_EXTRAS (CI's slow stage adds rl-jax, sbx on jax).
 "$python" -m pip install --quiet ".[${SCPCORE_EXTRAS:-test}]"

@@ -7,7 +7,7 @@ started=$(date +%s)
 # One compiler name for pip's build (scikit-build-core picks g++) and the ctest build (CMake would pick c++), so
 # that ccache serves the second from the first.
 export CXX="${CXX:-g++}"
-SCPCORE_EXTRAS=test,rl,rl-jax,ray,bench bash scripts/bootstrap.sh
+SCPCORE_EXTRAS=test,rl,ray,bench bash scripts/bootstrap.sh
 installed=$(date +%s)
 cmake -S . -B build/ctest -G Ninja -DSCPCORE_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build/ctest

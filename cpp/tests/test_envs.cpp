@@ -1,7 +1,9 @@
 // The vector environment: N environments in one pool give the bytes of N pools of one, through auto-resets;
 // a refused step moves nothing; the registry names every task; each task's goal is where it says.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 #include <string>
@@ -11,6 +13,8 @@
 #include "envs/start_bank.h"
 #include "envs/task_registry.h"
 #include "model/kinematics.h"
+#include "model/shape_geometry.h"
+#include "model/supports.h"
 #include "test_support.h"
 
 using scp::testing::asset;
@@ -117,6 +121,48 @@ TEST(EnvBatch, ThePushGoalLiesOnTheObjectsSurfaceAtTheDrawnDistance) {
         EXPECT_LE(distance, options.goal_max + 1e-9);
         EXPECT_EQ(task.goal().z(), object.z());
         EXPECT_EQ(model->bodies[task.object_body() - 1].kind, SCP_BODY_MOVABLE);
+    }
+}
+
+TEST(EnvBatch, PushClearTakesAnObjectAPushSlidesOnARaisedTopWithNothingWithinReachOfItsPath) {
+    auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
+    scp::World world(model);
+    scp::TaskOptions options = scp::default_task_options();
+    options.name = "push_clear";
+    options.sampler.reach_objects_only = true;  // the near-object starts it is registered with
+    options.sampler.reach_max = 0.15;
+    options.goal_min = 0.10;
+    options.goal_max = 0.15;
+    scp::Task task(model, options);
+    const std::vector<scp::StaticPart> statics = scp::static_parts(model->scene);
+    for (uint64_t seed = 0; seed < 3; ++seed) {
+        task.reset(world, seed);
+        const int body = task.object_body();
+        const scp::SceneElement& element = model->scene.elements[model->bodies[body - 1].index];
+        Eigen::AlignedBox3d bounds;
+        for (const scp::Shape& part : element.parts) bounds.extend(scp::shape_bounds(world.body_pose(body), part));
+        const Eigen::Vector3d size = bounds.max() - bounds.min();
+        EXPECT_GE(size.z(), 0.05) << element.name;
+        EXPECT_LE(size.z(), 2.0 * std::min(size.x(), size.y())) << element.name;
+        EXPECT_LE(element.mass, 2.0) << element.name;
+        const std::optional<scp::SupportTop> top = scp::support_under(model->scene, statics, bounds);
+        ASSERT_TRUE(top.has_value()) << element.name;
+        EXPECT_FALSE(statics[top->part].floor);
+        EXPECT_GE(top->z, 0.3);
+        // No other object's box lies within the object's reach along its way to the goal.
+        const Eigen::Vector2d start = world.body_pose(body).translation().head<2>(), goal = task.goal().head<2>();
+        for (const int other : model->object_body_ids) {
+            if (other == body) continue;
+            const scp::SceneElement& them = model->scene.elements[model->bodies[other - 1].index];
+            Eigen::AlignedBox3d box;
+            for (const scp::Shape& part : them.parts) box.extend(scp::shape_bounds(world.body_pose(other), part));
+            if (box.max().z() <= top->z + 0.005 || box.min().z() >= top->z + 0.4) continue;
+            for (int k = 0; k <= 10; ++k) {
+                const Eigen::Vector2d point = start + (goal - start) * (k / 10.0);
+                const Eigen::Vector2d nearest = point.cwiseMax(box.min().head<2>()).cwiseMin(box.max().head<2>());
+                EXPECT_GT((point - nearest).norm(), 0.03) << element.name << " meets " << them.name;
+            }
+        }
     }
 }
 

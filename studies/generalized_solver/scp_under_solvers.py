@@ -19,22 +19,11 @@ from typing import Any
 
 import numpy as np
 
+from scpcore.sc.compare import summary_commutes
 from scpcore.stats import bootstrap_tau
 
 SOLVERS = ("sequential_impulse", "generalized")
 AGREEMENT_TAU = 0.5
-
-
-def commute_matrix(summary: dict[str, Any]) -> np.ndarray:
-    """(trials, dofs): 1 where the experiment's end views are within the run's threshold."""
-    trials = summary["parameters"]["trials"]
-    dofs = len(summary["dofs"])
-    matrix = np.full((trials, dofs), np.nan)
-    for record in summary["experiments"]:
-        matrix[record["trial"], record["dof"]] = float(record["distance"] <= summary["threshold"])
-    if np.isnan(matrix).any():
-        raise SystemExit("scp_under_solvers: a run is missing experiments (is it finished?)")
-    return matrix
 
 
 def verdicts(summary: dict[str, Any]) -> dict[str, bool]:
@@ -55,7 +44,7 @@ def compare(robot: str, results: Path, generalized: str) -> dict[str, Any]:
     names = [d["name"] for d in summaries[SOLVERS[0]]["dofs"]]
     if names != [d["name"] for d in summaries[SOLVERS[1]]["dofs"]]:
         raise SystemExit(f"scp_under_solvers: {robot}'s runs have different DOFs")
-    matrices = [commute_matrix(summaries[solver]) for solver in SOLVERS]
+    matrices = [summary_commutes(summaries[solver]) for solver in SOLVERS]
     tau, interval, defined = bootstrap_tau(matrices[0], matrices[1])
     per_dof = []
     for index, name in enumerate(names):

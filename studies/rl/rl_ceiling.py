@@ -5,7 +5,7 @@ goals: the experiment evaluates seed s from the fixed start of seed s), with the
 solver and grip-limited action scales. The gate is read against it: a learner's success is bounded by what the
 DOFs can do.
 
-    python studies/rl/rl_ceiling.py [--task reach_point|push] [--solver S] [--dofs all|arm|name,name,...]
+    python studies/rl/rl_ceiling.py [--task reach_point|push|push_clear] [--solver S] [--dofs all|arm|name,name,...]
         [--starts 100] [--fixed [--start-seeds N] [--first-start-seed F] | --bank 256] [--out FILE.json]
 
 Prints the rate with its Wilson 95 % interval; --out keeps every start's success and distances."""
@@ -22,7 +22,7 @@ ARM = ("shoulder_pan_joint", "shoulder_lift_joint", "upperarm_roll_joint", "elbo
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--task", default="reach_point", choices=("reach_point", "push"))
+    parser.add_argument("--task", default="reach_point", choices=("reach_point", "push", "push_clear"))
     parser.add_argument("--solver", default=None, help="the environments' solver (default: the task's)")
     parser.add_argument("--bank", type=int, default=0,
                         help="episodes from a bank of this many starts (the registered ids: 256), held-out seeds")
@@ -55,10 +55,10 @@ def main() -> int:
     seeds = [engine_seed(p.eval_seed + j) for j in range(args.starts)]
     first = args.first_start_seed
     start_seeds = list(range(first, first + args.start_seeds)) if args.fixed else [0]
-    controller = run_push_ceiling if args.task == "push" else run_ceiling
-    results = [controller(model, dofs, seeds, action_scales=scales, sampler=START_DISTRIBUTIONS["reach"],
-                          start_bank_size=1 if args.fixed else args.bank, start_bank_seed=start_seed,
-                          **p.task_sizing())
+    controller = run_ceiling if args.task == "reach_point" else run_push_ceiling
+    results = [controller(model, dofs, seeds, task=args.task, action_scales=scales,
+                          sampler=START_DISTRIBUTIONS[p.starts], start_bank_size=1 if args.fixed else args.bank,
+                          start_bank_seed=start_seed, **p.task_sizing())
                for start_seed in start_seeds]
     success = np.concatenate([r.success for r in results])
     final_distance = np.concatenate([r.final_distance_m for r in results])

@@ -42,20 +42,11 @@ def run(solver: str) -> None:
     ScpRun(directory, None if resume else ranking_parameters(solver), resume=resume, progress=True).run()
 
 
-def commute_matrix(summary: dict[str, Any]) -> np.ndarray:
-    """(trials, dofs): 1 where the experiment's end views are within the run's threshold."""
-    matrix = np.full((summary["parameters"]["trials"], len(summary["dofs"])), np.nan)
-    for record in summary["experiments"]:
-        matrix[record["trial"], record["dof"]] = float(record["distance"] <= summary["threshold"])
-    if np.isnan(matrix).any():
-        raise SystemExit("solver_agreement: a run is missing experiments (is it finished?)")
-    return matrix
-
-
 def compare(default: Path, generalized: Path) -> dict[str, Any]:
     import scpcore
     from scpcore.bench.creep import creep
     from scpcore.rl.selection import ranked
+    from scpcore.sc.compare import summary_commutes
     from scpcore.stats import bootstrap_tau
 
     summaries = {"default": json.loads((default / "scp.json").read_text()),
@@ -63,8 +54,8 @@ def compare(default: Path, generalized: Path) -> dict[str, Any]:
     names = [d["name"] for d in summaries["default"]["dofs"]]
     if names != [d["name"] for d in summaries["generalized"]["dofs"]]:
         raise SystemExit("solver_agreement: the runs have different DOFs")
-    tau, interval, defined = bootstrap_tau(commute_matrix(summaries["default"]),
-                                           commute_matrix(summaries["generalized"]))
+    tau, interval, defined = bootstrap_tau(summary_commutes(summaries["default"]),
+                                           summary_commutes(summaries["generalized"]))
     scp = {run: {d["name"]: float(d["scp"]) for d in summary["dofs"]} for run, summary in summaries.items()}
     low = {run: ranked(values, names, K, lowest=True) for run, values in scp.items()}
     high = {run: ranked(values, names, K, lowest=False) for run, values in scp.items()}

@@ -235,7 +235,7 @@ def test_push_clear_draws_an_object_a_push_slides_on_a_raised_top_with_nothing_o
 
     extents = object_extents(apartment)
     batch = EnvBatch(apartment, 4, task="push_clear", reward_type="sparse", max_steps=5, num_threads=1,
-                     sampler=scpcore.engine.starts.START_DISTRIBUTIONS["reach"], object_max_distance_m=0.25,
+                     sampler=scpcore.engine.starts.START_DISTRIBUTIONS["near_object"], object_max_distance_m=0.25,
                      goal_range_m=(0.10, 0.15))
     observations, _ = batch.reset([11, 12, 13, 14])
     chosen = batch.task_objects()

@@ -171,7 +171,8 @@ def test_the_gradient_steps_per_call_follow_the_environments_per_call_and_droq_i
     droq = learner_arguments(RlParameters(library="sbx", algorithm="droq", gradient_steps=20))
     assert droq["gradient_steps"] == 20 and droq["policy_delay"] == 20
     assert droq["policy_kwargs"] == dict(net_arch=[64, 64], n_critics=2, dropout_rate=DROQ_DROPOUT, layer_norm=True)
-    assert "tau" not in learner_arguments(RlParameters(library="sbx", algorithm="crossq"))  # no target networks
+    crossq = learner_arguments(RlParameters(library="sbx", algorithm="crossq", net_arch=()))
+    assert "tau" not in crossq and "net_arch" not in crossq["policy_kwargs"]  # no target networks; its own sizes
 
 
 def test_a_run_stored_before_the_jax_learners_reads_as_stable_baselines3_with_one_environment() -> None:

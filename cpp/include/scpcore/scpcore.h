@@ -347,6 +347,8 @@ typedef struct scp_sampler_options {
                                      edge; near_furniture and the gaps are then unused; default 0 */
     double reach_min_m;           /* default 0.05 */
     double reach_max_m;           /* default 0.30 */
+    int32_t reach_objects_only;   /* 1: reach starts put the gripper near a movable object only (not a fixture or a
+                                     furniture top edge); default 0 */
 } scp_sampler_options;
 
 void scp_sampler_options_default(scp_sampler_options* options);

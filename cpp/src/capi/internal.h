@@ -134,6 +134,9 @@ inline scp::SamplerOptions parse_sampler_options(const scp_sampler_options* opti
     parsed.reach = options->reach == 1;
     parsed.reach_min = options->reach_min_m;
     parsed.reach_max = options->reach_max_m;
+    if (options->reach_objects_only != 0 && options->reach_objects_only != 1)
+        scp::fail(SCP_ERR_INVALID_ARGUMENT, "sampler options.reach_objects_only: expected 0 or 1");
+    parsed.reach_objects_only = options->reach_objects_only == 1;
     return parsed;
 }
 

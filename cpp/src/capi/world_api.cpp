@@ -70,6 +70,7 @@ void scp_sampler_options_default(scp_sampler_options* options) {
     options->reach = defaults.reach ? 1 : 0;
     options->reach_min_m = defaults.reach_min;
     options->reach_max_m = defaults.reach_max;
+    options->reach_objects_only = defaults.reach_objects_only ? 1 : 0;
 }
 
 scp_status scp_world_sample_start(scp_world* world, uint64_t seed, const scp_sampler_options* options) {

@@ -248,13 +248,16 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
             if (element.category != SceneCategory::Object && element.category != SceneCategory::Fixture &&
                 element.category != SceneCategory::Furniture)
                 continue;
+            if (options.reach_objects_only && element.category != SceneCategory::Object) continue;
             ReachTarget target;
             target.furniture = element.category == SceneCategory::Furniture;
             target.box = element_bounds(element);
             targets.push_back(target);
         }
         if (targets.empty())
-            fail(SCP_ERR_INVALID_ARGUMENT, "sampler: reach starts need objects, fixtures or furniture in the scene");
+            fail(SCP_ERR_INVALID_ARGUMENT, options.reach_objects_only
+                                               ? "sampler: reach starts near objects need movable objects in the scene"
+                                               : "sampler: reach starts need objects, fixtures or furniture in the scene");
     }
     const int gripper = deepest_link(robot);
 

@@ -27,6 +27,7 @@ struct SamplerOptions {
     bool reach = false;
     double reach_min = 0.05;
     double reach_max = 0.30;
+    bool reach_objects_only = false;  // reach starts near movable objects only (not fixtures or furniture edges)
 };
 
 // A pair of bodies that touched while the log ran: a robot link and a scene element or another robot link.

@@ -69,6 +69,7 @@ class SamplerOptions:
     reach: bool = bool(_SAMPLER.reach)
     reach_min_m: float = _SAMPLER.reach_min_m
     reach_max_m: float = _SAMPLER.reach_max_m
+    reach_objects_only: bool = bool(_SAMPLER.reach_objects_only)  # reach starts near movable objects only
 
 
 def sampler_options_struct(options: SamplerOptions) -> Any:

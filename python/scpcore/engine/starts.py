@@ -13,7 +13,9 @@ from .options import SamplerOptions
 
 # docs/scp_run.md, "Start states".
 START_DISTRIBUTIONS = {"furniture": SamplerOptions(), "reach": SamplerOptions(reach=True),
-                       "anywhere": SamplerOptions(near_furniture=False)}
+                       "anywhere": SamplerOptions(near_furniture=False),
+                       # The gripper 5-15 cm from a movable object: FetchPush's start, push_clear's (issue 48).
+                       "near_object": SamplerOptions(reach=True, reach_objects_only=True, reach_max_m=0.15)}
 
 # The sampler's options a run may change, with the command-line option that sets each.
 SAMPLER_OPTION_FLAGS = {"max_attempts": "--start-attempts", "joint_limit_margin_s": "--joint-limit-margin"}

@@ -57,13 +57,17 @@ RL_DRIVES = "urdf"
 # the default step stays as close to the converged reference as the default in the joints (p90 13.3 against 11.2
 # mrad) and the grip point's error at that is far inside a 5 cm radius, at 0.65x the physics time; but it moves
 # pushed objects differently (max 120 against 4 mm), so push keeps sequential impulse.
-RL_SOLVERS = {"reach": "direct", "reach_point": "direct", "push": "sequential_impulse",
-              "push_clear": "sequential_impulse"}
+# push_clear (v3, issue 48) steps with the generalized solver: the environments' own SCP ranking and creep agree
+# under it by the rule written first (studies/rl/protocol_v3_environment.md, section 1), at half the physics time.
+RL_SOLVERS = {"reach": "direct", "reach_point": "direct", "push": "sequential_impulse", "push_clear": "generalized"}
 # The registered push task, sized as FetchPush is: the object within reach of the grip point (0.25 m, about five
 # full actions) and a goal 0.10-0.15 m from it (FetchPush: within 0.15 m), never within the 0.05 m success
 # radius at the start, so that success takes moving the object.
 TASK_SIZING: dict[str, dict[str, Any]] = {"push": {"object_max_distance_m": 0.25, "goal_range_m": (0.10, 0.15)},
                                           "push_clear": {"object_max_distance_m": 0.25, "goal_range_m": (0.10, 0.15)}}
+# The start distribution (scpcore.engine.starts) of a task's episodes where it is not reach starts: push_clear's
+# gripper starts 5-15 cm from a movable object, as FetchPush's starts near its cube.
+RL_STARTS = {"push_clear": "near_object"}
 # Engine tasks without gymnasium ids yet, and why: push_clear (push drawn as FetchPush is, issue 48) becomes
 # scpcore/Apartment<Robot>Push-v3 once a scripted controller is shown to push its objects to their goals.
 UNREGISTERED_TASKS = {"push_clear": "its scripted ceiling is not shown yet"}

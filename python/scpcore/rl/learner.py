@@ -71,13 +71,15 @@ def learner_arguments(p: RlParameters) -> dict[str, Any]:
     p.gradient_steps per environment step times the environments stepped per call, so that the update-to-data
     ratio does not depend on envs_per_learner. DroQ (Hiraoka et al. 2022) in sbx's form: SAC's critics with
     dropout 0.01 and layer norm, the actor updated once per environment step (policy_delay = the gradient steps
-    per environment step). CrossQ: no target networks (no tau), its own policy delay (3)."""
+    per environment step). CrossQ: no target networks (no tau), its own policy delay (3). An empty net_arch
+    leaves the library's own (sbx's CrossQ: [256, 256] actor, [1024, 1024] critics)."""
     from stable_baselines3 import HerReplayBuffer
 
     arguments: dict[str, Any] = dict(
         learning_rate=p.learning_rate, gamma=p.gamma, batch_size=p.batch_size, learning_starts=p.learning_starts,
         buffer_size=p.buffer_size, gradient_steps=p.gradient_steps * p.envs_per_learner,
-        policy_kwargs=dict(net_arch=list(p.net_arch), n_critics=p.n_critics), replay_buffer_class=HerReplayBuffer,
+        policy_kwargs=dict(n_critics=p.n_critics, **({"net_arch": list(p.net_arch)} if p.net_arch else {})),
+        replay_buffer_class=HerReplayBuffer,
         replay_buffer_kwargs=dict(n_sampled_goal=p.n_sampled_goal, goal_selection_strategy="future"),
         device="cpu", verbose=0)
     if p.algorithm != "crossq":
@@ -103,7 +105,7 @@ def make_learner(model: Model, p: RlParameters, dofs: list[str], seed: int) -> t
         torch.set_num_threads(1)  # a [64, 64] network gains nothing from more; runs go in parallel instead
     env = VecNormalize(Sb3VecEnv(model, p.envs_per_learner, task=p.task, reward_type=p.reward_type, dofs=dofs,
                                  max_steps=EPISODE_STEPS, seed=seed, num_threads=p.threads,
-                                 sampler=START_DISTRIBUTIONS["reach"], start_bank_size=p.start_bank_size,
+                                 sampler=START_DISTRIBUTIONS[p.starts], start_bank_size=p.start_bank_size,
                                  start_bank_seed=p.start_bank_seed(seed), action_scales=p.scales_of(model, dofs),
                                  **p.task_sizing()),
                        norm_reward=p.norm_reward, gamma=p.gamma)
@@ -131,7 +133,7 @@ def train_and_evaluate(model: Model, parameters: RlParameters, dofs: list[str], 
         learner.set_logger(configure(str(tensorboard[0] / tensorboard[1]), ["tensorboard"]))
     # A fixed start (a bank of one) is evaluated from that start with held-out goals; otherwise fresh starts.
     evaluation = EnvBatch(model, p.eval_starts, task=p.task, reward_type=p.reward_type, dofs=dofs,
-                          max_steps=EPISODE_STEPS, num_threads=p.threads, sampler=START_DISTRIBUTIONS["reach"],
+                          max_steps=EPISODE_STEPS, num_threads=p.threads, sampler=START_DISTRIBUTIONS[p.starts],
                           action_scales=scales, start_bank_size=1 if p.fixed_start else 0,
                           start_bank_seed=bank_seed if p.fixed_start else 0, **sizing)
     eval_seeds = [engine_seed(p.eval_seed + j) for j in range(p.eval_starts)]

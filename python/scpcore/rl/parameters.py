@@ -56,7 +56,7 @@ class RlParameters:
     batch_size: int = 256
     learning_starts: int = 1000
     buffer_size: int = 1_000_000
-    net_arch: tuple[int, ...] = (64, 64)
+    net_arch: tuple[int, ...] = (64, 64)  # hidden layers of actor and critics; (): the learner's own default
     n_sampled_goal: int = 4
     tau: float = 0.005             # target network update rate (SB3's default; the zoo's harder Fetch tasks: 0.05)
     n_critics: int = 2             # critic networks (the zoo's TQC FetchReach: 1)
@@ -101,6 +101,13 @@ class RlParameters:
         from ..engine.model import Model
 
         return Model(self.robot, self.scene, drives=self.drives, actions=self.actions, solver=self.model_solver)
+
+    @property
+    def starts(self) -> str:
+        """The task's start distribution (a name of scpcore.engine.starts.START_DISTRIBUTIONS)."""
+        from ..envs.gym import RL_STARTS
+
+        return RL_STARTS.get(self.task, "reach")
 
     def start_bank_seed(self, seed: int) -> int:
         """The first engine-seed index of seed `seed`'s training bank."""

@@ -133,15 +133,15 @@ class PushController:
         return grip_action(self.model, self.batch, observation, self.acting, self.travel, grip, target)
 
 
-def run_push_ceiling(model: Model, dofs: Sequence[str], seeds: Sequence[int], *, steps: int = 50,
+def run_push_ceiling(model: Model, dofs: Sequence[str], seeds: Sequence[int], *, task: str = "push", steps: int = 50,
                      action_scales: Sequence[float] | None = None, threads: int = 1, sampler=None,
                      start_bank_size: int = 0, start_bank_seed: int = 0, **task_options) -> CeilingResult:
-    """The controller on the push task from the episodes of the engine seeds `seeds` (one environment each;
+    """The controller on a push task (push or push_clear) from the episodes of the engine seeds `seeds` (one environment each;
     start_bank_size B > 0: from a bank of B starts from start_bank_seed), for `steps` actions; success and
     distances as the learners' evaluation reads them (the sparse reward's success at the episode's last step; an
     episode that failed early, its object fallen, is a failure)."""
     scales = np.ones(len(dofs)) if action_scales is None else np.asarray(action_scales, dtype=np.float64)
-    batch = EnvBatch(model, len(seeds), task="push", reward_type="sparse", dofs=dofs, max_steps=steps,
+    batch = EnvBatch(model, len(seeds), task=task, reward_type="sparse", dofs=dofs, max_steps=steps,
                      num_threads=threads, sampler=sampler, action_scales=list(scales),
                      start_bank_size=start_bank_size, start_bank_seed=start_bank_seed, **task_options)
     controller = PushController(model, batch, dofs, scales)

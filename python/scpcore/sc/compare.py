@@ -103,6 +103,18 @@ def rank_agreements(runs: Sequence[RunScp]) -> list[RankAgreement]:
     return agreements
 
 
+def summary_commutes(summary: dict[str, Any]) -> np.ndarray:
+    """(trials, dofs) booleans of a finished run's scp.json: did each trial's experiment on each DOF commute at
+    the run's threshold. A run missing experiments (unfinished) is refused."""
+    dofs = len(summary["dofs"])
+    by_trial: dict[int, list[ExperimentRecord]] = {}
+    for experiment in summary["experiments"]:
+        by_trial.setdefault(experiment["trial"], []).append(ExperimentRecord.from_json(experiment))
+    if any(len(records) != dofs for records in by_trial.values()):
+        raise InvalidArgumentError("scp.json: a trial is missing experiments (is the run finished?)")
+    return commute_matrix(by_trial, dofs, summary["threshold"])
+
+
 def _check_stored_parameters(directory: Path, parameters: RunParameters) -> None:
     """Refuses a directory that holds a run with other parameters (none: nothing to check)."""
     run_file = directory / "run.json"
@@ -126,10 +138,7 @@ def _run_one(label: str, directory: Path, parameters: RunParameters, progress: b
         ScpRun(directory, parameters, progress=progress, executor=executor).run()
     summary = json.loads((directory / "scp.json").read_text())
     dofs = [d["name"] for d in summary["dofs"]]
-    by_trial: dict[int, list[ExperimentRecord]] = {}
-    for experiment in summary["experiments"]:
-        by_trial.setdefault(experiment["trial"], []).append(ExperimentRecord.from_json(experiment))
-    commutes = commute_matrix(by_trial, len(dofs), summary["threshold"])
+    commutes = summary_commutes(summary)
     return RunScp(label=label, directory=str(directory), dofs=dofs, scp=[d["scp"] for d in summary["dofs"]],
                   threshold=summary["threshold"], weights=summary["weights"]["kind"], commutes=commutes.tolist())
 

@@ -110,7 +110,10 @@ private:
     // behind it to the goal, from the top up to kClearHeadroom: no other object, no wall, shelf side or shelf.
     bool path_clear(const World& world, int object_body, const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
                     double radius, const SupportTop& top) const {
-        const Eigen::Vector2d direction = (goal - start).normalized();
+        const Eigen::Vector2d offset = goal - start;
+        // A goal on the start (goal_min 0) has no path to clear beyond the object's own place.
+        const Eigen::Vector2d direction = offset.norm() > 1e-9 ? Eigen::Vector2d(offset / offset.norm())
+                                                               : Eigen::Vector2d(1.0, 0.0);
         const Eigen::Vector2d from = start - direction * (radius + kClearGripperRoom);
         const double length = (goal - from).norm(), low = top.z + 0.005, high = top.z + kClearHeadroom;
         const int samples = static_cast<int>(std::ceil(length / 0.01)) + 1;

@@ -255,3 +255,16 @@ def test_push_clear_draws_an_object_a_push_slides_on_a_raised_top_with_nothing_o
     assert min(heights) < 0.05
     batch.close()
     plain.close()
+
+
+def test_the_push_controller_reads_each_objects_extent_from_the_scene_file(apartment: scpcore.Model) -> None:
+    from scpcore.rl.push_controller import object_extents
+
+    extents = object_extents(apartment)
+    assert set(extents) == set(apartment.object_body_ids)
+    mug = extents[apartment.body_names.index("mug_blue")]  # a cylinder, radius 0.04, 0.1 long, about its centre
+    assert (mug.radius_m, mug.bottom_m, mug.top_m) == pytest.approx((0.04, 0.05, 0.05))
+    book = extents[apartment.body_names.index("book_red")]  # a 0.22 x 0.15 x 0.03 box: its half diagonal
+    assert (book.radius_m, book.bottom_m, book.top_m) == pytest.approx((np.hypot(0.11, 0.075), 0.015, 0.015))
+    chair = extents[apartment.body_names.index("chair_kitchen")]  # parts offset from its origin on the floor
+    assert chair.bottom_m == pytest.approx(0.0, abs=1e-9) and chair.top_m > 0.48

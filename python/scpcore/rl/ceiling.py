@@ -60,23 +60,32 @@ def grip_jacobian(model: Model, q: np.ndarray, acting: Sequence[int]) -> np.ndar
 
 
 def grip_action(model: Model, batch: EnvBatch, observation: np.ndarray, acting: Sequence[int], travel: np.ndarray,
-                grip: np.ndarray, target: np.ndarray, gain: float = GAIN) -> np.ndarray:
+                grip: np.ndarray, target: np.ndarray, gain: float = GAIN,
+                second: tuple[Model, np.ndarray, float] | None = None) -> np.ndarray:
     """One environment's action moving the grip point (grip, in the episode's start frame) toward target (start
     frame): travel is each acting DOF's displacement under a full action (scale x velocity limit x action time).
     The drives' lag (travel commanded but not made yet) counts as made; a DOF whose step would cross its joint
-    limit is dropped from the solve."""
+    limit is dropped from the solve. second: (a model whose grip point is another point of the hand, that point's
+    target in the start frame, its weight) solved with it, which sets the hand's direction."""
     fields = batch.observation_fields
     q = joint_positions(model, observation[fields["joint_positions"]])
     lag = observation[fields["drive_lags"]]
-    _, _, cos_yaw, sin_yaw = observation[fields["base_pose"]]
+    x, y, cos_yaw, sin_yaw = observation[fields["base_pose"]]
     yaw = np.array([[cos_yaw, -sin_yaw, 0.0], [sin_yaw, cos_yaw, 0.0], [0.0, 0.0, 1.0]])
     heading = q + lag  # where the drives are going
     jacobian = yaw @ grip_jacobian(model, heading, acting)
     error = gain * (target - grip) - jacobian @ lag[list(acting)]
+    if second is not None:
+        other, other_target, weight = second
+        other_jacobian = yaw @ grip_jacobian(other, heading, acting)
+        other_now = yaw @ other.grip_point(q) + np.array([x, y, 0.0])
+        other_error = gain * (other_target - other_now) - other_jacobian @ lag[list(acting)]
+        jacobian = np.vstack([jacobian, weight * other_jacobian])
+        error = np.concatenate([error, weight * other_error])
     free = np.ones(len(acting), bool)
     for _ in range(len(acting)):
         used = jacobian * free
-        step = used.T @ np.linalg.solve(used @ used.T + DAMPING * np.eye(3), error)
+        step = used.T @ np.linalg.solve(used @ used.T + DAMPING * np.eye(len(error)), error)
         crossing = [i for i, d in enumerate(acting) if free[i] and model.dofs[d].has_limits and not
                     model.dofs[d].lower + LIMIT_MARGIN <= heading[d] + step[i] <= model.dofs[d].upper - LIMIT_MARGIN]
         if not crossing:

@@ -24,8 +24,8 @@ from ..envs.batch import EnvBatch
 from ..errors import InvalidArgumentError
 from .ceiling import CeilingResult, full_action_travel, grip_action
 
-STANDOFF_M = 0.04        # the grip point's distance from the object's bounding circle behind it
-CLEARANCE_M = 0.06       # over the object's top on the way behind it
+STANDOFF_M = 0.08        # the grip point's distance from the object's bounding circle behind it
+CLEARANCE_M = 0.08       # over the object's top on the way behind it
 PUSH_HEIGHT_MIN_M = 0.03  # above the object's base
 PUSH_HEIGHT_MAX_M = 0.10
 PUSH_LEAD_M = 0.06       # how far ahead of the contact point the push aims
@@ -33,7 +33,11 @@ HOLD_RADIUS_M = 0.015    # the object this near its goal (horizontally): hold
 ARRIVED_M = 0.02         # a waypoint this near is reached
 CONTACT_BELOW_TOP_M = 0.015  # behind the object, the grip point this far below its top meets it
 LATERAL_LIMIT = 0.7      # of the object's radius: farther to the side, start again from above
+LATERAL_FLOOR_M = 0.06   # the radius that limit takes for a narrower object (the hand is wider than a mug)
+APPROACH_GAIN = 0.8      # of the error per action on the way behind the object
 PUSH_GAIN = 0.8          # of the error per action while pushing (the reach controller's 0.5 elsewhere)
+HAND_AXIS_M = 0.10       # a second point of the hand this far behind the grip point along the grip link's x
+HAND_AXIS_WEIGHT = 0.5   # of that point's error beside the grip point's: the hand is held pointing down
 PHASES = ("above", "behind", "push", "hold")
 
 
@@ -90,6 +94,11 @@ class PushController:
         self.travel = full_action_travel(model, dofs, scales)
         self.extents = object_extents(model)
         self.phases = ["above"] * batch.count
+        # The same robot with its grip point moved back along the grip link's x (toward the wrist): held over the
+        # grip point, it points the fingers down, so that the hand's own links stay above the table.
+        offset = np.asarray(model.grip_offset) - np.array([HAND_AXIS_M, 0.0, 0.0])
+        self.back = Model(model.robot_path, model.scene_path, drives=model.drives, actions=model.actions,
+                          solver=model.solver, grip_link=model.body_names[model.grip_body_id], grip_offset=offset)
 
     def reset(self) -> None:
         self.phases = ["above"] * self.batch.count
@@ -118,9 +127,11 @@ class PushController:
         relative = (grip - centre)[:2]
         along = float(relative @ direction)                      # < 0: behind the centre
         aside = float(abs(relative[0] * direction[1] - relative[1] * direction[0]))
-        if self.phases[e] == "push" and (aside > LATERAL_LIMIT * extent.radius_m or along > 0.0):
+        if self.phases[e] == "push" and (aside > LATERAL_LIMIT * max(extent.radius_m, LATERAL_FLOOR_M) or along > 0.0):
             self.phases[e] = "above"
-        if self.phases[e] == "above" and np.linalg.norm(grip - above) < ARRIVED_M:
+        # Over the point behind it at any height clear of its top will do: the descent follows.
+        if (self.phases[e] == "above" and np.linalg.norm((grip - above)[:2]) < ARRIVED_M
+                and grip[2] > centre[2] + extent.top_m):
             self.phases[e] = "behind"
         # Behind it and low enough to meet it (the hand's own links may keep the grip point above the push height).
         if (self.phases[e] == "behind" and np.linalg.norm((grip - behind)[:2]) < ARRIVED_M
@@ -128,9 +139,11 @@ class PushController:
             self.phases[e] = "push"
         if self.phases[e] == "push":
             target = np.array([*(centre[:2] - direction * extent.radius_m + direction * PUSH_LEAD_M), push_z])
-            return grip_action(self.model, self.batch, observation, self.acting, self.travel, grip, target, PUSH_GAIN)
-        target = above if self.phases[e] == "above" else behind
-        return grip_action(self.model, self.batch, observation, self.acting, self.travel, grip, target)
+            gain = PUSH_GAIN
+        else:
+            target, gain = (above if self.phases[e] == "above" else behind), APPROACH_GAIN
+        up = (self.back, target + np.array([0.0, 0.0, HAND_AXIS_M]), HAND_AXIS_WEIGHT)
+        return grip_action(self.model, self.batch, observation, self.acting, self.travel, grip, target, gain, up)
 
 
 def run_push_ceiling(model: Model, dofs: Sequence[str], seeds: Sequence[int], *, task: str = "push", steps: int = 50,

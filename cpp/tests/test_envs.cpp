@@ -149,8 +149,11 @@ TEST(EnvBatch, PushClearTakesAnObjectAPushSlidesOnARaisedTopWithNothingWithinRea
         ASSERT_TRUE(top.has_value()) << element.name;
         EXPECT_FALSE(statics[top->part].floor);
         EXPECT_GE(top->z, 0.3);
-        // No other object's box lies within the object's reach along its way to the goal.
+        // Pushed away from the robot or across, and no other object's box near its way to the goal.
         const Eigen::Vector2d start = world.body_pose(body).translation().head<2>(), goal = task.goal().head<2>();
+        const Eigen::Vector2d base =
+            world.body_pose(model->robot_body_id(model->robot.root_link)).translation().head<2>();
+        EXPECT_GE((goal - start).dot(start - base), 0.0);
         for (const int other : model->object_body_ids) {
             if (other == body) continue;
             const scp::SceneElement& them = model->scene.elements[model->bodies[other - 1].index];

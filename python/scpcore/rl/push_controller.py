@@ -29,7 +29,9 @@ CLEARANCE_M = 0.08       # over the object's top on the way behind it
 PUSH_HEIGHT_MIN_M = 0.03  # above the object's base
 PUSH_HEIGHT_MAX_M = 0.10
 PUSH_LEAD_M = 0.06       # how far ahead of the contact point the push aims
-HOLD_RADIUS_M = 0.015    # the object this near its goal (horizontally): hold
+HOLD_RADIUS_M = 0.02     # the object this near its goal (horizontally): hold (the success radius is 0.05)
+RESUME_RADIUS_M = 0.035  # a held object pushed this far off its goal again: start again from above
+BACK_OFF_M = 0.03        # holding, the hand backs this far off along the push
 ARRIVED_M = 0.02         # a waypoint this near is reached
 CONTACT_BELOW_TOP_M = 0.015  # behind the object, the grip point this far below its top meets it
 LATERAL_LIMIT = 0.7      # of the object's radius: farther to the side, start again from above
@@ -113,13 +115,14 @@ class PushController:
         goal = observation[self.batch.desired_goal_slice]
         to_goal = (goal - centre)[:2]
         remaining = float(np.linalg.norm(to_goal))
+        direction = to_goal / max(remaining, 1e-9)
         if remaining < HOLD_RADIUS_M:
             self.phases[e] = "hold"
-        elif self.phases[e] == "hold":
+        elif self.phases[e] == "hold" and remaining > RESUME_RADIUS_M:
             self.phases[e] = "above"
-        if self.phases[e] == "hold":
-            return np.zeros(len(self.acting))
-        direction = to_goal / remaining
+        if self.phases[e] == "hold":  # back off along the push, so that the drives' lag pushes no further
+            return grip_action(self.model, self.batch, observation, self.acting, self.travel, grip,
+                               grip - np.array([*(direction * BACK_OFF_M), 0.0]), APPROACH_GAIN)
         height = float(np.clip(0.5 * (extent.top_m + extent.bottom_m), PUSH_HEIGHT_MIN_M, PUSH_HEIGHT_MAX_M))
         push_z = centre[2] - extent.bottom_m + height
         behind = np.array([*(centre[:2] - direction * (extent.radius_m + STANDOFF_M)), push_z])
@@ -138,7 +141,9 @@ class PushController:
                 and grip[2] < centre[2] + extent.top_m - CONTACT_BELOW_TOP_M):
             self.phases[e] = "push"
         if self.phases[e] == "push":
-            target = np.array([*(centre[:2] - direction * extent.radius_m + direction * PUSH_LEAD_M), push_z])
+            # Never further ahead than where the object meets its goal: the push slows as it nears it.
+            lead = min(PUSH_LEAD_M, remaining)
+            target = np.array([*(centre[:2] - direction * extent.radius_m + direction * lead), push_z])
             gain = PUSH_GAIN
         else:
             target, gain = (above if self.phases[e] == "above" else behind), APPROACH_GAIN

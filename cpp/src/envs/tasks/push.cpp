@@ -1,6 +1,7 @@
 // Push: move the task object to a goal on the surface it stands on, without knocking it off. push_clear, the same
 // task drawn as FetchPush is (issue 48): an object that a push moves without tipping, on a raised top, and a goal
-// whose path is clear, so that a scripted controller can push every episode's object to its goal.
+// away from the robot or across whose path is clear, so that a scripted controller can push every episode's
+// object to its goal.
 #include <algorithm>
 #include <cmath>
 
@@ -76,7 +77,9 @@ public:
             if (goal.x() - radius < top->low.x() || goal.x() + radius > top->high.x() ||
                 goal.y() - radius < top->low.y() || goal.y() + radius > top->high.y())
                 continue;
-            if (clear_ && !path_clear(world, object_body, pose.translation().head<2>(), goal, radius, *top)) continue;
+            if (clear_ && !(pushed_away(world, pose.translation().head<2>(), goal) &&
+                            path_clear(world, object_body, pose.translation().head<2>(), goal, radius, *top)))
+                continue;
             return Eigen::Vector3d(goal.x(), goal.y(), pose.translation().z());
         }
         return std::nullopt;
@@ -106,6 +109,13 @@ public:
     }
 
 private:
+    // push_clear pushes away from the robot or across, never toward it: the point behind the object, where the
+    // hand starts its push, then lies on the robot's side of the object, within the arm's reach.
+    bool pushed_away(const World& world, const Eigen::Vector2d& start, const Eigen::Vector2d& goal) const {
+        const Eigen::Vector2d base = world.body_pose(model_.robot_body_id(model_.robot.root_link)).translation().head<2>();
+        return (goal - start).dot(start - base) >= 0.0;
+    }
+
     // Nothing but the object's own top within kClearGap of its circle (radius) swept from the gripper's place
     // behind it to the goal, from the top up to kClearHeadroom: no other object, no wall, shelf side or shelf.
     bool path_clear(const World& world, int object_body, const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
@@ -158,7 +168,8 @@ extern const TaskDefinition push_task{
 extern const TaskDefinition push_clear_task{
     "push_clear",
     "push, drawn as FetchPush is: the nearest movable object that a push slides without tipping (at least 5 cm "
-    "tall, at most twice as tall as wide, at most 2 kg) on a raised top (at least 0.3 m), with a goal whose path "
+    "tall, at most twice as tall as wide, at most 2 kg) on a raised top (at least 0.3 m), with a goal away from the "
+    "robot or across (never toward it) whose path "
     "from the gripper's place behind the object is clear of other objects, walls and shelves; reward, success and "
     "failure as push's",
     true, true,

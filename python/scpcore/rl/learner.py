@@ -1,9 +1,10 @@
-"""One run of the RL experiment: SAC (or sb3-contrib's TQC) with hindsight experience replay (stable-baselines3) on
-the engine's goal-conditioned vector env, set up as rl-baselines3-zoo sets FetchReach (lr 1e-3, gamma 0.95, batch
-256, 1,000 learning starts, [64, 64] networks, observations and rewards normalised by running statistics
-(VecNormalize, gamma 0.95), HER "future" with 4 sampled goals), evaluated with the deterministic policy on held-out
-fresh starts (a fixed-start run: its start with held-out goals) at fixed checkpoints. A run's training bank
-(RlParameters.start_bank_seed) depends only on its seed, so every condition of a seed starts from the same states."""
+"""One run of the RL experiment: SAC (or sb3-contrib's TQC; or sbx's SAC, TQC, CrossQ or DroQ on jax) with
+hindsight experience replay (stable-baselines3's buffer) on the engine's goal-conditioned vector env, set up as
+rl-baselines3-zoo sets FetchReach (lr 1e-3, gamma 0.95, batch 256, 1,000 learning starts, [64, 64] networks,
+observations and rewards normalised by running statistics (VecNormalize, gamma 0.95), HER "future" with 4
+sampled goals), evaluated with the deterministic policy on held-out fresh starts (a fixed-start run: its start
+with held-out goals) at fixed checkpoints. A run's training bank (RlParameters.start_bank_seed) depends only on
+its seed, so every condition of a seed starts from the same states."""
 
 from __future__ import annotations
 

@@ -142,7 +142,8 @@ class RlParameters:
             raise InvalidArgumentError(f"checkpoints: expected 1 <= checkpoints <= steps, got {self.checkpoints}")
         # HER samples finished episodes only: every environment of a learner must have ended one first.
         episodes = 50 * self.envs_per_learner
-        if self.learning_starts <= episodes or self.learning_starts >= self.steps // self.checkpoints * self.checkpoints:
+        last_checkpoint = self.steps // self.checkpoints * self.checkpoints
+        if self.learning_starts <= episodes or self.learning_starts >= last_checkpoint:
             raise InvalidArgumentError(f"learning_starts: expected more than an episode per environment (50 x "
                                        f"{self.envs_per_learner} steps) and fewer than steps, got "
                                        f"{self.learning_starts}")

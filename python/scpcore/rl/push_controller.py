@@ -1,15 +1,20 @@
 """A scripted pushing controller: what a policy through the same DOFs can do on the push task, the ceiling its
 learners are read against (issue 48). It knows the scene (the task object's extent from the scene file) and
-moves the grip point with the reach controller's damped least squares (scpcore.rl.ceiling.grip_action) through
-three waypoints per push, replanned every action from the observed object and goal:
+moves the grip point with the reach controller's damped least squares (scpcore.rl.ceiling.grip_action), the hand
+held pointing down by a second point of it HAND_AXIS_M up the grip link, through waypoints replanned every
+action from the observed object and goal:
 
-- above: over the point behind the object (seen from the goal), clear of its top;
+- above: over the point behind the object (seen from the goal, STANDOFF_M beyond its bounding circle), at any
+  height over its top;
 - behind: down to that point, at the push height (half the object's height, at least PUSH_HEIGHT_MIN_M above its
-  base, at most PUSH_HEIGHT_MAX_M);
-- push: along the object-to-goal line, the target PUSH_LEAD_M ahead of the contact point, until the object is
-  within HOLD_RADIUS_M of its goal; then it holds still.
+  base, at most PUSH_HEIGHT_MAX_M), until the grip point is below the object's top;
+- push: along the object-to-goal line, the target at most PUSH_LEAD_M ahead of the contact point and never past
+  where the object meets its goal, until the object is within HOLD_RADIUS_M of it;
+- hold: the hand backs off along the push (the drives' lag would carry it on), until the object is pushed more
+  than RESUME_RADIUS_M off its goal.
 It goes back to "above" when the grip point leaves the line behind the object (more than LATERAL_LIMIT x the
-object's radius to the side, or past its centre). No learning: a lower bound on what the DOFs can do."""
+object's radius, or LATERAL_FLOOR_M, to the side, or past its centre). The wheels are held. No learning: a lower
+bound on what the DOFs can do."""
 
 from __future__ import annotations
 
@@ -154,10 +159,10 @@ class PushController:
 def run_push_ceiling(model: Model, dofs: Sequence[str], seeds: Sequence[int], *, task: str = "push", steps: int = 50,
                      action_scales: Sequence[float] | None = None, threads: int = 1, sampler=None,
                      start_bank_size: int = 0, start_bank_seed: int = 0, **task_options) -> CeilingResult:
-    """The controller on a push task (push or push_clear) from the episodes of the engine seeds `seeds` (one environment each;
-    start_bank_size B > 0: from a bank of B starts from start_bank_seed), for `steps` actions; success and
-    distances as the learners' evaluation reads them (the sparse reward's success at the episode's last step; an
-    episode that failed early, its object fallen, is a failure)."""
+    """The controller on a push task (push or push_clear) from the episodes of the engine seeds `seeds` (one
+    environment each; start_bank_size B > 0: from a bank of B starts from start_bank_seed), for `steps` actions;
+    success and distances as the learners' evaluation reads them (the sparse reward's success at the episode's
+    last step; an episode that failed early, its object fallen, is a failure)."""
     scales = np.ones(len(dofs)) if action_scales is None else np.asarray(action_scales, dtype=np.float64)
     batch = EnvBatch(model, len(seeds), task=task, reward_type="sparse", dofs=dofs, max_steps=steps,
                      num_threads=threads, sampler=sampler, action_scales=list(scales),

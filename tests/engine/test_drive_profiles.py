@@ -251,7 +251,8 @@ def test_a_state_replays_identically_in_a_fresh_process_under_each_profile(tmp_p
     assert out.read_bytes() == world.get_state()
 
 
-@pytest.mark.parametrize("drives", ["paper", "real"])
+# The real profile's run (12 s) is left to CI's slow stage for the test command's budget.
+@pytest.mark.parametrize("drives", ["paper", pytest.param("real", marks=pytest.mark.slow)])
 def test_a_run_under_each_profile_gives_the_same_bytes_on_one_or_two_threads_and_after_a_resume(
         tmp_path: Path, drives: str) -> None:
     fast = dict(features="pixel", trials=3, length=4, dofs=["r_wheel_joint", "shoulder_pan_joint"], seed=3,

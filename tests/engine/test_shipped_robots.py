@@ -64,6 +64,7 @@ def test_the_camera_offset_is_the_view_of_a_link_at_that_pose(tmp_path: Path) ->
         scpcore.Model(urdf, None, camera_link="base", camera_offset=(1, 2, 3))
 
 
+@pytest.mark.slow  # 14 s: every URDF of the package (the test command's budget; CI runs it)
 def test_every_urdf_of_the_stretch_package_loads_with_its_defaults_named() -> None:
     urdfs = stretch_urdfs()
     assert len(urdfs) == 13

@@ -255,9 +255,9 @@ void World::sample_start(uint64_t seed, const SamplerOptions& options) {
             targets.push_back(target);
         }
         if (targets.empty())
-            fail(SCP_ERR_INVALID_ARGUMENT, options.reach_objects_only
-                                               ? "sampler: reach starts near objects need movable objects in the scene"
-                                               : "sampler: reach starts need objects, fixtures or furniture in the scene");
+            fail(SCP_ERR_INVALID_ARGUMENT,
+                 options.reach_objects_only ? "sampler: reach starts near objects need movable objects in the scene"
+                                            : "sampler: reach starts need objects, fixtures or furniture in the scene");
     }
     const int gripper = deepest_link(robot);
 

@@ -112,7 +112,8 @@ private:
     // push_clear pushes away from the robot or across, never toward it: the point behind the object, where the
     // hand starts its push, then lies on the robot's side of the object, within the arm's reach.
     bool pushed_away(const World& world, const Eigen::Vector2d& start, const Eigen::Vector2d& goal) const {
-        const Eigen::Vector2d base = world.body_pose(model_.robot_body_id(model_.robot.root_link)).translation().head<2>();
+        const int root = model_.robot_body_id(model_.robot.root_link);
+        const Eigen::Vector2d base = world.body_pose(root).translation().head<2>();
         return (goal - start).dot(start - base) >= 0.0;
     }
 

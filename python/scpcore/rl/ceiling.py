@@ -61,12 +61,12 @@ def grip_jacobian(model: Model, q: np.ndarray, acting: Sequence[int]) -> np.ndar
 
 def grip_action(model: Model, batch: EnvBatch, observation: np.ndarray, acting: Sequence[int], travel: np.ndarray,
                 grip: np.ndarray, target: np.ndarray, gain: float = GAIN,
-                second: tuple[Model, np.ndarray, float] | None = None) -> np.ndarray:
+                others: Sequence[tuple[Model, np.ndarray, float]] = ()) -> np.ndarray:
     """One environment's action moving the grip point (grip, in the episode's start frame) toward target (start
     frame): travel is each acting DOF's displacement under a full action (scale x velocity limit x action time).
     The drives' lag (travel commanded but not made yet) counts as made; a DOF whose step would cross its joint
-    limit is dropped from the solve. second: (a model whose grip point is another point of the hand, that point's
-    target in the start frame, its weight) solved with it, which sets the hand's direction."""
+    limit is dropped from the solve. others: (a model whose grip point is another point of the hand, that point's
+    target in the start frame, its weight) each, solved with it, which set the hand's orientation."""
     fields = batch.observation_fields
     q = joint_positions(model, observation[fields["joint_positions"]])
     lag = observation[fields["drive_lags"]]
@@ -75,8 +75,7 @@ def grip_action(model: Model, batch: EnvBatch, observation: np.ndarray, acting: 
     heading = q + lag  # where the drives are going
     jacobian = yaw @ grip_jacobian(model, heading, acting)
     error = gain * (target - grip) - jacobian @ lag[list(acting)]
-    if second is not None:
-        other, other_target, weight = second
+    for other, other_target, weight in others:
         other_jacobian = yaw @ grip_jacobian(other, heading, acting)
         other_now = yaw @ other.grip_point(q) + np.array([x, y, 0.0])
         other_error = gain * (other_target - other_now) - other_jacobian @ lag[list(acting)]

@@ -1,20 +1,22 @@
 """A scripted pushing controller: what a policy through the same DOFs can do on the push task, the ceiling its
 learners are read against (issue 48). It knows the scene (the task object's extent from the scene file) and
-moves the grip point with the reach controller's damped least squares (scpcore.rl.ceiling.grip_action), the hand
-held pointing down by a second point of it HAND_AXIS_M up the grip link, through waypoints replanned every
-action from the observed object and goal:
+moves the grip point with the reach controller's damped least squares (scpcore.rl.ceiling.grip_action), with two
+more points of the hand solved beside it: one HAND_AXIS_M up the grip link holds the hand pointing down, one
+HAND_SIDE_M across the palm holds the palm's broad face (and the two fingers, 8.7 cm apart, which keep a mug or a
+glass between them) across the push. Its phases, replanned every action from the observed object and goal:
 
-- above: over the point behind the object (seen from the goal, STANDOFF_M beyond its bounding circle), at any
-  height over its top;
-- behind: down to that point, at the push height (half the object's height, at least PUSH_HEIGHT_MIN_M above its
-  base, at most PUSH_HEIGHT_MAX_M), until the grip point is below the object's top;
-- push: along the object-to-goal line, the target at most PUSH_LEAD_M ahead of the contact point and never past
-  where the object meets its goal, until the object is within HOLD_RADIUS_M of it;
-- hold: the hand backs off along the push (the drives' lag would carry it on), until the object is pushed more
-  than RESUME_RADIUS_M off its goal.
-It goes back to "above" when the grip point leaves the line behind the object (more than LATERAL_LIMIT x the
-object's radius, or LATERAL_FLOOR_M, to the side, or past its centre). The wheels are held. No learning: a lower
-bound on what the DOFs can do."""
+- start: a hand already low in the lane behind the object goes down to the push; any other low hand lifts first;
+- lift: straight up to CLEARANCE_M over the object's top, so that the hand never sweeps through the object;
+- over: above the point behind the object (seen from the goal, STANDOFF_M beyond its bounding circle);
+- down: to that point at the push height (half the object's height, the fingertips at least TIP_CLEARANCE_M
+  off the top it stands on, at most PUSH_HEIGHT_MAX_M above its base);
+- push: along the object-to-goal line at most PUSH_SPEED_M per action (slowing as the object nears its goal),
+  steered back onto the line through the object's centre; an object that turns out of the lane (more than
+  LATERAL_LIMIT x its radius, or LATERAL_FLOOR_M, to the side, or the hand past its centre) sends the hand up
+  and round again;
+- hold: within HOLD_RADIUS_M of the goal the hand backs off along the push (the drives' lag would carry it
+  on), and pushes again if the object ends up more than RESUME_RADIUS_M off its goal.
+The wheels are held. No learning: a lower bound on what the DOFs can do."""
 
 from __future__ import annotations
 
@@ -27,25 +29,31 @@ import numpy as np
 from ..engine.model import Model
 from ..envs.batch import EnvBatch
 from ..errors import InvalidArgumentError
-from .ceiling import CeilingResult, full_action_travel, grip_action
+from .ceiling import CeilingResult, full_action_travel, grip_action, joint_positions
 
-STANDOFF_M = 0.08        # the grip point's distance from the object's bounding circle behind it
-CLEARANCE_M = 0.08       # over the object's top on the way behind it
-PUSH_HEIGHT_MIN_M = 0.03  # above the object's base
-PUSH_HEIGHT_MAX_M = 0.10
-PUSH_LEAD_M = 0.06       # how far ahead of the contact point the push aims
-HOLD_RADIUS_M = 0.02     # the object this near its goal (horizontally): hold (the success radius is 0.05)
-RESUME_RADIUS_M = 0.035  # a held object pushed this far off its goal again: start again from above
-BACK_OFF_M = 0.03        # holding, the hand backs this far off along the push
+STANDOFF_M = 0.07        # the grip point's distance from the object's bounding circle where a push starts: the
+                         # palm's half depth (3.5 cm, its face toward the push) and 3.5 cm of air
+CLEARANCE_M = 0.06       # over the object's top when the hand goes over it
+FINGERTIPS_M = 0.03      # how far the fingertips reach below the grip point with the hand pointing down (Fetch)
+TIP_CLEARANCE_M = 0.03  # kept between the fingertips and the top the object stands on (they would catch on it)
+PUSH_HEIGHT_MAX_M = 0.10  # above the object's base
+PUSH_SPEED_M = 0.02      # the most the push moves the hand per action (0.2 m/s: the object slides, is not thrown)
+PUSH_SLOWING = 0.5       # of the object's remaining distance per action, below PUSH_SPEED_M
+LATERAL_GAIN = 0.7       # of the hand's offset from the line through the object's centre, corrected per action
+HOLD_RADIUS_M = 0.015    # the object this near its goal (horizontally): hold (the success radius is 0.05)
+RESUME_RADIUS_M = 0.035  # a held object this far off its goal again: push again
+BACK_OFF_M = 0.02        # holding, the hand backs this far off along the push
 ARRIVED_M = 0.02         # a waypoint this near is reached
 CONTACT_BELOW_TOP_M = 0.015  # behind the object, the grip point this far below its top meets it
-LATERAL_LIMIT = 0.7      # of the object's radius: farther to the side, start again from above
-LATERAL_FLOOR_M = 0.06   # the radius that limit takes for a narrower object (the hand is wider than a mug)
-APPROACH_GAIN = 0.8      # of the error per action on the way behind the object
-PUSH_GAIN = 0.8          # of the error per action while pushing (the reach controller's 0.5 elsewhere)
+LATERAL_LIMIT = 0.6      # of the object's radius: farther to the side of the push line, leave it and go round
+LATERAL_FLOOR_M = 0.04   # the radius that limit takes for a narrower object
+NEAR_M = 0.04            # a low hand this near the object's bounding circle lifts before it moves across
+APPROACH_GAIN = 0.8      # of the error per action on the way to the push
 HAND_AXIS_M = 0.10       # a second point of the hand this far behind the grip point along the grip link's x
 HAND_AXIS_WEIGHT = 0.5   # of that point's error beside the grip point's: the hand is held pointing down
-PHASES = ("above", "behind", "push", "hold")
+HAND_SIDE_M = 0.05       # a third point this far along the grip link's y (across the palm, from finger to finger)
+HAND_SIDE_WEIGHT = 0.5   # held across the push: the palm's broad face (13 cm) pushes, not its narrow edge
+PHASES = ("start", "lift", "over", "down", "push", "hold")
 
 
 @dataclass(frozen=True)
@@ -100,15 +108,21 @@ class PushController:
         self.acting = [model.dof_index(name) for name in dofs]
         self.travel = full_action_travel(model, dofs, scales)
         self.extents = object_extents(model)
-        self.phases = ["above"] * batch.count
+        self.phases = ["start"] * batch.count
         # The same robot with its grip point moved back along the grip link's x (toward the wrist): held over the
         # grip point, it points the fingers down, so that the hand's own links stay above the table.
         offset = np.asarray(model.grip_offset) - np.array([HAND_AXIS_M, 0.0, 0.0])
-        self.back = Model(model.robot_path, model.scene_path, drives=model.drives, actions=model.actions,
-                          solver=model.solver, grip_link=model.body_names[model.grip_body_id], grip_offset=offset)
+        self.back = self._hand_point(offset)
+        self.side = self._hand_point(np.asarray(model.grip_offset) + np.array([0.0, HAND_SIDE_M, 0.0]))
+
+    def _hand_point(self, offset: np.ndarray) -> Model:
+        """The same robot with its grip point at offset in the grip link's frame."""
+        model = self.model
+        return Model(model.robot_path, model.scene_path, drives=model.drives, actions=model.actions,
+                     solver=model.solver, grip_link=model.body_names[model.grip_body_id], grip_offset=offset)
 
     def reset(self) -> None:
-        self.phases = ["above"] * self.batch.count
+        self.phases = ["start"] * self.batch.count
 
     def actions(self, observations: np.ndarray) -> np.ndarray:
         objects = self.batch.task_objects()
@@ -121,39 +135,59 @@ class PushController:
         to_goal = (goal - centre)[:2]
         remaining = float(np.linalg.norm(to_goal))
         direction = to_goal / max(remaining, 1e-9)
-        if remaining < HOLD_RADIUS_M:
-            self.phases[e] = "hold"
-        elif self.phases[e] == "hold" and remaining > RESUME_RADIUS_M:
-            self.phases[e] = "above"
-        if self.phases[e] == "hold":  # back off along the push, so that the drives' lag pushes no further
-            return grip_action(self.model, self.batch, observation, self.acting, self.travel, grip,
-                               grip - np.array([*(direction * BACK_OFF_M), 0.0]), APPROACH_GAIN)
-        height = float(np.clip(0.5 * (extent.top_m + extent.bottom_m), PUSH_HEIGHT_MIN_M, PUSH_HEIGHT_MAX_M))
+        # At half the object's height, but with the fingertips off the top it stands on.
+        height = min(max(0.5 * (extent.top_m + extent.bottom_m), FINGERTIPS_M + TIP_CLEARANCE_M), PUSH_HEIGHT_MAX_M)
         push_z = centre[2] - extent.bottom_m + height
+        top_z = centre[2] + extent.top_m
         behind = np.array([*(centre[:2] - direction * (extent.radius_m + STANDOFF_M)), push_z])
-        above = np.array([*behind[:2], centre[2] + extent.top_m + CLEARANCE_M])
+        over = np.array([*behind[:2], top_z + CLEARANCE_M])
         relative = (grip - centre)[:2]
-        along = float(relative @ direction)                      # < 0: behind the centre
-        aside = float(abs(relative[0] * direction[1] - relative[1] * direction[0]))
-        if self.phases[e] == "push" and (aside > LATERAL_LIMIT * max(extent.radius_m, LATERAL_FLOOR_M) or along > 0.0):
-            self.phases[e] = "above"
-        # Over the point behind it at any height clear of its top will do: the descent follows.
-        if (self.phases[e] == "above" and np.linalg.norm((grip - above)[:2]) < ARRIVED_M
-                and grip[2] > centre[2] + extent.top_m):
-            self.phases[e] = "behind"
-        # Behind it and low enough to meet it (the hand's own links may keep the grip point above the push height).
-        if (self.phases[e] == "behind" and np.linalg.norm((grip - behind)[:2]) < ARRIVED_M
-                and grip[2] < centre[2] + extent.top_m - CONTACT_BELOW_TOP_M):
-            self.phases[e] = "push"
-        if self.phases[e] == "push":
-            # Never further ahead than where the object meets its goal: the push slows as it nears it.
-            lead = min(PUSH_LEAD_M, remaining)
-            target = np.array([*(centre[:2] - direction * extent.radius_m + direction * lead), push_z])
-            gain = PUSH_GAIN
+        along = float(relative @ direction)  # < 0: behind the centre
+        aside = relative - along * direction  # from the push line through the centre
+        low = grip[2] < top_z + 0.01
+        in_lane = float(np.linalg.norm(aside)) < LATERAL_LIMIT * max(extent.radius_m, LATERAL_FLOOR_M)
+        phase = self.phases[e]
+        if phase == "start":  # from the lane behind the object straight to the push; otherwise up first
+            phase = "down" if low and in_lane and along < -extent.radius_m else "lift" if low else "over"
+        if remaining < HOLD_RADIUS_M:
+            phase = "hold"
+        elif phase == "hold" and remaining > RESUME_RADIUS_M:
+            phase = "push" if low and in_lane and along < 0.0 else "lift"
+        if phase == "push" and not (in_lane and along < 0.0):  # the object turned away: go round, over it
+            phase = "lift"
+        if phase == "lift" and grip[2] > top_z + 0.5 * CLEARANCE_M:
+            phase = "over"
+        if phase == "over" and np.linalg.norm((grip - over)[:2]) < ARRIVED_M and grip[2] > top_z:
+            phase = "down"
+        if (phase == "down" and np.linalg.norm((grip - behind)[:2]) < ARRIVED_M
+                and grip[2] < top_z - CONTACT_BELOW_TOP_M):
+            phase = "push"
+        self.phases[e] = phase
+        gain = APPROACH_GAIN
+        if phase == "hold":  # back off along the push while the hand is at the object, so that it goes no further
+            near = np.linalg.norm(relative) < extent.radius_m + BACK_OFF_M
+            target = grip - np.array([*(direction * (BACK_OFF_M if near else 0.0)), 0.0])
+        elif phase == "push":  # along the line at a bounded speed, steered back onto the line through the centre
+            speed = min(PUSH_SPEED_M, PUSH_SLOWING * remaining)
+            target = np.array([*(grip[:2] + direction * speed - LATERAL_GAIN * aside), push_z])
+            gain = 1.0
+        elif phase == "lift":  # straight up, so that the hand does not sweep through the object
+            target = np.array([grip[0], grip[1], top_z + CLEARANCE_M])
         else:
-            target, gain = (above if self.phases[e] == "above" else behind), APPROACH_GAIN
+            target = over if phase == "over" else behind
         up = (self.back, target + np.array([0.0, 0.0, HAND_AXIS_M]), HAND_AXIS_WEIGHT)
-        return grip_action(self.model, self.batch, observation, self.acting, self.travel, grip, target, gain, up)
+        # Across the push, on whichever side the palm's y now points (a half turn of the wrist gains nothing).
+        across = np.array([-direction[1], direction[0], 0.0])
+        fields = self.batch.observation_fields
+        x, y, cos_yaw, sin_yaw = observation[fields["base_pose"]]
+        q = joint_positions(self.model, observation[fields["joint_positions"]])
+        now = self.side.grip_point(q)
+        side_now = np.array([x + cos_yaw * now[0] - sin_yaw * now[1], y + sin_yaw * now[0] + cos_yaw * now[1], now[2]])
+        if (side_now - grip) @ across < 0.0:
+            across = -across
+        side = (self.side, target + HAND_SIDE_M * across, HAND_SIDE_WEIGHT)
+        return grip_action(self.model, self.batch, observation, self.acting, self.travel, grip, target, gain,
+                           (up, side))
 
 
 def run_push_ceiling(model: Model, dofs: Sequence[str], seeds: Sequence[int], *, task: str = "push", steps: int = 50,

@@ -6,7 +6,8 @@ solver and grip-limited action scales. The gate is read against it: a learner's 
 DOFs can do.
 
     python studies/rl/rl_ceiling.py [--task reach_point|push|push_clear] [--solver S] [--dofs all|arm|name,name,...]
-        [--starts 100] [--fixed [--start-seeds N] [--first-start-seed F] | --bank 256] [--out FILE.json]
+        [--starts 100] [--eval-seed 1000000] [--fixed [--start-seeds N] [--first-start-seed F] | --bank 256]
+        [--out FILE.json]
 
 Prints the rate with its Wilson 95 % interval; --out keeps every start's success and distances."""
 
@@ -27,6 +28,9 @@ def main() -> int:
     parser.add_argument("--bank", type=int, default=0,
                         help="episodes from a bank of this many starts (the registered ids: 256), held-out seeds")
     parser.add_argument("--first-start-seed", type=int, default=0, help="with --fixed: the first fixed start's seed")
+    parser.add_argument("--eval-seed", type=int, default=None,
+                        help="the episodes' first engine seed (default: the experiment's held-out 1,000,000; "
+                             "2,000,000: the push controller's development episodes)")
     parser.add_argument("--dofs", default="all")
     parser.add_argument("--starts", type=int, default=100)
     parser.add_argument("--fixed", action="store_true", help="the fixed start (bank seed 0) with held-out goals")
@@ -47,7 +51,8 @@ def main() -> int:
     from scpcore.runs.files import software_versions
     from scpcore.stats import wilson_interval
 
-    p = RlParameters(task=args.task, solver=args.solver)
+    seeded = {} if args.eval_seed is None else {"eval_seed": args.eval_seed}
+    p = RlParameters(task=args.task, solver=args.solver, **seeded)
     model = p.make_model()
     dofs = (list(model.dof_names) if args.dofs == "all" else list(ARM) if args.dofs == "arm"
             else args.dofs.split(","))

@@ -268,3 +268,24 @@ def test_the_push_controller_reads_each_objects_extent_from_the_scene_file(apart
     assert (book.radius_m, book.bottom_m, book.top_m) == pytest.approx((np.hypot(0.11, 0.075), 0.015, 0.015))
     chair = extents[apartment.body_names.index("chair_kitchen")]  # parts offset from its origin on the floor
     assert chair.bottom_m == pytest.approx(0.0, abs=1e-9) and chair.top_m > 0.48
+
+
+@pytest.mark.slow  # 8 episodes of 50 actions with the controller's kinematics in Python: about 10 s
+def test_the_push_controller_brings_most_objects_nearer_their_goals_and_some_into_them(
+        apartment: scpcore.Model) -> None:
+    from scpcore.envs.gym import engine_seed
+    from scpcore.rl.parameters import RlParameters
+    from scpcore.rl.push_controller import run_push_ceiling
+
+    # The controller's development episodes (protocol_v3_environment.md, amendment of 2026-12-25), not the
+    # held-out ones its ceiling is read on.
+    p = RlParameters(task="push_clear")
+    model = p.make_model()
+    dofs = list(model.dof_names)
+    seeds = [engine_seed(2_000_000 + j) for j in range(8)]
+    result = run_push_ceiling(model, dofs, seeds, task="push_clear", action_scales=p.scales_of(model, dofs),
+                              sampler=scpcore.engine.starts.START_DISTRIBUTIONS[p.starts], start_bank_size=256,
+                              **p.task_sizing())
+    nearer = result.final_distance_m < result.start_distance_m
+    assert nearer.sum() >= 5, (result.start_distance_m, result.final_distance_m)
+    assert result.success.any()  # within the 5 cm success radius at the episode's end

@@ -90,12 +90,16 @@ def object_extents(model: Model) -> dict[int, ObjectExtent]:
     return extents
 
 
+def in_start_frame(batch: EnvBatch, observation: np.ndarray, point: np.ndarray) -> np.ndarray:
+    """A point given in the base frame, in the episode's start frame (from the observed planar base pose)."""
+    x, y, cos_yaw, sin_yaw = observation[batch.observation_fields["base_pose"]]
+    return np.array([x + cos_yaw * point[0] - sin_yaw * point[1], y + sin_yaw * point[0] + cos_yaw * point[1],
+                     point[2]])
+
+
 def grip_in_start_frame(batch: EnvBatch, observation: np.ndarray) -> np.ndarray:
-    """The grip point in the episode's start frame, from the base-frame grip and the base's planar pose."""
-    fields = batch.observation_fields
-    grip = observation[fields["grip"]]
-    x, y, cos_yaw, sin_yaw = observation[fields["base_pose"]]
-    return np.array([x + cos_yaw * grip[0] - sin_yaw * grip[1], y + sin_yaw * grip[0] + cos_yaw * grip[1], grip[2]])
+    """The grip point in the episode's start frame, from the observation's base-frame grip."""
+    return in_start_frame(batch, observation, observation[batch.observation_fields["grip"]])
 
 
 class PushController:
@@ -178,12 +182,8 @@ class PushController:
         up = (self.back, target + np.array([0.0, 0.0, HAND_AXIS_M]), HAND_AXIS_WEIGHT)
         # Across the push, on whichever side the palm's y now points (a half turn of the wrist gains nothing).
         across = np.array([-direction[1], direction[0], 0.0])
-        fields = self.batch.observation_fields
-        x, y, cos_yaw, sin_yaw = observation[fields["base_pose"]]
-        q = joint_positions(self.model, observation[fields["joint_positions"]])
-        now = self.side.grip_point(q)
-        side_now = np.array([x + cos_yaw * now[0] - sin_yaw * now[1], y + sin_yaw * now[0] + cos_yaw * now[1], now[2]])
-        if (side_now - grip) @ across < 0.0:
+        q = joint_positions(self.model, observation[self.batch.observation_fields["joint_positions"]])
+        if (in_start_frame(self.batch, observation, self.side.grip_point(q)) - grip) @ across < 0.0:
             across = -across
         side = (self.side, target + HAND_SIDE_M * across, HAND_SIDE_WEIGHT)
         return grip_action(self.model, self.batch, observation, self.acting, self.travel, grip, target, gain,

@@ -124,7 +124,7 @@ TEST(EnvBatch, ThePushGoalLiesOnTheObjectsSurfaceAtTheDrawnDistance) {
     }
 }
 
-TEST(EnvBatch, PushClearTakesAnObjectAPushSlidesOnARaisedTopWithNothingWithinReachOfItsPath) {
+TEST(EnvBatch, PushClearTakesAnObjectAPushSlidesOnARaisedTopBelowTheGripperWithNothingWithinReachOfItsPath) {
     auto model = make_model(asset("robots/fetch.urdf"), asset("scenes/apartment.json"));
     scp::World world(model);
     scp::TaskOptions options = scp::default_task_options();
@@ -149,6 +149,8 @@ TEST(EnvBatch, PushClearTakesAnObjectAPushSlidesOnARaisedTopWithNothingWithinRea
         ASSERT_TRUE(top.has_value()) << element.name;
         EXPECT_FALSE(statics[top->part].floor);
         EXPECT_GE(top->z, 0.3);
+        // The gripper starts above that top, not under it.
+        EXPECT_GE(scp::grip_point(world).z(), top->z + 0.02) << element.name;
         // Pushed away from the robot or across, and no other object's box near its way to the goal.
         const Eigen::Vector2d start = world.body_pose(body).translation().head<2>(), goal = task.goal().head<2>();
         const Eigen::Vector2d base =

@@ -271,8 +271,7 @@ def test_the_push_controller_reads_each_objects_extent_from_the_scene_file(apart
 
 
 @pytest.mark.slow  # 8 episodes of 50 actions with the controller's kinematics in Python: about 10 s
-def test_the_push_controller_brings_most_objects_nearer_their_goals_and_some_into_them(
-        apartment: scpcore.Model) -> None:
+def test_the_push_controller_pushes_most_development_objects_into_their_goals(apartment: scpcore.Model) -> None:
     from scpcore.envs.gym import engine_seed
     from scpcore.rl.parameters import RlParameters
     from scpcore.rl.push_controller import run_push_ceiling
@@ -286,6 +285,8 @@ def test_the_push_controller_brings_most_objects_nearer_their_goals_and_some_int
     result = run_push_ceiling(model, dofs, seeds, task="push_clear", action_scales=p.scales_of(model, dofs),
                               sampler=scpcore.engine.starts.START_DISTRIBUTIONS[p.starts], start_bank_size=256,
                               **p.task_sizing())
-    nearer = result.final_distance_m < result.start_distance_m
-    assert nearer.sum() >= 5, (result.start_distance_m, result.final_distance_m)
-    assert result.success.any()  # within the 5 cm success radius at the episode's end
+    # The third controller pushes all 8 there (0.91 of 384 development episodes): 6 leaves room for a CPU whose
+    # floating point takes an episode another way, not for the second controller's 3 of 8.
+    assert result.success.sum() >= 6, (result.success, result.final_distance_m)
+    assert (result.final_distance_m < result.start_distance_m).all(), (result.start_distance_m,
+                                                                       result.final_distance_m)

@@ -19,8 +19,26 @@ from ..envs.batch import EnvBatch
 
 DIFFERENCE = 1e-4  # rad or m: the forward-kinematics step of the Jacobian
 DAMPING = 1e-3     # of the damped least squares, m^2
+ACTION_DAMPING = 1e-4  # of the damped least squares in action units (m^2 per full action squared)
 LIMIT_MARGIN = 0.02  # rad or m kept from a joint limit
 GAIN = 0.5           # of the error commanded per action: the drives' ramps overshoot a full correction
+
+
+@dataclass(frozen=True)
+class WheeledBase:
+    """A differential-drive base's wheels among the acting DOFs, read as the engine's diff-drive controller reads
+    them: forward speed radius (right + left) / 2, turn rate radius (right - left) / track."""
+    right: int    # positions in the acting DOFs
+    left: int
+    radius_m: float
+    track_m: float
+
+    def columns(self, cos_yaw: float, sin_yaw: float, base: np.ndarray, point: np.ndarray) -> np.ndarray:
+        """(3, 2): d point / d (right, left) wheel angle in the start frame, for a point carried by the base."""
+        forward = 0.5 * self.radius_m * np.array([cos_yaw, sin_yaw, 0.0])
+        offset = point - base
+        turn = self.radius_m / self.track_m * np.array([-offset[1], offset[0], 0.0])
+        return np.stack([forward + turn, forward - turn], axis=1)
 
 
 @dataclass
@@ -61,30 +79,44 @@ def grip_jacobian(model: Model, q: np.ndarray, acting: Sequence[int]) -> np.ndar
 
 def grip_action(model: Model, batch: EnvBatch, observation: np.ndarray, acting: Sequence[int], travel: np.ndarray,
                 grip: np.ndarray, target: np.ndarray, gain: float = GAIN,
-                others: Sequence[tuple[Model, np.ndarray, float]] = ()) -> np.ndarray:
+                others: Sequence[tuple[Model, np.ndarray, float]] = (), base: WheeledBase | None = None,
+                in_action_units: bool = False) -> np.ndarray:
     """One environment's action moving the grip point (grip, in the episode's start frame) toward target (start
     frame): travel is each acting DOF's displacement under a full action (scale x velocity limit x action time).
     The drives' lag (travel commanded but not made yet) counts as made; a DOF whose step would cross its joint
     limit is dropped from the solve. others: (a model whose grip point is another point of the hand, that point's
-    target in the start frame, its weight) each, solved with it, which set the hand's orientation."""
+    target in the start frame, its weight) each, solved with it, which set the hand's orientation. base: the
+    wheels move every point through the base (otherwise they do not move the grip point in the base frame, and
+    are held). in_action_units: the least-norm step in actions rather than in joint units, so that a slow DOF
+    (the torso's 1 cm per action) is not the one that takes a move and shrinks the whole action with it."""
     fields = batch.observation_fields
     q = joint_positions(model, observation[fields["joint_positions"]])
     lag = observation[fields["drive_lags"]]
     x, y, cos_yaw, sin_yaw = observation[fields["base_pose"]]
+    origin = np.array([x, y, 0.0])
     yaw = np.array([[cos_yaw, -sin_yaw, 0.0], [sin_yaw, cos_yaw, 0.0], [0.0, 0.0, 1.0]])
     heading = q + lag  # where the drives are going
-    jacobian = yaw @ grip_jacobian(model, heading, acting)
+
+    def start_frame_jacobian(hand: Model, point: np.ndarray) -> np.ndarray:
+        jacobian = yaw @ grip_jacobian(hand, heading, acting)
+        if base is not None:
+            jacobian[:, [base.right, base.left]] = base.columns(cos_yaw, sin_yaw, origin, point)
+        return jacobian
+
+    jacobian = start_frame_jacobian(model, grip)
     error = gain * (target - grip) - jacobian @ lag[list(acting)]
     for other, other_target, weight in others:
-        other_jacobian = yaw @ grip_jacobian(other, heading, acting)
-        other_now = yaw @ other.grip_point(q) + np.array([x, y, 0.0])
+        other_now = yaw @ other.grip_point(q) + origin
+        other_jacobian = start_frame_jacobian(other, other_now)
         other_error = gain * (other_target - other_now) - other_jacobian @ lag[list(acting)]
         jacobian = np.vstack([jacobian, weight * other_jacobian])
         error = np.concatenate([error, weight * other_error])
+    units = travel if in_action_units else np.ones(len(acting))
+    damping = ACTION_DAMPING if in_action_units else DAMPING
     free = np.ones(len(acting), bool)
     for _ in range(len(acting)):
-        used = jacobian * free
-        step = used.T @ np.linalg.solve(used @ used.T + DAMPING * np.eye(len(error)), error)
+        used = jacobian * free * units
+        step = units * (used.T @ np.linalg.solve(used @ used.T + damping * np.eye(len(error)), error))
         crossing = [i for i, d in enumerate(acting) if free[i] and model.dofs[d].has_limits and not
                     model.dofs[d].lower + LIMIT_MARGIN <= heading[d] + step[i] <= model.dofs[d].upper - LIMIT_MARGIN]
         if not crossing:

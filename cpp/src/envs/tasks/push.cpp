@@ -1,7 +1,7 @@
 // Push: move the task object to a goal on the surface it stands on, without knocking it off. push_clear, the same
-// task drawn as FetchPush is (issue 48): an object that a push moves without tipping, on a raised top, and a goal
-// away from the robot or across whose path is clear, so that a scripted controller can push every episode's
-// object to its goal.
+// task drawn as FetchPush is (issue 48): an object that a push moves without tipping, on a raised top that the
+// gripper starts above, and a goal away from the robot or across whose path is clear, so that a scripted
+// controller can push every episode's object to its goal.
 #include <algorithm>
 #include <cmath>
 
@@ -24,6 +24,9 @@ constexpr double kClearMinHeight = 0.05;
 constexpr double kClearMaxAspect = 2.0;
 constexpr double kClearMaxMass = 2.0;
 constexpr double kClearMinTopHeight = 0.3;
+// The gripper starts above that top (FetchPush's starts over its table), not under it: from under a table top
+// the arm must first find its way out round the top's edge, which no push needs.
+constexpr double kClearGripAboveTop = 0.02;
 // Its path: from the gripper's place behind it (kClearGripperRoom beyond its bounding circle, away from the goal)
 // to the goal, nothing but its own top within kClearGap of its bounding circle, up to kClearHeadroom above the
 // top (an upper shelf over it would block the arm).
@@ -54,7 +57,8 @@ public:
         const Eigen::Vector3d size = bounds.max() - bounds.min();
         const std::optional<SupportTop> top = support_under(model_.scene, statics_, bounds);
         return size.z() >= kClearMinHeight && size.z() <= kClearMaxAspect * std::min(size.x(), size.y()) &&
-               element.mass <= kClearMaxMass && top && !statics_[top->part].floor && top->z >= kClearMinTopHeight;
+               element.mass <= kClearMaxMass && top && !statics_[top->part].floor && top->z >= kClearMinTopHeight &&
+               grip_point(world).z() >= top->z + kClearGripAboveTop;
     }
 
     // A point goal_min..goal_max from the object's centre where the whole object would still stand on the
@@ -87,7 +91,8 @@ public:
 
     std::string goal_requirement() const override {
         return clear_ ? "a goal on its surface with a clear path (push_clear: an object at least 5 cm tall, at most "
-                        "twice as tall as wide, at most 2 kg, on a top at least 0.3 m high)"
+                        "twice as tall as wide, at most 2 kg, on a top at least 0.3 m high, the gripper at least "
+                        "2 cm above that top)"
                       : "room for a goal on its surface";
     }
 
@@ -169,7 +174,8 @@ extern const TaskDefinition push_task{
 extern const TaskDefinition push_clear_task{
     "push_clear",
     "push, drawn as FetchPush is: the nearest movable object that a push slides without tipping (at least 5 cm "
-    "tall, at most twice as tall as wide, at most 2 kg) on a raised top (at least 0.3 m), with a goal away from the "
+    "tall, at most twice as tall as wide, at most 2 kg) on a raised top (at least 0.3 m) with the gripper above "
+    "it (at least 2 cm), with a goal away from the "
     "robot or across (never toward it) whose path "
     "from the gripper's place behind the object is clear of other objects, walls and shelves; reward, success and "
     "failure as push's",

@@ -27,8 +27,8 @@ UPPER, FORE = 0.4, 0.35  # the bench arm's link lengths (robot_files.two_joint_a
 def test_the_tasks_and_their_gymnasium_ids_come_from_the_library() -> None:
     assert task_names() == ["reach", "push", "reach_point", "push_clear"]
     assert goal_conditioned_task_names() == ["push", "reach_point", "push_clear"]
-    # Per robot: three rewards of each goal-conditioned task, the shaped one of reach.
-    assert len(ENV_IDS) == len(ROBOTS) * (1 + 3 * 2)
+    # Per robot: three rewards of each goal-conditioned task, the shaped one of reach; push_clear (push-v3) for Fetch.
+    assert len(ENV_IDS) == len(ROBOTS) * (1 + 3 * 2) + 3
     assert {"scpcore/ApartmentFetchReachShaped-v2", "scpcore/ApartmentFetchPush-v2",
             "scpcore/ApartmentFetchPushDense-v2", "scpcore/ApartmentFetchReachPoint-v2",
             "scpcore/ApartmentJackRabbotPushShaped-v2"} <= set(ENV_IDS)
@@ -42,6 +42,25 @@ def test_the_tasks_and_their_gymnasium_ids_come_from_the_library() -> None:
     push = gymnasium.spec("scpcore/ApartmentFetchPush-v2").kwargs
     assert push["solver"] == "sequential_impulse"
     assert push["object_max_distance_m"] == 0.25 and push["goal_range_m"] == (0.10, 0.15)
+    # Push's third version is the engine task push_clear, for Fetch only (the robot its ceiling was shown with),
+    # from near-object starts with the generalized solver.
+    assert {"scpcore/ApartmentFetchPush-v3", "scpcore/ApartmentFetchPushDense-v3",
+            "scpcore/ApartmentFetchPushShaped-v3"} <= set(ENV_IDS)
+    assert not any("JackRabbotPush" in env_id and env_id.endswith("-v3") for env_id in ENV_IDS)
+    clear = gymnasium.spec("scpcore/ApartmentFetchPush-v3").kwargs
+    assert clear["task"] == "push_clear" and clear["starts"] == "near_object" and clear["solver"] == "generalized"
+    assert clear["object_max_distance_m"] == 0.25 and clear["goal_range_m"] == (0.10, 0.15)
+    assert "starts" not in push  # -v2's kwargs are as they were
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_every_registered_id_makes_a_vector_env_of_the_asked_size_through_gymnasium(env_id: str) -> None:
+    vector = gymnasium.make_vec(env_id, num_envs=2, start_bank_size=2)  # make_vec passes the spec's 50 steps
+    observations, _ = vector.reset(seed=5)
+    assert vector.num_envs == 2 and vector.observation_space.contains(observations)
+    _, rewards, terminated, truncated, _ = vector.step(vector.action_space.sample())
+    assert rewards.shape == terminated.shape == truncated.shape == (2,)
+    vector.close()
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)

@@ -21,6 +21,8 @@ scales and the task's solver (RL_SOLVERS):
   scpcore/Apartment<Robot><Task>-v2       goal-conditioned, sparse   (tasks reach_point, push)
   scpcore/Apartment<Robot><Task>Dense-v2  goal-conditioned, dense
   scpcore/Apartment<Robot><Task>Shaped-v2 flat, shaped               (tasks reach, reach_point, push)
+and, for Fetch, push's third version, the engine task push_clear (push drawn as FetchPush is; its near-object
+starts, the generalized solver): scpcore/ApartmentFetchPush-v3, ...PushDense-v3, ...PushShaped-v3;
 e.g. scpcore/ApartmentFetchReachPoint-v2 (v1, before 0.14: the finger's origin as the gripper, the acting DOFs
 only in the observation, unit action scales, the default solver). The names say the scene, so that they
 never read as gymnasium-robotics' FetchReach/FetchPush, tasks with other dynamics (a mocap-driven gripper on a
@@ -68,9 +70,10 @@ TASK_SIZING: dict[str, dict[str, Any]] = {"push": {"object_max_distance_m": 0.25
 # The start distribution (scpcore.engine.starts) of a task's episodes where it is not reach starts: push_clear's
 # gripper starts 5-15 cm from a movable object, as FetchPush's starts near its cube.
 RL_STARTS = {"push_clear": "near_object"}
-# Engine tasks without gymnasium ids yet, and why: push_clear (push drawn as FetchPush is, issue 48) becomes
-# scpcore/Apartment<Robot>Push-v3 once a scripted controller is shown to push its objects to their goals.
-UNREGISTERED_TASKS = {"push_clear": "its scripted ceiling is not shown yet"}
+# A task registered under another name, id version or set of robots than its own: push_clear is push drawn as
+# FetchPush is (issue 48), push's third version, registered for Fetch, whose hand its scripted ceiling was shown
+# with (95 of 100 held-out episodes, studies/rl/protocol_v3_environment.md section 2; docs/rl.md).
+TASK_IDS: dict[str, tuple[str, int, tuple[str, ...]]] = {"push_clear": ("Push", 3, ("Fetch",))}
 
 
 def _sampler(starts: str) -> Any:
@@ -119,7 +122,7 @@ def make_batch(count: int, settings: dict[str, Any], num_threads: int, autoreset
         if scales != "grip":
             raise InvalidArgumentError(f"action_scales: expected 'grip', None or one scale per acting DOF, got "
                                        f"{scales!r}")
-        scales = action_scales_for(model, s["dofs"], s["starts"])
+        scales = action_scales_for(model, s["dofs"])
     return EnvBatch(model, count, images=s["image_observation"] or s["render_mode"] == "rgb_array",
                     sampler=_sampler(s["starts"]), task=s["task"], dofs=s["dofs"], max_steps=max_steps,
                     width=s["width"], height=s["height"], num_threads=num_threads, backend=s["backend"],
@@ -422,7 +425,8 @@ def _id_part(task: str) -> str:
 
 def env_id(robot_name: str, task: str, reward_type: str) -> str:
     suffix = {"sparse": "", "dense": "Dense", "shaped": "Shaped"}[reward_type]
-    return f"scpcore/Apartment{robot_name}{_id_part(task)}{suffix}-v2"
+    name, version, _ = TASK_IDS.get(task, (_id_part(task), 2, tuple(ROBOTS)))
+    return f"scpcore/Apartment{robot_name}{name}{suffix}-v{version}"
 
 
 def register_environments() -> list[str]:
@@ -430,7 +434,7 @@ def register_environments() -> list[str]:
     ids = []
     goal_tasks = set(goal_conditioned_task_names())
     for robot_name, robot in ROBOTS.items():
-        for task in (name for name in task_names() if name not in UNREGISTERED_TASKS):
+        for task in (name for name in task_names() if robot_name in TASK_IDS.get(name, ("", 0, tuple(ROBOTS)))[2]):
             for reward_type in (("sparse", "dense", "shaped") if task in goal_tasks else ("shaped",)):
                 name = env_id(robot_name, task, reward_type)
                 goal = reward_type != "shaped"
@@ -439,6 +443,8 @@ def register_environments() -> list[str]:
                                           "start_bank_seed": 0, "drives": RL_DRIVES, "actions": "velocity",
                                           "solver": RL_SOLVERS[task], "action_scales": "grip",
                                           **TASK_SIZING.get(task, {})}
+                if task in RL_STARTS:
+                    kwargs["starts"] = RL_STARTS[task]
                 if goal:
                     kwargs["reward_type"] = reward_type
                 if name not in gymnasium.registry:

@@ -34,6 +34,10 @@ SETTLE_ACTIONS = 5   # held actions after the probe (0.5 s): the robot file's dr
 REFINE_TOLERANCE = 0.05  # a scaled median more than 5 % over grip_step_m is refined
 REFINE_ROUNDS = 3
 TABLE_VERSION = 1
+# The start distribution every environment's "grip" scales are measured on, whatever starts its episodes draw
+# (push_clear's near-object starts too): one definition of a full action's reach for the learners, the scripted
+# ceilings and the registered ids.
+SCALE_DISTRIBUTION = "reach"
 
 
 def table_path() -> Path:
@@ -128,9 +132,10 @@ def _measured(model: Model, starts: str) -> tuple[tuple[str, float], ...]:
     return tuple(measure_action_scales(model, starts)["scales"].items())
 
 
-def action_scales_for(model: Model, dofs: Sequence[str] | None, starts: str = "reach") -> list[float]:
-    """The grip-limited scales of the acting DOFs, a property of the model and its start distribution (whatever
-    bank an environment draws): the table's entry when it has one, else measured now (once per process)."""
+def action_scales_for(model: Model, dofs: Sequence[str] | None, starts: str = SCALE_DISTRIBUTION) -> list[float]:
+    """The grip-limited scales of the acting DOFs, a property of the model and the start distribution they are
+    measured on (whatever starts and bank an environment draws: every environment's "grip" scales are measured
+    on SCALE_DISTRIBUTION): the table's entry when it has one, else measured now (once per process)."""
     entry = _table()["entries"].get(table_key(model, starts))
     if entry is not None and entry["start_bank_seed"] == 0:
         scales = entry["scales"]

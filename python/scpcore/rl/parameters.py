@@ -131,7 +131,7 @@ class RlParameters:
             return None
         from ..envs.scales import action_scales_for
 
-        return action_scales_for(model, dofs, "reach")
+        return action_scales_for(model, dofs)
 
     def validate(self, dof_count: int) -> None:
         if self.seeds < 2:

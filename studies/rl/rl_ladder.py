@@ -4,6 +4,7 @@ the same training CPU-seconds for every learner, evaluated at fixed step counts;
     python studies/rl/rl_ladder.py run --task push_clear [--learners sac,tqc,crossq,droq] [--starts 100,101,102,103]
                                        [--budget 1200] [--out studies/rl/results/v3/ladder]
     python studies/rl/rl_ladder.py pick --task push_clear [--out ...]
+    python studies/rl/rl_ladder.py plot --task push_clear [--out ...]   # OUT/TASK.png: success against seconds
 
 Run it pinned to one core (`taskset -c N python ...`), one process per core. `run` appends one line per
 (learner, start) to OUT/TASK.jsonl as it finishes (a rerun skips the finished ones):
@@ -101,9 +102,36 @@ def pick(records: list[dict[str, Any]], task: str) -> dict[str, Any]:
             "chosen": chosen}
 
 
+def plot(records: list[dict[str, Any]], task: str, out: Path) -> Path:
+    """Each (learner, start)'s final success against its training seconds, the rule's threshold drawn."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axes = plt.subplots(figsize=(6.4, 4.4))
+    for record in records:
+        points = record["checkpoints"]
+        axes.plot([c["train_s"] for c in points], [c["eval_success"] for c in points], marker="o", markersize=3,
+                  label=f"{record['learner']}, start {record['start']}")
+    axes.axhline(THRESHOLD[task], color="k", linestyle="--", linewidth=0.8)
+    axes.set_xlabel("training CPU-seconds (one core)")
+    axes.set_ylabel("final success (100 held-out goals)")
+    axes.set_ylim(-0.02, 1.02)
+    axes.legend(fontsize=7)
+    software = {f"{r['software']['scpcore']} at {r['software'].get('scpcore_commit', '?')[:7]} "
+                f"({r['software'].get('scpcore_tree', '?')}), {r['software'].get('cpu', '?')}" for r in records}
+    axes.set_title(f"{task} pilot ladder: condition (a)\nscpcore {'; '.join(sorted(software))}", fontsize=8)
+    figure.tight_layout()
+    path = out / f"{task}.png"
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return path
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("command", choices=("run", "pick"))
+    parser.add_argument("command", choices=("run", "pick", "plot"))
     parser.add_argument("--task", required=True, choices=tuple(THRESHOLD))
     parser.add_argument("--learners", default=",".join(LEARNERS))
     parser.add_argument("--starts", default="100,101,102,103")
@@ -117,6 +145,9 @@ def main(argv: list[str] | None = None) -> int:
         result = pick(records, args.task)
         print(json.dumps(result, indent=1))
         (args.out / f"{args.task}_pick.json").write_text(json.dumps(result, indent=1))
+        return 0
+    if args.command == "plot":
+        print(plot(records, args.task, args.out))
         return 0
     finished = {(r["learner"], r["start"]) for r in records}
     for learner in args.learners.split(","):

@@ -2,9 +2,9 @@
 learners are read against (issue 48). It knows the scene (the task object's extent from the scene file) and
 moves the grip point with the reach controller's damped least squares (scpcore.rl.ceiling.grip_action), solved in
 action units, with the wheels moving the hand through the base (the robot's drive description gives their radius
-and track) and two more points of the hand solved beside the grip point: one HAND_AXIS_M up the grip link, held
-behind the grip point along the push (HAND_PITCH_DEG above level), points the hand along the push; one HAND_SIDE_M across
-the palm, held above or below it, stands the fingers one over the other. The lower fingertip then pushes, at
+and track) and two more points of the hand solved beside the grip point: one HAND_AXIS_M up the grip link,
+held behind the grip point along the push (HAND_PITCH_DEG above level), points the hand along the push; one
+HAND_SIDE_M across the palm, held above or below it, stands the fingers one over the other. The lower fingertip then pushes, at
 CONTACT_HEIGHT_M over the top the object stands on, low enough that a tall glass slides rather than tips, and
 nothing of the hand passes over a narrow object to push it high (Fetch's fixed fingers are 8.7 cm apart: with
 them side by side a mug or a glass goes between them to the palm; with the hand pointing down, the palm, which
@@ -211,7 +211,7 @@ class PushController:
         q = joint_positions(self.model, observation[self.batch.observation_fields["joint_positions"]])
         pitch = np.radians(HAND_PITCH_DEG)
         hand_back = np.array([*(-np.cos(pitch) * direction), np.sin(pitch)])  # the hand's axis, back to the wrist
-        finger = in_start_frame(self.batch, observation, self.side.grip_point(q)) - grip
+        toward_finger = in_start_frame(self.batch, observation, self.side.grip_point(q)) - grip
         phase = self._phase(
             self.phases[e], low=low, in_lane=in_lane, along=along, behind_it=along < 0.0, remaining=remaining,
             radius=extent.radius_m,
@@ -243,13 +243,13 @@ class PushController:
             target = np.array([grip[0], grip[1], top_z + CLEARANCE_M])
         else:
             target = over if phase == "over" else behind
-        level = (self.back, target + HAND_AXIS_M * hand_back, HAND_AXIS_WEIGHT)
+        pointing = (self.back, target + HAND_AXIS_M * hand_back, HAND_AXIS_WEIGHT)
         # The fingers one over the other, whichever way up the palm's y now points (a half turn gains nothing).
-        finger_axis = np.array([0.0, 0.0, 1.0 if finger[2] >= 0.0 else -1.0])
+        finger_axis = np.array([0.0, 0.0, 1.0 if toward_finger[2] >= 0.0 else -1.0])
         upright = (self.side, target + HAND_SIDE_M * finger_axis, HAND_SIDE_WEIGHT)
         # Holding, the base stays where it is: the hand backs off with the arm alone.
         return grip_action(self.model, self.batch, observation, self.acting, self.travel, grip, target, gain,
-                           (level, upright), base=None if phase == "hold" else self.base, in_action_units=True)
+                           (pointing, upright), base=None if phase == "hold" else self.base, in_action_units=True)
 
 
 def run_push_ceiling(model: Model, dofs: Sequence[str], seeds: Sequence[int], *, task: str = "push", steps: int = 50,

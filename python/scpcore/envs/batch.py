@@ -195,6 +195,17 @@ class EnvBatch(OwnedHandle):
         check(lib.scp_env_batch_get_task_objects(self.handle, pointer(out, "int32_t*"), out.size))
         return out
 
+    def in_start_frame(self, observations: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """Points given in the base frame (..., 3), in their episodes' start frame, from the observed planar base
+        pose of observations (..., observation_size)."""
+        x, y, cos_yaw, sin_yaw = np.moveaxis(observations[..., self.observation_fields["base_pose"]], -1, 0)
+        return np.stack([x + cos_yaw * points[..., 0] - sin_yaw * points[..., 1],
+                         y + sin_yaw * points[..., 0] + cos_yaw * points[..., 1], points[..., 2]], axis=-1)
+
+    def grip_in_start_frame(self, observations: np.ndarray) -> np.ndarray:
+        """The grip point (..., 3) in the episodes' start frame, from the observations' base-frame grip."""
+        return self.in_start_frame(observations, observations[..., self.observation_fields["grip"]])
+
     def reset_physics_counters(self) -> None:
         lib.scp_env_batch_reset_physics_counters(self.handle)
 

@@ -423,9 +423,15 @@ def _id_part(task: str) -> str:
     return "".join(word.capitalize() for word in task.split("_"))
 
 
+def task_id(task: str) -> tuple[str, int, tuple[str, ...]]:
+    """How a task is registered: its name in the ids, the id version and the robots (TASK_IDS, else its own name,
+    -v2, every robot)."""
+    return TASK_IDS.get(task, (_id_part(task), 2, tuple(ROBOTS)))
+
+
 def env_id(robot_name: str, task: str, reward_type: str) -> str:
     suffix = {"sparse": "", "dense": "Dense", "shaped": "Shaped"}[reward_type]
-    name, version, _ = TASK_IDS.get(task, (_id_part(task), 2, tuple(ROBOTS)))
+    name, version, _ = task_id(task)
     return f"scpcore/Apartment{robot_name}{name}{suffix}-v{version}"
 
 
@@ -434,7 +440,7 @@ def register_environments() -> list[str]:
     ids = []
     goal_tasks = set(goal_conditioned_task_names())
     for robot_name, robot in ROBOTS.items():
-        for task in (name for name in task_names() if robot_name in TASK_IDS.get(name, ("", 0, tuple(ROBOTS)))[2]):
+        for task in (name for name in task_names() if robot_name in task_id(name)[2]):
             for reward_type in (("sparse", "dense", "shaped") if task in goal_tasks else ("shaped",)):
                 name = env_id(robot_name, task, reward_type)
                 goal = reward_type != "shaped"

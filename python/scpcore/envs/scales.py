@@ -51,15 +51,6 @@ def table_key(model: Model, starts: str) -> str:
     return f"{model.robot_path.stem}/{scene}/{model.drives}/{model.actions}/{model.solver}/{starts}"
 
 
-def _grip_in_start_frame(batch: EnvBatch, observations: np.ndarray) -> np.ndarray:
-    """The grip point in the episode's start frame from the base-frame grip and the base's planar pose."""
-    fields = batch.observation_fields
-    grip = observations[:, fields["grip"]]
-    x, y, cos_yaw, sin_yaw = observations[:, fields["base_pose"]].T
-    return np.stack([x + cos_yaw * grip[:, 0] - sin_yaw * grip[:, 1], y + sin_yaw * grip[:, 0] + cos_yaw * grip[:, 1],
-                     grip[:, 2]], axis=1)
-
-
 def grip_displacements(model: Model, sampler: SamplerOptions, *, start_bank_seed: int = 0,
                        starts: int = SCALE_STARTS, threads: int = 1,
                        action_scales: Sequence[float] | None = None) -> np.ndarray:
@@ -78,7 +69,7 @@ def grip_displacements(model: Model, sampler: SamplerOptions, *, start_bank_seed
         after = batch.step(probes).observations
         for _ in range(SETTLE_ACTIONS):
             after = batch.step(np.zeros_like(probes)).observations
-        distance = np.linalg.norm(_grip_in_start_frame(batch, after) - _grip_in_start_frame(batch, first), axis=1)
+        distance = np.linalg.norm(batch.grip_in_start_frame(after) - batch.grip_in_start_frame(first), axis=1)
         moved[j] = np.maximum(distance[:count], distance[count:])
         batch.close()
     return moved

@@ -124,18 +124,6 @@ def wheeled_base(model: Model, dofs: Sequence[str]) -> WheeledBase | None:
                        float(base["track"]))
 
 
-def in_start_frame(batch: EnvBatch, observation: np.ndarray, point: np.ndarray) -> np.ndarray:
-    """A point given in the base frame, in the episode's start frame (from the observed planar base pose)."""
-    x, y, cos_yaw, sin_yaw = observation[batch.observation_fields["base_pose"]]
-    return np.array([x + cos_yaw * point[0] - sin_yaw * point[1], y + sin_yaw * point[0] + cos_yaw * point[1],
-                     point[2]])
-
-
-def grip_in_start_frame(batch: EnvBatch, observation: np.ndarray) -> np.ndarray:
-    """The grip point in the episode's start frame, from the observation's base-frame grip."""
-    return in_start_frame(batch, observation, observation[batch.observation_fields["grip"]])
-
-
 class PushController:
     """The controller for one batch's environments (their phases kept between actions)."""
 
@@ -190,7 +178,7 @@ class PushController:
         return phase
 
     def _action(self, e: int, observation: np.ndarray, extent: ObjectExtent) -> np.ndarray:
-        grip = grip_in_start_frame(self.batch, observation)
+        grip = self.batch.grip_in_start_frame(observation)
         fingertip_z = grip[2] - FINGER_OFFSET_M  # the lower finger's
         centre = observation[self.batch.achieved_goal_slice]
         goal = observation[self.batch.desired_goal_slice]
@@ -211,7 +199,7 @@ class PushController:
         q = joint_positions(self.model, observation[self.batch.observation_fields["joint_positions"]])
         pitch = np.radians(HAND_PITCH_DEG)
         hand_back = np.array([*(-np.cos(pitch) * direction), np.sin(pitch)])  # the hand's axis, back to the wrist
-        toward_finger = in_start_frame(self.batch, observation, self.side.grip_point(q)) - grip
+        toward_finger = self.batch.in_start_frame(observation, self.side.grip_point(q)) - grip
         phase = self._phase(
             self.phases[e], low=low, in_lane=in_lane, along=along, behind_it=along < 0.0, remaining=remaining,
             radius=extent.radius_m,

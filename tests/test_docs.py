@@ -85,3 +85,26 @@ def test_each_study_page_is_what_its_study_json_and_results_give() -> None:
     done = subprocess.run([sys.executable, str(ROOT / "scripts" / "study_pages.py"), "--check"], capture_output=True,
                           text=True)
     assert done.returncode == 0, done.stdout + done.stderr
+
+
+def test_the_api_reference_is_what_the_header_and_the_docstrings_give() -> None:
+    pytest.importorskip("gymnasium")  # scpcore.envs and scpcore.rl's names are on the page
+    done = subprocess.run([sys.executable, str(ROOT / "scripts" / "api_reference.py"), "--check"], capture_output=True,
+                          text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+
+
+def test_the_api_reference_refuses_an_undocumented_declaration() -> None:
+    sys.path.insert(0, str(ROOT / "scripts"))
+    try:
+        import api_reference
+    finally:
+        sys.path.pop(0)
+    header = (ROOT / "cpp" / "include" / "scpcore" / "scpcore.h").read_text()
+    documented = header.replace("#endif /* SCPCORE_SCPCORE_H */", "/* Documented. */\nint32_t scp_new_call(void);\n"
+                                "#endif /* SCPCORE_SCPCORE_H */")
+    assert "scp_new_call" in [e.name for e in api_reference.entries(documented)[0]]
+    undocumented = header.replace("#endif /* SCPCORE_SCPCORE_H */", "\nint32_t scp_new_call(void);\n"
+                                  "#endif /* SCPCORE_SCPCORE_H */")
+    with pytest.raises(api_reference.UndocumentedError, match="scp_new_call"):
+        api_reference.entries(undocumented)

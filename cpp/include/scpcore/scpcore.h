@@ -193,6 +193,7 @@ typedef struct scp_model_options {
                                      box, sequential impulse solves no rolling or spinning friction (refused) */
 } scp_model_options;
 
+/* A DOF's joint type (scp_dof_info.type), as the robot file names it. */
 typedef enum scp_joint_type {
     SCP_JOINT_REVOLUTE = 0,
     SCP_JOINT_CONTINUOUS = 1,
@@ -239,9 +240,14 @@ typedef struct scp_model_info {
     double grip_offset[3];        /* the grip point in that link's frame, m */
 } scp_model_info;
 
+/* Fills every field with its default (the values documented above). */
 void scp_model_options_default(scp_model_options* options);
+/* Loads the robot and scene files and builds the immutable model (*out_model NULL on failure): everything a world,
+ * renderer, pool or environment batch of it shares. */
 scp_status scp_model_create(const scp_model_options* options, scp_model** out_model);
+/* Releases the caller's reference; worlds and renderers made from the model keep it alive. */
 void scp_model_free(scp_model* model);
+/* The model's counts, sizes and ids. */
 scp_status scp_model_get_info(const scp_model* model, scp_model_info* out_info);
 
 /* Warning i (0 <= i < warning_count), e.g. "robot.urdf:31: continuous joint 'wheel' has no <limit>; using
@@ -266,6 +272,7 @@ const char* scp_model_dof_name(const scp_model* model, int32_t dof_index);
 const char* scp_model_body_name(const scp_model* model, int32_t body_id);
 /* "robot_link", "floor", "wall", "furniture", "fixture" (static) or "object" (movable). */
 const char* scp_model_body_category(const scp_model* model, int32_t body_id);
+/* A DOF's joint: its type, limits, velocity and effort (scp_dof_info); a body's kind (scp_body_kind). */
 scp_status scp_model_get_dof_info(const scp_model* model, int32_t dof_index, scp_dof_info* out_info);
 scp_status scp_model_get_body_kind(const scp_model* model, int32_t body_id, scp_body_kind* out_kind);
 /* Mass in kg: a movable object's (its scene file's "mass"), a robot link's (its URDF inertial mass); 0 for
@@ -277,6 +284,8 @@ scp_status scp_model_get_dof_links(const scp_model* model, int32_t dof_index, in
                                    size_t max_links, size_t* out_count);
 /* Body id of movable object i (0 <= i < object_count). */
 scp_status scp_model_object_body_id(const scp_model* model, int32_t object_index, int32_t* out_body_id);
+/* The DOF index of the joint called joint_name, and the body id of the link or scene element called name
+ * (SCP_ERR_INVALID_ARGUMENT, naming it, when there is none). */
 scp_status scp_model_find_dof(const scp_model* model, const char* joint_name, int32_t* out_dof_index);
 scp_status scp_model_find_body(const scp_model* model, const char* name, int32_t* out_body_id);
 /* Every robot link pair that never collides, as body ids (first < second), two int32 per pair: links that
@@ -306,7 +315,9 @@ typedef struct scp_contact {
     double max_impulse;               /* largest normal impulse over the pair's contact points in one step, N s */
 } scp_contact;
 
+/* A new world of the model, in the initial configuration scp_world_reset puts it in (*out_world NULL on failure). */
 scp_status scp_world_create(const scp_model* model, scp_world** out_world);
+/* Frees the world (NULL: nothing). */
 void scp_world_free(scp_world* world);
 
 /* Back to the model's initial configuration: robot at the origin with all joints at 0 (clamped into
@@ -351,6 +362,7 @@ typedef struct scp_sampler_options {
                                      furniture top edge); default 0 */
 } scp_sampler_options;
 
+/* Fills every field with its default (the values documented above). */
 void scp_sampler_options_default(scp_sampler_options* options);
 /* Puts the world into a start state drawn from seed (the same seed gives the same state bytes). Its time is 0,
  * or with scheduled elements drawn uniformly in [0, the longest schedule period). */
@@ -372,6 +384,7 @@ scp_status scp_world_get_contacts(const scp_world* world, int32_t* out_pairs, si
  * include_support 0 leaves out the robot's support (its wheels and casters on the floor), 1 counts it. */
 scp_status scp_world_get_deepest_penetration(const scp_world* world, int32_t include_support, double* out_depth,
                                              int32_t* out_body_a, int32_t* out_body_b);
+/* The world's simulated time, s (part of its state). */
 double scp_world_time(const scp_world* world);
 
 /* What physics steps cost, summed since creation or the last reset (not part of the state): rows and
@@ -393,6 +406,7 @@ typedef struct scp_physics_counters {
                                    before converging; the last iterate is used (0 under the other solvers) */
 } scp_physics_counters;
 
+/* The world's physics counters, and their reset to zero. */
 scp_status scp_world_get_physics_counters(const scp_world* world, scp_physics_counters* out_counters);
 void scp_world_reset_physics_counters(scp_world* world);
 
@@ -439,10 +453,15 @@ typedef struct scp_renderer_info {
     char gl_version[128];
 } scp_renderer_info;
 
+/* Fills every field with its default (the values documented above). */
 void scp_renderer_options_default(scp_renderer_options* options);
+/* An off-screen renderer of the model's robot camera with its own GL context (*out_renderer NULL on failure;
+ * SCP_ERR_GL when no context can be started). */
 scp_status scp_renderer_create(const scp_model* model, const scp_renderer_options* options,
                                scp_renderer** out_renderer);
+/* Frees the renderer (NULL: nothing). */
 void scp_renderer_free(scp_renderer* renderer);
+/* The backend that started, the image size and the GL driver's strings. */
 scp_status scp_renderer_get_info(const scp_renderer* renderer, scp_renderer_info* out_info);
 
 /* The robot camera's view of the world. rgb[height * width * 3] uint8, row 0 at the top; body_ids
@@ -537,14 +556,21 @@ typedef struct scp_stage_times {
     int64_t experiments;
 } scp_stage_times;
 
+/* Fills every field with its default (the values documented above). */
 void scp_pool_options_default(scp_pool_options* options);
+/* The pool's worker threads, each with a world and a renderer of the model (*out_pool NULL on failure). */
 scp_status scp_pool_create(const scp_model* model, const scp_pool_options* options, scp_pool** out_pool);
+/* Frees the pool (NULL: nothing). */
 void scp_pool_free(scp_pool* pool);
+/* How many worker threads the pool runs (0 for NULL). */
 int32_t scp_pool_thread_count(const scp_pool* pool);
+/* Runs every experiment of the batch on the workers and returns when all are done (scp_batch says what each
+ * does and writes). */
 scp_status scp_pool_run(scp_pool* pool, const scp_batch* batch);
 /* out_states[count * state_size]: the start state drawn from each seed, as scp_world_sample_start. */
 scp_status scp_pool_sample_starts(scp_pool* pool, const uint64_t* seeds, size_t count,
                                   const scp_sampler_options* options, uint8_t* out_states, size_t out_size);
+/* The stage times summed since creation or the last scp_pool_reset_stage_times. */
 scp_status scp_pool_get_stage_times(const scp_pool* pool, scp_stage_times* out_times);
 /* The workers' physics counters, summed. */
 scp_status scp_pool_get_physics_counters(const scp_pool* pool, scp_physics_counters* out_counters);
@@ -649,10 +675,14 @@ typedef struct scp_env_step {
     size_t final_observations_size;
 } scp_env_step;
 
+/* Fills every field with its default (the values documented above). */
 void scp_env_options_default(scp_env_options* options);
+/* env_count environments of the task on the model, with their worker threads (*out_pool NULL on failure). */
 scp_status scp_env_batch_create(const scp_model* model, const scp_env_options* options, size_t env_count,
                                scp_env_batch** out_pool);
+/* Frees the batch and its worlds (NULL: nothing). */
 void scp_env_batch_free(scp_env_batch* pool);
+/* The batch's counts and buffer sizes. */
 scp_status scp_env_batch_get_info(const scp_env_batch* pool, scp_env_info* out_info);
 /* New episodes: seeds[env_count] (episode 0 of each), or seeds NULL and seeds_size 0: each environment starts the
  * next episode of its seed, as an auto-reset would; observations[env_count * observation_size]; images as in

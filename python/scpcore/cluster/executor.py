@@ -207,6 +207,7 @@ class RayExecutor:
                 "threads_per_actor": self.threads, "lost_actors": self.lost_actors, "reruns": self.reruns}
 
     def close(self) -> None:
+        """Shuts down the Ray cluster if this executor started it (a connected cluster is left running)."""
         if self.owns_cluster:
             shutdown()
 

@@ -37,11 +37,14 @@ DISTANCES: dict[str, Callable[..., ImageDistance]] = {
 
 
 def check_distance(kind: str) -> None:
+    """InvalidArgumentError unless kind names a distance of DISTANCES."""
     if kind not in DISTANCES:
         raise InvalidArgumentError(f"features (--features): expected one of {', '.join(DISTANCES)}, got '{kind}'")
 
 
 def make_distance(kind: str, *, weights: str | Path | None = None, device: str = "auto",
                   precision: str = "auto", layer: str = "pool5") -> ImageDistance:
+    """The image distance called kind (a DISTANCES name) with its weights (None: the distance's default), device,
+    precision and layer."""
     check_distance(kind)
     return DISTANCES[kind](weights, device, precision, layer)

@@ -205,6 +205,7 @@ class Vgg16Distance:
         self._std = torch.tensor(IMAGENET_STD, device=self.device).view(1, 3, 1, 1)
 
     def describe(self) -> dict[str, Any]:
+        """ImageDistance.describe: the layer, device, precision, definition and the weights used."""
         return {"features": "vgg16", "layer": self.layer, "device": str(self.device), "precision": self.precision,
                 "definition": "||VGG16(s1) - VGG16(s2)||^2, ImageNet-normalised input", "weights": self.weights_info}
 
@@ -229,6 +230,8 @@ class Vgg16Distance:
         return torch.cat(out) if out else torch.empty(0)
 
     def distances(self, first: np.ndarray, second: np.ndarray) -> np.ndarray:
+        """ImageDistance.distances: the squared distance of the pair's features, exactly 0 for identical
+        images (no network call for them)."""
         a, b = check_pairs(first, second)
         result = np.zeros(len(a), dtype=np.float64)
         differ = [i for i in range(len(a)) if a[i].tobytes() != b[i].tobytes()]  # exact shortcut: d = 0

@@ -20,6 +20,10 @@ __all__ = ["Model", "DofInfo"]
 
 @dataclass(frozen=True)
 class DofInfo:
+    """One DOF's joint, as Model.dofs lists them: name, type ("revolute", "continuous", "prismatic"), limits
+    (rad or m, when has_limits), max_velocity (what an action of 1 commands), max_effort (after
+    motor_effort_scale) and the body id of the joint's child link."""
+
     name: str
     type: str
     has_limits: bool
@@ -283,14 +287,18 @@ class Model(OwnedHandle):
 
     @property
     def object_names(self) -> list[str]:
+        """The movable objects' names, in object order (as object_body_ids)."""
         return [self.body_names[b] for b in self.object_body_ids]
 
     def dof_index(self, name: str) -> int:
+        """The index of the DOF driven by the joint called name, in the model's DOF order (InvalidArgumentError
+        naming it when it is not a DOF)."""
         out = ffi.new("int32_t*")
         check(lib.scp_model_find_dof(self.handle, name.encode(), out))
         return int(out[0])
 
     def body_id(self, name: str) -> int:
+        """The body id of the link or scene element called name (InvalidArgumentError naming it when there is none)."""
         out = ffi.new("int32_t*")
         check(lib.scp_model_find_body(self.handle, name.encode(), out))
         return int(out[0])

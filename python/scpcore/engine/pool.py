@@ -49,6 +49,9 @@ class BatchResult:
 
 @dataclass
 class StageTimes:
+    """Seconds the pool's workers spent in each stage of its experiments (restore, physics, render, readout),
+    summed over the threads, and the experiments run."""
+
     restore_s: float
     physics_s: float
     render_s: float
@@ -170,6 +173,8 @@ class Pool(OwnedHandle):
         return result
 
     def stage_times(self) -> StageTimes:
+        """Seconds the workers spent restoring, stepping, rendering and reading out, summed since creation or
+        reset_stage_times(), and the experiments run."""
         out = ffi.new("scp_stage_times*")
         check(lib.scp_pool_get_stage_times(self.handle, out))
         return StageTimes(out.restore_s, out.physics_s, out.render_s, out.readout_s, int(out.experiments))

@@ -42,6 +42,7 @@ class PhysicsCounters:
 
     @classmethod
     def from_struct(cls, out: Any) -> "PhysicsCounters":
+        """The counters of a filled scp_physics_counters struct."""
         return cls(int(out.steps), int(out.island_solves), int(out.iterations), int(out.contact_rows),
                    int(out.friction_rows), int(out.joint_rows), float(out.collision_s), float(out.setup_s),
                    float(out.iterate_s), float(out.step_s), int(out.solver_fallbacks),
@@ -61,6 +62,8 @@ class World(OwnedHandle):
         self._state = np.empty(model.state_size, dtype=np.uint8)
 
     def reset(self) -> None:
+        """Back to the model's initial configuration (scp_world_reset): the robot at the origin with its joints at 0
+        (clamped into limits), the objects where the scene puts them, all at rest."""
         check(lib.scp_world_reset(self.handle))
 
     def step(self, actions: Sequence[float] | np.ndarray) -> None:
@@ -82,6 +85,8 @@ class World(OwnedHandle):
         return self._state.tobytes()
 
     def set_state(self, state: bytes | bytearray | memoryview | np.ndarray) -> None:
+        """Restores a state from get_state (bytes or a 1-D uint8 array) bit for bit; StateError when it is
+        truncated, corrupt or from another model."""
         if isinstance(state, np.ndarray):
             if state.dtype != np.uint8 or state.ndim != 1:
                 raise InvalidArgumentError(f"state: expected a 1-D uint8 array, got {state.dtype} {state.shape}")
@@ -112,11 +117,13 @@ class World(OwnedHandle):
         return self.get_state()
 
     def joint_positions(self) -> np.ndarray:
+        """(dof_count,) float64: each DOF's joint position (rad or m), in the model's DOF order."""
         out = np.empty(self.model.dof_count, dtype=np.float64)
         check(lib.scp_world_get_joint_positions(self.handle, pointer(out, "double*"), out.size))
         return out
 
     def joint_velocities(self) -> np.ndarray:
+        """(dof_count,) float64: each DOF's joint velocity (rad/s or m/s), in the model's DOF order."""
         out = np.empty(self.model.dof_count, dtype=np.float64)
         check(lib.scp_world_get_joint_velocities(self.handle, pointer(out, "double*"), out.size))
         return out
@@ -175,6 +182,7 @@ class World(OwnedHandle):
         return out
 
     def clear_contact_log(self) -> None:
+        """Empties the contact log (contact_log()) and the effort-saturation flags without touching the state."""
         check(lib.scp_world_clear_contact_log(self.handle))
 
     def effort_saturated(self) -> np.ndarray:
@@ -185,6 +193,7 @@ class World(OwnedHandle):
 
     @property
     def time(self) -> float:
+        """The world's simulated time, s: part of its state (set_state restores it; scp_world_time)."""
         return float(lib.scp_world_time(self.handle))
 
     def physics_counters(self) -> PhysicsCounters:
@@ -194,4 +203,5 @@ class World(OwnedHandle):
         return PhysicsCounters.from_struct(out)
 
     def reset_physics_counters(self) -> None:
+        """Sets the physics counters to zero."""
         lib.scp_world_reset_physics_counters(self.handle)

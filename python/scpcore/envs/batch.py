@@ -22,6 +22,10 @@ REWARD_TYPES = ("shaped", "sparse", "dense")
 
 @dataclass
 class StepResult:
+    """What one EnvBatch.step returns, one row per environment: observations, rewards, the terminated,
+    truncated and success flags, the images (with images=True) and, under same-step auto-reset, the final
+    observations of the episodes that ended."""
+
     observations: np.ndarray  # (n, observation_size) float64
     rewards: np.ndarray       # (n,) float64
     terminated: np.ndarray    # (n,) bool
@@ -152,6 +156,8 @@ class EnvBatch(OwnedHandle):
         return observations, images
 
     def step(self, actions: np.ndarray) -> StepResult:
+        """One action per environment: actions (env_count, action_size) in [-1, 1]; the observations, rewards, end
+        flags, success (and images) of every environment, from one C call. Ended episodes reset as autoreset says."""
         array = np.asarray(actions)
         if array.shape != (self.count, self.action_size):
             raise InvalidArgumentError(f"actions: expected shape ({self.count}, {self.action_size}), got "
@@ -207,6 +213,7 @@ class EnvBatch(OwnedHandle):
         return self.in_start_frame(observations, observations[..., self.observation_fields["grip"]])
 
     def reset_physics_counters(self) -> None:
+        """Sets the summed physics counters of every environment to zero."""
         lib.scp_env_batch_reset_physics_counters(self.handle)
 
     def draw_start_bank(self) -> None:

@@ -147,6 +147,9 @@ def discover(model: Model, *, trials: int = DEFAULT_TRIALS, dofs: Sequence[str] 
 
 @dataclass
 class DiscoveryParameters:
+    """Every setting of an object-discovery run (`scp-bench objects`): the model (robot, scene, camera, drives),
+    the trials, sequence length and DOFs, the starts, and the conditions F1-F3; recorded with the run."""
+
     robot: str = "fetch"
     scene: str = "apartment"
     camera_link: str = "eyes"
@@ -174,6 +177,7 @@ class DiscoveryParameters:
         return cls(**with_drives_of_before(stored))
 
     def model(self) -> Model:
+        """The model the discovery runs in (the distractor scene when distractors is set)."""
         if not isinstance(self.distractors, bool):
             raise InvalidArgumentError(f"distractors: expected True or False, got {self.distractors!r}")
         scene = distractor_scene(self.scene) if self.distractors else self.scene

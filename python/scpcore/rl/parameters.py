@@ -22,6 +22,10 @@ LEARNERS = {"sb3": ("sac", "tqc"), "sbx": ("sac", "tqc", "crossq", "droq")}
 
 @dataclass
 class RlParameters:
+    """Every setting of an SCP-guided RL experiment (`scp-bench rl`): the task, the conditions' k and seeds, the
+    learner and its sizes, the environment's model options, the SCP run that ranks the DOFs and the gate; recorded
+    with the run."""
+
     robot: str = "fetch"
     scene: str = "apartment"
     task: str = "reach_point"      # a goal-conditioned task (scpcore.engine.options.goal_conditioned_task_names)
@@ -92,6 +96,7 @@ class RlParameters:
 
     @property
     def model_solver(self) -> str:
+        """The solver the model steps with: solver if set, else the task's registered solver (RL_SOLVERS)."""
         from ..envs.gym import RL_SOLVERS
 
         return self.solver or RL_SOLVERS.get(self.task, "sequential_impulse")
@@ -134,6 +139,8 @@ class RlParameters:
         return action_scales_for(model, dofs)
 
     def validate(self, dof_count: int) -> None:
+        """InvalidArgumentError, naming the parameter and what it accepts, for the first value out of range (k
+        against the model's dof_count)."""
         if self.seeds < 2:
             raise InvalidArgumentError(f"seeds: at least 2 per condition, got {self.seeds}")
         if not 1 <= self.k < dof_count:

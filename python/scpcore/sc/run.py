@@ -44,6 +44,10 @@ CALIBRATION_PAIRS = 16
 
 @dataclass
 class RunParameters:
+    """Every setting of an SCP run (`scp-bench run`): the model's robot, scene and physics, the trials and
+    sequence length, the image distance and threshold, the starts and the controls; recorded in run.json, so that
+    a run replays from its parameters alone."""
+
     robot: str = "fetch"
     scene: str = "apartment"
     camera_link: str = "eyes"
@@ -85,6 +89,7 @@ class RunParameters:
         return cls(**with_drives_of_before(stored))
 
     def validate(self) -> None:
+        """InvalidArgumentError, naming the parameter and what it accepts, for the first value out of range."""
         if self.trials < 1:
             raise InvalidArgumentError(f"trials must be >= 1, got {self.trials}")
         if self.length < 2:
@@ -115,6 +120,7 @@ class RunParameters:
                                        f"{self.drives!r}")
 
     def sampler_options(self) -> SamplerOptions:
+        """The start sampler's options these parameters ask for (starts, start_attempts, joint_limit_margin_s)."""
         return sampler_options(self.starts, start_attempts=self.start_attempts,
                                joint_limit_margin_s=self.joint_limit_margin_s)
 
@@ -133,6 +139,9 @@ def default_run_directory(parameters: RunParameters) -> Path:
 
 @dataclass
 class RunResult:
+    """A finished SCP run: its directory, each DOF's estimate (SCP and interval), the threshold, the threshold
+    sweep and the summary written to scp.json."""
+
     directory: Path
     estimates: list[DofEstimate]
     threshold: float

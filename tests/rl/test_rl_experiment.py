@@ -119,7 +119,7 @@ def test_a_resumed_experiment_on_another_setup_is_refused_by_name_before_any_run
     path, _ = scp_file(tmp_path, model)
     parameters = RlParameters.quick_version(scp=str(path))
     experiment = RlExperiment(tmp_path / "rl", parameters)
-    experiment.pin(rl_setup(model), trials_done=0)
+    experiment.pin(rl_setup(model), trials_done=0, model_options=model.options)
     stored = json.loads((tmp_path / "rl" / "run.json").read_text())
     assert stored["resolved"]["model_fingerprint"] == model.fingerprint
     stored["resolved"]["torch"] = "0.0.1"

@@ -16,6 +16,7 @@ import pytest
 import scpcore
 from scipy import stats
 from scpcore.distances import PixelDistance, Vgg16Distance
+from scpcore.engine.binding import ffi
 from scpcore.sc.experiment import ExperimentRunner, sample_sequence
 from scpcore.sc.run import RunParameters, ScpRun
 
@@ -67,6 +68,11 @@ def test_a_run_writes_its_outputs_and_every_distance(tmp_path: Path) -> None:
     summary = result.summary
     assert summary["weights"] == {"kind": "none"} and summary["software"]["scpcore"] == scpcore.__version__
     assert summary["software"]["cpu"] and "torch_cpu_capability" in summary["software"]
+    # run.json records every option the model was made with, read from the C struct (defaults included).
+    recorded = json.loads((tmp_path / "run" / "run.json").read_text())["model_options"]
+    assert list(recorded) == [name for name, _ in ffi.typeof("scp_model_options").fields]
+    assert recorded["generalized_softness"] == 1e-3 and recorded["solver"] == "sequential_impulse"
+    assert recorded["robot_path"] == "assets/robots/fetch.urdf" and summary["model_options"] == recorded
     assert len(summary["sweep"]) == 11 and summary["sweep"][-1] / summary["sweep"][0] == pytest.approx(100.0)
     stability = summary["sweep_stability"]
     assert len(stability["tau_vs_default"]) == 11 and stability["thresholds"] == summary["sweep"]

@@ -13,9 +13,15 @@ from ..errors import InvalidArgumentError
 from . import assets
 from .binding import OwnedHandle, check, ffi, lib
 from .options import (ACTION_INTERFACES, BODY_KINDS, DRIVE_PROFILES, FRICTION_SHAPES, JOINT_TYPES, SCENE_CONTENTS,
-                      SOLVERS)
+                      SOLVERS, model_options_record)
 
 __all__ = ["Model", "DofInfo"]
+
+
+def _shown_path(text: str) -> str:
+    """A bundled file as "assets/..." (the same on every machine), any other as given."""
+    path, bundled = Path(text), assets.assets_dir()
+    return f"assets/{path.relative_to(bundled)}" if path.is_relative_to(bundled) else text
 
 
 @dataclass(frozen=True)
@@ -169,6 +175,8 @@ class Model(OwnedHandle):
         self.solver = solver
         self.physics_dt = float(options.physics_dt)
         self.steps_per_action = int(options.steps_per_action)
+        # Every option the model is made with, defaults included (run.json records it).
+        self.options = model_options_record(options, shown_path=_shown_path)
         out = ffi.new("scp_model**")
         check(lib.scp_model_create(options, out))
         self._own(out[0], lib.scp_model_free)

@@ -13,7 +13,7 @@ from .binding import ffi, lib
 
 __all__ = ["BODY_KINDS", "JOINT_TYPES", "GL_BACKENDS", "SCENE_CONTENTS", "SOLVERS", "FRICTION_SHAPES",
            "ACTION_INTERFACES", "DRIVE_PROFILES", "SamplerOptions", "c_defaults", "sampler_options_struct",
-           "renderer_options", "task_names", "goal_conditioned_task_names"]
+           "renderer_options", "task_names", "goal_conditioned_task_names", "model_options_record"]
 
 BODY_KINDS = {0: "robot_link", 1: "static", 2: "movable"}
 JOINT_TYPES = {0: "revolute", 1: "continuous", 2: "prismatic"}
@@ -31,6 +31,31 @@ ACTION_INTERFACES = {"velocity": 0, "position": 1}
 # How the joints are driven (scp_drive_profile): the robot file's own drives, the simulator the SCP paper used
 # (pybullet's velocity control at its default force of 100,000), or the real robot's controllers (docs/drives.md).
 DRIVE_PROFILES = {"urdf": 0, "paper": 1, "real": 2}
+
+
+# The scp_model_options fields that hold one of the enumerations above, recorded by name.
+_MODEL_OPTION_ENUMS = {"solver": SOLVERS, "scene_content": SCENE_CONTENTS, "action_interface": ACTION_INTERFACES,
+                       "drives": DRIVE_PROFILES, "friction_shape": FRICTION_SHAPES}
+
+
+def model_options_record(options: Any, shown_path: Any = str) -> dict[str, Any]:
+    """Every field of a filled scp_model_options, in the header's order, as a run records what its model was made
+    with: the fields read from the struct itself (so that a field added to the header is recorded without a change
+    here), strings decoded (NULL: None), arrays as lists, the enumerations by name; shown_path(text) gives how a
+    file path is written (a bundled file relative to the assets, say)."""
+    record: dict[str, Any] = {}
+    for name, field in ffi.typeof("scp_model_options").fields:
+        value = getattr(options, name)
+        if field.type.kind == "pointer":
+            value = None if value == ffi.NULL else ffi.string(value).decode()
+            if value is not None and name.endswith("_path"):
+                value = shown_path(value)
+        elif field.type.kind == "array":
+            value = [value[i] for i in range(field.type.length)]
+        elif name in _MODEL_OPTION_ENUMS:
+            value = next(key for key, number in _MODEL_OPTION_ENUMS[name].items() if number == value)
+        record[name] = value
+    return record
 
 
 def task_names() -> list[str]:

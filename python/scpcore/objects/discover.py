@@ -225,7 +225,7 @@ class DiscoveryRun(ResumableRun[DiscoveryParameters]):
         try:
             setup = discovery_setup(self.model, rollouts)
             finished = {t: TrialRecord.from_json(d) for t, d in self.finished_records().items()}
-            self.pin(setup, trials_done=len(finished))
+            self.pin(setup, trials_done=len(finished), model_options=self.model.options)
             todo = [t for t in range(p.trials) if t not in finished]
             started = time.perf_counter()
 
@@ -246,7 +246,7 @@ class DiscoveryRun(ResumableRun[DiscoveryParameters]):
             discovery = summarise(self.model, [finished[t] for t in sorted(finished)], scoring=True)
             views = start_views(rollouts, p.seed, list(range(min(4, p.trials))))
             summary = write_outputs(self.directory, discovery, views, {
-                "parameters": asdict(p), "software": software_versions(
+                "parameters": asdict(p), "model_options": self.model.options, "software": software_versions(
                     {"gl_backend": rollouts.renderer.backend, "gl_renderer": rollouts.renderer.gl_renderer}),
                 "resolved": setup, "dofs": [self.model.dof_names[d] for d in self.dofs],
                 "runtime": {"trials_run_now": len(todo), "seconds": round(elapsed, 2),

@@ -175,7 +175,7 @@ class RlExperiment(ResumableRun[RlParameters]):
         p = self.parameters
         setup = rl_setup(self.model, p.library)
         finished = self.finished_records()
-        self.pin(setup, trials_done=len(finished))
+        self.pin(setup, trials_done=len(finished), model_options=self.model.options)
         if not self.conditions:
             self._choose_conditions()
         started = time.perf_counter()
@@ -210,6 +210,7 @@ class RlExperiment(ResumableRun[RlParameters]):
             run_units(units)
         summary = summarise(p, self.conditions, list(finished.values()))
         summary["executor"] = self.executor_description(p.threads)
+        summary["model_options"] = self.model.options
         summary["software"] = software_versions(setup)
         summary["runtime_s_this_session"] = round(time.perf_counter() - started, 1)
         write_outputs(self.directory, summary)

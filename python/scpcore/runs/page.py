@@ -58,9 +58,9 @@ def preformatted(text: str) -> str:
 
 
 def provenance(summary: dict[str, Any]) -> str:
-    """The parameters, software, resolved setup and executor a run recorded, as JSON."""
-    recorded = {key: summary[key] for key in ("parameters", "software", "resolved", "executor", "weights", "seeds")
-                if key in summary}
+    """The parameters, model options, software, resolved setup and executor a run recorded, as JSON."""
+    recorded = {key: summary[key] for key in ("parameters", "model_options", "software", "resolved", "executor",
+                                              "weights", "seeds") if key in summary}
     return preformatted(json.dumps(recorded, indent=1, sort_keys=True))
 
 

@@ -126,9 +126,11 @@ class ResumableRun(Generic[Parameters]):
         """The logged records by trial number (a line cut short by a kill is dropped)."""
         return read_trial_log(self.log_path)
 
-    def pin(self, setup: dict[str, Any], trials_done: int) -> None:
-        """Stores the resolved setup at the run's start; on resume, refuses any change of it, naming the field,
-        unless forced (then each change is recorded under "overrides")."""
+    def pin(self, setup: dict[str, Any], trials_done: int, model_options: dict[str, Any]) -> None:
+        """Stores the resolved setup and every option the run's model was made with (Model.options) at the run's
+        start; on resume, refuses any change of the setup, naming the field, unless forced (then each change is
+        recorded under "overrides")."""
+        self.store("model_options", model_options)
         pinned = self.stored("resolved")
         if pinned is None:
             self.store("resolved", setup)

@@ -298,7 +298,7 @@ class ScpRun(ResumableRun[RunParameters]):
         try:
             setup = resolved_setup(runner, distance)
             finished, controls = read_finished_trials(self.log_path, p.control)
-            self.pin(setup, trials_done=len(finished))
+            self.pin(setup, trials_done=len(finished), model_options=model.options)
             scale, calibration = self._calibration(runner, distance)
             todo = [t for t in range(p.trials) if t not in finished]
 
@@ -325,6 +325,7 @@ class ScpRun(ResumableRun[RunParameters]):
                                       setup.get("control_model_fingerprint"))
         summary = {
             "parameters": asdict(p),
+            "model_options": model.options,
             "drives": drive_description(model),
             "software": software_versions(renderer_info),
             "resolved": setup,

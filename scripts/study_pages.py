@@ -10,7 +10,14 @@ typed twice: the tables are the study's own markdown outputs, the provenance is 
 study.json: {"title", "question", "status", "protocol" (a list of {"file"}, with "written_in" and "phrase" for one
 written in README.md or docs before it had a file), "commands", "links", "tables" (markdown files included as
 they are), "note", "discussion" (a markdown file), "results" (a folder)}; paths are relative to the study's
-folder; "results_before_0.15" names where the results lay before the studies had folders."""
+folder; "results_before_0.15" names where the results lay before the studies had folders; "unrecorded" ({"folder
+or file under results": why}) lists the results known to lack full provenance.
+
+A result has provenance when it records (in its "software" block, or a provenance.json in its folder or one above
+it within results/ does) the scpcore version, the commit, whether the tree was clean and the CPU; a figure, table
+or page takes it from a JSON result beside it or above it. The page flags every result without it and every one
+made from a modified tree; --check also fails when a result lacks provenance and "unrecorded" does not list it,
+so that no new one appears unnoticed."""
 
 from __future__ import annotations
 
@@ -64,6 +71,97 @@ def recorded_software(folder: Path) -> dict[str, set[str]]:
     return found
 
 
+PROVENANCE_FIELDS = ("scpcore", "scpcore_commit", "scpcore_tree", "cpu")
+
+
+def recorded_block(path: Path) -> dict[str, Any] | None:
+    """The software block a JSON or JSON-lines result records (its first line's, for JSON lines), or a
+    provenance.json's own fields; None for any other file or none recorded."""
+    try:
+        if path.suffix == ".jsonl":
+            data = json.loads(path.read_text().splitlines()[0])
+        elif path.suffix == ".json":
+            data = json.loads(path.read_text())
+        else:
+            return None
+    except (OSError, ValueError, IndexError):
+        return None
+    if not isinstance(data, dict):
+        return None
+    if path.name == "provenance.json":
+        return data
+    return data["software"] if isinstance(data.get("software"), dict) else None
+
+
+def provenance_of(path: Path, results: Path) -> dict[str, Any] | None:
+    """What made a result: its own record; else, for a figure, table or page, the JSON of the same name beside it;
+    else the provenance.json or the run directory's run.json in its folder or the nearest one above it (within
+    results)."""
+    own = recorded_block(path)
+    if own is not None:
+        return own
+    if path.suffix not in (".json", ".jsonl"):
+        for suffix in (".json", ".jsonl"):
+            if (block := recorded_block(path.with_suffix(suffix))) is not None:
+                return block
+    folder = path.parent
+    while True:
+        for name in ("provenance.json", "run.json"):
+            if (folder / name).is_file() and (block := recorded_block(folder / name)) is not None:
+                return block
+        if folder == results or results not in folder.parents:
+            return None
+        folder = folder.parent
+
+
+def provenance_audit(results: Path) -> dict[str, list[tuple[str, str]]]:
+    """(result, what is missing) for each result under results without full provenance, and (result, commit) for
+    each made from a modified tree."""
+    audit: dict[str, list[tuple[str, str]]] = {"missing": [], "modified": []}
+    for path in sorted(p for p in results.rglob("*") if p.is_file() and p.name != "provenance.json"):
+        if git("check-ignore", "-q", str(path)) is not None:
+            continue
+        relative = str(path.relative_to(results.parent))
+        block = provenance_of(path, results)
+        missing = [f for f in PROVENANCE_FIELDS if not block or block.get(f) in (None, "", "unknown")]
+        if missing:
+            audit["missing"].append((relative, ", ".join(missing)))
+        elif block["scpcore_tree"] != "clean":
+            audit["modified"].append((relative, f"{block['scpcore_commit'][:10]}, {block['scpcore_tree']} tree"))
+    return audit
+
+
+def unlisted(audit: dict[str, list[tuple[str, str]]], listed: dict[str, str]) -> list[str]:
+    """The results without provenance that the study's "unrecorded" does not name (by file or folder)."""
+    return [path for path, _ in audit["missing"]
+            if not any(path == known or path.startswith(known.rstrip("/") + "/") for known in listed)]
+
+
+def provenance_lines(audit: dict[str, list[tuple[str, str]]], listed: dict[str, str]) -> list[str]:
+    """The page's flags: results made from a modified tree, and results without full provenance by folder (with
+    why, from study.json's "unrecorded")."""
+    lines: list[str] = []
+    if audit["modified"]:
+        lines += ["**Made from a modified tree** (the commit recorded does not hold exactly the code that made them):",
+                  ""]
+        folders: dict[tuple[str, str], int] = {}
+        for path, what in audit["modified"]:
+            key = (str(Path(path).parent), what)
+            folders[key] = folders.get(key, 0) + 1
+        lines += [f"- `{folder}/`: {count} files, {what}" for (folder, what), count in folders.items()] + [""]
+    if audit["missing"]:
+        lines += ["**Without full provenance** (what each does not record: the scpcore version, commit, tree or CPU):",
+                  "", "| results | files | not recorded | why |", "| --- | --- | --- | --- |"]
+        groups: dict[tuple[str, str], int] = {}
+        for path, what in audit["missing"]:
+            known = next((k for k in listed if path == k or path.startswith(k.rstrip("/") + "/")), path)
+            groups[(known, what)] = groups.get((known, what), 0) + 1
+        for (known, what), count in groups.items():
+            lines.append(f"| `{known}` | {count} | {what} | {listed.get(known, 'not listed in study.json')} |")
+        lines.append("")
+    return lines
+
+
 def committed_at(paths: list[Path | str]) -> list[tuple[str, str, str]]:
     """(short commit, date, subject) of the commits that added or changed these paths (repository-relative strings
     for paths that no longer exist), oldest first."""
@@ -111,6 +209,7 @@ def page(folder: Path) -> str:
     lines.append(f"| commits recorded by the runs | {commits} |")
     lines.append(f"| CPUs recorded | {'; '.join(sorted(software['cpus'])) or 'none recorded'} |")
     lines.append("")
+    lines += provenance_lines(provenance_audit(results), spec.get("unrecorded", {}))
     if spec.get("note"):
         lines += [spec["note"], ""]
     rerun = ("From the repository root, in the environment `bash scripts/bootstrap.sh` makes (with the extras a "
@@ -140,8 +239,11 @@ def main() -> int:
     parser.add_argument("--check", action="store_true", help="write nothing; exit 1 if a page differs")
     args = parser.parse_args()
     folders = [STUDIES / name for name in args.studies] or sorted(p.parent for p in STUDIES.glob("*/study.json"))
-    stale = []
+    stale, new = [], []
     for folder in folders:
+        spec = json.loads((folder / "study.json").read_text())
+        results = folder / spec.get("results", "results")
+        new += [f"{folder.name}/{path}" for path in unlisted(provenance_audit(results), spec.get("unrecorded", {}))]
         text = page(folder)
         target = folder / "README.md"
         if args.check:
@@ -152,7 +254,10 @@ def main() -> int:
             print(f"wrote {target.relative_to(ROOT)}")
     if stale:
         print("out of date (python scripts/study_pages.py): " + ", ".join(stale))
-    return 1 if stale else 0
+    if new:
+        print("results without provenance that no study.json lists under \"unrecorded\" (record the software "
+              "block, add a provenance.json, or list them with why):\n  " + "\n  ".join(new))
+    return 1 if stale or (new and args.check) else 0
 
 
 if __name__ == "__main__":

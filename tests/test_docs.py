@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import importlib
+import json
 import re
 import subprocess
 import sys
@@ -108,3 +109,26 @@ def test_the_api_reference_refuses_an_undocumented_declaration() -> None:
                                   "#endif /* SCPCORE_SCPCORE_H */")
     with pytest.raises(api_reference.UndocumentedError, match="scp_new_call"):
         api_reference.entries(undocumented)
+
+
+def test_a_result_without_provenance_is_caught_unless_its_study_lists_it(tmp_path: Path) -> None:
+    sys.path.insert(0, str(ROOT / "scripts"))
+    try:
+        import study_pages
+    finally:
+        sys.path.pop(0)
+    recorded = {"scpcore": "0.19.0", "scpcore_commit": "a" * 40, "scpcore_tree": "clean", "cpu": "AMD EPYC (avx2)"}
+    results = tmp_path / "results"
+    (results / "run").mkdir(parents=True)
+    (results / "ceiling.json").write_text(json.dumps({"software": recorded}))
+    (results / "ceiling.png").write_bytes(b"figure of ceiling.json")
+    (results / "run" / "run.json").write_text(json.dumps({"software": {**recorded, "scpcore_tree": "modified"}}))
+    (results / "run" / "scp.png").write_bytes(b"figure of the run")
+    (results / "bench.json").write_text(json.dumps({"seconds": 1.0}))
+    (results / "notes.txt").write_text("printed output")
+    audit = study_pages.provenance_audit(results)
+    assert [path for path, _ in audit["missing"]] == ["results/bench.json", "results/notes.txt"]
+    assert [path for path, _ in audit["modified"]] == ["results/run/run.json", "results/run/scp.png"]
+    assert study_pages.unlisted(audit, {"results/bench.json": "why"}) == ["results/notes.txt"]
+    (results / "provenance.json").write_text(json.dumps(recorded))
+    assert study_pages.provenance_audit(results)["missing"] == []

@@ -18,6 +18,7 @@ from scipy import stats
 from scpcore.distances import PixelDistance, Vgg16Distance
 from scpcore.engine.binding import ffi
 from scpcore.sc.experiment import ExperimentRunner, sample_sequence
+from scpcore.sc.report import redraw_figures
 from scpcore.sc.run import RunParameters, ScpRun
 
 FAST = dict(features="pixel", trials=5, length=4, dofs=["shoulder_pan_joint", "wrist_flex_joint"], seed=3)
@@ -73,6 +74,12 @@ def test_a_run_writes_its_outputs_and_every_distance(tmp_path: Path) -> None:
     assert list(recorded) == [name for name, _ in ffi.typeof("scp_model_options").fields]
     assert recorded["generalized_softness"] == 1e-3 and recorded["solver"] == "sequential_impulse"
     assert recorded["robot_path"] == "assets/robots/fetch.urdf" and summary["model_options"] == recorded
+    # The figures drawn again from scp.json alone are the run's own, byte for byte.
+    drawn = {name: (tmp_path / "run" / name).read_bytes() for name in ("scp.png", "sweep.png")}
+    for name in drawn:
+        (tmp_path / "run" / name).unlink()
+    redraw_figures(tmp_path / "run")
+    assert {name: (tmp_path / "run" / name).read_bytes() for name in drawn} == drawn
     assert len(summary["sweep"]) == 11 and summary["sweep"][-1] / summary["sweep"][0] == pytest.approx(100.0)
     stability = summary["sweep_stability"]
     assert len(stability["tau_vs_default"]) == 11 and stability["thresholds"] == summary["sweep"]

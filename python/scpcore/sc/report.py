@@ -144,6 +144,18 @@ def _plots(directory: Path, summary: dict[str, Any], estimates: Sequence[DofEsti
     plt.close(figure)
 
 
+def redraw_figures(directory: Path) -> list[Path]:
+    """scp.png and sweep.png drawn again from a finished run's scp.json alone (a run committed before its figures
+    were, or whose figures were lost): each DOF's estimate as the run recorded it, no experiment recomputed."""
+    summary = json.loads((Path(directory) / "scp.json").read_text())
+    estimates = [DofEstimate(name=d["name"], trials=d["trials"], commuting=d["commuting"], scp=d["scp"],
+                             interval=(d["ci95"][0], d["ci95"][1]), state_scp=d["state_scp"], causes=d["causes"],
+                             sweep=d["sweep_scp"], contact_fraction=d.get("contact_fraction", float("nan")))
+                 for d in summary["dofs"]]
+    _plots(Path(directory), summary, estimates, summary["threshold"], summary["sweep"])
+    return [Path(directory) / "scp.png", Path(directory) / "sweep.png"]
+
+
 def write_reports(directory: Path, summary: dict[str, Any], estimates: Sequence[DofEstimate], threshold: float,
                   sweep: Sequence[float]) -> None:
     temporary = directory / "scp.json.tmp"

@@ -38,12 +38,14 @@ def plot(path: Path) -> Path:
     axes.set_yscale("log")
     axes.set_xlabel("start distance, object to goal (m)")
     axes.set_ylabel("final distance (m, log)")
-    software = record["software"]
+    software = record.get("software")
+    # Readings before 0.15 recorded only the version, no software block.
+    made = (f"scpcore {software['scpcore']} at {software.get('scpcore_commit', '?')[:7]} "
+            f"({software.get('scpcore_tree', '?')}), {software.get('cpu', '?')}" if software else
+            f"scpcore {record.get('scpcore', '?')} (commit, tree and CPU not recorded)")
     low, high = record["wilson95"]
     axes.set_title(f"{record['task']} ceiling: {record['rate']:.2f} [{low:.2f}, {high:.2f}] of {len(start)}\n"
-                   f"scpcore {software['scpcore']} at {software.get('scpcore_commit', '?')[:7]} "
-                   f"({software.get('scpcore_tree', '?')}), {software.get('cpu', '?')}, solver {record['solver']}",
-                   fontsize=8)
+                   f"{made}, solver {record['solver']}", fontsize=8)
     figure.tight_layout()
     out = path.with_suffix(".png")
     figure.savefig(out, dpi=110)

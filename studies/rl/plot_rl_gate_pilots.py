@@ -3,6 +3,7 @@ training steps for each pilot log of a folder (one JSON line per checkpoint, as 
 them), beside two references measured on the same 100 held-out starts: holding every DOF still, and the gate.
 
     python studies/rl/plot_rl_gate_pilots.py studies/rl/results/v1_gate_pilots [--measure-hold-still]
+    python studies/rl/plot_rl_gate_pilots.py studies/rl/results/v2 --each   # LOG.png beside each LOG.jsonl
 
 --measure-hold-still runs the zero-action policy on the held-out starts and stores hold_still.json in the folder
 (the figure reads it from there).
@@ -25,6 +26,8 @@ def read_pilot(path: Path) -> dict[str, Any]:
         record = json.loads(line)
         if "learner" in record:
             pilot["learner"] = record["learner"]
+            pilot["task"], pilot["rung"] = record.get("task"), record.get("rung")
+            pilot["dof_count"] = len(record.get("dofs", []))
             pilot["seed"] = record.get("seed")
             pilot["command"] = record.get("command", "")
         elif "step" in record:
@@ -118,11 +121,42 @@ def plot(folder: Path) -> Path:
     return out
 
 
+def plot_each(path: Path) -> Path:
+    """One pilot log's own figure beside it (LOG.png): evaluation success and median final goal distance against
+    training steps, titled with its task, rung, DOFs and learner."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    pilot = read_pilot(path)
+    steps = [c["step"] for c in pilot["checkpoints"]]
+    figure, (success_axis, distance_axis) = plt.subplots(1, 2, figsize=(11, 4.2))
+    success_axis.plot(steps, [c["eval_success"] for c in pilot["checkpoints"]], marker="o", markersize=3)
+    distance_axis.plot(steps, [c["eval_distance_m"] for c in pilot["checkpoints"]], marker="o", markersize=3)
+    distance_axis.axhline(0.05, color="black", linestyle="--", linewidth=1, label="success radius (0.05 m)")
+    success_axis.set(xlabel="training steps", ylabel="evaluation success (100 held-out goals)", ylim=(-0.03, 1.0))
+    distance_axis.set(xlabel="training steps", ylabel="median final goal distance, m", ylim=(0.0, None))
+    distance_axis.legend(fontsize=7, loc="upper right")
+    figure.suptitle(f"{pilot['name']}: {pilot.get('task')}, rung {pilot.get('rung')}, {pilot.get('dof_count')} DOFs; "
+                    f"{label(pilot)}", fontsize=9)
+    figure.tight_layout()
+    out = path.with_suffix(".png")
+    figure.savefig(out, dpi=110)
+    plt.close(figure)
+    return out
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("folder", type=Path)
     parser.add_argument("--measure-hold-still", action="store_true")
+    parser.add_argument("--each", action="store_true", help="one figure per log, beside it, instead of gate.png")
     args = parser.parse_args()
+    if args.each:
+        for path in sorted(args.folder.glob("*.jsonl")):
+            print(plot_each(path))
+        return 0
     if args.measure_hold_still:
         print(json.dumps(measure_hold_still(args.folder)))
     print(plot(args.folder))

@@ -18,6 +18,7 @@ import time
 
 import numpy as np
 import scpcore
+from scpcore.runs.files import software_versions
 
 
 def physics_steps_per_second(model: scpcore.Model, rounds: int) -> float:
@@ -83,7 +84,7 @@ def main() -> None:
     print(f"  render OSMesa      {summary['render_fps_osmesa']:10.0f} frames/s (128x128 RGB)")
     if args.json:
         with open(args.json, "w") as handle:
-            json.dump({"median": summary, "runs": results}, handle, indent=2)
+            json.dump({"software": software_versions(), "median": summary, "runs": results}, handle, indent=2)
 
 
 if __name__ == "__main__":

@@ -44,6 +44,7 @@ from scpcore.bench.creep import creep
 from scpcore.bench.throughput import make_plan, restamped
 from scpcore.distances import PixelDistance
 from scpcore.engine.pool import Pool
+from scpcore.runs.files import software_versions
 
 CONVERGED = {"solver_iterations": 1000, "solver_residual": 1e-14, "solver_warm_start": 0.0}
 FINE_STEP = {"physics_dt": 1 / 960, "steps_per_action": 96}
@@ -220,7 +221,8 @@ def main(argv: list[str] | None = None) -> int:
                   f"{c['swing_mm']:.5f} mm {c['swing_yaw_mrad']:.4f} mrad ({c['free_swings']} swings), "
                   f"{'within' if c['within_bounds'] else 'OUTSIDE'} the test bounds")
         sys.stdout.flush()
-    Path(args.json).write_text(json.dumps({"scpcore": scpcore.__version__, "experiments": n,
+    Path(args.json).write_text(json.dumps({"scpcore": scpcore.__version__, "software": software_versions(),
+                                           "experiments": n,
                                            "reference": REFERENCE, "commute_threshold": threshold,
                                            "reference_commutes": int(reference_commutes.sum()),
                                            "cpu": cpu_model(), "friction_shape": args.friction_shape,

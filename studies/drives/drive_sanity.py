@@ -19,6 +19,7 @@ import numpy as np
 import scpcore
 
 from scpcore.bench.creep import hold_or_swing
+from scpcore.runs.files import software_versions
 
 PROFILES = ["urdf", "paper", "real"]
 # The deepest overlap allowed of the robot with the scene (furniture, walls, objects) or with itself while a
@@ -94,7 +95,8 @@ def main() -> int:
             print(json.dumps(row), flush=True)
     if args.out:
         Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.out).write_text(json.dumps({"scpcore_version": scpcore.__version__, "command": " ".join(sys.argv),
+        Path(args.out).write_text(json.dumps({"scpcore_version": scpcore.__version__, "software": software_versions(),
+                                              "command": " ".join(sys.argv),
                                               "bounds": {"scene_penetration_m": SCENE_PENETRATION_BOUND_M},
                                               "probes": rows}, indent=1))
     return 0

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 import scpcore
 from scpcore.bench.creep import yaw
+from scpcore.runs.files import software_versions
 
 STEPS = (240, 480, 960, 1920, 3840)
 CONVERGED = {"solver_iterations": 1000, "solver_residual": 1e-14, "solver_warm_start": 0.0}
@@ -72,7 +73,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"  {name:<44} 1/{rate:<5} x {pose['x']:+.4f} y {pose['y']:+.4f} yaw {pose['yaw']:+.4f} "
                   f"left wheel {pose['left_wheel_rad']:6.3f} rad   to reference {to_reference[0]:5.1f} mm "
                   f"{to_reference[1]:6.1f} mrad   to own 1/{STEPS[-1]} {to_finest[0]:5.1f} mm {to_finest[1]:6.1f} mrad")
-    Path(args.json).write_text(json.dumps({"scpcore": scpcore.__version__, "machine": platform.machine(),
+    Path(args.json).write_text(json.dumps({"scpcore": scpcore.__version__, "software": software_versions(),
+                                           "machine": platform.machine(),
                                            "reference": {"solver": REFERENCE[0], "rate": REFERENCE[1]},
                                            "rows": rows}, indent=1))
     print(f"  wrote {args.json}")

@@ -73,9 +73,9 @@ def main(argv: list[str] | None = None) -> int:
             samples[name].append(result["renders_per_s"])
             described[name] = {k: result[k] for k in ("version", "gl_renderer", "backend")}
     medians = {name: statistics.median(values) for name, values in samples.items()}
-    from scpcore.runs.files import cpu_description  # this version's, as its own runs record it
+    from scpcore.runs.files import cpu_description, software_versions  # this version's, as its runs record it
 
-    report = {"machine": {"cpu": cpu_description(), "cores": os.cpu_count()},
+    report = {"software": software_versions(), "machine": {"cpu": cpu_description(), "cores": os.cpu_count()},
               "rounds": args.rounds, "renders_per_round": args.renders, "configurations": described,
               "renders_per_s": samples, "median_renders_per_s": medians,
               "ratios": {"this flat / before flat": medians["this, flat"] / medians["before, flat"],

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from scpcore import __version__
+from scpcore.runs.files import software_versions
 from scpcore.sc.run import RunParameters, ScpRun
 from scpcore.stats import bootstrap_tau, holm, mcnemar_exact, wilson_interval
 
@@ -195,7 +196,8 @@ def main() -> None:
     out = Path(parser.parse_args().out)
     out.mkdir(parents=True, exist_ok=True)
     summaries = {(robot, scene): run(out / f"{robot}_{scene}", robot, scene) for robot in ROBOTS for scene in SCENES}
-    results = {"version": __version__, "protocol": "README.md, 'Flat colours or textures: the pre-registered comparison'",
+    results = {"version": __version__, "software": software_versions(),
+               "protocol": "README.md, 'Flat colours or textures: the pre-registered comparison'",
                "robots": {robot: compare_robot(summaries[(robot, "apartment")], summaries[(robot, "apartment_textured")])
                           for robot in ROBOTS}}
     (out / "textures.json").write_text(json.dumps(results, indent=1))

@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(scpcore VERSION 0.19.0 LANGUAGES CXX)
+project(scpcore VERSION 0.20.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -106,12 +106,12 @@ target_link_libraries(scpcore_render PUBLIC scpcore_physics ${CMAKE_DL_LIBS})
 scpcore_layer(scpcore_batch cpp/src/batch/pool.cpp)
 target_link_libraries(scpcore_batch PUBLIC scpcore_render)
 
+# Every task's file (envs/tasks/<name>.cpp): a new task is its file and its entry in task_registry.cpp.
+file(GLOB SCPCORE_TASK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/envs/tasks/*.cpp)
 scpcore_layer(scpcore_envs
   cpp/src/envs/task.cpp
   cpp/src/envs/task_registry.cpp
-  cpp/src/envs/tasks/reach.cpp
-  cpp/src/envs/tasks/push.cpp
-  cpp/src/envs/tasks/reach_point.cpp
+  ${SCPCORE_TASK_SOURCES}
   cpp/src/envs/env_batch.cpp
   cpp/src/envs/start_bank.cpp)
 target_link_libraries(scpcore_envs PUBLIC scpcore_batch)

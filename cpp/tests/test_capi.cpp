@@ -232,6 +232,30 @@ TEST(CApi, BodiesReportTheirSceneTruthMassAndTheLinksEachDofMoves) {
     scp_model_free(model);
 }
 
+TEST(CApi, EachTaskSaysHowItsEnvironmentsAreRegistered) {
+    scp_task_info info;
+    ASSERT_EQ(scp_task_get_info(0, &info), SCP_OK) << scp_last_error();  // reach
+    EXPECT_EQ(info.solver, SCP_SOLVER_DIRECT);
+    EXPECT_STREQ(info.starts, "reach");
+    EXPECT_EQ(info.object_max_distance_m, 0.0);  // the environment options' own default
+    EXPECT_STREQ(info.id_name, "");
+    EXPECT_EQ(info.id_version, 2);
+    ASSERT_EQ(scp_task_get_info(1, &info), SCP_OK) << scp_last_error();  // push, sized as FetchPush is
+    EXPECT_EQ(info.solver, SCP_SOLVER_SEQUENTIAL_IMPULSE);
+    EXPECT_EQ(info.object_max_distance_m, 0.25);
+    EXPECT_EQ(info.goal_range_m[0], 0.10);
+    EXPECT_EQ(info.goal_range_m[1], 0.15);
+    ASSERT_EQ(scp_task_get_info(3, &info), SCP_OK) << scp_last_error();  // push_clear: push's third id version
+    EXPECT_EQ(info.solver, SCP_SOLVER_GENERALIZED);
+    EXPECT_STREQ(info.starts, "near_object");
+    EXPECT_STREQ(info.id_name, "Push");
+    EXPECT_EQ(info.id_version, 3);
+    EXPECT_STREQ(info.id_robots, "Fetch");
+    EXPECT_EQ(scp_task_get_info(scp_task_count(), &info), SCP_ERR_INVALID_ARGUMENT);
+    EXPECT_NE(std::string(scp_last_error()).find("task index"), std::string::npos);
+    EXPECT_EQ(scp_task_get_info(0, nullptr), SCP_ERR_INVALID_ARGUMENT);
+}
+
 TEST(CApi, EnvOptionsNameTheirTaskFromTheTaskList) {
     ASSERT_GE(scp_task_count(), 2);
     EXPECT_STREQ(scp_task_name(0), "reach");

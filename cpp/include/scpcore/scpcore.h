@@ -596,6 +596,24 @@ const char* scp_task_description(int32_t index);
  * dense rewards (scp_env_options.reward_type); 0 when not; -1 (and an error message) for an index out of range. */
 int32_t scp_task_goal_conditioned(int32_t index);
 
+/* How a task's environments are made by name (the gymnasium ids, scp-bench rl), declared with the task in its C++
+ * file, so that no other list names it. */
+typedef struct scp_task_info {
+    int32_t solver;                   /* an scp_solver_kind: the physics its registered environments step with */
+    const char* starts;               /* its episodes' start distribution, a name of scpcore.engine.starts
+                                         ("reach", "near_object") */
+    double object_max_distance_m;     /* the registered ids' scp_env_options.object_max_distance_m; 0: the
+                                         options' default */
+    double goal_range_m[2];           /* the registered ids' goal_min_m and goal_max_m; 0 and 0: the options'
+                                         defaults */
+    const char* id_name;              /* its name in the ids ("Push"); "": its own name, capitalised */
+    int32_t id_version;               /* the ids' version */
+    const char* id_robots;            /* comma-separated robots its ids are registered for; "": every bundled one */
+} scp_task_info;
+
+/* Task index's registration (strings static); SCP_ERR_INVALID_ARGUMENT for an index out of range. */
+scp_status scp_task_get_info(int32_t index, scp_task_info* out_info);
+
 typedef enum scp_autoreset {
     SCP_AUTORESET_NEXT_STEP = 0,      /* the step after the end resets (gymnasium's vector default) */
     SCP_AUTORESET_SAME_STEP = 1       /* the ending step resets and returns the new first observation; the last

@@ -26,6 +26,21 @@ int32_t scp_task_goal_conditioned(int32_t index) {
     return goal_conditioned;
 }
 
+scp_status scp_task_get_info(int32_t index, scp_task_info* out_info) {
+    return guarded([&] {
+        require(out_info, "out_info");
+        const scp::TaskRegistration& registration = task_definition(index).registration;
+        out_info->solver = registration.solver;
+        out_info->starts = registration.starts;
+        out_info->object_max_distance_m = registration.object_max_distance_m;
+        out_info->goal_range_m[0] = registration.goal_range_min_m;
+        out_info->goal_range_m[1] = registration.goal_range_max_m;
+        out_info->id_name = registration.id_name;
+        out_info->id_version = registration.id_version;
+        out_info->id_robots = registration.id_robots;
+    });
+}
+
 void scp_env_options_default(scp_env_options* options) {
     if (!options) return;
     const scp::TaskOptions defaults = scp::default_task_options();

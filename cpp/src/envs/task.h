@@ -110,6 +110,20 @@ public:
     virtual bool failed(const World& world, const Episode& episode) const { return false; }
 };
 
+// How a task's environments are made by name (the gymnasium ids and scp-bench rl), read by Python through
+// scp_task_get_info: with it, a task is declared in its own file and its registry entry alone.
+struct TaskRegistration {
+    scp_solver_kind solver = SCP_SOLVER_SEQUENTIAL_IMPULSE;  // the physics its registered environments step with
+    const char* starts = "reach";  // its episodes' start distribution (a name of scpcore.engine.starts)
+    // The registered ids' sizing of the object and goal; 0: the environment options' own defaults.
+    double object_max_distance_m = 0.0;
+    double goal_range_min_m = 0.0;
+    double goal_range_max_m = 0.0;
+    const char* id_name = "";  // its name in the ids ("Push"); "": the task's own name, capitalised
+    int id_version = 2;
+    const char* id_robots = "";  // comma-separated robots of its ids ("Fetch"); "": every bundled robot
+};
+
 struct TaskDefinition {
     const char* name;         // what TaskOptions::name and scp_env_options.task call it
     const char* description;  // one line: the goal, reward, success and failure
@@ -120,6 +134,7 @@ struct TaskDefinition {
     bool observes_object;
     // The rules of one environment; the model outlives them.
     std::unique_ptr<TaskRules> (*make)(const Model& model, const TaskOptions& options);
+    TaskRegistration registration{};
 };
 
 struct TaskStep {

@@ -9,11 +9,12 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from ..errors import InvalidArgumentError
-from .binding import ffi, lib
+from .binding import check, ffi, lib
 
 __all__ = ["BODY_KINDS", "JOINT_TYPES", "GL_BACKENDS", "SCENE_CONTENTS", "SOLVERS", "FRICTION_SHAPES",
            "ACTION_INTERFACES", "DRIVE_PROFILES", "SamplerOptions", "c_defaults", "sampler_options_struct",
-           "renderer_options", "task_names", "goal_conditioned_task_names", "model_options_record"]
+           "renderer_options", "task_names", "goal_conditioned_task_names", "model_options_record",
+           "TaskRegistration", "task_registrations"]
 
 BODY_KINDS = {0: "robot_link", 1: "static", 2: "movable"}
 JOINT_TYPES = {0: "revolute", 1: "continuous", 2: "prismatic"}
@@ -56,6 +57,40 @@ def model_options_record(options: Any, shown_path: Any = str) -> dict[str, Any]:
             value = next(key for key, number in _MODEL_OPTION_ENUMS[name].items() if number == value)
         record[name] = value
     return record
+
+
+@dataclass(frozen=True)
+class TaskRegistration:
+    """How a task's environments are made by name (scp_task_get_info, declared with the task in its C++ file): the
+    solver they step with, their start distribution, the registered ids' sizing (EnvBatch keyword arguments,
+    only those the task sets), and the ids' name, version and robots (() for every bundled robot)."""
+
+    solver: str
+    starts: str
+    sizing: dict[str, Any]
+    id_name: str
+    id_version: int
+    id_robots: tuple[str, ...]
+
+
+def task_registrations() -> dict[str, TaskRegistration]:
+    """Every task's registration, by task name, in the library's order."""
+    solvers = {number: name for name, number in SOLVERS.items()}
+    registrations = {}
+    for index, name in enumerate(task_names()):
+        info = ffi.new("scp_task_info*")
+        check(lib.scp_task_get_info(index, info))
+        sizing: dict[str, Any] = {}
+        if info.object_max_distance_m > 0:
+            sizing["object_max_distance_m"] = float(info.object_max_distance_m)
+        if info.goal_range_m[1] > 0:
+            sizing["goal_range_m"] = (float(info.goal_range_m[0]), float(info.goal_range_m[1]))
+        robots = ffi.string(info.id_robots).decode()
+        registrations[name] = TaskRegistration(
+            solver=solvers[int(info.solver)], starts=ffi.string(info.starts).decode(), sizing=sizing,
+            id_name=ffi.string(info.id_name).decode(), id_version=int(info.id_version),
+            id_robots=tuple(r for r in robots.split(",") if r))
+    return registrations
 
 
 def task_names() -> list[str]:

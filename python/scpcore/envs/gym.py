@@ -38,7 +38,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 
 from ..engine.model import Model
-from ..engine.options import goal_conditioned_task_names, task_names
+from ..engine.options import TaskRegistration, goal_conditioned_task_names, task_names, task_registrations
 from ..engine.starts import START_DISTRIBUTIONS
 from ..errors import InvalidArgumentError
 from .batch import EnvBatch
@@ -55,25 +55,32 @@ OBSERVATION_BOUND = 1.0e4
 # against Bullet's joint limits, whose impulse is capped at 100 N s a step) drives joints through their limits
 # under full actions (Fetch's torso to 0.93 m of a 0.386 m travel), which no learner should be trained on.
 RL_DRIVES = "urdf"
-# The registered ids' solver per task, from the solver accuracy reference (docs/physics.md): the direct solver at
-# the default step stays as close to the converged reference as the default in the joints (p90 13.3 against 11.2
-# mrad) and the grip point's error at that is far inside a 5 cm radius, at 0.65x the physics time; but it moves
-# pushed objects differently (max 120 against 4 mm), so push keeps sequential impulse.
-# push_clear (v3, issue 48) steps with the generalized solver: the environments' own SCP ranking and creep agree
-# under it by the rule written first (studies/rl/protocol_v3_environment.md, section 1), at half the physics time.
-RL_SOLVERS = {"reach": "direct", "reach_point": "direct", "push": "sequential_impulse", "push_clear": "generalized"}
-# The registered push task, sized as FetchPush is: the object within reach of the grip point (0.25 m, about five
-# full actions) and a goal 0.10-0.15 m from it (FetchPush: within 0.15 m), never within the 0.05 m success
-# radius at the start, so that success takes moving the object.
-TASK_SIZING: dict[str, dict[str, Any]] = {"push": {"object_max_distance_m": 0.25, "goal_range_m": (0.10, 0.15)},
-                                          "push_clear": {"object_max_distance_m": 0.25, "goal_range_m": (0.10, 0.15)}}
-# The start distribution (scpcore.engine.starts) of a task's episodes where it is not reach starts: push_clear's
-# gripper starts 5-15 cm from a movable object, as FetchPush's starts near its cube.
-RL_STARTS = {"push_clear": "near_object"}
-# A task registered under another name, id version or set of robots than its own: push_clear is push drawn as
-# FetchPush is (issue 48), push's third version, registered for Fetch, whose hand its scripted ceiling was shown
-# with (95 of 100 held-out episodes, studies/rl/protocol_v3_environment.md section 2; docs/rl.md).
-TASK_IDS: dict[str, tuple[str, int, tuple[str, ...]]] = {"push_clear": ("Push", 3, ("Fetch",))}
+
+
+def _checked_registrations() -> dict[str, TaskRegistration]:
+    """The library's task registrations, each naming a start distribution and robots that exist here (a task
+    naming others fails at import, by name, rather than at its first environment)."""
+    registrations = task_registrations()
+    for task, registration in registrations.items():
+        if registration.starts not in START_DISTRIBUTIONS:
+            raise InvalidArgumentError(f"task {task}: its registration's starts {registration.starts!r} is none of "
+                                       f"{', '.join(START_DISTRIBUTIONS)}")
+        unknown = [robot for robot in registration.id_robots if robot not in ROBOTS]
+        if unknown:
+            raise InvalidArgumentError(f"task {task}: its registration's robots {', '.join(unknown)} are none of "
+                                       f"{', '.join(ROBOTS)}")
+    return registrations
+
+
+# Each task's registration, declared with the task in its C++ file (envs/tasks/<name>.cpp says why each is what it
+# is; scp_task_get_info): the solver its ids step with, its start distribution where it is not reach starts, the
+# ids' sizing of the object and goal, and the ids' name, version and robots.
+TASK_REGISTRATIONS = _checked_registrations()
+RL_SOLVERS = {task: registration.solver for task, registration in TASK_REGISTRATIONS.items()}
+TASK_SIZING: dict[str, dict[str, Any]] = {task: dict(registration.sizing)
+                                          for task, registration in TASK_REGISTRATIONS.items() if registration.sizing}
+RL_STARTS = {task: registration.starts for task, registration in TASK_REGISTRATIONS.items()
+             if registration.starts != "reach"}
 
 
 def _sampler(starts: str) -> Any:
@@ -424,9 +431,11 @@ def _id_part(task: str) -> str:
 
 
 def task_id(task: str) -> tuple[str, int, tuple[str, ...]]:
-    """How a task is registered: its name in the ids, the id version and the robots (TASK_IDS, else its own name,
-    -v2, every robot)."""
-    return TASK_IDS.get(task, (_id_part(task), 2, tuple(ROBOTS)))
+    """How a task is registered: its name in the ids, the id version and the robots (its registration; its own
+    name capitalised and every robot where that names none)."""
+    registration = TASK_REGISTRATIONS[task]
+    return (registration.id_name or _id_part(task), registration.id_version,
+            registration.id_robots or tuple(ROBOTS))
 
 
 def env_id(robot_name: str, task: str, reward_type: str) -> str:

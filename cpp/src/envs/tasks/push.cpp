@@ -160,6 +160,22 @@ private:
 
 }  // namespace
 
+// The registered ids: push sized as FetchPush is, the object within reach of the grip point (0.25 m, about five full
+// actions) and a goal 0.10-0.15 m from it (FetchPush: within 0.15 m), never within the 0.05 m success radius at the
+// start, so that success takes moving the object. Sequential impulse: the direct solver moves pushed objects
+// differently from the converged reference (max 120 against 4 mm, docs/physics.md).
+namespace {
+
+TaskRegistration push_registration() {
+    TaskRegistration registration;
+    registration.object_max_distance_m = 0.25;
+    registration.goal_range_min_m = 0.10;
+    registration.goal_range_max_m = 0.15;
+    return registration;
+}
+
+}  // namespace
+
 extern const TaskDefinition push_task{
     "push",
     "push the movable object nearest the gripper to a goal on the surface it stands on; reward -|object - goal| "
@@ -169,7 +185,27 @@ extern const TaskDefinition push_task{
     true, true,
     [](const Model& model, const TaskOptions& options) -> std::unique_ptr<TaskRules> {
         return std::make_unique<Push>(model, options, false);
-    }};
+    },
+    push_registration()};
+
+// push_clear is push's third id version, registered for Fetch, whose hand its scripted ceiling was shown with (95
+// of 100 held-out episodes, studies/rl/protocol_v3_environment.md section 2; docs/rl.md); its gripper starts 5-15
+// cm from a movable object, as FetchPush's starts near its cube; it steps with the generalized solver, under which
+// the environments' own SCP ranking and creep agree by the rule written first (protocol section 1), at half the
+// physics time.
+namespace {
+
+TaskRegistration push_clear_registration() {
+    TaskRegistration registration = push_registration();
+    registration.solver = SCP_SOLVER_GENERALIZED;
+    registration.starts = "near_object";
+    registration.id_name = "Push";
+    registration.id_version = 3;
+    registration.id_robots = "Fetch";
+    return registration;
+}
+
+}  // namespace
 
 extern const TaskDefinition push_clear_task{
     "push_clear",
@@ -182,6 +218,7 @@ extern const TaskDefinition push_clear_task{
     true, true,
     [](const Model& model, const TaskOptions& options) -> std::unique_ptr<TaskRules> {
         return std::make_unique<Push>(model, options, true);
-    }};
+    },
+    push_clear_registration()};
 
 }  // namespace scp

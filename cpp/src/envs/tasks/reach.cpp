@@ -21,9 +21,17 @@ public:
 
 }  // namespace
 
+// The registered ids step with the direct solver: at the default step it stays as close to the converged reference
+// as the default solver in the joints (p90 13.3 against 11.2 mrad), and the grip point's error at that is far
+// inside a 5 cm radius, at 0.65x the physics time (docs/physics.md, the solver accuracy reference).
 extern const TaskDefinition reach_task{
     "reach", "touch the movable object nearest the gripper; reward -|gripper - object|; success: a contact with it",
     false, true,
-    [](const Model&, const TaskOptions&) -> std::unique_ptr<TaskRules> { return std::make_unique<Reach>(); }};
+    [](const Model&, const TaskOptions&) -> std::unique_ptr<TaskRules> { return std::make_unique<Reach>(); },
+    [] {
+        TaskRegistration registration;
+        registration.solver = SCP_SOLVER_DIRECT;
+        return registration;
+    }()};
 
 }  // namespace scp

@@ -106,6 +106,7 @@ private:
 
 }  // namespace
 
+// The registered ids step with the direct solver, as reach's do (reach.cpp says why).
 extern const TaskDefinition reach_point_task{
     "reach_point",
     "bring the gripper (the robot's grip point) within success_radius_m of a point goal_min_m..goal_max_m from "
@@ -114,6 +115,11 @@ extern const TaskDefinition reach_point_task{
     true, false,
     [](const Model& model, const TaskOptions& options) -> std::unique_ptr<TaskRules> {
         return std::make_unique<ReachPoint>(model, options);
-    }};
+    },
+    [] {
+        TaskRegistration registration;
+        registration.solver = SCP_SOLVER_DIRECT;
+        return registration;
+    }()};
 
 }  // namespace scp

@@ -263,9 +263,10 @@ def describe(name: str, obj: Any) -> list[str]:
         return out
     if inspect.isfunction(obj):
         return [f"### `{name}{signature(obj)}`", "", docstring(obj, name), ""]
-    # A constant: its type, and its value where it is short.
+    # A constant: its value where it is a short literal, else its type (a path or an object depends on the machine).
     shown = repr(obj)
-    value = f" = `{shown}`" if len(shown) <= 80 and " at 0x" not in shown else f" ({type(obj).__name__})"
+    literal = isinstance(obj, (int, float, str, bool, tuple, list, dict)) and " at 0x" not in shown
+    value = f" = `{shown}`" if literal and len(shown) <= 80 else f" ({type(obj).__name__})"
     return [f"### `{name}`{value}", ""]
 
 

@@ -7,6 +7,8 @@ import re
 from pathlib import Path
 
 import pycparser
+import pytest
+import scpcore
 from scpcore.engine import binding as _ffi
 
 HEADER = Path(__file__).resolve().parents[2] / "cpp" / "include" / "scpcore" / "scpcore.h"
@@ -52,3 +54,21 @@ def test_an_option_left_unset_is_the_c_default() -> None:
     renderer = scpcore.Renderer(model)
     assert (renderer.width, renderer.height) == (c_renderer.width, c_renderer.height)
     assert scpcore.Renderer(model, width=32).width == 32
+
+
+def test_the_enumerations_names_are_the_headers_constants() -> None:
+    from scpcore.engine import options
+
+    assert options.SOLVERS == {"sequential_impulse": 0, "direct": 1, "generalized": 2}
+    assert options.DRIVE_PROFILES == {"urdf": 0, "paper": 1, "real": 2}
+    assert options.FRICTION_SHAPES == {"solver_default": 0, "box": 1}
+    assert options.ACTION_INTERFACES == {"velocity": 0, "position": 1}
+    assert options.SCENE_CONTENTS == {"all": 0, "static": 1, "floor": 2}
+    assert options.GL_BACKENDS == {"auto": 0, "egl": 1, "osmesa": 2}
+    assert options.AUTORESETS == {"next_step": 0, "same_step": 1}
+    assert options.BODY_KINDS == {0: "robot_link", 1: "static", 2: "movable"}
+    assert options.JOINT_TYPES == {0: "revolute", 1: "continuous", 2: "prismatic"}
+    # Each is the header's: a constant of another prefix is an error, not a silently wrong name.
+    assert options.enum_names("scp_status", "SCP_")["err_parse"] == 3
+    with pytest.raises(scpcore.InternalError, match="SCP_OK does not start with SCP_ERR_"):
+        options.enum_names("scp_status", "SCP_ERR_")

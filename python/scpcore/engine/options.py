@@ -1,5 +1,6 @@
 """What the engine's options are, as the C library defines them: the enumerations' names (solvers, drive
-profiles, action interfaces, scene contents, GL backends, body kinds, joint types), the C options structs filled by
+profiles, action interfaces, scene contents, GL backends, body kinds, joint types, auto-resets; read from the
+header's enums through cffi, not copied), the C options structs filled by
 their scp_*_default() (the one place each default lives), the start-state distribution's options, and the
 environments' task names."""
 
@@ -8,30 +9,44 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import Any
 
-from ..errors import InvalidArgumentError
+from ..errors import InternalError, InvalidArgumentError
 from .binding import check, ffi, lib
 
-__all__ = ["BODY_KINDS", "JOINT_TYPES", "GL_BACKENDS", "SCENE_CONTENTS", "SOLVERS", "FRICTION_SHAPES",
-           "ACTION_INTERFACES", "DRIVE_PROFILES", "SamplerOptions", "c_defaults", "sampler_options_struct",
+__all__ = ["enum_names", "AUTORESETS", "BODY_KINDS", "JOINT_TYPES", "GL_BACKENDS", "SCENE_CONTENTS", "SOLVERS",
+           "FRICTION_SHAPES", "ACTION_INTERFACES", "DRIVE_PROFILES", "SamplerOptions", "c_defaults", "sampler_options_struct",
            "renderer_options", "task_names", "goal_conditioned_task_names", "model_options_record",
            "TaskRegistration", "task_registrations"]
 
-BODY_KINDS = {0: "robot_link", 1: "static", 2: "movable"}
-JOINT_TYPES = {0: "revolute", 1: "continuous", 2: "prismatic"}
-GL_BACKENDS = {"auto": 0, "egl": 1, "osmesa": 2}
+
+
+def enum_names(c_type: str, prefix: str) -> dict[str, int]:
+    """A C enumeration's values by name, read from the header through cffi (not copied): each constant with its
+    prefix removed, lower case ("SCP_SOLVER_DIRECT" -> "direct"), in the order of their values."""
+    elements = ffi.typeof(c_type).elements
+    for number, name in elements.items():
+        if not name.startswith(prefix):
+            raise InternalError(f"{c_type}: constant {name} does not start with {prefix}")
+    return {elements[number][len(prefix):].lower(): number for number in sorted(elements)}
+
+
+BODY_KINDS = {number: name for name, number in enum_names("scp_body_kind", "SCP_BODY_").items()}
+JOINT_TYPES = {number: name for name, number in enum_names("scp_joint_type", "SCP_JOINT_").items()}
+GL_BACKENDS = enum_names("scp_gl_backend", "SCP_GL_")
 # Which scene elements a model keeps (scp_scene_content): every one, the static ones (movable objects removed),
 # or the floor alone. The reduced scenes are the controls of an SC-experiment.
-SCENE_CONTENTS = {"all": 0, "static": 1, "floor": 2}
+SCENE_CONTENTS = enum_names("scp_scene_content", "SCP_SCENE_")
 # How each island's constraint rows are solved (scp_solver_kind).
-SOLVERS = {"sequential_impulse": 0, "direct": 1, "generalized": 2}
+SOLVERS = enum_names("scp_solver_kind", "SCP_SOLVER_")
 # The friction limit on a contact (scp_friction_shape): each solver's own (sequential impulse: a circle on the
 # robot's contacts), or a box on every contact.
-FRICTION_SHAPES = {"solver_default": 0, "box": 1}
+FRICTION_SHAPES = enum_names("scp_friction_shape", "SCP_FRICTION_")
 # What an action commands (scp_action_interface): a velocity target, or a displacement of the commanded position.
-ACTION_INTERFACES = {"velocity": 0, "position": 1}
+ACTION_INTERFACES = enum_names("scp_action_interface", "SCP_ACTIONS_")
 # How the joints are driven (scp_drive_profile): the robot file's own drives, the simulator the SCP paper used
 # (pybullet's velocity control at its default force of 100,000), or the real robot's controllers (docs/drives.md).
-DRIVE_PROFILES = {"urdf": 0, "paper": 1, "real": 2}
+DRIVE_PROFILES = enum_names("scp_drive_profile", "SCP_DRIVES_")
+# When an ended episode restarts (scp_autoreset): at the next step call (gymnasium's), or in the step that ended it.
+AUTORESETS = enum_names("scp_autoreset", "SCP_AUTORESET_")
 
 
 # The scp_model_options fields that hold one of the enumerations above, recorded by name.

@@ -12,11 +12,10 @@ import numpy as np
 
 from ..engine.binding import OwnedHandle, check, ffi, lib, pointer
 from ..engine.model import Model
-from ..engine.options import c_defaults, renderer_options, sampler_options_struct, SamplerOptions
+from ..engine.options import AUTORESETS, SamplerOptions, c_defaults, renderer_options, sampler_options_struct
 from ..engine.world import PhysicsCounters
 from ..errors import InvalidArgumentError
 
-AUTORESETS = {"next_step": 0, "same_step": 1}
 REWARD_TYPES = ("shaped", "sparse", "dense")
 
 

@@ -22,6 +22,7 @@ so that no new one appears unnoticed."""
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import subprocess
 import sys
@@ -74,6 +75,7 @@ def recorded_software(folder: Path) -> dict[str, set[str]]:
 PROVENANCE_FIELDS = ("scpcore", "scpcore_commit", "scpcore_tree", "cpu")
 
 
+@functools.lru_cache(maxsize=None)
 def recorded_block(path: Path) -> dict[str, Any] | None:
     """The software block a JSON or JSON-lines result records (its first line's, for JSON lines), or a
     provenance.json's own fields; None for any other file or none recorded."""
@@ -114,13 +116,24 @@ def provenance_of(path: Path, results: Path) -> dict[str, Any] | None:
         folder = folder.parent
 
 
+def result_files(results: Path) -> list[Path]:
+    """The files under results that the repository holds or would add (tracked, or untracked and not ignored: not
+    what a run left beside them), but provenance.json; every file where results lie outside a git checkout."""
+    listed = subprocess.run(["git", "-C", str(results), "ls-files", "--cached", "--others", "--exclude-standard",
+                             "--full-name", "."], capture_output=True, text=True)
+    if listed.returncode != 0:
+        files = [p for p in results.rglob("*") if p.is_file()]
+    else:
+        top = git("-C", str(results), "rev-parse", "--show-toplevel") or str(ROOT)
+        files = [Path(top) / line for line in listed.stdout.splitlines() if (Path(top) / line).is_file()]
+    return sorted(p for p in files if p.name != "provenance.json")
+
+
 def provenance_audit(results: Path) -> dict[str, list[tuple[str, str]]]:
     """(result, what is missing) for each result under results without full provenance, and (result, commit) for
     each made from a modified tree."""
     audit: dict[str, list[tuple[str, str]]] = {"missing": [], "modified": []}
-    for path in sorted(p for p in results.rglob("*") if p.is_file() and p.name != "provenance.json"):
-        if git("check-ignore", "-q", str(path)) is not None:
-            continue
+    for path in result_files(results):
         relative = str(path.relative_to(results.parent))
         block = provenance_of(path, results)
         missing = [f for f in PROVENANCE_FIELDS if not block or block.get(f) in (None, "", "unknown")]

@@ -40,8 +40,8 @@ def git(*arguments: str) -> str | None:
 
 
 def recorded_software(folder: Path) -> dict[str, set[str]]:
-    """The scpcore versions, commits and CPUs the JSON results under folder record (their software blocks and
-    version fields)."""
+    """The scpcore versions, commits and CPUs the JSON and JSON-lines results under folder record (their software
+    blocks and version fields)."""
     found: dict[str, set[str]] = {"versions": set(), "commits": set(), "cpus": set()}
 
     def walk(data: Any, depth: int) -> None:
@@ -63,9 +63,19 @@ def recorded_software(folder: Path) -> dict[str, set[str]]:
             for value in data[:3]:
                 walk(value, depth + 1)
 
-    for path in sorted(folder.rglob("*.json")):
+    for path in sorted([*folder.rglob("*.json"), *folder.rglob("*.jsonl")]):
         try:
-            walk(json.loads(path.read_text()), 0)
+            text = path.read_text()
+            if path.suffix != ".jsonl":
+                walk(json.loads(text), 0)
+                continue
+            # A log whose lines each record their software (the ladder's runs) is read line by line; a log
+            # whose first line records none (a run's trials) is not read further.
+            for line in text.splitlines():
+                record = json.loads(line)
+                if not isinstance(record, dict) or "software" not in record:
+                    break
+                walk(record, 0)
         except (OSError, ValueError):
             continue
     found["commits"].discard("unknown")

@@ -3,7 +3,7 @@ the same training CPU-seconds for every learner, evaluated at fixed step counts;
 
     python studies/rl/rl_ladder.py run --task push_clear [--learners sac,tqc,crossq,droq] [--starts 100,101,102,103]
                                        [--budget 1200] [--out studies/rl/results/v3/ladder]
-    python studies/rl/rl_ladder.py pick --task push_clear [--out ...]
+    python studies/rl/rl_ladder.py pick --task push_clear [--out ...]   # OUT/TASK_pick.json: the rule, and how near
     python studies/rl/rl_ladder.py plot --task push_clear [--out ...]   # OUT/TASK.png: success against seconds
 
 Run it pinned to one core (`taskset -c N python ...`), one process per core. `run` appends one line per
@@ -99,7 +99,37 @@ def pick(records: list[dict[str, Any]], task: str) -> dict[str, Any]:
                                 "cost_s": statistics.median(c["train_s"] for c in reached)})
     chosen = min(passing, key=lambda c: (c["cost_s"], list(LEARNERS).index(c["learner"])), default=None)
     return {"task": task, "threshold": THRESHOLD[task], "passing_starts": PASSING, "passing": passing,
-            "chosen": chosen}
+            "chosen": chosen, "nearest": nearest(records, task), "highest_reading": highest_reading(records)}
+
+
+def highest_reading(records: list[dict[str, Any]]) -> dict[str, Any] | None:
+    """The highest final success any (learner, start) reached at any checkpoint (a description)."""
+    readings = [{"learner": r["learner"], "start": r["start"], "step": c["step"], "train_s": c["train_s"],
+                 "eval_success": c["eval_success"]} for r in records for c in r["checkpoints"]]
+    return max(readings, key=lambda c: (c["eval_success"], -c["train_s"]), default=None)
+
+
+def nearest(records: list[dict[str, Any]], task: str) -> list[dict[str, Any]]:
+    """What each learner came nearest to passing with (a description, not part of the rule): its configuration
+    with the most starts at the threshold, then the highest median final success, then the lowest cost; with the
+    starts it ran and each start's success there."""
+    best = []
+    for learner in LEARNERS:
+        runs = sorted((r for r in records if r["learner"] == learner), key=lambda r: r["start"])
+        candidates = []
+        for step in CHECKPOINTS:
+            reached = [(r["start"], c) for r in runs for c in r["checkpoints"] if c["step"] == step]
+            if not reached:
+                continue
+            successes = [c["eval_success"] for _, c in reached]
+            candidates.append({"learner": learner, "step": step, "starts_run": len(runs),
+                               "starts_passed": sum(v >= THRESHOLD[task] for v in successes),
+                               "median_success": statistics.median(successes),
+                               "success_by_start": {str(start): c["eval_success"] for start, c in reached},
+                               "cost_s": statistics.median(c["train_s"] for _, c in reached)})
+        if candidates:
+            best.append(max(candidates, key=lambda c: (c["starts_passed"], c["median_success"], -c["cost_s"])))
+    return best
 
 
 def plot(records: list[dict[str, Any]], task: str, out: Path) -> Path:

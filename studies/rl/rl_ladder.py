@@ -172,7 +172,9 @@ def main(argv: list[str] | None = None) -> int:
     log = args.out / f"{args.task}.jsonl"
     records = [json.loads(line) for line in log.read_text().splitlines()] if log.is_file() else []
     if args.command == "pick":
-        result = pick(records, args.task)
+        from scpcore.runs.files import software_versions
+
+        result = {**pick(records, args.task), "software": software_versions()}
         print(json.dumps(result, indent=1))
         (args.out / f"{args.task}_pick.json").write_text(json.dumps(result, indent=1))
         return 0

@@ -75,6 +75,7 @@ scpcore_layer(scpcore_model
   cpp/src/model/kinematics.cpp
   cpp/src/model/model.cpp
   cpp/src/model/drives.cpp
+  cpp/src/model/drive_laws.cpp
   cpp/src/model/grip_point.cpp)
 target_link_libraries(scpcore_model PUBLIC scpcore_common PkgConfig::URDFDOM PkgConfig::TINYXML PkgConfig::ASSIMP
   PkgConfig::STB nlohmann_json::nlohmann_json)
@@ -90,7 +91,8 @@ scpcore_layer(scpcore_physics
   cpp/src/physics/solver_counters.cpp
   cpp/src/physics/tree_dynamics.cpp
   cpp/src/physics/constraint_newton.cpp
-  cpp/src/physics/generalized_stepper.cpp)
+  cpp/src/physics/generalized_stepper.cpp
+  cpp/src/physics/stepper.cpp)
 target_link_libraries(scpcore_physics PUBLIC scpcore_model PkgConfig::BULLET)
 
 scpcore_layer(scpcore_render

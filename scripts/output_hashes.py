@@ -7,7 +7,8 @@ The JSON outputs are hashed without their software versions (the version and pla
 changes) and without wall-clock timings; every other byte counts. --without drops more keys wherever they occur,
 so that outputs can be compared with a release from before those keys existed: against 0.11,
 `--drives urdf --without state_digests,drives` (the end-state digests of 0.12 and the drive profile of 0.13).
---drives runs all three under a drive profile (default: the model's default)."""
+--drives runs all three under a drive profile (default: the model's default); --solver runs the SCP run and the
+environment rollout under a solver (the discovery run, which has no solver option, is left out then)."""
 
 from __future__ import annotations
 
@@ -50,29 +51,33 @@ def main() -> int:
     parser.add_argument("--out", default="scp_runs/output_hashes")
     parser.add_argument("--without", default="", help="comma-separated keys to leave out of the JSON hashes")
     parser.add_argument("--drives", default=None, help="the drive profile of all three (default: the model's)")
+    parser.add_argument("--solver", default=None, help="the solver of the SCP run and the rollout (default: the "
+                                                       "model's; the discovery run is then left out)")
     args = parser.parse_args()
     VOLATILE.update(key for key in args.without.split(",") if key)
     drives = {"drives": args.drives} if args.drives else {}
+    solver = {"solver": args.solver} if args.solver else {}
     out = Path(args.out)
     shutil.rmtree(out, ignore_errors=True)
     out.mkdir(parents=True)
 
     scp = out / "scp"
-    ScpRun(scp, RunParameters(features="pixel", trials=4, length=4, seed=5, control="empty", threads=2, **drives),
-           progress=False).run()
+    ScpRun(scp, RunParameters(features="pixel", trials=4, length=4, seed=5, control="empty", threads=2, **drives,
+                              **solver), progress=False).run()
     print(f"scp.json           {json_hash(scp / 'scp.json')}")
     print(f"experiments.jsonl  {lines_hash(scp / 'experiments.jsonl')}")
 
-    from scpcore.objects import DiscoveryParameters, DiscoveryRun
+    if not solver:
+        from scpcore.objects import DiscoveryParameters, DiscoveryRun
 
-    objects = out / "objects"
-    DiscoveryRun(objects, DiscoveryParameters(trials=4, seed=5, threads=2, **drives), progress=False).run()
-    print(f"objects.json       {json_hash(objects / 'objects.json')}")
-    print(f"trials.jsonl       {lines_hash(objects / 'trials.jsonl')}")
+        objects = out / "objects"
+        DiscoveryRun(objects, DiscoveryParameters(trials=4, seed=5, threads=2, **drives), progress=False).run()
+        print(f"objects.json       {json_hash(objects / 'objects.json')}")
+        print(f"trials.jsonl       {lines_hash(objects / 'trials.jsonl')}")
 
     from scpcore.envs.batch import EnvBatch
 
-    model = scpcore.Model("fetch", "apartment", **drives)
+    model = scpcore.Model("fetch", "apartment", **drives, **solver)
     pool = EnvBatch(model, 4, num_threads=2)
     observations, _ = pool.reset([11, 12, 13, 14])
     digest = hashlib.sha256(observations.tobytes())

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "physics/constraint_newton.h"
+#include "physics/stepper.h"
 #include "physics/tree_dynamics.h"
 #include "physics/world.h"
 
@@ -25,11 +26,11 @@ class btManifoldPoint;
 
 namespace scp {
 
-class GeneralizedStepper {
+class GeneralizedStepper final : public Stepper {
 public:
     // The model has no rolling or spinning friction (load_model refuses it under this solver).
     explicit GeneralizedStepper(World::Impl& world);
-    void step(double dt);
+    void step(double dt) override;
 
 private:
     struct Body {       // where a collision object's motion lives in this step

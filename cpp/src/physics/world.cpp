@@ -7,9 +7,10 @@
 #include <string>
 
 #include "common/error.h"
+#include "model/drive_laws.h"
 #include "model/schedule.h"
 #include "model/shape_geometry.h"
-#include "physics/generalized_stepper.h"
+#include "physics/stepper.h"
 #include "physics/world_impl.h"
 
 namespace scp {
@@ -19,11 +20,6 @@ namespace {
 // Objects fall asleep only when nearly still, so slow sliding or rolling is simulated to the end.
 constexpr double kSleepLinear = 0.02;
 constexpr double kSleepAngular = 0.05;
-// Motors track the integral of their velocity target (so a joint told to hold still does not creep under
-// gravity): velocity goal = target + kTrackingGain * (tracked - q) / dt. The tracked position stays within
-// max_velocity * kTrackingWindow of q so a blocked joint does not wind up and lunge when released.
-constexpr double kTrackingGain = 0.2;
-constexpr double kTrackingWindow = 0.05;
 // A settling drive has arrived when it has stopped (rad/s or m/s) this close to its commanded position (rad or
 // m). With its truncated iterations the solver cannot quite deliver the last, small catch-up velocities of a
 // long chain, so a held arm comes to rest a little short of where it was sent (measured up to 1.3e-3 at 50
@@ -33,37 +29,6 @@ constexpr double kSettledPosition = 5e-3;
 constexpr double kSettledVelocity = 1e-3;
 // A drive that applied this fraction of its effort limit in a step gave all it has.
 constexpr double kSaturatedEffort = 0.999;
-
-// Largest lag behind the commanded position that a drive keeps (and later makes up).
-double tracking_window(const RobotJoint& joint) {
-    const double window = joint.max_velocity * kTrackingWindow;
-    if (joint.max_acceleration <= 0.0) return window;
-    // An acceleration-limited drive falls behind by up to v^2 / (2 a) on a start and 2 v^2 / a on a reversal
-    // at full speed, and cannot make it up while the target is at the velocity limit.
-    return std::max(window, 2.0 * joint.max_velocity * joint.max_velocity / joint.max_acceleration);
-}
-
-// The velocity, within what lets a drive accelerating at most a stop at the joint's limits from position.
-double braked_for_limits(const RobotJoint& joint, double a, double velocity, double position) {
-    if (!joint.has_limits) return velocity;
-    return std::clamp(velocity, -std::sqrt(2.0 * a * std::max(0.0, position - joint.lower)),
-                      std::sqrt(2.0 * a * std::max(0.0, joint.upper - position)));
-}
-
-// Velocity an acceleration-limited drive runs at next: the target plus a catch-up towards the commanded
-// position (proportional near it, never faster than it can brake), within the velocity limit, slowing down in
-// time for the joint limits, and no more than max_acceleration * dt away from the drive's previous velocity
-// (its own reference, not the measured one: the solver may leave the joint a little off it, and the catch-up
-// on the measured position makes that good).
-double limited_drive_velocity(const RobotJoint& joint, double target, double lag, double q, double previous,
-                              double dt) {
-    const double a = joint.max_acceleration;
-    const double catch_up = std::min(kTrackingGain * std::fabs(lag) / dt, std::sqrt(2.0 * a * std::fabs(lag)));
-    // A drive never runs faster than its velocity limit, also while making up a lag.
-    const double velocity = braked_for_limits(
-        joint, a, std::clamp(target + std::copysign(catch_up, lag), -joint.max_velocity, joint.max_velocity), q);
-    return std::clamp(velocity, previous - a * dt, previous + a * dt);
-}
 
 }  // namespace
 
@@ -102,43 +67,13 @@ World::Impl::Impl(std::shared_ptr<const Model> model_in)
     configuration = std::make_unique<btDefaultCollisionConfiguration>();
     dispatcher = std::make_unique<btCollisionDispatcher>(configuration.get());
     broadphase = std::make_unique<btDbvtBroadphase>();
-    if (model->options.solver == SCP_SOLVER_DIRECT) {
-        auto direct = std::make_unique<CountingDirectSolver>();
-        direct->counters = &counters;
-        solver = std::move(direct);
-    } else {
-        auto iterative = std::make_unique<SequentialImpulseSolver>();
-        iterative->counters = &counters;
-        solver = std::move(iterative);
-    }
+    solver = make_constraint_solver(model->options, counters);
     dynamics = std::make_unique<CountingDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
                                                        configuration.get());
     dynamics->counters = &counters;
     const ModelOptions& options = model->options;
     dynamics->setGravity(btVector3(0, 0, -options.gravity));
-    btContactSolverInfo& info = dynamics->getSolverInfo();
-    info.m_numIterations = options.solver_iterations;
-    info.m_leastSquaresResidualThreshold = options.solver_residual;
-    // Two wheels on one rigid axle are statically indeterminate sideways: without compliance the solver may
-    // settle on any split, and a pair of opposite wheel forces it picks can use up one wheel's friction (see
-    // scp_model_options.friction_cfm).
-    info.m_frictionCFM = options.friction_cfm;
-    info.m_globalCfm = options.contact_cfm;
-    info.m_numNonContactInnerIterations = options.solver_motor_sweeps;
-    info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // randomised order would make replays diverge
-    // Bullet's multibody world bounds the robot contacts' two friction impulses jointly by a circle unless told
-    // otherwise; the rigid-body contacts always get a box.
-    if (options.friction_shape == SCP_FRICTION_BOX) info.m_solverMode |= SOLVER_DISABLE_IMPLICIT_CONE_FRICTION;
-    // Bullet batches islands of fewer than 128 rows into one solve. Sequential impulse is cheap per row, but a
-    // pivoting solve costs about the cube of its rows: a settle with every scene object awake (500 rows in one
-    // batch) took 20 ms a step. The direct solver takes each island on its own.
-    if (options.solver == SCP_SOLVER_DIRECT) info.m_minimumSolverBatchSize = 1;
-    // Motors, limits and robot contacts start each step from the last step's impulses; the caches that hold
-    // them are cleared at every restore (canonicalize_caches), so both branches of an experiment start alike.
-    if (options.solver_warm_start > 0.0) {
-        info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
-        info.m_articulatedWarmstartingFactor = options.solver_warm_start;
-    }
+    configure_constraint_solver(dynamics->getSolverInfo(), options);
     filter = std::make_unique<PairFilter>(static_cast<int>(model->robot.links.size()), model->excluded_link_pairs);
     dynamics->getPairCache()->setOverlapFilterCallback(filter.get());
 
@@ -147,7 +82,7 @@ World::Impl::Impl(std::shared_ptr<const Model> model_in)
     set_robot_configuration(model->robot.fixed_base ? model->robot.fixed_base_origin : Eigen::Isometry3d::Identity(),
                             zero_joint_positions(model->robot));
     canonicalize_caches();
-    if (options.solver == SCP_SOLVER_GENERALIZED) generalized = std::make_unique<GeneralizedStepper>(*this);
+    stepper = make_stepper(*this);
 }
 
 World::Impl::~Impl() {
@@ -394,108 +329,33 @@ void World::Impl::move_riders() {
     }
 }
 
-void World::Impl::advance_base_twist() {
-    // The diff-drive controller's command filter: the wheel targets read as a twist, clamped, then each of its
-    // parts moved towards the command by at most its acceleration limit; the wheels' reference velocities (their
-    // drive velocities, which are state) are that twist. Both wheels' drive velocities hold the twist, so it needs
-    // no state of its own.
-    const DiffDriveBase& base = model->drives.base;
-    const double dt = model->options.physics_dt;
-    const int right = base.right_joint, left = base.left_joint;
-    const double r = base.wheel_radius, half_track = 0.5 * base.track;
-    auto linear = [&](double right_wheel, double left_wheel) { return 0.5 * r * (right_wheel + left_wheel); };
-    auto angular = [&](double right_wheel, double left_wheel) { return r * (right_wheel - left_wheel) / base.track; };
-    const double v_command = std::clamp(linear(motor_targets[right], motor_targets[left]), -base.max_linear_velocity,
-                                        base.max_linear_velocity);
-    const double w_command = std::clamp(angular(motor_targets[right], motor_targets[left]),
-                                        -base.max_angular_velocity, base.max_angular_velocity);
-    double v = linear(drive_velocities[right], drive_velocities[left]);
-    double w = angular(drive_velocities[right], drive_velocities[left]);
-    const double dv = base.max_linear_acceleration * dt, dw = base.max_angular_acceleration * dt;
-    v += std::clamp(v_command - v, -dv, dv);
-    w += std::clamp(w_command - w, -dw, dw);
-    drive_velocities[right] = (v + w * half_track) / r;
-    drive_velocities[left] = (v - w * half_track) / r;
-}
-
-void World::Impl::advance_trajectory(int j, double q, double dt) {
-    // A trajectory controller's reference (the real arm's and torso's): the commanded velocity reached at the
-    // acceleration limit, braking in time for the joint limits; the joint tracks the reference's position with
-    // its velocity fed forward. The reference waits for a joint that is held back (kept within the tracking
-    // window) rather than winding up.
-    const RobotJoint& joint = model->robot.joints[j];
-    const double a = joint.max_acceleration;
-    const double previous = drive_velocities[j];
-    double reference = tracked_positions[j];
-    const double velocity =
-        braked_for_limits(joint, a, previous + std::clamp(motor_targets[j] - previous, -a * dt, a * dt), reference);
-    const double window = tracking_window(joint);
-    reference = std::clamp(reference, q - window, q + window);
-    motors[j]->setPositionTarget(q, 0.0);
-    motors[j]->setVelocityTarget(velocity + kTrackingGain * (reference - q) / dt, 1.0);
-    reference += velocity * dt;
-    if (joint.has_limits) reference = std::clamp(reference, joint.lower, joint.upper);
-    tracked_positions[j] = reference;
-    drive_velocities[j] = velocity;
-}
-
 void World::Impl::advance_motor_tracking() {
     const RobotDesc& robot = model->robot;
     const DriveSetup& drives = model->drives;
     const double dt = model->options.physics_dt;
-    if (drives.base.present()) advance_base_twist();
+    if (drives.base.present()) base_twist_law(drives.base, dt, motor_targets, drive_velocities);
     for (size_t j = 0; j < robot.joints.size(); ++j) {
         if (!motors[j]) continue;
         const RobotJoint& joint = robot.joints[j];
-        const int mb = link_to_multibody[joint.child_link];
-        const double q = multibody->getJointPos(mb);
+        const double q = multibody->getJointPos(link_to_multibody[joint.child_link]);
+        DriveState drive{tracked_positions[j], drive_velocities[j]};
+        MotorCommand command;
         if (drives.velocity_only() && !position_actions()) {
-            // pybullet's VELOCITY_CONTROL: the velocity target alone, no position term.
-            motors[j]->setPositionTarget(q, 0.0);
-            motors[j]->setVelocityTarget(motor_targets[j], 1.0);
-            continue;
-        }
-        if (drives.modes[j] == DriveMode::Trajectory) {
-            advance_trajectory(static_cast<int>(j), q, dt);
-            continue;
-        }
-        if (position_actions()) {
-            // A position servo: the drive heads for the commanded position, however far behind it is, never
-            // faster than the velocity limit (an acceleration-limited drive also brakes in time to stop there).
-            const double lag = tracked_positions[j] - q;
-            double velocity = 0.0;
-            if (joint.max_acceleration > 0.0) {
-                velocity = limited_drive_velocity(joint, 0.0, lag, q, drive_velocities[j], dt);
-                drive_velocities[j] = velocity;
-            } else {
-                velocity = std::clamp(kTrackingGain * lag / dt, -joint.max_velocity, joint.max_velocity);
-            }
-            motors[j]->setPositionTarget(q, 0.0);
-            motors[j]->setVelocityTarget(velocity, 1.0);
-            continue;
-        }
-        // A wheel of a slew-limited base follows the base's filtered twist, not its raw target.
-        const int index = static_cast<int>(j);
-        const bool base_wheel = index == drives.base.left_joint || index == drives.base.right_joint;
-        const double target = base_wheel ? drive_velocities[j] : motor_targets[j];
-        const double window = tracking_window(joint);
-        // The motor compares q at the start of the step with the tracked position at the start of the step:
-        // comparing with the end-of-step position would make q lead the integral by velocity * dt, and the
-        // final pose of a sequence would then depend on its last action.
-        double tracked = std::clamp(tracked_positions[j], q - window, q + window);
-        if (joint.has_limits) tracked = std::clamp(tracked, joint.lower, joint.upper);
-        if (joint.max_acceleration > 0.0) {
-            const double velocity = limited_drive_velocity(joint, target, tracked - q, q, drive_velocities[j], dt);
-            drive_velocities[j] = velocity;
-            motors[j]->setPositionTarget(q, 0.0);
-            motors[j]->setVelocityTarget(velocity, 1.0);
+            command = velocity_only_law(q, motor_targets[j]);
+        } else if (drives.modes[j] == DriveMode::Trajectory) {
+            command = trajectory_law(joint, motor_targets[j], q, dt, drive);
+        } else if (position_actions()) {
+            command = position_servo_law(joint, q, dt, drive);
         } else {
-            motors[j]->setPositionTarget(tracked, kTrackingGain);
-            motors[j]->setVelocityTarget(target, 1.0);
+            // A wheel of a slew-limited base follows the base's filtered twist, not its raw target.
+            const int index = static_cast<int>(j);
+            const bool base_wheel = index == drives.base.left_joint || index == drives.base.right_joint;
+            command = velocity_tracking_law(joint, base_wheel ? drive_velocities[j] : motor_targets[j], q, dt, drive);
         }
-        tracked += target * dt;
-        if (joint.has_limits) tracked = std::clamp(tracked, joint.lower, joint.upper);
-        tracked_positions[j] = tracked;
+        tracked_positions[j] = drive.tracked_position;
+        drive_velocities[j] = drive.velocity;
+        motors[j]->setPositionTarget(command.position_target, command.position_gain);
+        motors[j]->setVelocityTarget(command.velocity_target, 1.0);
     }
 }
 
@@ -532,8 +392,7 @@ void World::Impl::step_physics(int steps) {
         const auto started = std::chrono::steady_clock::now();
         if (!kinematics.empty()) pose_kinematics(time, time + dt);
         advance_motor_tracking();
-        if (generalized) generalized->step(dt);
-        else dynamics->stepSimulation(dt, 0, dt);  // maxSubSteps = 0: exactly one fixed step, no accumulator
+        stepper->step(dt);
         move_riders();
         log_contacts();
         time += dt;

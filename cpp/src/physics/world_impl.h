@@ -22,7 +22,7 @@
 
 namespace scp {
 
-class GeneralizedStepper;
+class Stepper;
 
 // Bullet's joint motor with its commands readable: the generalized solver forms its rows from them.
 class DriveMotor : public btMultiBodyJointMotor {
@@ -54,9 +54,9 @@ struct World::Impl {
     std::unique_ptr<btDbvtBroadphase> broadphase;
     std::unique_ptr<btMultiBodyConstraintSolver> solver;  // SequentialImpulseSolver or CountingDirectSolver
     std::unique_ptr<CountingDynamicsWorld> dynamics;
-    // SCP_SOLVER_GENERALIZED: steps the world in place of dynamics->stepSimulation (built last, it reads the
-    // robot and the objects).
-    std::unique_ptr<GeneralizedStepper> generalized;
+    // One physics step of the model's solver (physics/stepper.h), chosen at creation; made last, as the
+    // generalized solver's reads the robot and the objects.
+    std::unique_ptr<Stepper> stepper;
     PhysicsCounters counters;  // not part of the state
     std::unique_ptr<PairFilter> filter;
 
@@ -134,14 +134,12 @@ struct World::Impl {
     void log_contacts();
     void clear_log();
     void set_motor_target(int joint, double velocity);
-    // Hands each motor its velocity goal for the next physics step and advances the commanded positions of
-    // velocity actions by one step of their targets.
+    // Hands each motor its command for the next physics step from its drive's law (model/drive_laws.h) and
+    // advances the drives' state by one step.
     void advance_motor_tracking();
     // Every drive that may lag behind its commanded position (acceleration-limited ones; all of them under
     // position actions) at that position and at rest.
     bool drives_settled() const;
-    void advance_base_twist();
-    void advance_trajectory(int joint, double q, double dt);
     bool position_actions() const { return model->options.action_interface == SCP_ACTIONS_POSITION; }
 
     Eigen::Isometry3d link_frame(int link) const;

@@ -188,9 +188,11 @@ def test_a_robot_holding_still_does_not_creep_under_any_profile(robot: str, driv
         assert moved < IDLE_BOUND_M and turned < IDLE_YAW_BOUND_RAD, (seed, moved, turned)
 
 
-# JackRabbot's real profile is its urdf one (test below); the urdf probes, the drives of before, run in CI.
+# JackRabbot's real profile is its urdf one (test below); the urdf probes, the drives of before, run in CI, as do
+# Fetch's real and JackRabbot's paper probes (7-11 s each; the test command's budget keeps Fetch's paper one).
 @pytest.mark.parametrize(("robot", "drives"), [
-    ("fetch", "paper"), ("fetch", "real"), ("jackrabbot", "paper"),
+    ("fetch", "paper"), pytest.param("fetch", "real", marks=pytest.mark.slow),
+    pytest.param("jackrabbot", "paper", marks=pytest.mark.slow),
     pytest.param("fetch", "urdf", marks=pytest.mark.slow), pytest.param("jackrabbot", "urdf", marks=pytest.mark.slow)])
 def test_full_speed_drives_stay_within_the_penetration_bounds_and_keep_objects_on_the_floor_plan(
         robot: str, drives: str) -> None:
@@ -251,8 +253,9 @@ def test_a_state_replays_identically_in_a_fresh_process_under_each_profile(tmp_p
     assert out.read_bytes() == world.get_state()
 
 
-# The real profile's run (12 s) is left to CI's slow stage for the test command's budget.
-@pytest.mark.parametrize("drives", ["paper", pytest.param("real", marks=pytest.mark.slow)])
+# Both profiles' runs (12-13 s each) are left to CI's slow stage for the test command's budget.
+@pytest.mark.parametrize("drives", [pytest.param("paper", marks=pytest.mark.slow),
+                                    pytest.param("real", marks=pytest.mark.slow)])
 def test_a_run_under_each_profile_gives_the_same_bytes_on_one_or_two_threads_and_after_a_resume(
         tmp_path: Path, drives: str) -> None:
     fast = dict(features="pixel", trials=3, length=4, dofs=["r_wheel_joint", "shoulder_pan_joint"], seed=3,

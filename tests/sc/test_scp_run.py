@@ -186,6 +186,7 @@ def test_bad_run_parameters_are_named(tmp_path: Path, change: dict, message: str
         ScpRun(tmp_path / "run", RunParameters(**{**FAST, **change}))
 
 
+@pytest.mark.slow  # 12 s: the test command's budget; the CLI's other tests stay in it
 def test_the_command_line_run_prints_the_table(tmp_path: Path) -> None:
     from scpcore import cli
 

@@ -70,18 +70,10 @@ def comment_text(lines: list[str]) -> str:
 def parse_header(text: str) -> c_ast.FileAST:
     """The header's declarations by pycparser, each node's coord.line its line in the header (the preprocessor
     lines and the C++-only lines blanked, not removed)."""
-    kept, in_cplusplus_block = [], False
-    for line in text.splitlines():
-        directive = line.strip()
-        if directive.startswith("#ifdef __cplusplus"):
-            in_cplusplus_block, line = True, ""
-        elif in_cplusplus_block:
-            in_cplusplus_block, line = not directive.startswith("#endif"), ""
-        elif directive.startswith("#"):
-            line = ""
-        kept.append(line)
+    from scpcore.engine.binding import declarations
+
     # pycparser reads preprocessed C: the comments become spaces, their line breaks kept.
-    code = COMMENT.sub(lambda m: re.sub(r"[^\n]", " ", m.group(0)), "\n".join(kept))
+    code = COMMENT.sub(lambda m: re.sub(r"[^\n]", " ", m.group(0)), declarations(text, keep_lines=True))
     prelude = "".join(f"typedef int {name};\n" for name in STANDARD_TYPES)
     return c_parser.CParser().parse(prelude + '# 1 "scpcore.h"\n' + code, "scpcore.h")
 

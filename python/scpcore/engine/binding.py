@@ -37,10 +37,11 @@ def header_path() -> Path:
                                + "; ".join(str(c) for c in candidates) + ". Reinstall the package with 'pip install .'")
 
 
-def declarations(header: str) -> str:
+def declarations(header: str, keep_lines: bool = False) -> str:
     """The header's declarations as cffi's cdef reads them: every preprocessor line and the C++-only lines of
     '#ifdef __cplusplus' blocks left out (cffi drops the comments itself). The header keeps to what cffi parses
-    (its conventions, at its top: C99 declarations, no macros in prototypes), so nothing else needs translating."""
+    (its conventions, at its top: C99 declarations, no macros in prototypes), so nothing else needs translating.
+    keep_lines: those lines blanked instead, so that each declaration keeps its line number (the API reference)."""
     kept: list[str] = []
     in_cplusplus_block = False
     for line in header.splitlines():
@@ -51,6 +52,9 @@ def declarations(header: str) -> str:
             in_cplusplus_block = not directive.startswith("#endif")
         elif not directive.startswith("#"):
             kept.append(line)
+            continue
+        if keep_lines:
+            kept.append("")
     return "\n".join(kept)
 
 

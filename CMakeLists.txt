@@ -74,6 +74,7 @@ scpcore_layer(scpcore_model
   cpp/src/model/carried_links.cpp
   cpp/src/model/kinematics.cpp
   cpp/src/model/model.cpp
+  cpp/src/model/model_options.cpp
   cpp/src/model/drives.cpp
   cpp/src/model/drive_laws.cpp
   cpp/src/model/grip_point.cpp)

@@ -16,7 +16,8 @@ built=$(date +%s)
 trap 'echo "test command: install $((installed - started)) s, C++ build and ctest $((built - installed)) s, pytest $(($(date +%s) - built)) s (budget: 600 s in all)"' EXIT
 # Run from the tests folder so the installed package (not the source tree) is imported. The long-running tests and
 # the replays of the reference runs (marked slow) are left to CI (.ci/run); the full reruns of the studies the
-# references stand for (marked study) run only with SCPCORE_TESTS=all, which runs everything here.
+# references stand for (marked study) run only with SCPCORE_TESTS=all, which runs everything here. The tests run
+# in one process per core (pytest-xdist): they share no files or ports, and most are single-threaded Python.
 marker=(-m "not slow and not study")
 [[ "${SCPCORE_TESTS:-}" == all ]] && marker=()
-cd tests && ../.venv/bin/python -m pytest -q -p no:cacheprovider --durations=10 "${marker[@]}" .
+cd tests && ../.venv/bin/python -m pytest -q -p no:cacheprovider -n auto --durations=10 "${marker[@]}" .

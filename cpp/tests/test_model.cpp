@@ -115,7 +115,7 @@ TEST(Model, JointsThatAreNotATreeAreRejectedAtTheJointLine) {
 
 TEST(Model, UnknownDofListsTheValidNames) {
     ModelOptions options;
-    options.dof_names = {"elbow_flex_joint", "no_such_joint"};
+    options.dofs = "elbow_flex_joint,no_such_joint";
     const std::string message = error_message([&] { make_model(asset("robots/fetch.urdf"), "", options); });
     EXPECT_NE(message.find("unknown DOF 'no_such_joint'"), std::string::npos) << message;
     EXPECT_NE(message.find("shoulder_pan_joint"), std::string::npos) << message;
@@ -123,10 +123,43 @@ TEST(Model, UnknownDofListsTheValidNames) {
 
 TEST(Model, DofSubsetKeepsTheGivenOrder) {
     ModelOptions options;
-    options.dof_names = {"wrist_roll_joint", "r_wheel_joint"};
+    options.dofs = "wrist_roll_joint, r_wheel_joint";
     auto model = make_model(asset("robots/fetch.urdf"), "", options);
     ASSERT_EQ(model->dof_joints.size(), 2u);
     EXPECT_EQ(model->robot.joints[model->dof_joints[0]].name, "wrist_roll_joint");
+}
+
+TEST(ModelOptions, ACopyKeepsItsTextsWhenTheOriginalAndItsStringsAreGone) {
+    ModelOptions copy;
+    {
+        std::string robot = asset("robots/fetch.urdf");
+        ModelOptions original;
+        original.robot_path = robot.c_str();
+        original.dofs = nullptr;
+        copy = ModelOptions(original);
+        robot.assign(robot.size(), 'x');  // the caller's buffer changes, then goes
+    }
+    EXPECT_EQ(ModelOptions::text(copy.robot_path), asset("robots/fetch.urdf"));
+    EXPECT_EQ(copy.dofs, nullptr);  // NULL stays NULL: "every DOF"
+    EXPECT_STREQ(copy.camera_link, "eyes");
+    const ModelOptions second = copy;
+    EXPECT_NE(second.robot_path, copy.robot_path);  // each copy owns its own
+    EXPECT_EQ(load_model(second).dof_joints.size(), load_model(copy).dof_joints.size());
+}
+
+TEST(ModelOptions, DefaultsAreTheTablesAndEveryDefaultPassesTheCheck) {
+    scp_model_options defaults;
+    fill_model_option_defaults(defaults);
+    EXPECT_EQ(defaults.physics_dt, 1.0 / 240.0);
+    EXPECT_EQ(defaults.solver_iterations, 50);
+    EXPECT_EQ(defaults.contact_cfm, SCP_CONTACT_CFM_SOLVER_DEFAULT);
+    EXPECT_STREQ(defaults.camera_link, "eyes");
+    EXPECT_EQ(defaults.robot_path, nullptr);
+    const std::string robot = asset("robots/fetch.urdf");
+    defaults.robot_path = robot.c_str();
+    EXPECT_NO_THROW(check_model_options(defaults));
+    defaults.robot_path = nullptr;
+    EXPECT_THROW(check_model_options(defaults), Error);
 }
 
 TEST(Model, MissingCameraLinkIsAnError) {

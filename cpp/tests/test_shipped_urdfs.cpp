@@ -88,7 +88,7 @@ TEST(ShippedUrdfs, ALockedAndAnUndrivableJointAreSimulatedButNotDofsAndRefusedWh
     EXPECT_TRUE(any_warning_contains(model->warnings, "joint 'finger_b_joint' is not a DOF: its <limit velocity> is 0"));
     try {
         ModelOptions options;
-        options.dof_names = {"wheel_joint", "finger_b_joint"};
+        options.dofs = "wheel_joint,finger_b_joint";
         make_model(urdf.path(), "", options);
         FAIL() << "an undrivable DOF was accepted";
     } catch (const Error& error) {

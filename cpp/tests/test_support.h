@@ -58,8 +58,8 @@ inline std::string table_scene_json() {
 
 inline std::shared_ptr<const Model> make_model(const std::string& urdf, const std::string& scene,
                                                ModelOptions options = ModelOptions()) {
-    options.robot_path = urdf;
-    options.scene_path = scene;
+    options.set_text(&scp_model_options::robot_path, urdf);
+    options.set_text(&scp_model_options::scene_path, scene);
     auto model = std::make_shared<Model>(load_model(options));
     finish_model_physics(*model);
     return model;

@@ -193,6 +193,56 @@ typedef struct scp_model_options {
                                      box, sequential impulse solves no rolling or spinning friction (refused) */
 } scp_model_options;
 
+/* The kind of value a model option holds (scp_model_option_info.kind). */
+typedef enum scp_option_kind {
+    SCP_OPTION_TEXT = 0,    /* const char*: NULL or a string */
+    SCP_OPTION_REAL = 1,    /* double */
+    SCP_OPTION_INTEGER = 2, /* int32_t */
+    SCP_OPTION_SEED = 3,    /* uint64_t, every value accepted */
+    SCP_OPTION_SWITCH = 4,  /* int32_t, 0 or 1 */
+    SCP_OPTION_CHOICE = 5,  /* int32_t, a constant of the enumeration scp_model_option_info.enum_type names */
+    SCP_OPTION_REALS = 6    /* double[length] */
+} scp_option_kind;
+
+/* Which fingerprint of scp_model_info an option enters (scp_model_option_info.fingerprint). */
+typedef enum scp_option_fingerprint {
+    SCP_OPTION_NOT_HASHED = 0,      /* it changes what is rendered or measured, not the physics */
+    SCP_OPTION_HASHED_CONTENTS = 1, /* what it names is hashed: the robot and scene files' text, the DOFs' joints */
+    SCP_OPTION_HASHED_ROBOT = 2,    /* robot_fingerprint (and so fingerprint) */
+    SCP_OPTION_HASHED_SCENE = 3     /* fingerprint only */
+} scp_option_fingerprint;
+
+/* One scp_model_options field as the engine declares it: what scp_model_options_default gives it, what
+ * scp_model_create accepts and how the fingerprints hash it. The strings are static. */
+typedef struct scp_model_option_info {
+    const char* name;             /* the field's name */
+    int32_t kind;                 /* an scp_option_kind */
+    int32_t length;               /* elements of an SCP_OPTION_REALS field; 1 otherwise */
+    double minimum;               /* REAL, INTEGER, and REALS elements before split: accepted from minimum (or
+                                     above it, when minimum_open) to maximum, both finite unless infinite here */
+    double maximum;
+    int32_t minimum_open;
+    int32_t split;                /* REALS: the first element checked against rest_minimum .. rest_maximum */
+    double rest_minimum;
+    double rest_maximum;
+    int32_t has_sentinel;         /* 1: the value sentinel (outside the range) is also accepted: the engine chooses */
+    double sentinel;
+    const char* enum_type;        /* CHOICE: the enumeration's C name ("scp_solver_kind"); "" otherwise */
+    const char* enum_prefix;      /* CHOICE: what its constants' names begin with ("SCP_SOLVER_"); "" otherwise */
+    const char* unit;             /* "s", "m/s^2", ...; "" where none */
+    int32_t required;             /* TEXT: 1 if NULL or "" is refused */
+    int32_t fingerprint;          /* an scp_option_fingerprint */
+    int32_t hashed_since_start;   /* 1: always hashed; 0: added later, hashed only where not at before (and only
+                                     where it applies: generalized_softness under SCP_SOLVER_GENERALIZED,
+                                     friction_shape under the other solvers), so earlier results keep their
+                                     fingerprints */
+    double before;                /* the physics the option had before it existed */
+} scp_model_option_info;
+
+/* The model options, in the order the fingerprints hash them: index 0 .. scp_model_option_count() - 1. */
+int32_t scp_model_option_count(void);
+scp_status scp_model_option_get_info(int32_t index, scp_model_option_info* out_info);
+
 /* A DOF's joint type (scp_dof_info.type), as the robot file names it. */
 typedef enum scp_joint_type {
     SCP_JOINT_REVOLUTE = 0,

@@ -21,35 +21,39 @@ const char* scp_robot_format_extension(int32_t index) {
 }
 
 void scp_model_options_default(scp_model_options* options) {
-    if (!options) return;
-    const scp::ModelOptions defaults;
-    options->robot_path = nullptr;
-    options->scene_path = nullptr;
-    options->camera_link = "eyes";
-    options->dofs = nullptr;
-    options->physics_dt = defaults.physics_dt;
-    options->steps_per_action = defaults.steps_per_action;
-    options->solver_iterations = defaults.solver_iterations;
-    options->solver_residual = defaults.solver_residual;
-    options->solver_warm_start = defaults.solver_warm_start;
-    options->solver_motor_sweeps = defaults.solver_motor_sweeps;
-    options->solver = defaults.solver;
-    options->friction_cfm = defaults.friction_cfm;
-    options->generalized_softness = defaults.generalized_softness;
-    options->friction_shape = defaults.friction_shape;
-    options->contact_cfm = defaults.contact_cfm;
-    options->gravity = defaults.gravity;
-    options->motor_effort_scale = defaults.motor_effort_scale;
-    options->self_collision = defaults.self_collision ? 1 : 0;
-    options->scene_seed = defaults.scene_seed;
-    options->fixed_base = defaults.fixed_base ? 1 : 0;
-    for (int i = 0; i < 4; ++i) options->base_pose[i] = defaults.base_pose[i];
-    options->scene_content = defaults.scene_content;
-    options->action_interface = defaults.action_interface;
-    for (int i = 0; i < 6; ++i) options->camera_offset[i] = defaults.camera_offset[i];
-    options->drives = defaults.drives;
-    options->grip_link = nullptr;
-    for (int i = 0; i < 3; ++i) options->grip_offset[i] = defaults.grip_offset[i];
+    if (options) scp::fill_model_option_defaults(*options);
+}
+
+int32_t scp_model_option_count(void) { return static_cast<int32_t>(scp::model_option_table().size()); }
+
+scp_status scp_model_option_get_info(int32_t index, scp_model_option_info* out_info) {
+    return guarded([&] {
+        require(out_info, "out_info");
+        const auto& table = scp::model_option_table();
+        if (index < 0 || index >= static_cast<int32_t>(table.size()))
+            scp::fail(SCP_ERR_INVALID_ARGUMENT, "model option index " + std::to_string(index) + " is outside [0, " +
+                                                    std::to_string(table.size()) + ")");
+        const scp::ModelOptionField& field = table[static_cast<size_t>(index)];
+        out_info->name = field.name;
+        out_info->kind = field.kind;
+        out_info->length = field.length;
+        out_info->minimum = field.range.minimum;
+        out_info->maximum = field.range.maximum;
+        out_info->minimum_open = field.range.minimum_open ? 1 : 0;
+        out_info->split = field.kind == SCP_OPTION_REALS ? field.split : 0;
+        out_info->rest_minimum = field.rest_range.minimum;
+        out_info->rest_maximum = field.rest_range.maximum;
+        out_info->has_sentinel = field.has_sentinel ? 1 : 0;
+        out_info->sentinel = field.sentinel;
+        out_info->enum_type = field.enum_type;
+        out_info->enum_prefix = field.enum_prefix;
+        out_info->unit = field.unit;
+        out_info->required = field.required ? 1 : 0;
+        static_assert(static_cast<int>(scp::OptionHash::Scene) == SCP_OPTION_HASHED_SCENE, "one numbering");
+        out_info->fingerprint = static_cast<int32_t>(field.hash);
+        out_info->hashed_since_start = field.hashed_since_start ? 1 : 0;
+        out_info->before = field.before;
+    });
 }
 
 scp_status scp_model_create(const scp_model_options* options, scp_model** out_model) {
@@ -57,66 +61,7 @@ scp_status scp_model_create(const scp_model_options* options, scp_model** out_mo
     return guarded([&] {
         require(options, "options");
         require(out_model, "out_model");
-        if (!options->robot_path || !*options->robot_path)
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.robot_path: a robot file is required");
-        scp::ModelOptions parsed;
-        parsed.robot_path = options->robot_path;
-        parsed.scene_path = options->scene_path ? options->scene_path : "";
-        parsed.camera_link = options->camera_link ? options->camera_link : "";
-        parsed.dof_names = split_names(options->dofs);
-        parsed.physics_dt = options->physics_dt;
-        parsed.steps_per_action = options->steps_per_action;
-        if (options->solver != SCP_SOLVER_SEQUENTIAL_IMPULSE && options->solver != SCP_SOLVER_DIRECT &&
-            options->solver != SCP_SOLVER_GENERALIZED)
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.solver: expected SCP_SOLVER_SEQUENTIAL_IMPULSE (0), "
-                                                "SCP_SOLVER_DIRECT (1) or SCP_SOLVER_GENERALIZED (2), got " +
-                                                    std::to_string(options->solver));
-        parsed.solver = static_cast<scp_solver_kind>(options->solver);
-        parsed.solver_iterations = options->solver_iterations;
-        parsed.solver_residual = options->solver_residual;
-        parsed.solver_warm_start = options->solver_warm_start;
-        parsed.solver_motor_sweeps = options->solver_motor_sweeps;
-        parsed.friction_cfm = options->friction_cfm;
-        parsed.generalized_softness = options->generalized_softness;
-        if (options->friction_shape != SCP_FRICTION_SOLVER_DEFAULT && options->friction_shape != SCP_FRICTION_BOX)
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.friction_shape: expected SCP_FRICTION_SOLVER_DEFAULT (0) or "
-                                                "SCP_FRICTION_BOX (1), got " +
-                                                    std::to_string(options->friction_shape));
-        parsed.friction_shape = static_cast<scp_friction_shape>(options->friction_shape);
-        parsed.contact_cfm = options->contact_cfm;
-        parsed.gravity = options->gravity;
-        parsed.motor_effort_scale = options->motor_effort_scale;
-        if (options->self_collision != 0 && options->self_collision != 1)
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.self_collision: expected 0 or 1");
-        parsed.self_collision = options->self_collision == 1;
-        parsed.scene_seed = options->scene_seed;
-        if (options->fixed_base != 0 && options->fixed_base != 1)
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.fixed_base: expected 0 or 1");
-        parsed.fixed_base = options->fixed_base == 1;
-        for (int i = 0; i < 4; ++i) parsed.base_pose[i] = options->base_pose[i];
-        if (options->scene_content < SCP_SCENE_ALL || options->scene_content > SCP_SCENE_FLOOR)
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.scene_content: expected SCP_SCENE_ALL (0), SCP_SCENE_STATIC "
-                                                "(1) or SCP_SCENE_FLOOR (2), got " +
-                                                    std::to_string(options->scene_content));
-        parsed.scene_content = static_cast<scp_scene_content>(options->scene_content);
-        if (options->action_interface != SCP_ACTIONS_VELOCITY && options->action_interface != SCP_ACTIONS_POSITION)
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.action_interface: expected SCP_ACTIONS_VELOCITY (0) or "
-                                                "SCP_ACTIONS_POSITION (1), got " +
-                                                    std::to_string(options->action_interface));
-        parsed.action_interface = static_cast<scp_action_interface>(options->action_interface);
-        for (int i = 0; i < 6; ++i) parsed.camera_offset[i] = options->camera_offset[i];
-        if (options->drives < SCP_DRIVES_URDF || options->drives > SCP_DRIVES_REAL)
-            scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.drives: expected SCP_DRIVES_URDF (0, 'urdf'), "
-                                                "SCP_DRIVES_PAPER (1, 'paper') or SCP_DRIVES_REAL (2, 'real'), got " +
-                                                    std::to_string(options->drives));
-        parsed.drives = static_cast<scp_drive_profile>(options->drives);
-        parsed.grip_link = options->grip_link ? options->grip_link : "";
-        for (int i = 0; i < 3; ++i) {
-            if (!std::isfinite(options->grip_offset[i]))
-                scp::fail(SCP_ERR_INVALID_ARGUMENT, "options.grip_offset: expected finite numbers (m)");
-            parsed.grip_offset[i] = options->grip_offset[i];
-        }
-        auto model = std::make_shared<scp::Model>(scp::load_model(parsed));
+        auto model = std::make_shared<scp::Model>(scp::load_model(scp::ModelOptions(*options)));
         scp::finish_model_physics(*model);
         *out_model = new scp_model{std::move(model)};
     });

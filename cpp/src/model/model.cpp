@@ -15,49 +15,6 @@
 namespace scp {
 namespace {
 
-void check_options(const ModelOptions& options) {
-    auto positive_finite = [](double value) { return std::isfinite(value) && value > 0.0; };
-    if (!positive_finite(options.physics_dt) || options.physics_dt > 0.1)
-        fail(SCP_ERR_INVALID_ARGUMENT, "physics_dt must lie in (0, 0.1] s, got " + std::to_string(options.physics_dt));
-    if (options.steps_per_action < 1 || options.steps_per_action > 100000)
-        fail(SCP_ERR_INVALID_ARGUMENT, "steps_per_action must lie in [1, 100000], got " +
-                                           std::to_string(options.steps_per_action));
-    if (options.solver_iterations < 1 || options.solver_iterations > 10000)
-        fail(SCP_ERR_INVALID_ARGUMENT, "solver_iterations must lie in [1, 10000], got " +
-                                           std::to_string(options.solver_iterations));
-    if (!(std::isfinite(options.solver_residual) && options.solver_residual >= 0.0))
-        fail(SCP_ERR_INVALID_ARGUMENT, "solver_residual must be a finite number >= 0");
-    if (!(std::isfinite(options.solver_warm_start) && options.solver_warm_start >= 0.0 &&
-          options.solver_warm_start <= 1.0))
-        fail(SCP_ERR_INVALID_ARGUMENT, "solver_warm_start must be a finite number in [0, 1]");
-    if (options.solver_motor_sweeps < 1 || options.solver_motor_sweeps > 1000)
-        fail(SCP_ERR_INVALID_ARGUMENT, "solver_motor_sweeps must lie in [1, 1000], got " +
-                                           std::to_string(options.solver_motor_sweeps));
-    if (!(std::isfinite(options.friction_cfm) && options.friction_cfm >= 0.0 && options.friction_cfm <= 1.0))
-        fail(SCP_ERR_INVALID_ARGUMENT, "friction_cfm must be a finite number in [0, 1]");
-    if (!(std::isfinite(options.generalized_softness) && options.generalized_softness >= 1e-12 &&
-          options.generalized_softness <= 1.0))
-        fail(SCP_ERR_INVALID_ARGUMENT, "generalized_softness must be a finite number in [1e-12, 1], got " +
-                                           std::to_string(options.generalized_softness));
-    if (!(options.contact_cfm == SCP_CONTACT_CFM_SOLVER_DEFAULT ||
-          (std::isfinite(options.contact_cfm) && options.contact_cfm >= 0.0 && options.contact_cfm <= 1.0)))
-        fail(SCP_ERR_INVALID_ARGUMENT, "contact_cfm must be a finite number in [0, 1], or -1 for the solver's default, "
-                                       "got " + std::to_string(options.contact_cfm));
-    if (!(std::isfinite(options.gravity) && options.gravity >= 0.0))
-        fail(SCP_ERR_INVALID_ARGUMENT, "gravity must be a finite number >= 0 (it points along -z)");
-    if (!positive_finite(options.motor_effort_scale))
-        fail(SCP_ERR_INVALID_ARGUMENT, "motor_effort_scale must be a positive finite number");
-    for (int i = 0; i < 6; ++i)
-        if (!(std::isfinite(options.camera_offset[i]) && std::fabs(options.camera_offset[i]) <= (i < 3 ? 100.0 : 10.0)))
-            fail(SCP_ERR_INVALID_ARGUMENT, "camera_offset: x, y, z must be finite and within 100 m, roll, pitch, yaw "
-                                           "finite and within 10 rad");
-    for (int i = 0; i < 3; ++i)
-        if (!(std::isfinite(options.base_pose[i]) && std::fabs(options.base_pose[i]) <= 1e4))
-            fail(SCP_ERR_INVALID_ARGUMENT, "base_pose: x, y and z must be finite and within 1e4 m");
-    if (!(std::isfinite(options.base_pose[3]) && std::fabs(options.base_pose[3]) <= 100.0))
-        fail(SCP_ERR_INVALID_ARGUMENT, "base_pose: yaw must be a finite angle in radians (|yaw| <= 100)");
-}
-
 // Drops the elements a control leaves out. Objects are placed (and randomised) first, so the elements that stay
 // are exactly where the full scene has them.
 void keep_scene_content(SceneDesc& scene, scp_scene_content content) {
@@ -105,17 +62,23 @@ SceneDesc bare_floor_scene() {
 }  // namespace
 
 Model load_model(const ModelOptions& options) {
-    check_options(options);
+    check_model_options(options);
+    if (ModelOptions::text(options.grip_link).empty() &&
+        std::any_of(std::begin(options.grip_offset), std::end(options.grip_offset), [](double v) { return v != 0.0; }))
+        fail(SCP_ERR_INVALID_ARGUMENT, "options.grip_offset: given without grip_link (the link it is measured in)");
+    const std::string robot_path = ModelOptions::text(options.robot_path);
+    const std::string scene_path = ModelOptions::text(options.scene_path);
     Model model;
     model.options = options;
     // Sequential impulse keeps rigid normals (as before the option existed); the direct solver needs a little
     // compliance where contacts are redundant (its pivoting fails on a quarter of the island solves without).
     if (options.contact_cfm == SCP_CONTACT_CFM_SOLVER_DEFAULT)
         model.options.contact_cfm = options.solver == SCP_SOLVER_DIRECT ? 1e-9 : 0.0;
-    const RobotLoader& loader = robot_loader_for(options.robot_path);
-    model.robot = loader.load(options.robot_path, options.fixed_base);
-    model.drives = apply_drive_profile(model.robot, options.drives, options.robot_path, options.action_interface);
-    model.grip = resolve_grip_point(model.robot, options.robot_path, options.grip_link,
+    const RobotLoader& loader = robot_loader_for(robot_path);
+    model.robot = loader.load(robot_path, options.fixed_base == 1);
+    model.drives = apply_drive_profile(model.robot, static_cast<scp_drive_profile>(options.drives), robot_path,
+                                       static_cast<scp_action_interface>(options.action_interface));
+    model.grip = resolve_grip_point(model.robot, robot_path, ModelOptions::text(options.grip_link),
                                     Eigen::Vector3d(options.grip_offset[0], options.grip_offset[1],
                                                     options.grip_offset[2]));
     // A link's rolling and spinning friction would be lost silently where no rows solve them: Bullet's MLCP path
@@ -132,25 +95,25 @@ Model load_model(const ModelOptions& options) {
     if (!unsolved_by.empty())
         for (const RobotLink& link : model.robot.links)
             if (link.rolling_friction != 0.0 || link.spinning_friction != 0.0)
-                fail(SCP_ERR_INVALID_ARGUMENT, unsolved_by + ": link " + link.name + " of " + options.robot_path +
+                fail(SCP_ERR_INVALID_ARGUMENT, unsolved_by + ": link " + link.name + " of " + robot_path +
                                                    " has rolling or spinning friction, which " + remedy);
     const bool pose_given =
-        std::any_of(options.base_pose.begin(), options.base_pose.end(), [](double v) { return v != 0.0; });
+        std::any_of(std::begin(options.base_pose), std::end(options.base_pose), [](double v) { return v != 0.0; });
     if (pose_given && !model.robot.fixed_base)
-        fail(SCP_ERR_INVALID_ARGUMENT, "base_pose: only for a fixed-base robot (" + options.robot_path +
+        fail(SCP_ERR_INVALID_ARGUMENT, "base_pose: only for a fixed-base robot (" + robot_path +
                                            " is mobile; set fixed_base to weld its root)");
     Eigen::Isometry3d base_frame = Eigen::Isometry3d::Identity();
     base_frame.translation() = Eigen::Vector3d(options.base_pose[0], options.base_pose[1], options.base_pose[2]);
     base_frame.linear() = Eigen::AngleAxisd(options.base_pose[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
     model.robot.fixed_base_origin = base_frame * model.robot.fixed_base_origin;
     model.carried = combine_carried_links(model.robot);
-    if (!options.scene_path.empty()) {
-        model.scene = load_scene(options.scene_path);
+    if (!scene_path.empty()) {
+        model.scene = load_scene(scene_path);
         if (options.scene_seed != 0) randomize_objects(model.scene, options.scene_seed);
     } else {
         model.scene = bare_floor_scene();
     }
-    keep_scene_content(model.scene, options.scene_content);
+    keep_scene_content(model.scene, static_cast<scp_scene_content>(options.scene_content));
 
     const RobotDesc& robot = model.robot;
     model.warnings = robot.warnings;
@@ -167,7 +130,8 @@ Model load_model(const ModelOptions& options) {
     auto at = [&](const RobotJoint& joint) {
         return robot.source_path + ":" + std::to_string(joint.line) + ": joint '" + joint.name + "'";
     };
-    if (options.dof_names.empty()) {
+    const std::vector<std::string> dof_names = options.dof_names();
+    if (dof_names.empty()) {
         for (size_t j = 0; j < robot.joints.size(); ++j) {
             const RobotJoint& joint = robot.joints[j];
             if (joint.type == JointType::Fixed) continue;
@@ -178,7 +142,7 @@ Model load_model(const ModelOptions& options) {
                 model.warnings.push_back(at(joint) + " is not a DOF: " + why);
         }
     } else {
-        for (const std::string& name : options.dof_names) {
+        for (const std::string& name : dof_names) {
             auto found = joint_by_name.find(name);
             if (found == joint_by_name.end() || robot.joints[found->second].type == JointType::Fixed)
                 fail(SCP_ERR_INVALID_ARGUMENT, "unknown DOF '" + name + "' in " + robot.source_path +
@@ -224,8 +188,9 @@ Model load_model(const ModelOptions& options) {
         }
     }
 
-    const std::string camera = options.camera_link.empty() ? "eyes" : options.camera_link;
-    model.options.camera_link = camera;
+    const std::string given_camera = ModelOptions::text(options.camera_link);
+    const std::string camera = given_camera.empty() ? "eyes" : given_camera;
+    model.options.set_text(&scp_model_options::camera_link, camera);
     model.camera_link = link_named(robot, camera, "camera link");
     model.camera_body_id = model.robot_body_id(model.camera_link);
     const auto& offset = options.camera_offset;
@@ -238,35 +203,11 @@ Model load_model(const ModelOptions& options) {
     // Same robot + same physics = same robot fingerprint: robot states move between such models (a scene and
     // its controls). Same files + same options = same model: whole states move freely, in any process.
     Fnv1a64 robot_hash;
-    robot_hash.add(read_text_file(options.robot_path, loader.format));
+    robot_hash.add(read_text_file(robot_path, loader.format));
     for (int joint : model.dof_joints) robot_hash.add_value(joint);
-    robot_hash.add_value(options.physics_dt);
-    robot_hash.add_value(options.steps_per_action);
-    robot_hash.add_value(options.solver_iterations);
-    robot_hash.add_value(options.solver_residual);
-    robot_hash.add_value(options.solver_warm_start);
-    robot_hash.add_value(options.solver_motor_sweeps);
-    robot_hash.add_value(options.friction_cfm);
-    // Options added after results were published hash only where they change the physics from what it was
-    // without them, so those results keep their fingerprints (and stay reproducible by the same states).
-    if (options.solver != SCP_SOLVER_SEQUENTIAL_IMPULSE) robot_hash.add_value(static_cast<int32_t>(options.solver));
-    if (options.solver == SCP_SOLVER_GENERALIZED) robot_hash.add_value(options.generalized_softness);
-    // A box is what the generalized solver always does; it changes sequential impulse, and the direct solver's
-    // fallback to it. A tag, not a bare number: the solver's value is hashed just before and could give the same
-    // bytes.
-    if (options.friction_shape == SCP_FRICTION_BOX && options.solver != SCP_SOLVER_GENERALIZED)
-        robot_hash.add(std::string("friction_shape=box"));
-    if (model.options.contact_cfm != 0.0) robot_hash.add_value(model.options.contact_cfm);
-    robot_hash.add_value(options.gravity);
-    robot_hash.add_value(options.motor_effort_scale);
-    robot_hash.add_value(options.self_collision);
-    robot_hash.add_value(options.fixed_base);
-    for (double value : options.base_pose) robot_hash.add_value(value);
-    robot_hash.add_value(static_cast<int32_t>(options.action_interface));
-    if (options.drives != SCP_DRIVES_URDF) {
-        robot_hash.add_value(static_cast<int32_t>(options.drives));
-        robot_hash.add(model.drives.description_text);
-    }
+    hash_model_options(robot_hash, model.options, OptionHash::Robot);
+    // A drive profile's behaviour lives in its description: its text too (the profile's number was hashed above).
+    if (options.drives != SCP_DRIVES_URDF) robot_hash.add(model.drives.description_text);
     for (const RobotLink& link : robot.links)  // mesh files are not in the robot file's text
         for (const auto* shapes : {&link.visuals, &link.collisions})
             for (const Shape& shape : *shapes)
@@ -275,9 +216,8 @@ Model load_model(const ModelOptions& options) {
     model.robot_fingerprint = robot_hash.value();
     Fnv1a64 hash;
     hash.add_value(model.robot_fingerprint);
-    if (!options.scene_path.empty()) hash.add(read_text_file(options.scene_path, "scene"));
-    hash.add_value(options.scene_seed);
-    hash.add_value(static_cast<int32_t>(options.scene_content));
+    if (!scene_path.empty()) hash.add(read_text_file(scene_path, "scene"));
+    hash_model_options(hash, model.options, OptionHash::Scene);
     model.fingerprint = hash.value();
     return model;
 }

@@ -14,6 +14,7 @@
 
 #include "model/carried_links.h"
 #include "model/drives.h"
+#include "model/model_options.h"
 #include "model/grip_point.h"
 #include "scpcore/scpcore.h"
 
@@ -170,36 +171,6 @@ struct SceneDesc {
     std::string source_path;
     std::vector<SceneElement> elements;  // file order: static elements, then objects
     std::vector<Room> rooms;
-};
-
-struct ModelOptions {
-    std::string robot_path;  // its extension picks the loader (model/robot_loaders.h)
-    std::string scene_path;
-    std::string camera_link;
-    std::array<double, 6> camera_offset{};  // x, y, z (m), roll, pitch, yaw (rad) in the camera link's frame
-    std::vector<std::string> dof_names;  // empty: every non-fixed joint
-    double physics_dt = 1.0 / 240.0;
-    int steps_per_action = 24;
-    scp_solver_kind solver = SCP_SOLVER_SEQUENTIAL_IMPULSE;  // see scp_model_options
-    scp_friction_shape friction_shape = SCP_FRICTION_SOLVER_DEFAULT;  // see scp_model_options
-    int solver_iterations = 50;
-    double solver_residual = 1e-7;
-    double solver_warm_start = 1.0;  // see scp_model_options
-    int solver_motor_sweeps = 1;     // see scp_model_options
-    double friction_cfm = 1e-5;  // see scp_model_options
-    double generalized_softness = 1e-3;  // see scp_model_options
-    double contact_cfm = SCP_CONTACT_CFM_SOLVER_DEFAULT;  // see scp_model_options; resolved by load_model
-    double gravity = 9.81;
-    double motor_effort_scale = 1.0;
-    bool self_collision = true;
-    uint64_t scene_seed = 0;  // 0: objects where the scene file puts them; else moved (scene_randomizer.h)
-    bool fixed_base = false;  // weld the root to the world (see scp_model_options)
-    std::array<double, 4> base_pose{};  // x, y, z, yaw of a fixed base (see scp_model_options)
-    scp_scene_content scene_content = SCP_SCENE_ALL;                // which scene elements are kept
-    scp_action_interface action_interface = SCP_ACTIONS_VELOCITY;  // what an action commands
-    scp_drive_profile drives = SCP_DRIVES_URDF;                    // how the joints are driven (model/drives.h)
-    std::string grip_link;  // "": the robot's grip description or its deepest link (model/grip_point.h)
-    std::array<double, 3> grip_offset{};  // in grip_link's frame, m (only with grip_link)
 };
 
 struct Body {

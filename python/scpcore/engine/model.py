@@ -5,15 +5,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
 from ..errors import InvalidArgumentError
 from . import assets
 from .binding import OwnedHandle, check, ffi, lib
-from .options import (ACTION_INTERFACES, BODY_KINDS, DRIVE_PROFILES, FRICTION_SHAPES, JOINT_TYPES, SCENE_CONTENTS,
-                      SOLVERS, model_options_record)
+from .model_spec import ModelSpec
+from .options import BODY_KINDS, JOINT_TYPES, model_options_record
 
 __all__ = ["Model", "DofInfo"]
 
@@ -58,127 +58,37 @@ class Model(OwnedHandle):
 
     _kind = "model"
 
-    def __init__(
-        self,
-        robot: str | Path = "fetch",
-        scene: str | Path | None = "apartment",
-        *,
-        camera_link: str = "eyes",
-        dofs: Sequence[str] | None = None,
-        physics_dt: float | None = None,
-        steps_per_action: int | None = None,
-        solver: str = "sequential_impulse",
-        solver_iterations: int | None = None,
-        solver_residual: float | None = None,
-        solver_warm_start: float | None = None,
-        solver_motor_sweeps: int | None = None,
-        friction_cfm: float | None = None,
-        generalized_softness: float | None = None,
-        friction_shape: str = "solver_default",
-        contact_cfm: float | None = None,
-        gravity: float | None = None,
-        motor_effort_scale: float | None = None,
-        self_collision: bool | None = None,
-        scene_seed: int = 0,
-        fixed_base: bool | None = None,
-        base_pose: Sequence[float] | None = None,
-        scene_content: str = "all",
-        actions: str = "velocity",
-        camera_offset: Sequence[float] | None = None,
-        drives: str = "urdf",
-        grip_link: str | None = None,
-        grip_offset: Sequence[float] | None = None,
-    ) -> None:
-        self._arguments = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
-        if scene_content not in SCENE_CONTENTS:
-            raise InvalidArgumentError(f"scene_content: expected one of {', '.join(SCENE_CONTENTS)}, "
-                                       f"got {scene_content!r}")
-        if actions not in ACTION_INTERFACES:
-            raise InvalidArgumentError(f"actions: expected one of {', '.join(ACTION_INTERFACES)}, got {actions!r}")
-        if solver not in SOLVERS:
-            raise InvalidArgumentError(f"solver: expected one of {', '.join(SOLVERS)}, got {solver!r}")
-        if friction_shape not in FRICTION_SHAPES:
-            raise InvalidArgumentError(f"friction_shape: expected one of {', '.join(FRICTION_SHAPES)}, "
-                                       f"got {friction_shape!r}")
-        if drives not in DRIVE_PROFILES:
-            raise InvalidArgumentError(f"drives: expected one of {', '.join(DRIVE_PROFILES)}, got {drives!r}")
-        self.drives = drives
-        self.scene_content = scene_content
-        self.actions = actions
-        self.robot_path = assets.robot_path(robot)
-        self.scene_path = assets.scene_path(scene) if scene is not None else None
-        options = ffi.new("scp_model_options*")
-        lib.scp_model_options_default(options)
-        keep = [ffi.new("char[]", str(self.robot_path).encode()), ffi.new("char[]", camera_link.encode())]
-        options.robot_path = keep[0]
-        options.camera_link = keep[1]
-        if self.scene_path is not None:
-            keep.append(ffi.new("char[]", str(self.scene_path).encode()))
-            options.scene_path = keep[-1]
-        if dofs is not None:
-            if isinstance(dofs, str):
-                raise InvalidArgumentError("dofs: expected a sequence of joint names, got one string")
-            keep.append(ffi.new("char[]", ",".join(dofs).encode()))
-            options.dofs = keep[-1]
-        for field, value in (
-            ("physics_dt", physics_dt),
-            ("steps_per_action", steps_per_action),
-            ("solver_iterations", solver_iterations),
-            ("solver_residual", solver_residual),
-            ("solver_warm_start", solver_warm_start),
-            ("solver_motor_sweeps", solver_motor_sweeps),
-            ("friction_cfm", friction_cfm),
-            ("generalized_softness", generalized_softness),
-            ("contact_cfm", contact_cfm),
-            ("gravity", gravity),
-            ("motor_effort_scale", motor_effort_scale),
-        ):
-            if value is not None:
-                setattr(options, field, value)
-        if self_collision is not None:
-            options.self_collision = 1 if self_collision else 0
-        if not isinstance(scene_seed, int) or not 0 <= scene_seed < 2**64:
-            raise InvalidArgumentError(f"scene_seed: expected an integer in [0, 2**64), got {scene_seed!r}")
-        options.scene_seed = scene_seed
-        self.scene_seed = scene_seed
-        if fixed_base is not None:
-            options.fixed_base = 1 if fixed_base else 0
-        if base_pose is not None:
-            pose = np.asarray(base_pose, dtype=np.float64)
-            if pose.shape != (4,):
-                raise InvalidArgumentError(f"base_pose: expected (x, y, z, yaw), got {base_pose!r}")
-            for i in range(4):
-                options.base_pose[i] = float(pose[i])
-        if camera_offset is not None:
-            offset = np.asarray(camera_offset, dtype=np.float64)
-            if offset.shape != (6,):
-                raise InvalidArgumentError(f"camera_offset: expected (x, y, z, roll, pitch, yaw), got {camera_offset!r}")
-            for i in range(6):
-                options.camera_offset[i] = float(offset[i])
-        self.camera_offset = tuple(float(options.camera_offset[i]) for i in range(6))
-        if grip_offset is not None and grip_link is None:
-            raise InvalidArgumentError("grip_offset: given without grip_link (the link it is measured in)")
-        if grip_link is not None:
-            keep.append(ffi.new("char[]", str(grip_link).encode()))
-            options.grip_link = keep[-1]
-            offset = np.asarray(grip_offset if grip_offset is not None else (0.0, 0.0, 0.0), dtype=np.float64)
-            if offset.shape != (3,):
-                raise InvalidArgumentError(f"grip_offset: expected (x, y, z) in m, got {grip_offset!r}")
-            for i in range(3):
-                options.grip_offset[i] = float(offset[i])
-        options.scene_content = SCENE_CONTENTS[scene_content]
-        options.action_interface = ACTION_INTERFACES[actions]
-        options.solver = SOLVERS[solver]
-        options.friction_shape = FRICTION_SHAPES[friction_shape]
-        self.friction_shape = friction_shape
-        options.drives = DRIVE_PROFILES[drives]
-        self.solver = solver
-        self.physics_dt = float(options.physics_dt)
-        self.steps_per_action = int(options.steps_per_action)
+    def __init__(self, robot: str | Path | None = None, scene: str | Path | None | object = ..., *,
+                 spec: Any = None, **options: Any) -> None:
+        """robot and scene as ModelSpec's (omitted: spec's, or 'fetch' and 'apartment'); spec: a ModelSpec to start
+        from (default: every option at its default); options: any other ModelSpec field, by name, changed from
+        spec (model_option_table() lists them, with what each accepts)."""
+        spec = ModelSpec() if spec is None else spec
+        if robot is not None:
+            options["robot"] = robot
+        if scene is not ...:
+            options["scene"] = scene
+        self.spec = spec.replace(**options)
+        self.robot_path = assets.robot_path(self.spec.robot)
+        self.scene_path = assets.scene_path(self.spec.scene) if self.spec.scene is not None else None
+        self.drives = self.spec.drives
+        self.scene_content = self.spec.scene_content
+        self.actions = self.spec.actions
+        self.friction_shape = self.spec.friction_shape
+        self.solver = self.spec.solver
+        self.scene_seed = self.spec.scene_seed
+        options_struct = ffi.new("scp_model_options*")
+        lib.scp_model_options_default(options_struct)
+        keep: list[Any] = []
+        files = {"robot": self.robot_path, "scene": self.scene_path}
+        self.spec.fill(options_struct, keep, lambda name, value: str(files.get(name) or value))
+        self.camera_offset = tuple(float(options_struct.camera_offset[i]) for i in range(6))
+        self.physics_dt = float(options_struct.physics_dt)
+        self.steps_per_action = int(options_struct.steps_per_action)
         # Every option the model is made with, defaults included (run.json records it).
-        self.options = model_options_record(options, shown_path=_shown_path)
+        self.options = model_options_record(options_struct, shown_path=_shown_path)
         out = ffi.new("scp_model**")
-        check(lib.scp_model_create(options, out))
+        check(lib.scp_model_create(options_struct, out))
         self._own(out[0], lib.scp_model_free)
         info = ffi.new("scp_model_info*")
         check(lib.scp_model_get_info(self._handle, info))
@@ -291,7 +201,7 @@ class Model(OwnedHandle):
     def with_scene_content(self, scene_content: str) -> "Model":
         """The same robot, physics and scene file with only some of its elements ("all", "static" or "floor"):
         a control world that takes this model's robot states (World.set_robot_state)."""
-        return Model(**{**self._arguments, "scene_content": scene_content})
+        return Model(spec=self.spec.replace(scene_content=scene_content))
 
     @property
     def object_names(self) -> list[str]:

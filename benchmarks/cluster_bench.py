@@ -48,7 +48,7 @@ def one_core_run(directory: Path, parameters) -> dict[str, float]:
     code = ("import json, os, sys, torch; from pathlib import Path; os.sched_setaffinity(0, {0}); "
             "torch.set_num_threads(1); sys.path.insert(0, sys.argv[1]); import cluster_bench; "
             "from scpcore.sc import RunParameters; "
-            "print(json.dumps(cluster_bench.timed_run(Path(sys.argv[2]), RunParameters(**json.loads(sys.argv[3])))))")
+            "print(json.dumps(cluster_bench.timed_run(Path(sys.argv[2]), RunParameters.of(**json.loads(sys.argv[3])))))")
     output = subprocess.run([sys.executable, "-c", code, str(Path(__file__).parent), str(directory),
                              json.dumps(asdict(parameters))], capture_output=True, text=True, check=True)
     return json.loads(output.stdout.strip().splitlines()[-1])
@@ -65,7 +65,7 @@ def main() -> int:
     from scpcore.sc.run import RunParameters
 
     cores = os.cpu_count() or 1
-    base = RunParameters(trials=args.trials, features=args.features)
+    base = RunParameters.of(trials=args.trials, features=args.features)
     scratch = Path(tempfile.mkdtemp(prefix="scpcore_cluster_bench_"))
     started = time.perf_counter()
     cluster = connect(None, num_cpus=cores)

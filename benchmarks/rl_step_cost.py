@@ -101,7 +101,7 @@ def measure(path: str, task: str, steps: int, warm_up: int) -> dict[str, Any]:
     from scpcore.rl.parameters import RlParameters
 
     changes, _ = PATHS[path]
-    p = RlParameters(task=task, **changes)
+    p = RlParameters.of(task=task, **changes)
     if p.library == "sbx":
         limit_jax_to_one_thread()
     from scpcore.engine.starts import START_DISTRIBUTIONS
@@ -155,10 +155,8 @@ def measure(path: str, task: str, steps: int, warm_up: int) -> dict[str, Any]:
             "update_mflop": flops / 1e6,
             "gradient_gflop_per_s": flops / 1e9 / max(1e-12, per_step["gradient step"] / 1000.0
                                                       / p.gradient_steps),
-            "parameters": {k: v for k, v in vars(p).items()}, "model_fingerprint": model.fingerprint,
-            "model_options": {"robot": p.robot, "scene": p.scene, "drives": p.drives, "actions": p.actions,
-                              "solver": p.model_solver, "friction_shape": model.friction_shape,
-                              "physics_dt": model.physics_dt, "steps_per_action": model.steps_per_action}}
+            "parameters": {k: v for k, v in vars(p).items() if k != "model"}, "model_fingerprint": model.fingerprint,
+            "model_options": model.options}
 
 
 def amortised(record: dict[str, Any], schedule: tuple[int, int, int]) -> float:

@@ -36,25 +36,25 @@ SEEDS = (2026, 0, 1)  # fixed before any of them was run with the paired tests (
 # name -> (kind, parameters, what the tests read from it)
 REFERENCES: dict[str, tuple[str, Any, str]] = {
     **{f"fetch_apartment_seed{seed}": (
-        "scp", RunParameters(trials=40, seed=seed, control="none", drives="urdf"),
+        "scp", RunParameters.of(trials=40, seed=seed, control="none", drives="urdf"),
         "Fetch in the apartment, 40 trials, VGG16: torso lift always commutes, the wheels below every other DOF, "
         "the shoulder group never significantly above the hand group; its first 30 trials (seed 2026) against "
         "the office") for seed in SEEDS},
     **{f"jackrabbot_apartment_seed{seed}": (
-        "scp", RunParameters(robot="jackrabbot", trials=40, seed=seed, control="none", dofs=PAPER_JACKRABBOT_DOFS,
+        "scp", RunParameters.of(robot="jackrabbot", trials=40, seed=seed, control="none", dofs=PAPER_JACKRABBOT_DOFS,
                               drives="urdf"),
         "JackRabbot in the apartment with the paper's seven DOFs, 40 trials, VGG16: the same conclusions as Fetch")
         for seed in SEEDS},
     "fetch_office_seed2026": (
-        "scp", RunParameters(scene="office", trials=30, seed=2026, control="none", drives="urdf"),
+        "scp", RunParameters.of(scene="office", trials=30, seed=2026, control="none", drives="urdf"),
         "Fetch in the office, 30 trials, VGG16: ranks its DOFs as in the apartment"),
     "fetch_wheels_empty_control": (
-        "scp", RunParameters(features="pixel", trials=20, seed=11, control="empty", drives="urdf",
+        "scp", RunParameters.of(features="pixel", trials=20, seed=11, control="empty", drives="urdf",
                              dofs=["r_wheel_joint", "l_wheel_joint", "torso_lift_joint"]),
         "Fetch's wheels and torso with the empty control, 20 trials, pixel distance: the wheels fail without a "
         "world, the torso never does"),
     "fetch_apartment_discovery_seed2026": (
-        "objects", DiscoveryParameters(trials=120, seed=2026),
+        "objects", DiscoveryParameters.of(trials=120, seed=2026),
         "object discovery with the bundled Fetch in the apartment, reach starts, 120 trials: movable and "
         "immovable objects told apart on what the robot touched"),
 }

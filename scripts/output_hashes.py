@@ -62,7 +62,7 @@ def main() -> int:
     out.mkdir(parents=True)
 
     scp = out / "scp"
-    ScpRun(scp, RunParameters(features="pixel", trials=4, length=4, seed=5, control="empty", threads=2, **drives,
+    ScpRun(scp, RunParameters.of(features="pixel", trials=4, length=4, seed=5, control="empty", threads=2, **drives,
                               **solver), progress=False).run()
     print(f"scp.json           {json_hash(scp / 'scp.json')}")
     print(f"experiments.jsonl  {lines_hash(scp / 'experiments.jsonl')}")
@@ -71,7 +71,7 @@ def main() -> int:
         from scpcore.objects import DiscoveryParameters, DiscoveryRun
 
         objects = out / "objects"
-        DiscoveryRun(objects, DiscoveryParameters(trials=4, seed=5, threads=2, **drives), progress=False).run()
+        DiscoveryRun(objects, DiscoveryParameters.of(trials=4, seed=5, threads=2, **drives), progress=False).run()
         print(f"objects.json       {json_hash(objects / 'objects.json')}")
         print(f"trials.jsonl       {lines_hash(objects / 'trials.jsonl')}")
 

@@ -23,13 +23,15 @@ from .distances import DISTANCES
 from .distances.vgg16 import DEVICES, PRECISIONS
 from .engine import assets
 from .engine.model import Model
-from .engine.options import ACTION_INTERFACES, DRIVE_PROFILES, GL_BACKENDS, SOLVERS
+from .engine.model_spec import MODEL_PRESETS, model_option_table
+from .engine.options import GL_BACKENDS
 from .engine.renderer import Renderer
 from .engine.world import World
 from .engine.starts import START_DISTRIBUTIONS, sample_trial_start, sampler_options
 from .errors import InvalidArgumentError, ScpError
 from .objects.discover import DEFAULT_TRIALS
 from .sc.experiment import CONTROLS
+from .runs.files import stored_settings
 from .sc.run import RunParameters
 
 
@@ -55,9 +57,7 @@ def _format_range(dof) -> str:
 
 def command_view(args: argparse.Namespace) -> int:
     started = time.perf_counter()
-    model = Model(args.robot, args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed,
-                  fixed_base=args.fixed_base or None, camera_offset=args.camera_offset,
-                  dofs=args.dofs.split(",") if args.dofs else None)
+    model = Model(spec=_model_spec(args, MODEL_PRESETS["discovery"]))
     sampler = sampler_options(args.starts, start_attempts=args.start_attempts,
                               joint_limit_margin_s=args.joint_limit_margin)
     for warning in model.warnings:
@@ -86,7 +86,7 @@ def command_view(args: argparse.Namespace) -> int:
     seen = Counter(int(i) for i in ids.ravel() if i)
     listed = ", ".join(f"{model.body_names[b]} {100.0 * n / ids.size:.0f}%" for b, n in seen.most_common(8))
     print(f"view   {renderer.width}x{renderer.height}, {args.fov:g} deg vertical; most of the image: {listed}")
-    out = Path(args.out or f"{Path(args.robot).stem}_view.png")
+    out = Path(args.out or f"{Path(model.spec.robot).stem}_view.png")
     _save_png(rgb, out, args.scale)
     print(f"wrote  {out} ({time.perf_counter() - started:.1f} s)")
     return 0
@@ -152,16 +152,13 @@ def command_run(args: argparse.Namespace) -> int:
     started = time.perf_counter()
 
     def new_run() -> tuple[str | Path, RunParameters]:
-        parameters = RunParameters(
-            robot=args.robot, scene=args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed,
-            fixed_base=args.fixed_base,
-            trials=args.trials, length=args.length, seed=args.seed,
-            features=args.features, vgg_weights=args.vgg_weights, layer=args.layer, device=args.device,
-            precision=args.precision, threshold=args.threshold, sweep=args.sweep,
-            dofs=args.dofs.split(",") if args.dofs else None, backend=args.backend, threads=args.threads,
-            starts=args.starts, control=args.control, actions=args.actions, action_scale=args.action_scale,
-            solver=args.solver, camera_offset=args.camera_offset, start_attempts=args.start_attempts,
-            joint_limit_margin_s=args.joint_limit_margin, drives=args.drives)
+        parameters = RunParameters.of(
+            model=_model_spec(args, MODEL_PRESETS["scp_run"]), trials=args.trials, length=args.length,
+            seed=args.seed, features=args.features, vgg_weights=args.vgg_weights, layer=args.layer,
+            device=args.device, precision=args.precision, threshold=args.threshold, sweep=args.sweep,
+            backend=args.backend, threads=args.threads, starts=args.starts, control=args.control,
+            action_scale=args.action_scale, start_attempts=args.start_attempts,
+            joint_limit_margin_s=args.joint_limit_margin)
         return args.out or default_run_directory(parameters), parameters
 
     _, result = _start_or_resume(args, ScpRun, new_run)
@@ -170,8 +167,9 @@ def command_run(args: argparse.Namespace) -> int:
     described = {"imagenet": f"ImageNet weights {weights.get('path')}", "file": f"weights file {weights.get('path')}",
                  "random": "fixed-seed random VGG16 (torchvision init; no ImageNet checkpoint found)",
                  "none": "no network"}[weights["kind"]]
-    moved = summary["parameters"].get("scene_seed", 0)
-    print(f"{Path(summary['parameters']['robot']).stem} in {Path(summary['parameters']['scene']).stem}"
+    stored = stored_settings(summary["parameters"])
+    moved = stored.get("scene_seed", 0)
+    print(f"{Path(stored['robot']).stem} in {Path(stored['scene']).stem}"
           f"{f' (objects moved, scene seed {moved})' if moved else ''}: "
           f"{summary['parameters']['trials']} trials x {len(result.estimates)} DOFs, sequences of "
           f"{summary['parameters']['length']} actions, {summary['distance']['features']} distance ({described}), "
@@ -203,17 +201,17 @@ def command_objects(args: argparse.Namespace) -> int:
     started = time.perf_counter()
 
     def new_run() -> tuple[str | Path, DiscoveryParameters]:
-        parameters = DiscoveryParameters(
-            robot=args.robot, scene=args.scene, camera_link=args.camera_link, scene_seed=args.scene_seed,
-            fixed_base=args.fixed_base, trials=args.trials, length=args.length, seed=args.seed,
+        spec = _model_spec(args, MODEL_PRESETS["discovery"], leave_out=("dofs",))
+        parameters = DiscoveryParameters.of(
+            model=spec, trials=args.trials, length=args.length, seed=args.seed,
             dofs=args.dofs.split(",") if args.dofs else None, starts=args.starts, threads=args.threads,
             backend=args.backend, self_model_gain_error=args.self_model_gain_error, rgb_only=args.rgb_only,
-            distractors=args.distractors, camera_offset=args.camera_offset, start_attempts=args.start_attempts,
+            distractors=args.distractors, start_attempts=args.start_attempts,
             joint_limit_margin_s=args.joint_limit_margin)
-        return args.out or Path("scp_runs") / f"objects_{Path(args.robot).stem}_{Path(args.scene).stem}", parameters
+        return args.out or Path("scp_runs") / f"objects_{Path(spec.robot).stem}_{Path(spec.scene).stem}", parameters
 
     run, (_, summary) = _start_or_resume(args, DiscoveryRun, new_run)
-    p = summary["parameters"]
+    p = stored_settings(summary["parameters"])
     print(f"{Path(p['robot']).stem} in {Path(p['scene']).stem}: {summary['trials']} trials, "
           f"{summary['experiments']} SC-experiments on {', '.join(summary['dofs'])} from {p['starts']} starts")
     print(format_summary(summary))
@@ -237,13 +235,17 @@ def command_rl(args: argparse.Namespace) -> int:
                                      ("threads", args.threads), ("k", args.k), ("task", args.task),
                                      ("gate_success", args.gate), ("algorithm", args.algorithm),
                                      ("library", args.library), ("envs_per_learner", args.envs_per_learner),
-                                     ("gradient_steps", args.gradient_steps), ("solver", args.solver))
+                                     ("gradient_steps", args.gradient_steps))
                    if v is not None}
-        return out, RlParameters.quick_version(**changes) if args.quick else RlParameters(**changes)
+        # The model flags given, by option name; the others stay the task's (scpcore.envs.gym.environment_preset).
+        _model_spec(args, MODEL_PRESETS["environment"])  # each given value checked, the error naming its flag
+        changes.update({name: getattr(args, name) for name in model_option_table()
+                        if getattr(args, name, None) is not None})
+        return out, RlParameters.quick_version(**changes) if args.quick else RlParameters.of(**changes)
 
     args.out = str(out)  # an RL experiment has a default directory, so --resume needs no --out
     _, summary = _start_or_resume(args, RlExperiment, new_experiment, progress=report)
-    p, chosen = summary["parameters"], summary["conditions"]
+    p, chosen = stored_settings(summary["parameters"]), summary["conditions"]
     learner = f"{p.get('algorithm', 'sac').upper()} ({p.get('library', 'sb3')})"
     print(f"{learner} + HER on {p['robot']} {p['task']} ({p['reward_type']}) in {p['scene']}: {p['seeds']} seeds x "
           f"{p['steps']} environment steps per condition, k = {p['k']}; lowest SCP: {', '.join(chosen['scp_low'])}; "
@@ -292,10 +294,10 @@ def command_compare(args: argparse.Namespace) -> int:
 
     started = time.perf_counter()
     combinations = [Combination.parse(text) for text in args.runs] if args.runs else list(DEFAULT_COMBINATIONS)
-    base = RunParameters(trials=args.trials, length=args.length, seed=args.seed, features=args.features,
-                         vgg_weights=args.vgg_weights, device=args.device, precision=args.precision,
-                         backend=args.backend, threads=args.threads, control=args.control, actions=args.actions,
-                         action_scale=args.action_scale, solver=args.solver, drives=args.drives)
+    base = RunParameters.of(model=_model_spec(args, MODEL_PRESETS["scp_run"], COMBINATION_OPTIONS), trials=args.trials,
+                         length=args.length, seed=args.seed, features=args.features, vgg_weights=args.vgg_weights,
+                         device=args.device, precision=args.precision, backend=args.backend, threads=args.threads,
+                         control=args.control, action_scale=args.action_scale)
     out = Path(args.out)
     with _executor(args) as executor:
         comparison = compare(out, combinations, base, progress=True, executor=executor)
@@ -332,38 +334,58 @@ def _add_run_settings(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--control", default=defaults.control,
                         help=f"also run every trial in a control world: {', '.join(CONTROLS)}; empty keeps only "
                              "the floor, static removes the movable objects (default: %(default)s)")
-    parser.add_argument("--actions", default=defaults.actions,
-                        help=f"what an action commands: {', '.join(ACTION_INTERFACES)}; velocity: a velocity "
-                             "target for 0.1 s, position: a displacement of the commanded position (default: "
-                             "%(default)s)")
-    parser.add_argument("--drives", default=defaults.drives,
-                        help=f"how the joints are driven: {', '.join(DRIVE_PROFILES)}; urdf: the robot file's drives, "
-                             "paper: the paper's simulator (pybullet velocity control at force 100,000, its robot "
-                             "variant), real: the real robot's controllers (docs/drives.md; default: %(default)s)")
     parser.add_argument("--action-scale", type=float, default=defaults.action_scale,
                         help="action values uniform in [-scale, scale], scale in (0, 1] (default: %(default)s)")
-    parser.add_argument("--solver", default=defaults.solver,
-                        help=f"how each step's constraint rows are solved: {', '.join(SOLVERS)} (default: "
-                             "%(default)s; docs/physics.md measures both against a fine reference)")
 
 
-def _add_robot_and_scene(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--robot", default="fetch",
-                        help=f"bundled robot ({', '.join(assets.bundled_robots())}) or a URDF path (default: fetch)")
-    parser.add_argument("--camera-link", default="eyes",
-                        help="link whose +x axis the camera looks along (default: eyes)")
-    parser.add_argument("--scene", default="apartment",
-                        help=f"bundled scene ({', '.join(assets.bundled_scenes())}) or a scene JSON path (default: "
-                             "apartment)")
-    parser.add_argument("--scene-seed", type=int, default=0,
-                        help="0: objects where the scene puts them; else moved at random on their surfaces")
-    parser.add_argument("--fixed-base", action="store_true",
-                        help="weld the robot's root link to the world (pybullet's useFixedBase), for an arm URDF "
-                             "without a 'world' link; start states mount it on a furniture top near an edge")
-    parser.add_argument("--camera-offset", type=_float_list, default=None, metavar="X,Y,Z,ROLL,PITCH,YAW",
-                        help="the camera's pose in the camera link's frame, metres and radians (roll, pitch, yaw "
-                             "about x, y, z), for a link whose origin is inside the robot (default: the link's "
-                             "origin and axes)")
+# What a comparison's combinations (ROBOT:SCENE[:SCENE_SEED]) give each run's model, not its flags.
+COMBINATION_OPTIONS = ("robot", "scene", "scene_seed")
+
+
+def _add_model_options(parser: argparse.ArgumentParser, preset: Any, leave_out: Sequence[str] = (),
+                       defaults: dict[str, str] | None = None) -> None:
+    """A flag for every model option (engine.model_spec, as the engine declares it) but those left out: --NAME
+    with the option's type and what it accepts; a flag not given leaves preset's value (defaults: how to say a
+    default that is not preset's)."""
+    group = parser.add_argument_group("model", "the robot, scene, camera and physics: each option as the engine "
+                                               "declares it (scpcore.engine.model_spec), checked by the engine")
+    for name, option in model_option_table().items():
+        if name in leave_out:
+            continue
+        default = getattr(preset, name)
+        shown = ",".join(f"{v:g}" for v in default) if option.kind == "reals" else (
+            ",".join(default) if isinstance(default, tuple) else default)
+        accepted = {"robot": f"a bundled robot ({', '.join(assets.bundled_robots())}) or a robot file",
+                    "scene": f"a bundled scene ({', '.join(assets.bundled_scenes())}) or a scene JSON",
+                    "dofs": "comma-separated joint names"}.get(name, option.accepted())
+        kind_arguments: dict[str, Any] = {
+            "switch": {"action": argparse.BooleanOptionalAction},
+            "real": {"type": float}, "integer": {"type": int}, "seed": {"type": int},
+            "reals": {"type": _float_list, "metavar": ",".join(["X"] * option.length)},
+        }.get(option.kind, {"type": _name_list} if name == "dofs" else {})
+        said = (defaults or {}).get(name, "none" if shown is None else shown)
+        group.add_argument("--" + name.replace("_", "-"), dest=name, default=None,
+                           help=f"{accepted} (default: {said})", **kind_arguments)
+
+
+def _model_spec(args: argparse.Namespace, preset: Any, leave_out: Sequence[str] = ()) -> Any:
+    """preset with the model flags that were given (InvalidArgumentError naming the flag for a value the option
+    does not take)."""
+    spec = preset
+    for name in model_option_table():
+        value = getattr(args, name, None)
+        if name in leave_out or value is None:
+            continue
+        try:
+            spec = spec.replace(**{name: value})
+        except InvalidArgumentError as error:
+            reason = str(error).removeprefix(f"{name}: ")
+            raise InvalidArgumentError(f"--{name.replace('_', '-')}: {reason}") from None
+    return spec
+
+
+def _name_list(text: str) -> tuple[str, ...]:
+    return tuple(name.strip() for name in text.split(",") if name.strip())
 
 
 def _add_start_options(parser: argparse.ArgumentParser) -> None:
@@ -380,7 +402,7 @@ def build_parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True)
 
     run = commands.add_parser("run", help="estimate the SCP of every DOF (the main job)")
-    _add_robot_and_scene(run)
+    _add_model_options(run, MODEL_PRESETS["scp_run"])
     _add_run_settings(run)
     run.add_argument("--threshold", type=float, default=None,
                      help="commuting threshold on the distance (default: 0.05 x the calibration scale)")
@@ -388,7 +410,6 @@ def build_parser() -> argparse.ArgumentParser:
                      help="comma-separated thresholds for the sweep (default: 11 from 0.005 to 0.5 x the scale)")
     run.add_argument("--layer", default=RunParameters().layer,
                      help="VGG16 layer whose output is compared (default: %(default)s)")
-    run.add_argument("--dofs", default=None, help="comma-separated joint names (default: every DOF)")
     run.add_argument("--out", default=None,
                      help="run directory (default: scp_runs/ROBOT_SCENE, e.g. scp_runs/fetch_apartment)")
     run.add_argument("--resume", action="store_true", help="continue the interrupted run in --out")
@@ -405,7 +426,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     objects = commands.add_parser("objects", help="which objects the robot can move, from SC-experiments on its "
                                                   "arm, scored against the scene's ground truth")
-    _add_robot_and_scene(objects)
+    # Discovery chooses its DOFs among the model's (--dofs below), so the model keeps every DOF.
+    _add_model_options(objects, MODEL_PRESETS["discovery"], leave_out=("dofs",))
     objects.add_argument("--trials", type=int, default=DEFAULT_TRIALS,
                          help=f"start states, one experiment per DOF from each (default: {DEFAULT_TRIALS})")
     objects.add_argument("--length", type=int, default=10, help="actions per sequence (default: 10)")
@@ -460,8 +482,8 @@ def build_parser() -> argparse.ArgumentParser:
                          "matched (default: 1)")
     rl.add_argument("--gradient-steps", type=int, default=None,
                     help="gradient steps per environment step (default: 1; DroQ's paper: 20)")
-    rl.add_argument("--solver", default=None, choices=("sequential_impulse", "direct", "generalized"),
-                    help="the environments' solver (default: the task's, scpcore.envs.gym.RL_SOLVERS)")
+    _add_model_options(rl, MODEL_PRESETS["environment"],
+                       defaults={"solver": "the task's (scpcore.envs.gym.RL_SOLVERS)"})
     rl.add_argument("--out", default=None, help="directory (default: scp_runs/rl or scp_runs/rl_quick)")
     rl.add_argument("--resume", action="store_true", help="continue the experiment in --out")
     rl.add_argument("--force", action="store_true",
@@ -474,6 +496,7 @@ def build_parser() -> argparse.ArgumentParser:
     compare.add_argument("--runs", nargs="+", default=None, metavar="ROBOT:SCENE[:SCENE_SEED]",
                          help="the runs (default: fetch and jackrabbot in the apartment and the office)")
     _add_run_settings(compare)
+    _add_model_options(compare, MODEL_PRESETS["scp_run"], leave_out=COMBINATION_OPTIONS)
     compare.add_argument("--out", default="scp_runs/compare", help="directory for the runs and the summary "
                                                                    "(default: %(default)s); finished runs are reused")
     _add_ray(compare)
@@ -495,9 +518,8 @@ def build_parser() -> argparse.ArgumentParser:
     replay.set_defaults(handler=command_replay)
 
     view = commands.add_parser("view", help="render the robot camera's view of a sampled start state to a PNG")
-    _add_robot_and_scene(view)
+    _add_model_options(view, MODEL_PRESETS["discovery"])
     view.add_argument("--seed", type=int, default=0, help="run seed whose trial 0 start state is shown (default: 0)")
-    view.add_argument("--dofs", default=None, help="comma-separated joint names (default: every DOF)")
     view.add_argument("--starts", choices=list(START_DISTRIBUTIONS), default="furniture",
                       help="start-state distribution (as for run; default: furniture)")
     _add_start_options(view)

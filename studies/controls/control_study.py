@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from scpcore.runs.files import stored_settings
 from scpcore.stats import wilson_interval
 from scpcore.sc.run import RunParameters, ScpRun
 
@@ -34,17 +35,17 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def profile_runs(drives: str) -> dict[str, RunParameters]:
     """The drive-profile study's runs under one profile (studies/drives/protocol.md), cheapest first."""
-    base = RunParameters(scene="apartment", control="empty", actions="velocity", drives=drives)
+    base = RunParameters.of(scene="apartment", control="empty", actions="velocity", drives=drives)
     runs: dict[str, RunParameters] = {}
     for seed in (0, 2026):
         for robot in ("fetch", "jackrabbot"):
             for starts in ("furniture", "reach"):
-                runs[f"{robot}_{starts}_s{seed}_velocity"] = replace(base, robot=robot, starts=starts, seed=seed)
+                runs[f"{robot}_{starts}_s{seed}_velocity"] = base.changed(robot=robot, starts=starts, seed=seed)
     for robot in ("fetch", "jackrabbot"):
         for starts in ("furniture", "reach"):
-            runs[f"{robot}_{starts}_s0_velocity_static"] = replace(base, robot=robot, starts=starts, seed=0,
+            runs[f"{robot}_{starts}_s0_velocity_static"] = base.changed(robot=robot, starts=starts, seed=0,
                                                                    control="static")
-    runs["fetch_reach_s0_velocity_400"] = replace(base, robot="fetch", starts="reach", seed=0, trials=400)
+    runs["fetch_reach_s0_velocity_400"] = base.changed(robot="fetch", starts="reach", seed=0, trials=400)
     return runs
 
 
@@ -53,29 +54,29 @@ def planned_runs(part: str, drives: str | None = None) -> dict[str, RunParameter
         if drives is None:
             raise SystemExit("--part profiles needs --drives")
         return profile_runs(drives)
-    base = RunParameters(scene="apartment", control="empty", drives="urdf")  # 0.7.0's runs: the robot files' drives
+    base = RunParameters.of(scene="apartment", control="empty", drives="urdf")  # 0.7.0's runs: the robot files' drives
     runs: dict[str, RunParameters] = {}
     if part in ("decomposition", "all"):
         for robot in ("fetch", "jackrabbot"):
             for starts in ("furniture", "reach"):
                 for seed in (0, 2026):
                     for actions in ("velocity", "position"):
-                        runs[f"{robot}_{starts}_s{seed}_{actions}"] = replace(base, robot=robot, starts=starts,
+                        runs[f"{robot}_{starts}_s{seed}_{actions}"] = base.changed(robot=robot, starts=starts,
                                                                               seed=seed, actions=actions)
     if part in ("sensitivity", "all"):
-        fetch = replace(base, robot="fetch", starts="furniture", seed=0, actions="velocity")
+        fetch = base.changed(robot="fetch", starts="furniture", seed=0, actions="velocity")
         for scale in (0.1, 0.3):
-            runs[f"fetch_furniture_s0_velocity_scale{scale}"] = replace(fetch, action_scale=scale)
+            runs[f"fetch_furniture_s0_velocity_scale{scale}"] = fetch.changed(action_scale=scale)
         for length in (5, 20):
-            runs[f"fetch_furniture_s0_velocity_length{length}"] = replace(fetch, length=length)
+            runs[f"fetch_furniture_s0_velocity_length{length}"] = fetch.changed(length=length)
         runs.setdefault("fetch_furniture_s0_velocity", fetch)
     if part in ("static", "all"):
         for robot in ("fetch", "jackrabbot"):
             for starts in ("furniture", "reach"):
-                runs[f"{robot}_{starts}_s0_velocity_static"] = replace(base, robot=robot, starts=starts, seed=0,
+                runs[f"{robot}_{starts}_s0_velocity_static"] = base.changed(robot=robot, starts=starts, seed=0,
                                                                        actions="velocity", control="static")
     if part in ("power", "all"):
-        runs["fetch_reach_s0_velocity_400"] = replace(base, robot="fetch", starts="reach", seed=0,
+        runs["fetch_reach_s0_velocity_400"] = base.changed(robot="fetch", starts="reach", seed=0,
                                                       actions="velocity", trials=400)
     return runs
 
@@ -96,11 +97,12 @@ def compact(name: str, summary: dict[str, Any]) -> dict[str, Any]:
     """What the study reports of one run: parameters, per-DOF SCP and decomposition, claims, agreement."""
     control = summary["control"]
     claims = control["claims"]
+    stored = stored_settings(summary["parameters"])
     return {
         "run": name,
-        "parameters": {**{k: summary["parameters"][k] for k in ("robot", "scene", "starts", "seed", "trials", "length",
-                                                                "actions", "action_scale", "control")},
-                       "drives": summary["parameters"].get("drives", "urdf")},
+        "parameters": {**{k: stored[k] for k in ("robot", "scene", "starts", "seed", "trials", "length", "actions",
+                                                 "action_scale", "control")},
+                       "drives": stored.get("drives", "urdf")},
         "threshold": summary["threshold"],
         "weights": summary["weights"]["kind"],
         "dofs": [{"dof": row["dof"], **{part: {k: row[part][k] for k in ("count", "of", "rate", "ci95")}

@@ -48,7 +48,7 @@ def measure_hold_still(folder: Path) -> dict[str, Any]:
     from scpcore.rl.parameters import RlParameters
 
     p = RlParameters()
-    model = scpcore.Model(p.robot, p.scene)
+    model = scpcore.Model(p.model_spec.robot, p.model_spec.scene)
     batch = EnvBatch(model, p.eval_starts, task=p.task, reward_type=p.reward_type, max_steps=EPISODE_STEPS,
                      sampler=START_DISTRIBUTIONS["reach"])
     state, _ = batch.reset([engine_seed(p.eval_seed + j) for j in range(p.eval_starts)])

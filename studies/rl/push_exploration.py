@@ -33,7 +33,7 @@ def moved_fractions(task: str, start: int, episodes: int, policy: str) -> dict[s
     from scpcore.rl.parameters import RlParameters
     from scpcore.stats import wilson_interval
 
-    p = RlParameters(task=task, library="sbx", envs_per_learner=8, solver="generalized")
+    p = RlParameters.of(task=task, library="sbx", envs_per_learner=8, solver="generalized")
     model = p.make_model()
     dofs = list(model.dof_names)
     batch = EnvBatch(model, episodes, task=p.task, reward_type=p.reward_type, dofs=dofs, max_steps=EPISODE_STEPS,

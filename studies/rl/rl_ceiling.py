@@ -52,7 +52,7 @@ def main() -> int:
     from scpcore.stats import wilson_interval
 
     seeded = {} if args.eval_seed is None else {"eval_seed": args.eval_seed}
-    p = RlParameters(task=args.task, solver=args.solver, **seeded)
+    p = RlParameters.of(task=args.task, solver=args.solver, **seeded)
     model = p.make_model()
     dofs = (list(model.dof_names) if args.dofs == "all" else list(ARM) if args.dofs == "arm"
             else args.dofs.split(","))
@@ -73,7 +73,7 @@ def main() -> int:
     record = {"scpcore": scpcore.__version__, "software": software_versions(), "task": p.task, "dofs": dofs,
               "fixed_start": args.fixed, "bank": args.bank, "model_fingerprint": model.fingerprint,
               "start_bank_seeds": start_seeds if args.fixed else None, "rate_per_start": per_start,
-              "drives": p.drives, "solver": p.model_solver, "action_scales": scales,
+              "drives": p.model_spec.drives, "solver": p.model_spec.solver, "action_scales": scales,
               "eval_seeds": f"engine_seed({p.eval_seed} + j), j < {args.starts}", "rate": reached / episodes,
               "wilson95": [low, high], "success": success.tolist(),
               "start_distance_m": np.concatenate([r.start_distance_m for r in results]).tolist(),

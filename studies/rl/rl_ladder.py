@@ -40,7 +40,7 @@ PASSING = 3
 def parameters(task: str, learner: str) -> Any:
     from scpcore.rl.parameters import RlParameters
 
-    return RlParameters(task=task, library="sbx", envs_per_learner=8, solver="generalized",
+    return RlParameters.of(task=task, library="sbx", envs_per_learner=8, solver="generalized",
                         **LEARNERS[learner])
 
 

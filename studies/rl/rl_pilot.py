@@ -60,7 +60,7 @@ def main() -> int:
 
     changes = dict(learner_change(text) for text in args.set)
     bank, dofs = RUNGS[args.rung]
-    parameters = RlParameters(task=args.task, steps=args.steps, checkpoints=args.steps // args.interval,
+    parameters = RlParameters.of(task=args.task, steps=args.steps, checkpoints=args.steps // args.interval,
                               start_bank_size=bank, **changes)
     model = parameters.make_model()
     parameters.validate(len(model.dof_names))
@@ -70,7 +70,7 @@ def main() -> int:
                         *(f"--set {text}" for text in args.set)])
     print(json.dumps({"rung": args.rung, "task": args.task, "dofs": acting, "start_bank_size": bank,
                       "learner": {name: getattr(parameters, name) for name in LEARNER_FIELDS}, "seed": args.seed,
-                      "drives": parameters.drives, "solver": parameters.model_solver,
+                      "drives": parameters.model_spec.drives, "solver": parameters.model_spec.solver,
                       "task_sizing": parameters.task_sizing(),
                       "action_scales": parameters.scales_of(model, acting), "scpcore": scpcore.__version__,
                       "command": command}), flush=True)

@@ -27,11 +27,17 @@ TIE_SCP = 0.98        # rule 3: DOFs at or above it under both solvers may swap 
 K = 4                 # v2's k
 
 
+def settings_of(summary: dict[str, Any]) -> dict[str, Any]:
+    from scpcore.runs.files import stored_settings
+
+    return stored_settings(summary["parameters"])
+
+
 def ranking_parameters(solver: str) -> Any:
     from scpcore.rl.experiment import scp_ranking_parameters
     from scpcore.rl.parameters import RlParameters
 
-    return scp_ranking_parameters(RlParameters(task="push", solver=solver))
+    return scp_ranking_parameters(RlParameters.of(task="push", solver=solver))
 
 
 def run(solver: str) -> None:
@@ -74,7 +80,7 @@ def compare(default: Path, generalized: Path) -> dict[str, Any]:
 
     return {"default_run": shown(default), "generalized_run": shown(generalized),
             "trials": summaries["default"]["parameters"]["trials"],
-            "solvers": {run: summary["parameters"]["solver"] for run, summary in summaries.items()},
+            "solvers": {run: settings_of(summary)["solver"] for run, summary in summaries.items()},
             "dofs": [{"dof": n, **{run: {"scp": scp[run][n], "ci95": summaries[run]["dofs"][i]["ci95"]}
                                    for run in summaries}} for i, n in enumerate(names)],
             "tau": tau, "tau_ci95": list(interval), "defined_resamples": defined,

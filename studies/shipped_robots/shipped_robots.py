@@ -46,10 +46,10 @@ def husky_urdf() -> Path:
 def main() -> None:
     stretch = Path(stretch_urdf.__file__).parent / "SE3" / "stretch_description_SE3_eoa_wrist_dw3_tool_sg3.urdf"
     runs = {
-        "stretch": RunParameters(robot=str(stretch), camera_link="camera_link", trials=30, drives="urdf"),
-        "husky": RunParameters(robot=str(husky_urdf()), camera_link="base_link",
+        "stretch": RunParameters.of(robot=str(stretch), camera_link="camera_link", trials=30, drives="urdf"),
+        "husky": RunParameters.of(robot=str(husky_urdf()), camera_link="base_link",
                                camera_offset=[0.5, 0.0, 0.4, 0.0, 0.0, 0.0], trials=30, drives="urdf"),
-        "r2d2": RunParameters(robot=str(Path(pybullet_data.getDataPath()) / "r2d2.urdf"), camera_link="head",
+        "r2d2": RunParameters.of(robot=str(Path(pybullet_data.getDataPath()) / "r2d2.urdf"), camera_link="head",
                               joint_limit_margin_s=0.0, trials=30, drives="urdf"),
     }
     lines = [f"# Shipped robots (scpcore {__version__}), 30 trials, apartment, VGG16, empty control", ""]

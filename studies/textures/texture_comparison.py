@@ -29,7 +29,7 @@ def run(directory: Path, robot: str, scene: str) -> dict[str, Any]:
     if (directory / "scp.json").is_file():
         return json.loads((directory / "scp.json").read_text())
     resume = (directory / "run.json").is_file()
-    parameters = None if resume else RunParameters(robot=robot, scene=scene, trials=30, seed=0, control="empty",
+    parameters = None if resume else RunParameters.of(robot=robot, scene=scene, trials=30, seed=0, control="empty",
                                                    drives="urdf")
     ScpRun(directory, parameters, resume=resume).run()
     return json.loads((directory / "scp.json").read_text())

@@ -25,7 +25,7 @@ from scpcore.cluster import ClusterError, RayExecutor, VersionSkewError, connect
 from scpcore.sc.run import RunParameters, ScpRun  # noqa: E402
 
 TRIALS = 6
-PARAMETERS = RunParameters(trials=TRIALS, features="pixel", threads=1)
+PARAMETERS = RunParameters.of(trials=TRIALS, features="pixel", threads=1)
 
 
 @pytest.fixture(scope="module")
@@ -162,7 +162,7 @@ def test_an_unreachable_address_is_named_within_the_timeout() -> None:
 def test_object_discovery_on_ray_records_what_it_records_in_one_process(cluster, tmp_path) -> None:
     from scpcore.objects import DiscoveryParameters, DiscoveryRun
 
-    parameters = DiscoveryParameters(trials=8, threads=1)
+    parameters = DiscoveryParameters.of(trials=8, threads=1)
     DiscoveryRun(tmp_path / "local", parameters, progress=False).run()
     with RayExecutor(actors=2) as executor:
         DiscoveryRun(tmp_path / "ray", parameters, progress=False, executor=executor).run()

@@ -145,9 +145,9 @@ def test_the_new_options_refuse_bad_values_with_typed_errors(apartment: scpcore.
     with pytest.raises(scpcore.InvalidArgumentError, match="max_steps"):
         world.settle(-1)
     with pytest.raises(scpcore.InvalidArgumentError, match="starts"):
-        RunParameters(starts="kitchen").validate()
+        RunParameters.of(starts="kitchen").validate()
     with pytest.raises(scpcore.InvalidArgumentError, match="settle_s"):
-        RunParameters(settle_s=-1.0).validate()
+        RunParameters.of(settle_s=-1.0).validate()
     with pytest.raises(scpcore.InvalidArgumentError, match="settle_s"):
         ExperimentRunner(apartment, settle_s=float("nan"))
     pool = Pool(apartment, num_threads=1)

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scpcore
+from scpcore.cli import main
 from scpcore.errors import InvalidArgumentError, ParseError
 from scpcore.sc.run import RunParameters, ScpRun
 
@@ -141,11 +142,13 @@ def test_a_user_urdf_takes_urdf_and_paper_and_real_is_refused_naming_the_choices
         scpcore.Model(robot, None, drives="real")
 
 
-def test_an_unknown_profile_is_refused_with_the_choices() -> None:
+def test_an_unknown_profile_is_refused_with_the_choices(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(InvalidArgumentError, match="drives: expected one of urdf, paper, real, got 'pybullet'"):
         scpcore.Model("fetch", None, drives="pybullet")
-    with pytest.raises(InvalidArgumentError, match=r"drives \(--drives\): expected one of urdf, paper, real"):
-        RunParameters(drives="fast").validate()
+    with pytest.raises(InvalidArgumentError, match="drives: expected one of urdf, paper, real, got 'fast'"):
+        RunParameters.of(drives="fast")
+    assert main(["run", "--drives", "fast", "--trials", "1"]) == 2
+    assert "--drives: expected one of urdf, paper, real" in capsys.readouterr().err
     options = scpcore.engine.binding.ffi.new("scp_model_options*")
     lib = scpcore.engine.binding.lib
     lib.scp_model_options_default(options)
@@ -260,8 +263,8 @@ def test_a_run_under_each_profile_gives_the_same_bytes_on_one_or_two_threads_and
         tmp_path: Path, drives: str) -> None:
     fast = dict(features="pixel", trials=3, length=4, dofs=["r_wheel_joint", "shoulder_pan_joint"], seed=3,
                 control="empty", drives=drives)
-    one = ScpRun(tmp_path / "one", RunParameters(**fast, threads=1), progress=False).run()
-    ScpRun(tmp_path / "two", RunParameters(**fast, threads=2), progress=False).run()
+    one = ScpRun(tmp_path / "one", RunParameters.of(**fast, threads=1), progress=False).run()
+    ScpRun(tmp_path / "two", RunParameters.of(**fast, threads=2), progress=False).run()
     log = (tmp_path / "one" / "experiments.jsonl").read_bytes()
     assert (tmp_path / "two" / "experiments.jsonl").read_bytes() == log
     assert json.loads((tmp_path / "one" / "run.json").read_text())["parameters"]["drives"] == drives

@@ -93,7 +93,7 @@ def test_the_sampler_mounts_a_fixed_arm_on_a_furniture_top_near_an_edge(tmp_path
 
 def test_an_scp_run_takes_a_fixed_base_arm(tmp_path: Path) -> None:
     urdf = write_arm(tmp_path, "panda_like", root_inertial=True)
-    parameters = RunParameters(robot=str(urdf), fixed_base=True, features="pixel", trials=2, length=3)
+    parameters = RunParameters.of(robot=str(urdf), fixed_base=True, features="pixel", trials=2, length=3)
     result = ScpRun(tmp_path / "run", parameters, progress=False).run()
     assert [e.name for e in result.estimates] == [f"joint{i}" for i in range(1, 8)]
     assert all(r["base_moved"] is False for r in result.summary["experiments"])

@@ -83,7 +83,7 @@ def test_every_urdf_of_the_stretch_package_loads_with_its_defaults_named() -> No
 @pytest.mark.slow  # a Stretch run of 249 meshes, 45 s
 def test_stretch_runs_an_scp_run_from_the_package_as_shipped(tmp_path: Path) -> None:
     urdf = next(u for u in stretch_urdfs() if u.name == "stretch_description_SE3_eoa_wrist_dw3_tool_sg3.urdf")
-    result = ScpRun(tmp_path / "run", RunParameters(
+    result = ScpRun(tmp_path / "run", RunParameters.of(
         robot=str(urdf), camera_link="camera_link", trials=2, features="pixel", control="none"), progress=False).run()
     assert [e.name for e in result.estimates][:2] == ["joint_right_wheel", "joint_left_wheel"]
     assert all(e.trials == 2 for e in result.estimates)
@@ -106,7 +106,7 @@ def test_husky_refuses_its_xacro_template_at_the_expression_and_loads_once_expan
     assert model.dof_names == ["front_left_wheel", "front_right_wheel", "rear_left_wheel", "rear_right_wheel"]
     assert not model.fixed_base and model.body_names[model.root_body_id] == "base_footprint"  # massless, fixed on
     assert sum("has no <limit>" in w for w in model.warnings) == 4
-    result = ScpRun(tmp_path / "run", RunParameters(
+    result = ScpRun(tmp_path / "run", RunParameters.of(
         robot=str(expanded), camera_link="base_link", camera_offset=[0.5, 0, 0.4, 0, 0, 0], trials=3,
         features="pixel", control="none"), progress=False).run()
     assert len(result.estimates) == 4
@@ -117,7 +117,7 @@ def test_r2d2s_pinned_gripper_refusal_names_the_margin_option_and_the_run_seed_a
         tmp_path: Path) -> None:
     r2d2 = pybullet_data_path() / "r2d2.urdf"
     out = tmp_path / "r2d2"
-    parameters = RunParameters(robot=str(r2d2), camera_link="head", trials=2, features="pixel",
+    parameters = RunParameters.of(robot=str(r2d2), camera_link="head", trials=2, features="pixel",
                                        control="none", seed=4)
     with pytest.raises(StartSamplingError) as refused:
         ScpRun(out, parameters, progress=False).run()

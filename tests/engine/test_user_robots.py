@@ -107,7 +107,7 @@ def test_a_fixed_base_arm_stays_bolted_where_its_urdf_puts_it(tmp_path: Path, ta
 def test_the_arm_joint_that_reaches_the_box_commutes_less(tmp_path: Path, table_scene_path: Path) -> None:
     urdf = tmp_path / "arm.urdf"
     urdf.write_text(TWO_JOINT_ARM)
-    parameters = RunParameters(robot=str(urdf), scene=str(table_scene_path), camera_link="eye", trials=40,
+    parameters = RunParameters.of(robot=str(urdf), scene=str(table_scene_path), camera_link="eye", trials=40,
                                seed=7, features="pixel", drives="urdf")  # the robot file's drives, tracked
     result = ScpRun(tmp_path / "run", parameters, progress=False).run()
     scp = {e.name: e for e in result.estimates}

@@ -278,7 +278,7 @@ def test_the_push_controller_pushes_most_development_objects_into_their_goals(ap
 
     # The controller's development episodes (protocol_v3_environment.md, amendment of 2026-12-25), not the
     # held-out ones its ceiling is read on.
-    p = RlParameters(task="push_clear")
+    p = RlParameters.of(task="push_clear")
     model = p.make_model()
     dofs = list(model.dof_names)
     seeds = [engine_seed(2_000_000 + j) for j in range(8)]

@@ -42,9 +42,9 @@ def test_scheduled_distractors_are_immovable_by_ground_truth_and_the_variant_is_
     assert len(model.scheduled_body_ids) == 13 and plain.scheduled_body_ids == []
     assert all(model.body_kinds[b] == "static" for b in model.scheduled_body_ids)
     assert model.object_count == plain.object_count and model.body_names == plain.body_names
-    assert DiscoveryParameters(distractors=True).model().scheduled_body_ids == model.scheduled_body_ids
+    assert DiscoveryParameters.of(distractors=True).build_model().scheduled_body_ids == model.scheduled_body_ids
 
 
 def test_a_bad_distractors_option_is_refused_by_name() -> None:
     with pytest.raises(scpcore.InvalidArgumentError, match="distractors: expected True or False"):
-        DiscoveryParameters(distractors="yes").model()  # type: ignore[arg-type]
+        DiscoveryParameters.of(distractors="yes").build_model()  # type: ignore[arg-type]

@@ -77,7 +77,7 @@ class Interrupted(Exception):
 
 @pytest.mark.slow  # two discoveries, 14 s
 def test_a_resumed_run_classifies_as_an_uninterrupted_one(tmp_path: Path, bench_files, reference) -> None:
-    parameters = DiscoveryParameters(robot=str(bench_files[0]), scene=str(bench_files[1]), trials=TRIALS,
+    parameters = DiscoveryParameters.of(robot=str(bench_files[0]), scene=str(bench_files[1]), trials=TRIALS,
                                      starts="anywhere", threads=2, fixed_base=True)
 
     def stop_after_ten(trial: int) -> None:
@@ -221,7 +221,7 @@ def test_bad_input_is_refused_by_name_and_nothing_is_written(tmp_path: Path, ben
         (dict(self_model_gain_error=float("nan")), scpcore.InvalidArgumentError, "self_model_gain_error.*got nan"),
     ]
     for change, error, message in cases:
-        parameters = DiscoveryParameters(**{**dict(robot=urdf, scene=str(bench_files[1]), starts="anywhere",
+        parameters = DiscoveryParameters.of(**{**dict(robot=urdf, scene=str(bench_files[1]), starts="anywhere",
                                                    fixed_base=True), **change})
         with pytest.raises(error, match=message):
             DiscoveryRun(out, parameters, progress=False)
@@ -235,7 +235,7 @@ def test_bad_input_is_refused_by_name_and_nothing_is_written(tmp_path: Path, ben
                               (heavy_fixture, r"elements\[4\].mass: only category 'object' has a mass")):
         scene = write_bench(tmp_path, elements, "wrong_truth")
         with pytest.raises(scpcore.ParseError, match=message):
-            DiscoveryRun(out, DiscoveryParameters(robot=urdf, scene=str(scene), fixed_base=True), progress=False)
+            DiscoveryRun(out, DiscoveryParameters.of(robot=urdf, scene=str(scene), fixed_base=True), progress=False)
         assert not out.exists()
     with pytest.raises(scpcore.InvalidArgumentError, match="no movable objects"):
         discover(scpcore.Model(urdf, no_movables, fixed_base=True), trials=2, starts="anywhere")

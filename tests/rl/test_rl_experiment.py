@@ -53,7 +53,7 @@ def record(condition: str, seed: int, success: list[float]) -> dict:
 
 def test_a_failed_gate_leaves_every_contrast_unread_and_a_passed_one_reads_the_tests() -> None:
     conditions = {c: ["d0"] for c in ("all", "scp_low", "scp_high", "kinematic")} | {"random": {"0": ["d0"]}}
-    p = RlParameters(seeds=8)
+    p = RlParameters.of(seeds=8)
     rng = np.random.default_rng(1)
     runs = []
     for seed in range(8):
@@ -76,7 +76,7 @@ def test_the_verdicts_read_better_worse_equivalent_undecided_and_a_failed_gate_f
     (worse), within 0.01 of kinematic (equivalent), and against random's noise (undecided); the same runs with
     condition all below the gate read nothing."""
     conditions = {c: ["d0"] for c in ("all", "scp_low", "scp_high", "kinematic")} | {"random": {"0": ["d0"]}}
-    p = RlParameters(seeds=8)
+    p = RlParameters.of(seeds=8)
     rng = np.random.default_rng(3)
 
     def runs(all_success: float) -> list[dict]:
@@ -145,33 +145,33 @@ def test_learner_options_out_of_range_are_refused_by_name() -> None:
                              (dict(n_critics=0), "n_critics and gradient_steps: at least 1"),
                              (dict(gradient_steps=0), "n_critics and gradient_steps: at least 1")):
         with pytest.raises(scpcore.InvalidArgumentError, match=message):
-            RlParameters(**changes).validate(10)
+            RlParameters.of(**changes).validate(10)
 
 
 def test_each_seed_trains_on_its_own_bank_the_same_in_every_condition_and_old_runs_keep_theirs() -> None:
     fixed = RlParameters()
     assert fixed.fixed_start and [fixed.start_bank_seed(s) for s in range(4)] == [0, 1, 2, 3]
-    banked = RlParameters(start_bank_size=256)
+    banked = RlParameters.of(start_bank_size=256)
     assert not banked.fixed_start and [banked.start_bank_seed(s) for s in range(3)] == [0, 256, 512]
-    shared = RlParameters(start_bank_size=256, start_bank_per_seed=False)
+    shared = RlParameters.of(start_bank_size=256, start_bank_per_seed=False)
     assert {shared.start_bank_seed(s) for s in range(8)} == {0}
     # A run stored before v2 trained every seed on the bank of seeds 0..B-1, and is read so.
     stored = {**vars(banked), "net_arch": [64, 64]}
     del stored["start_bank_per_seed"]
     assert RlParameters.from_stored(stored).start_bank_seed(5) == 0
     with pytest.raises(scpcore.InvalidArgumentError, match="start_bank_size: at least 1, got 0"):
-        RlParameters(start_bank_size=0).validate(10)
+        RlParameters.of(start_bank_size=0).validate(10)
 
 
 def test_the_gradient_steps_per_call_follow_the_environments_per_call_and_droq_is_sacs_dropout_form() -> None:
     from scpcore.rl.learner import DROQ_DROPOUT, learner_arguments
 
-    sac = learner_arguments(RlParameters(envs_per_learner=8, gradient_steps=2))
+    sac = learner_arguments(RlParameters.of(envs_per_learner=8, gradient_steps=2))
     assert sac["gradient_steps"] == 16 and sac["tau"] == 0.005 and "policy_delay" not in sac
-    droq = learner_arguments(RlParameters(library="sbx", algorithm="droq", gradient_steps=20))
+    droq = learner_arguments(RlParameters.of(library="sbx", algorithm="droq", gradient_steps=20))
     assert droq["gradient_steps"] == 20 and droq["policy_delay"] == 20
     assert droq["policy_kwargs"] == dict(net_arch=[64, 64], n_critics=2, dropout_rate=DROQ_DROPOUT, layer_norm=True)
-    crossq = learner_arguments(RlParameters(library="sbx", algorithm="crossq", net_arch=()))
+    crossq = learner_arguments(RlParameters.of(library="sbx", algorithm="crossq", net_arch=()))
     assert "tau" not in crossq and "net_arch" not in crossq["policy_kwargs"]  # no target networks; its own sizes
 
 
@@ -190,7 +190,7 @@ def test_sbx_learners_train_with_hindsight_replay_on_several_environments_per_ca
     from scpcore.rl.learner import make_learner
 
     model = scpcore.Model("fetch", "apartment")
-    parameters = RlParameters(library="sbx", algorithm=algorithm, envs_per_learner=2, steps=300, checkpoints=2,
+    parameters = RlParameters.of(library="sbx", algorithm=algorithm, envs_per_learner=2, steps=300, checkpoints=2,
                               learning_starts=120, batch_size=32, eval_starts=2,
                               gradient_steps=2 if algorithm == "droq" else 1)
     parameters.validate(len(model.dof_names))
@@ -207,7 +207,7 @@ def test_sbx_learners_train_with_hindsight_replay_on_several_environments_per_ca
 @pytest.mark.slow  # TQC training, 20 s
 def test_tqc_with_hindsight_replay_trains_and_reports_each_checkpoint_as_it_comes() -> None:
     model = scpcore.Model("fetch", "apartment")
-    parameters = RlParameters(algorithm="tqc", n_critics=1, steps=300, checkpoints=2, learning_starts=100,
+    parameters = RlParameters.of(algorithm="tqc", n_critics=1, steps=300, checkpoints=2, learning_starts=100,
                               batch_size=32, eval_starts=2, start_bank_size=4)
     parameters.validate(len(model.dof_names))
     seen: list[dict] = []

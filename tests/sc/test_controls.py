@@ -142,7 +142,7 @@ def test_the_claims_are_tested_on_the_scp_and_on_its_environmental_part() -> Non
 
 @pytest.mark.slow  # 25 s
 def test_a_run_stores_the_decomposition_and_reads_it_back_on_resume(tmp_path: Path) -> None:
-    parameters = RunParameters(features="pixel", trials=3, length=4, seed=3, control="empty",
+    parameters = RunParameters.of(features="pixel", trials=3, length=4, seed=3, control="empty",
                                dofs=["r_wheel_joint", "shoulder_pan_joint", "wrist_flex_joint"])
     result = ScpRun(tmp_path / "run", parameters, progress=False).run()
     control = result.summary["control"]
@@ -164,15 +164,15 @@ def test_a_run_stores_the_decomposition_and_reads_it_back_on_resume(tmp_path: Pa
 def test_unknown_control_and_action_values_are_refused_naming_the_option_and_the_choices(
         capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(scpcore.InvalidArgumentError, match="control.*none, empty, static.*'world'"):
-        RunParameters(control="world").validate()
+        RunParameters.of(control="world").validate()
     with pytest.raises(scpcore.InvalidArgumentError, match="actions.*velocity, position.*'torque'"):
-        RunParameters(actions="torque").validate()
+        RunParameters.of(actions="torque").validate()
     with pytest.raises(scpcore.InvalidArgumentError, match="actions.*velocity, position"):
         scpcore.Model("fetch", None, actions="torque")
     with pytest.raises(scpcore.InvalidArgumentError, match="scene_content.*all, static, floor"):
         scpcore.Model("fetch", None, scene_content="walls")
     with pytest.raises(scpcore.InvalidArgumentError, match="action_scale"):
-        RunParameters(action_scale=1.5).validate()
+        RunParameters.of(action_scale=1.5).validate()
     assert main(["run", "--control", "world", "--trials", "1"]) == 2
     assert "--control" in capsys.readouterr().err
     assert main(["run", "--actions", "torque", "--trials", "1"]) == 2
@@ -210,7 +210,7 @@ def test_action_scale_scales_the_same_draws() -> None:
 def test_fetchs_wheels_fail_to_commute_without_a_world_and_its_torso_never_does(tmp_path: Path) -> None:
     """Measured with 0.7.0 (VGG16, 30 trials, four apartment runs): the wheels' intrinsic rate was 0.67-0.90,
     all of it effort saturation. Checked here with the pixel distance on 20 trials."""
-    parameters = RunParameters(features="pixel", trials=20, seed=11, control="empty", drives="urdf",
+    parameters = RunParameters.of(features="pixel", trials=20, seed=11, control="empty", drives="urdf",
                                dofs=["r_wheel_joint", "l_wheel_joint", "torso_lift_joint"])
     ScpRun(tmp_path / "run", parameters, progress=False).run()
     check_wheels_fail_without_a_world(recompute(tmp_path / "run"))

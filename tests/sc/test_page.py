@@ -21,7 +21,7 @@ PARAMETERS = dict(features="pixel", trials=6, length=4, dofs=["r_wheel_joint", "
 @pytest.fixture(scope="module")
 def run_directory(tmp_path_factory: pytest.TempPathFactory) -> Path:
     directory = tmp_path_factory.mktemp("page") / "run"
-    ScpRun(directory, RunParameters(**PARAMETERS), progress=False).run()
+    ScpRun(directory, RunParameters.of(**PARAMETERS), progress=False).run()
     return directory
 
 

@@ -27,20 +27,20 @@ def rerun(directory: Path, parameters: RunParameters):
 @pytest.mark.study
 @pytest.mark.parametrize("seed", SEEDS)
 def test_fetch_in_the_apartment_reproduces_the_scp_hierarchy(tmp_path: Path, seed: int) -> None:
-    check_fetch_hierarchy(rerun(tmp_path / "fetch", RunParameters(trials=40, seed=seed, control="none", drives="urdf")))
+    check_fetch_hierarchy(rerun(tmp_path / "fetch", RunParameters.of(trials=40, seed=seed, control="none", drives="urdf")))
 
 
 @pytest.mark.study
 @pytest.mark.parametrize("seed", SEEDS)
 def test_jackrabbot_in_the_apartment_reaches_the_same_conclusions(tmp_path: Path, seed: int) -> None:
-    parameters = RunParameters(robot="jackrabbot", trials=40, seed=seed, control="none", dofs=PAPER_JACKRABBOT_DOFS,
+    parameters = RunParameters.of(robot="jackrabbot", trials=40, seed=seed, control="none", dofs=PAPER_JACKRABBOT_DOFS,
                                drives="urdf")
     check_jackrabbot_conclusions(rerun(tmp_path / "jackrabbot", parameters))
 
 
 @pytest.mark.study
 def test_fetch_ranks_its_dofs_alike_in_the_apartment_and_the_office(tmp_path: Path) -> None:
-    apartment, office = (rerun(tmp_path / scene, RunParameters(scene=scene, trials=30, seed=2026, control="none",
+    apartment, office = (rerun(tmp_path / scene, RunParameters.of(scene=scene, trials=30, seed=2026, control="none",
                                                                        drives="urdf"))
                          for scene in ("apartment", "office"))
     check_ranks_alike(apartment, office)

@@ -59,7 +59,7 @@ def summary_numbers(directory: Path) -> tuple[list, list]:
 
 
 def test_a_run_writes_its_outputs_and_every_distance(tmp_path: Path) -> None:
-    result = ScpRun(tmp_path / "run", RunParameters(**FAST), progress=False).run()
+    result = ScpRun(tmp_path / "run", RunParameters.of(**FAST), progress=False).run()
     for name in ("scp.json", "scp.csv", "scp.png", "sweep.png", "experiments.jsonl", "calibration.json"):
         assert (tmp_path / "run" / name).is_file(), name
     dofs, experiments = summary_numbers(tmp_path / "run")
@@ -107,7 +107,7 @@ def test_a_trial_log_records_each_trial_once_across_reopening(tmp_path: Path) ->
 @pytest.mark.slow  # a killed and a whole run, 45 s
 def test_resume_after_a_kill_gives_the_uninterrupted_result(tmp_path: Path) -> None:
     reference = tmp_path / "reference"
-    ScpRun(reference, RunParameters(**FAST), progress=False).run()
+    ScpRun(reference, RunParameters.of(**FAST), progress=False).run()
 
     interrupted = tmp_path / "interrupted"
     command = [sys.executable, "-m", "scpcore.cli", "run", "--features", "pixel", "--trials", "5", "--length", "4",
@@ -131,16 +131,16 @@ def test_resume_after_a_kill_gives_the_uninterrupted_result(tmp_path: Path) -> N
 
 
 def test_a_run_refuses_to_overwrite_and_resume_needs_a_run(tmp_path: Path) -> None:
-    ScpRun(tmp_path / "run", RunParameters(**{**FAST, "trials": 1}), progress=False).run()
+    ScpRun(tmp_path / "run", RunParameters.of(**{**FAST, "trials": 1}), progress=False).run()
     with pytest.raises(scpcore.InvalidArgumentError, match="already holds a run"):
-        ScpRun(tmp_path / "run", RunParameters(**FAST))
+        ScpRun(tmp_path / "run", RunParameters.of(**FAST))
     with pytest.raises(scpcore.InvalidArgumentError, match="holds no run"):
         ScpRun(tmp_path / "empty", resume=True)
 
 
 def test_a_resume_whose_setup_changed_is_refused_naming_the_field_unless_forced(tmp_path: Path) -> None:
     directory = tmp_path / "run"
-    ScpRun(directory, RunParameters(**{**FAST, "trials": 1}), progress=False).run()
+    ScpRun(directory, RunParameters.of(**{**FAST, "trials": 1}), progress=False).run()
     run_file = directory / "run.json"
     stored = json.loads(run_file.read_text())
     pinned = dict(stored["resolved"])
@@ -154,14 +154,14 @@ def test_a_resume_whose_setup_changed_is_refused_naming_the_field_unless_forced(
     assert overrides[0]["changes"] == [{"field": "gl_renderer", "was": "another renderer",
                                         "now": pinned["gl_renderer"]}]
     with pytest.raises(scpcore.InvalidArgumentError, match="--force only applies to --resume"):
-        ScpRun(tmp_path / "other", RunParameters(**FAST), force=True)
+        ScpRun(tmp_path / "other", RunParameters.of(**FAST), force=True)
 
 
 def test_an_unwritable_output_directory_is_a_clear_error(tmp_path: Path) -> None:
     blocked = tmp_path / "file"
     blocked.write_text("not a directory")
     with pytest.raises(scpcore.ScpIOError, match="cannot write to output directory"):
-        ScpRun(blocked / "run", RunParameters(**FAST))
+        ScpRun(blocked / "run", RunParameters.of(**FAST))
 
 
 def test_a_run_with_a_bad_robot_scene_dof_or_weights_file_writes_nothing(tmp_path: Path) -> None:
@@ -170,7 +170,7 @@ def test_a_run_with_a_bad_robot_scene_dof_or_weights_file_writes_nothing(tmp_pat
                           ({"dofs": ["no_such_joint"]}, scpcore.InvalidArgumentError),
                           ({"features": "vgg16", "vgg_weights": str(tmp_path / "missing.pth")}, scpcore.ScpError)):
         with pytest.raises(error):
-            ScpRun(tmp_path / "run", RunParameters(**{**FAST, **change}))
+            ScpRun(tmp_path / "run", RunParameters.of(**{**FAST, **change}))
         assert not (tmp_path / "run").exists(), change
 
 
@@ -183,7 +183,7 @@ def test_a_run_with_a_bad_robot_scene_dof_or_weights_file_writes_nothing(tmp_pat
 ])
 def test_bad_run_parameters_are_named(tmp_path: Path, change: dict, message: str) -> None:
     with pytest.raises(scpcore.InvalidArgumentError, match=message):
-        ScpRun(tmp_path / "run", RunParameters(**{**FAST, **change}))
+        ScpRun(tmp_path / "run", RunParameters.of(**{**FAST, **change}))
 
 
 @pytest.mark.slow  # 12 s: the test command's budget; the CLI's other tests stay in it
@@ -204,14 +204,15 @@ def test_the_command_line_run_prints_the_table(tmp_path: Path) -> None:
 
 def test_a_run_on_the_direct_solver_pins_it_and_its_model_in_run_json_and_an_unknown_solver_is_refused(
         tmp_path: Path) -> None:
-    parameters = RunParameters(**{**FAST, "trials": 2, "solver": "direct"})
+    parameters = RunParameters.of(**{**FAST, "trials": 2, "solver": "direct"})
     result = ScpRun(tmp_path / "run", parameters, progress=False).run()
-    assert result.summary["parameters"]["solver"] == "direct"
+    assert result.summary["parameters"]["model"]["solver"] == "direct"
     pinned = json.loads((tmp_path / "run" / "run.json").read_text())
-    assert pinned["parameters"]["solver"] == "direct"
-    direct = scpcore.Model("fetch", "apartment", dofs=FAST["dofs"], solver="direct", drives=parameters.drives)
+    assert pinned["parameters"]["model"]["solver"] == "direct"
+    assert RunParameters.from_stored(pinned["parameters"]) == parameters
+    direct = scpcore.Model("fetch", "apartment", dofs=FAST["dofs"], solver="direct", drives=parameters.model.drives)
     assert pinned["resolved"]["model_fingerprint"] == direct.fingerprint
     assert direct.fingerprint != scpcore.Model("fetch", "apartment", dofs=FAST["dofs"],
-                                               drives=parameters.drives).fingerprint
+                                               drives=parameters.model.drives).fingerprint
     with pytest.raises(scpcore.InvalidArgumentError, match="solver"):
-        RunParameters(**{**FAST, "solver": "pgs"}).validate()
+        RunParameters.of(**{**FAST, "solver": "pgs"}).validate()

@@ -97,20 +97,6 @@ inline scp::World& world_of(const scp_world* world) {
     return *world->world;
 }
 
-inline std::vector<std::string> split_names(const char* text) {
-    std::vector<std::string> names;
-    if (!text) return names;
-    std::stringstream stream(text);
-    std::string name;
-    while (std::getline(stream, name, ',')) {
-        const size_t first = name.find_first_not_of(" \t");
-        const size_t last = name.find_last_not_of(" \t");
-        if (first == std::string::npos) continue;
-        names.push_back(name.substr(first, last - first + 1));
-    }
-    return names;
-}
-
 inline void copy_text(char* out, size_t size, const std::string& text) {
     std::strncpy(out, text.c_str(), size - 1);
     out[size - 1] = '\0';

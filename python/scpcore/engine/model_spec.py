@@ -14,7 +14,7 @@ from ..errors import InvalidArgumentError
 from .binding import check, ffi, lib
 from .options import enum_names
 
-__all__ = ["ModelOption", "model_option_table", "ModelSpec", "PYTHON_NAMES", "MODEL_PRESETS"]
+__all__ = ["ModelOption", "model_option_table", "ModelSpec", "PYTHON_NAMES", "MODEL_PRESETS", "split_model_settings"]
 
 OPTION_KINDS = enum_names("scp_option_kind", "SCP_OPTION_")
 _KIND_NAMES = {number: name for name, number in OPTION_KINDS.items()}
@@ -236,3 +236,14 @@ MODEL_PRESETS: dict[str, Any] = {
     "discovery": ModelSpec(),
     "environment": ModelSpec(),
 }
+
+
+def split_model_settings(settings: dict[str, Any], preset: Any) -> tuple[Any, dict[str, Any]]:
+    """A run kind's settings given flat (keyword arguments, or parameters stored before they held a ModelSpec,
+    0.21): the model options among them applied to preset (a "model" entry, a ModelSpec or its dict, replaces
+    preset), and the other settings as given."""
+    rest = dict(settings)
+    model = rest.pop("model", None)
+    spec = preset if model is None else model if isinstance(model, ModelSpec) else ModelSpec(**model)
+    changes = {name: rest.pop(name) for name in list(rest) if name in _TABLE}
+    return spec.replace(**changes), rest

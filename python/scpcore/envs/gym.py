@@ -30,6 +30,7 @@ table)."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any, Sequence
 
 import gymnasium
@@ -38,6 +39,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 
 from ..engine.model import Model
+from ..engine.model_spec import MODEL_PRESETS, model_option_table
 from ..engine.options import TaskRegistration, goal_conditioned_task_names, task_names, task_registrations
 from ..engine.starts import START_DISTRIBUTIONS
 from ..errors import InvalidArgumentError
@@ -98,51 +100,98 @@ def engine_seed(seed: int) -> int:
     return _seed_of(gymnasium.utils.seeding.np_random(int(seed))[0])
 
 
-def make_model(robot: str, scene: str, task: str, drives: str | None, actions: str | None,
-               solver: str | None) -> Model:
-    """The model behind an environment made by name: the registered defaults where an argument is None."""
-    return Model(robot, scene, drives=drives or RL_DRIVES, actions=actions or "velocity",
-                 solver=solver or RL_SOLVERS.get(task, "sequential_impulse"))
+def environment_preset(task: str) -> Any:
+    """The model options of a task's environments: the environment preset (the robot file's drives, RL_DRIVES,
+    velocity actions) with the task's solver (RL_SOLVERS)."""
+    return MODEL_PRESETS["environment"].replace(drives=RL_DRIVES, solver=RL_SOLVERS.get(task, "sequential_impulse"))
 
 
-def make_batch(count: int, settings: dict[str, Any], num_threads: int, autoreset: str = "next_step") -> EnvBatch:
-    """The engine batch behind every class here (settings: the classes' keyword arguments): images when they are
-    observed or rendered; the action scales resolved."""
-    s = settings
-    if s["render_mode"] not in (None, "rgb_array"):
-        raise InvalidArgumentError(f"render_mode: expected None or 'rgb_array', got {s['render_mode']!r}")
-    model = s["model"]
-    if model is not None:
-        given = [name for name in ("drives", "actions", "solver") if s[name] is not None]
-        if given:
-            raise InvalidArgumentError(f"{', '.join(given)}: set by the model when one is given (Model(...))")
-    else:
-        model = make_model(s["robot"], s["scene"], s["task"], s["drives"], s["actions"], s["solver"])
-    max_steps = s["max_steps"]
-    if s.get("max_episode_steps") is not None:  # what gymnasium's make_vec passes from the spec
-        if max_steps is not None and max_steps != s["max_episode_steps"]:
-            raise InvalidArgumentError(f"max_episode_steps ({s['max_episode_steps']}) and max_steps ({max_steps}) "
+@dataclass(frozen=True)
+class EnvSettings:
+    """Every setting of the classes here but the vector classes' num_envs and num_threads. model: a Model to use
+    as it is (a user URDF and scene, fixed base), or the model's options (a ModelSpec; None: the task's,
+    environment_preset). dofs: the acting DOFs (default: every DOF). starts: the start-state distribution
+    ("reach", default; "anywhere" for a fixed-base arm). start_bank_size: 0, a fresh start per episode; B, a bank
+    of B starts (entry j the fresh start of seed start_bank_seed + j), restored. max_episode_steps: what
+    gymnasium's make_vec passes from the spec (give it or max_steps)."""
+
+    model: Any = None
+    task: str = "push"
+    reward_type: str = "shaped"
+    dofs: tuple[str, ...] | None = None
+    max_steps: int | None = None
+    image_observation: bool = False
+    render_mode: str | None = None
+    width: int | None = None
+    height: int | None = None
+    backend: str = "auto"
+    starts: str = "reach"
+    goal_range_m: tuple[float, float] | None = None
+    success_radius_m: float | None = None
+    start_bank_size: int = 0
+    start_bank_seed: int = 0
+    action_scales: str | Sequence[float] | None = "grip"
+    object_max_distance_m: float | None = None
+    max_episode_steps: int | None = None
+
+    @classmethod
+    def of(cls, settings: dict[str, Any], **class_defaults: Any) -> "EnvSettings":
+        """A class's keyword arguments (settings over its class_defaults): the settings above by name, and any model
+        option (robot="jackrabbot", drives="paper", solver="direct", ...) applied to the task's preset (or to a
+        ModelSpec given as model; not with a Model, which fixes them)."""
+        merged = {**class_defaults, **settings}
+        # dofs are the environment's acting DOFs, chosen among the model's (which keeps every DOF).
+        options = {name: merged.pop(name) for name in list(merged) if name in model_option_table() and name != "dofs"}
+        unknown = sorted(set(merged) - set(cls.__dataclass_fields__))
+        if unknown:
+            raise InvalidArgumentError(f"{', '.join(unknown)}: neither an environment setting (EnvSettings) nor a "
+                                       "model option (scpcore.engine.model_spec)")
+        given = {name: value for name, value in options.items() if value is not None}  # None: the task's
+        model = merged.pop("model", None)
+        if isinstance(model, Model):
+            if given:
+                raise InvalidArgumentError(f"{', '.join(given)}: set by the model when one is given (Model(...))")
+        else:
+            model = (model if model is not None else environment_preset(merged.get("task", cls.task))).replace(**given)
+        if merged.get("dofs") is not None:
+            merged["dofs"] = tuple(merged["dofs"])
+        return cls(model=model, **merged)
+
+    def make_model(self) -> Model:
+        return self.model if isinstance(self.model, Model) else Model(spec=self.model)
+
+
+def make_batch(count: int, s: EnvSettings, num_threads: int, autoreset: str = "next_step") -> EnvBatch:
+    """The engine batch behind every class here: images when they are observed or rendered; the action scales
+    resolved."""
+    if s.render_mode not in (None, "rgb_array"):
+        raise InvalidArgumentError(f"render_mode: expected None or 'rgb_array', got {s.render_mode!r}")
+    model = s.make_model()
+    max_steps = s.max_steps
+    if s.max_episode_steps is not None:
+        if max_steps is not None and max_steps != s.max_episode_steps:
+            raise InvalidArgumentError(f"max_episode_steps ({s.max_episode_steps}) and max_steps ({max_steps}) "
                                        "differ; give one")
-        max_steps = s["max_episode_steps"]
-    scales = s["action_scales"]
+        max_steps = s.max_episode_steps
+    scales = s.action_scales
+    dofs = list(s.dofs) if s.dofs is not None else None
     if isinstance(scales, str):
         if scales != "grip":
             raise InvalidArgumentError(f"action_scales: expected 'grip', None or one scale per acting DOF, got "
                                        f"{scales!r}")
-        scales = action_scales_for(model, s["dofs"])
-    return EnvBatch(model, count, images=s["image_observation"] or s["render_mode"] == "rgb_array",
-                    sampler=_sampler(s["starts"]), task=s["task"], dofs=s["dofs"], max_steps=max_steps,
-                    width=s["width"], height=s["height"], num_threads=num_threads, backend=s["backend"],
-                    goal_range_m=s["goal_range_m"], success_radius_m=s["success_radius_m"],
-                    reward_type=s["reward_type"], start_bank_size=s["start_bank_size"],
-                    start_bank_seed=s["start_bank_seed"], autoreset=autoreset, action_scales=scales,
-                    object_max_distance_m=s["object_max_distance_m"])
+        scales = action_scales_for(model, dofs)
+    return EnvBatch(model, count, images=s.image_observation or s.render_mode == "rgb_array",
+                    sampler=_sampler(s.starts), task=s.task, dofs=dofs, max_steps=max_steps,
+                    width=s.width, height=s.height, num_threads=num_threads, backend=s.backend,
+                    goal_range_m=s.goal_range_m, success_radius_m=s.success_radius_m,
+                    reward_type=s.reward_type, start_bank_size=s.start_bank_size,
+                    start_bank_seed=s.start_bank_seed, autoreset=autoreset, action_scales=scales,
+                    object_max_distance_m=s.object_max_distance_m)
 
 
-def settings_of(arguments: dict[str, Any], **fixed: Any) -> dict[str, Any]:
-    """A class's keyword arguments as make_batch reads them."""
-    settings = {k: v for k, v in arguments.items() if k not in ("self", "__class__", "num_envs", "num_threads")}
-    settings.update(fixed)
+def _checked_reward_type(settings: EnvSettings) -> EnvSettings:
+    if settings.reward_type not in ("sparse", "dense"):
+        raise InvalidArgumentError(f"reward_type: expected 'sparse' or 'dense', got {settings.reward_type!r}")
     return settings
 
 
@@ -195,9 +244,10 @@ class _SingleEnv(gymnasium.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
-    def __init__(self, settings: dict[str, Any]) -> None:
-        self.render_mode = settings["render_mode"]
-        self.image_observation = settings["image_observation"]
+    def __init__(self, settings: EnvSettings) -> None:
+        self.settings = settings
+        self.render_mode = settings.render_mode
+        self.image_observation = settings.image_observation
         self._batch = make_batch(1, settings, num_threads=1)
         self.model = self._batch.model
         self.action_space = action_space(self._batch)
@@ -237,25 +287,16 @@ class _SingleEnv(gymnasium.Env):
 
 
 class ScpEnv(_SingleEnv):
-    """One task environment with the flat observation vector (scp_env_info) and the task's shaped reward, or with
-    image_observation a dict of it ("state") and the camera image. Actions in [-1, 1] on `dofs` (default: every
-    DOF). starts: the start-state distribution ("reach", default; "anywhere" for a fixed-base arm). model: a Model
-    to use instead of robot and scene (a user URDF and scene, fixed base). start_bank_size: 0, a fresh start per
-    episode; B, a bank of B starts (entry j the fresh start of seed start_bank_seed + j), restored."""
+    """One task environment (default: push) with the flat observation vector (scp_env_info) and the task's shaped
+    reward, or with image_observation a dict of it ("state") and the camera image. Actions in [-1, 1] on `dofs`.
+    settings: EnvSettings's by name and any model option (robot="jackrabbot", ...; EnvSettings.of)."""
 
-    def __init__(self, robot: str = "fetch", scene: str = "apartment", task: str = "push",
-                 dofs: Sequence[str] | None = None, max_steps: int | None = None, image_observation: bool = False,
-                 render_mode: str | None = None, width: int | None = None, height: int | None = None,
-                 backend: str = "auto", starts: str = "reach", goal_range_m: tuple[float, float] | None = None,
-                 success_radius_m: float | None = None, model: Model | None = None, start_bank_size: int = 0,
-                 start_bank_seed: int = 0, drives: str | None = None, actions: str | None = None,
-                 solver: str | None = None, action_scales: str | Sequence[float] | None = "grip",
-                 object_max_distance_m: float | None = None, max_episode_steps: int | None = None) -> None:
-        super().__init__(settings_of(locals(), reward_type="shaped"))
+    def __init__(self, **settings: Any) -> None:
+        super().__init__(EnvSettings.of(settings, reward_type="shaped"))
         state = flat_observation_space(self._batch)
         self.observation_space = (spaces.Dict({"state": state, "image": spaces.Box(0, 255, self._batch.image_shape,
                                                                                    np.uint8)})
-                                  if image_observation else state)
+                                  if self.image_observation else state)
 
     def _observation(self, state: np.ndarray, images: np.ndarray | None) -> Any:
         if self.image_observation:
@@ -267,20 +308,13 @@ class ScpEnv(_SingleEnv):
 class ScpGoalEnv(_SingleEnv):
     """One goal-conditioned task environment (tasks: scpcore.engine.goal_conditioned_task_names()) in
     gymnasium-robotics' GoalEnv conventions. Goals are in the episode's start frame (the robot base when the episode
-    began); the observation holds no goal, so a relabelled goal leaves it true. Other arguments as ScpEnv."""
+    began); the observation holds no goal, so a relabelled goal leaves it true. Default task reach_point,
+    reward_type "sparse" (or "dense"); settings as ScpEnv's."""
 
-    def __init__(self, robot: str = "fetch", scene: str = "apartment", task: str = "reach_point",
-                 reward_type: str = "sparse", dofs: Sequence[str] | None = None, max_steps: int | None = None,
-                 render_mode: str | None = None, width: int | None = None, height: int | None = None,
-                 backend: str = "auto", starts: str = "reach", goal_range_m: tuple[float, float] | None = None,
-                 success_radius_m: float | None = None, model: Model | None = None, start_bank_size: int = 0,
-                 start_bank_seed: int = 0, drives: str | None = None, actions: str | None = None,
-                 solver: str | None = None, action_scales: str | Sequence[float] | None = "grip",
-                 object_max_distance_m: float | None = None, max_episode_steps: int | None = None) -> None:
-        if reward_type not in ("sparse", "dense"):
-            raise InvalidArgumentError(f"reward_type: expected 'sparse' or 'dense', got {reward_type!r}")
-        super().__init__(settings_of(locals(), image_observation=False))
-        self.reward_type = reward_type
+    def __init__(self, **settings: Any) -> None:
+        super().__init__(_checked_reward_type(EnvSettings.of(settings, task="reach_point", reward_type="sparse",
+                                                             image_observation=False)))
+        self.reward_type = self.settings.reward_type
         self.observation_space = goal_observation_space(self._batch)
 
     def _observation(self, state: np.ndarray, images: np.ndarray | None) -> Any:
@@ -309,10 +343,11 @@ class _VectorEnv(VectorEnv):
 
     metadata = {"render_modes": ["rgb_array"], "autoreset_mode": AutoresetMode.NEXT_STEP}
 
-    def __init__(self, num_envs: int, num_threads: int, settings: dict[str, Any]) -> None:
+    def __init__(self, num_envs: int, num_threads: int, settings: EnvSettings) -> None:
         self.num_envs = int(num_envs)
-        self.render_mode = settings["render_mode"]
-        self.image_observation = settings["image_observation"]
+        self.settings = settings
+        self.render_mode = settings.render_mode
+        self.image_observation = settings.image_observation
         self._batch = make_batch(self.num_envs, settings, num_threads=num_threads)
         self.model = self._batch.model
         self.action_scales = self._batch.action_scales
@@ -380,20 +415,12 @@ class _VectorEnv(VectorEnv):
 class ScpVectorEnv(_VectorEnv):
     """num_envs ScpEnv stepped in one C call on num_threads engine threads (0: all cores)."""
 
-    def __init__(self, num_envs: int, robot: str = "fetch", scene: str = "apartment", task: str = "push",
-                 dofs: Sequence[str] | None = None, max_steps: int | None = None, image_observation: bool = False,
-                 render_mode: str | None = None, width: int | None = None, height: int | None = None,
-                 backend: str = "auto", num_threads: int = 0, starts: str = "reach",
-                 goal_range_m: tuple[float, float] | None = None, success_radius_m: float | None = None,
-                 model: Model | None = None, start_bank_size: int = 0, start_bank_seed: int = 0,
-                 drives: str | None = None, actions: str | None = None, solver: str | None = None,
-                 action_scales: str | Sequence[float] | None = "grip", object_max_distance_m: float | None = None,
-                 max_episode_steps: int | None = None) -> None:
-        super().__init__(num_envs, num_threads, settings_of(locals(), reward_type="shaped"))
+    def __init__(self, num_envs: int, num_threads: int = 0, **settings: Any) -> None:
+        super().__init__(num_envs, num_threads, EnvSettings.of(settings, reward_type="shaped"))
         state = flat_observation_space(self._batch)
         self._set_observation_space(spaces.Dict({"state": state, "image": spaces.Box(0, 255, self._batch.image_shape,
                                                                                      np.uint8)})
-                                    if image_observation else state)
+                                    if self.image_observation else state)
 
     def _observation(self, state: np.ndarray, images: np.ndarray | None) -> Any:
         return {"state": state, "image": images} if self.image_observation else state
@@ -402,19 +429,10 @@ class ScpVectorEnv(_VectorEnv):
 class ScpGoalVectorEnv(_VectorEnv):
     """num_envs ScpGoalEnv stepped in one C call on num_threads engine threads (0: all cores)."""
 
-    def __init__(self, num_envs: int, robot: str = "fetch", scene: str = "apartment", task: str = "reach_point",
-                 reward_type: str = "sparse", dofs: Sequence[str] | None = None, max_steps: int | None = None,
-                 render_mode: str | None = None, width: int | None = None, height: int | None = None,
-                 backend: str = "auto", num_threads: int = 0, starts: str = "reach",
-                 goal_range_m: tuple[float, float] | None = None, success_radius_m: float | None = None,
-                 model: Model | None = None, start_bank_size: int = 0, start_bank_seed: int = 0,
-                 drives: str | None = None, actions: str | None = None, solver: str | None = None,
-                 action_scales: str | Sequence[float] | None = "grip", object_max_distance_m: float | None = None,
-                 max_episode_steps: int | None = None) -> None:
-        if reward_type not in ("sparse", "dense"):
-            raise InvalidArgumentError(f"reward_type: expected 'sparse' or 'dense', got {reward_type!r}")
-        super().__init__(num_envs, num_threads, settings_of(locals(), image_observation=False))
-        self.reward_type = reward_type
+    def __init__(self, num_envs: int, num_threads: int = 0, **settings: Any) -> None:
+        super().__init__(num_envs, num_threads, _checked_reward_type(EnvSettings.of(
+            settings, task="reach_point", reward_type="sparse", image_observation=False)))
+        self.reward_type = self.settings.reward_type
         self._set_observation_space(goal_observation_space(self._batch))
 
     def _observation(self, state: np.ndarray, images: np.ndarray | None) -> Any:

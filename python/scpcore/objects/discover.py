@@ -18,6 +18,7 @@ from typing import Any, Callable, Iterator, Sequence
 
 from .. import __version__
 from ..engine.model import Model
+from ..engine.model_spec import MODEL_PRESETS, ModelSpec, split_model_settings
 from ..engine.options import SamplerOptions
 from ..engine.pool import DEFAULT_SETTLE_S
 from ..engine.starts import sampler_options
@@ -150,10 +151,9 @@ class DiscoveryParameters:
     """Every setting of an object-discovery run (`scp-bench objects`): the model (robot, scene, camera, drives),
     the trials, sequence length and DOFs, the starts, and the conditions F1-F3; recorded with the run."""
 
-    robot: str = "fetch"
-    scene: str = "apartment"
-    camera_link: str = "eyes"
-    scene_seed: int = 0
+    # The model: robot, scene, camera and physics (every option of engine.model_spec); its preset drives with the
+    # robot file's own drives. Its DOFs stay every DOF: discovery chooses among them (dofs below).
+    model: ModelSpec = MODEL_PRESETS["discovery"]
     trials: int = DEFAULT_TRIALS
     length: int = 10
     seed: int = 0
@@ -162,27 +162,33 @@ class DiscoveryParameters:
     threads: int = 0
     backend: str = "auto"
     settle_s: float = DEFAULT_SETTLE_S
-    fixed_base: bool = False
     self_model_gain_error: float = 0.0  # condition F1 (discover's argument of that name)
     rgb_only: bool = False  # condition F3
     distractors: bool = False  # condition F2: the scene's variant with scheduled distractors (objects.distractors)
-    camera_offset: list[float] | None = None  # the camera's pose in its link's frame (Model's camera_offset)
     start_attempts: int | None = None  # the sampler's max_attempts (None: the start distribution's)
     joint_limit_margin_s: float | None = None  # the sampler's joint-limit margin (None: the distribution's)
-    drives: str = "urdf"  # how the joints are driven (Model's drives, docs/drives.md)
+
+    @classmethod
+    def of(cls, **settings: Any) -> "DiscoveryParameters":
+        """Parameters from flat settings: the run's own by name (dofs among them: the DOFs discovery acts on), and
+        any other model option (robot="jackrabbot", drives="paper", ...) applied to the discovery preset (or to
+        model=, where given)."""
+        dofs = settings.pop("dofs", None)
+        spec, rest = split_model_settings(settings, MODEL_PRESETS["discovery"])
+        return cls(model=spec, dofs=dofs, **rest)
 
     @classmethod
     def from_stored(cls, stored: dict[str, Any]) -> "DiscoveryParameters":
-        """A run's parameters as run.json keeps them; runs from before the drive profiles (0.13) drove "urdf"."""
-        return cls(**with_drives_of_before(stored))
+        """A run's parameters as run.json keeps them: the model nested (0.21 on), or its options among the others
+        (before), where runs from before the drive profiles (0.13) drove "urdf"."""
+        return cls.of(**(stored if "model" in stored else with_drives_of_before(stored)))
 
-    def model(self) -> Model:
+    def build_model(self) -> Model:
         """The model the discovery runs in (the distractor scene when distractors is set)."""
         if not isinstance(self.distractors, bool):
             raise InvalidArgumentError(f"distractors: expected True or False, got {self.distractors!r}")
-        scene = distractor_scene(self.scene) if self.distractors else self.scene
-        return Model(self.robot, scene, camera_link=self.camera_link, scene_seed=self.scene_seed,
-                     fixed_base=self.fixed_base or None, camera_offset=self.camera_offset, drives=self.drives)
+        spec = self.model.replace(scene=distractor_scene(self.model.scene)) if self.distractors else self.model
+        return Model(spec=spec)
 
 
 class DiscoveryTrials:
@@ -191,7 +197,7 @@ class DiscoveryTrials:
 
     def __init__(self, parameters: dict[str, Any], threads: int) -> None:
         self.parameters = DiscoveryParameters.from_stored(parameters)
-        self.model = self.parameters.model()
+        self.model = self.parameters.build_model()
         self.rollouts = discovery_rollouts(self.parameters, self.model, threads)
         self.setup = discovery_setup(self.model, self.rollouts)
 
@@ -212,7 +218,7 @@ class DiscoveryRun(ResumableRun[DiscoveryParameters]):
         self.on_trial = on_trial
         p = self.parameters
         _check_trials(p.trials)
-        self.model = p.model()
+        self.model = p.build_model()
         check_scene(self.model)
         self.dofs = choose_dofs(self.model, p.dofs)
         # On a cluster the actors simulate; this process's rollouts only draw the report's start views.

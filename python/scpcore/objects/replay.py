@@ -41,7 +41,7 @@ def recompute(directory: str | Path) -> Discovery:
     """The discovery's classification and scores from its logged trials, with this code."""
     directory = Path(directory)
     p = DiscoveryParameters.from_stored(read_run_file(directory)["parameters"])
-    return summarise(p.model(), _records(directory), scoring=True)
+    return summarise(p.build_model(), _records(directory), scoring=True)
 
 
 def verdicts(discovery: Discovery) -> dict[str, Any]:
@@ -78,7 +78,7 @@ def replay(directory: str | Path, *, seed: int = SAMPLE_SEED, fraction: float = 
                               minimum=math.ceil(minimum / per_trial))  # type: ignore[assignment]
     findings = ReplayFindings(directory.name, units_total=len(logged) * per_trial,
                               measures={"compared": "every field: each reading, what was touched and what moved"})
-    model = p.model()
+    model = p.build_model()
     findings.check_fingerprint(stored, model.fingerprint)
     rollouts = discovery_rollouts(p, model, threads)
     try:

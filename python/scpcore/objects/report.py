@@ -12,7 +12,7 @@ import numpy as np
 
 from ..engine.starts import sample_trial_starts
 from ..runs import page
-from ..runs.files import write_json
+from ..runs.files import stored_settings, write_json
 from .classify import METHODS
 from .paired import paired_comparison, paired_objects
 from .scoring import NOT_MOVED
@@ -190,7 +190,7 @@ def write_outputs(directory: Path, discovery: "Discovery", views: list[tuple[np.
     write_json(directory / "objects.json", summary)
     write_csv(directory / "objects.csv", objects)
     write_png(directory / "objects.png", discovery, views)
-    p = summary.get("parameters", {})
+    p = stored_settings(summary.get("parameters", {}))
     page.write_page(directory, f"Object discovery: {Path(str(p.get('robot', 'robot'))).stem} in "
                                f"{Path(str(p.get('scene', 'scene'))).stem}, {summary['trials']} trials",
                     [("Result", page.preformatted(format_summary(summary))),

@@ -55,9 +55,8 @@ def scp_ranking_parameters(p: RlParameters) -> Any:
     if p.action_scales == "grip":
         model = p.make_model()
         scales = dict(zip(model.dof_names, action_scales_for(model, None, "reach")))
-    return RunParameters(robot=p.robot, scene=p.scene, trials=p.scp_trials, features=p.scp_features,
-                         starts="reach", threads=0, control="none", drives=p.drives, actions=p.actions,
-                         solver=p.model_solver, dof_action_scales=scales)
+    return RunParameters.of(model=p.model_spec, trials=p.scp_trials, features=p.scp_features, starts="reach",
+                            threads=0, control="none", dof_action_scales=scales)
 
 
 def rl_setup(model: Model, library: str = "sb3") -> dict[str, Any]:

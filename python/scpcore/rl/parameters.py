@@ -26,8 +26,9 @@ class RlParameters:
     learner and its sizes, the environment's model options, the SCP run that ranks the DOFs and the gate; recorded
     with the run."""
 
-    robot: str = "fetch"
-    scene: str = "apartment"
+    # The environment's model (engine.model_spec): None: the task's options (scpcore.envs.gym.environment_preset:
+    # the robot file's drives, velocity actions, the task's solver); RlParameters.of takes them by name.
+    model: Any = None
     task: str = "reach_point"      # a goal-conditioned task (scpcore.engine.options.goal_conditioned_task_names)
     reward_type: str = "sparse"
     k: int = 4                     # DOFs in conditions (b)-(e)
@@ -65,11 +66,8 @@ class RlParameters:
     tau: float = 0.005             # target network update rate (SB3's default; the zoo's harder Fetch tasks: 0.05)
     n_critics: int = 2             # critic networks (the zoo's TQC FetchReach: 1)
     gradient_steps: int = 1        # gradient steps per environment step
-    # The environment (0.14, issue 38): the robot file's drives, the task's solver (None: scpcore.envs.gym's
-    # RL_SOLVERS), grip-limited action scales ("grip"; "none": 1 each), rewards normalised as the zoo does.
-    drives: str = "urdf"
-    actions: str = "velocity"      # "velocity" targets or "position" deltas (Model's actions)
-    solver: str | None = None
+    # The environment (0.14, issue 38): grip-limited action scales ("grip"; "none": 1 each), rewards normalised as
+    # the zoo does.
     action_scales: str = "grip"
     norm_reward: bool = True
     gate_first: bool = True        # run condition all first; the others only if it passes the gate
@@ -79,10 +77,27 @@ class RlParameters:
     def quick_version(cls, **changes: Any) -> "RlParameters":
         """Minutes, for CI: 2 seeds, 600 steps per run, 10 evaluation starts, a 10-trial pixel-distance SCP run,
         every condition run whatever the gate says."""
-        return cls(**{**dict(steps=600, seeds=2, eval_starts=10, scp_trials=10, scp_features="pixel",
-                             kinematic_starts=4, batch_size=64, learning_starts=100,
-                             gate_first=False, quick=True),
-                      **changes})
+        return cls.of(**{**dict(steps=600, seeds=2, eval_starts=10, scp_trials=10, scp_features="pixel",
+                                kinematic_starts=4, batch_size=64, learning_starts=100,
+                                gate_first=False, quick=True),
+                         **changes})
+
+    @classmethod
+    def of(cls, **settings: Any) -> "RlParameters":
+        """Parameters from flat settings: the experiment's own by name, and any model option (robot="jackrabbot",
+        solver="direct", ...; None: the task's) applied to the task's options (or to model=, where given)."""
+        from ..engine.model_spec import ModelSpec, model_option_table
+
+        given = {name: settings.pop(name) for name in list(settings) if name in model_option_table()}
+        given = {name: value for name, value in given.items() if value is not None}
+        model = settings.pop("model", None)
+        if isinstance(model, dict):
+            model = ModelSpec(**model)
+        if given:
+            from ..envs.gym import environment_preset
+
+            model = (model or environment_preset(settings.get("task", cls.task))).replace(**given)
+        return cls(model=model, **settings)
 
     @classmethod
     def from_stored(cls, data: dict[str, Any]) -> "RlParameters":
@@ -92,20 +107,20 @@ class RlParameters:
         before: dict[str, Any] = {} if "start_bank_per_seed" in data else {"start_bank_per_seed": False}
         if "action_scales" not in data:
             before.update(solver="sequential_impulse", action_scales="none", norm_reward=False, gate_first=False)
-        return cls(**{**before, **data, "net_arch": tuple(data["net_arch"])})
+        return cls.of(**{**before, **data, "net_arch": tuple(data["net_arch"])})
 
     @property
-    def model_solver(self) -> str:
-        """The solver the model steps with: solver if set, else the task's registered solver (RL_SOLVERS)."""
-        from ..envs.gym import RL_SOLVERS
+    def model_spec(self) -> Any:
+        """The environment's model options: model if set, else the task's (scpcore.envs.gym.environment_preset)."""
+        from ..envs.gym import environment_preset
 
-        return self.solver or RL_SOLVERS.get(self.task, "sequential_impulse")
+        return self.model if self.model is not None else environment_preset(self.task)
 
     def make_model(self) -> Any:
         """The model every run of these parameters steps."""
         from ..engine.model import Model
 
-        return Model(self.robot, self.scene, drives=self.drives, actions=self.actions, solver=self.model_solver)
+        return Model(spec=self.model_spec)
 
     @property
     def starts(self) -> str:

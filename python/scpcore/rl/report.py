@@ -7,11 +7,13 @@ Wilcoxon signed-rank test (each Holm-corrected over the contrasts) and a TOST eq
 from __future__ import annotations
 
 import csv
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ..runs.files import stored_settings
 from ..stats import holm, paired_t_p, t_interval, tost_p, wilcoxon_p
 from .parameters import CONDITIONS, CONTRASTS, RlParameters
 
@@ -55,7 +57,8 @@ def summarise(parameters: RlParameters, conditions: dict[str, Any], runs: list[d
     gate_value = table["all"].get("final_success")
     gate = {"condition": "all", "final_success": gate_value, "required": p.gate_success,
             "passed": gate_value is not None and gate_value >= p.gate_success}
-    return {"parameters": {**vars(p), "net_arch": list(p.net_arch)}, "conditions": conditions, "gate": gate,
+    # The model as run: the task's options where the parameters leave it to the task.
+    return {"parameters": {**asdict(p), "model": asdict(p.model_spec), "net_arch": list(p.net_arch)}, "conditions": conditions, "gate": gate,
             "checkpoints": checkpoints, "table": table, "contrasts": contrasts,
             "runs": {c: per_run[c] for c in CONDITIONS},
             "verdicts": verdicts(gate, contrasts),
@@ -156,7 +159,7 @@ def write_outputs(directory: Path, summary: dict[str, Any]) -> None:
     axis.set_ylabel("evaluation success (held-out goals)")
     axis.set_ylim(-0.02, 1.02)
     axis.legend(fontsize=8)
-    p = summary["parameters"]
+    p = stored_settings(summary["parameters"])
     axis.set_title(f"SAC + HER, {p['robot']} {p['task']} ({p['reward_type']}), k = {p['k']} (95 % t bands)",
                    fontsize=10)
     figure.tight_layout()
@@ -164,7 +167,7 @@ def write_outputs(directory: Path, summary: dict[str, Any]) -> None:
     plt.close(figure)
     from ..runs import page
 
-    p = summary["parameters"]
+    p = stored_settings(summary["parameters"])
     page.write_page(directory, f"SCP-guided RL: {p['robot']} {p['task']} in {p['scene']}",
                     [("Result", page.preformatted(format_table(summary))),
                      ("Figure", page.figure("rl.png", "learning curves and final success per condition")),

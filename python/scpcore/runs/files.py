@@ -26,6 +26,12 @@ def progress_bar(total: int, done: int) -> tqdm:
                 mininterval=0.5 if terminal else 10.0)
 
 
+def stored_settings(parameters: dict[str, Any]) -> dict[str, Any]:
+    """A run's stored parameters with its model's options among the run's own, by name: runs from 0.21 on nest
+    them under "model" (a ModelSpec), earlier runs kept them flat."""
+    return {**{key: value for key, value in parameters.items() if key != "model"}, **(parameters.get("model") or {})}
+
+
 def write_json(path: Path, data: Any) -> None:
     """Written whole or not at all (a temporary file renamed over the old one)."""
     temporary = path.with_suffix(path.suffix + ".tmp")

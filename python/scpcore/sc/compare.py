@@ -120,9 +120,11 @@ def _check_stored_parameters(directory: Path, parameters: RunParameters) -> None
     run_file = directory / "run.json"
     if not run_file.exists():
         return
-    stored = json.loads(run_file.read_text())["parameters"]
+    stored = asdict(RunParameters.from_stored(json.loads(run_file.read_text())["parameters"]))
     wanted = asdict(parameters)
-    differing = sorted(k for k in wanted if stored.get(k, wanted[k]) != wanted[k])
+    differing = sorted(k for k in wanted if stored[k] != wanted[k])
+    differing += sorted(f"model.{k}" for k in wanted["model"] if stored["model"][k] != wanted["model"][k])
+    differing = [k for k in differing if k != "model"]
     if differing:
         raise InvalidArgumentError(f"'{directory}' holds a run with other parameters ({', '.join(differing)}); "
                                    "choose another --out")
@@ -155,8 +157,8 @@ def compare(directory: str | Path, combinations: Sequence[Combination], base: Ru
     directory = Path(directory)
     planned = []
     for combination in combinations:  # every run's parameters, robot and scene checked before the first runs
-        parameters = replace(base, robot=combination.robot, scene=combination.scene,
-                             scene_seed=combination.scene_seed)
+        parameters = base.changed(robot=combination.robot, scene=combination.scene,
+                                  scene_seed=combination.scene_seed)
         parameters.validate()
         build_model(parameters)
         run_directory = directory / combination.directory_name

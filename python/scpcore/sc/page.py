@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from ..runs import page
+from ..runs.files import stored_settings
 from .estimate import DofEstimate
 from .examples import Example
 from .names import short_name
@@ -49,7 +50,7 @@ def _examples(examples: Sequence[Example], threshold: float) -> str:
 
 def write_scp_page(directory: Path, summary: dict[str, Any], estimates: Sequence[DofEstimate], threshold: float,
                    examples: Sequence[Example]) -> Path:
-    p = summary["parameters"]
+    p = stored_settings(summary["parameters"])
     title = (f"SCP of {Path(p['robot']).stem} in {Path(p['scene']).stem}: {estimates[0].trials} trials x "
              f"{len(estimates)} DOFs")
     weights = summary["weights"]

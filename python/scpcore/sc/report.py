@@ -11,6 +11,7 @@ from typing import Any, Sequence
 
 from .control import format_decomposition
 from .estimate import DofEstimate
+from ..runs.files import stored_settings
 from .names import name_width, short_name
 
 CAUSE_ORDER = ("moved object", "blocked by static", "self-collision", "joint limit", "effort saturation",
@@ -106,8 +107,8 @@ def _plots(directory: Path, summary: dict[str, Any], estimates: Sequence[DofEsti
 
     names = [short_name(e.name) for e in estimates]
     weights = summary["weights"]["kind"]
-    robot = Path(summary["parameters"]["robot"]).stem
-    scene = Path(summary["parameters"]["scene"]).stem
+    robot = Path(stored_settings(summary["parameters"])["robot"]).stem
+    scene = Path(stored_settings(summary["parameters"])["scene"]).stem
     subtitle = f"{robot} in {scene}, n = {estimates[0].trials} per DOF, {summary['distance']['features']}" + \
                (f" ({weights} weights)" if summary["distance"]["features"] == "vgg16" else "")
 

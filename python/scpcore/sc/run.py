@@ -16,7 +16,7 @@ from __future__ import annotations
 import json
 import math
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any, Callable, Iterator
 
@@ -25,7 +25,8 @@ import numpy as np
 from .. import __version__
 from ..distances import check_distance, make_distance
 from ..engine.model import Model
-from ..engine.options import ACTION_INTERFACES, DRIVE_PROFILES, SOLVERS, SamplerOptions
+from ..engine.model_spec import MODEL_PRESETS, ModelSpec, split_model_settings
+from ..engine.options import SamplerOptions
 from ..engine.pool import DEFAULT_SETTLE_S
 from ..engine.starts import StartSamplingError, sampler_options
 from ..errors import InvalidArgumentError, ScpIOError
@@ -48,10 +49,9 @@ class RunParameters:
     sequence length, the image distance and threshold, the starts and the controls; recorded in run.json, so that
     a run replays from its parameters alone."""
 
-    robot: str = "fetch"
-    scene: str = "apartment"
-    camera_link: str = "eyes"
-    scene_seed: int = 0  # 0: objects as in the scene file; else moved at random on their surfaces
+    # The model: robot, scene, camera and physics (every option of engine.model_spec, with what it accepts). An SCP
+    # run reproduces the paper, so its preset drives as the paper's simulator did (MODEL_PRESETS).
+    model: ModelSpec = MODEL_PRESETS["scp_run"]
     trials: int = 30
     length: int = 10
     seed: int = 0
@@ -62,31 +62,36 @@ class RunParameters:
     precision: str = "auto"
     threshold: float | None = None  # absolute; None: DEFAULT_FRACTION x calibration scale
     sweep: list[float] | None = None  # absolute; None: SWEEP_FRACTIONS x calibration scale
-    dofs: list[str] | None = None
     backend: str = "auto"
     threads: int = 0  # engine worker threads (0: one per core); results do not depend on it
     starts: str = "furniture"  # start-state distribution: "furniture" (beside furniture, facing it) or "reach"
     settle_s: float = DEFAULT_SETTLE_S  # longest hold after a branch's last action before its image
-    fixed_base: bool = False  # weld the root to the world (an arm without a "world" link), see Model
     # Every trial also runs in a control world (experiment.CONTROLS): "empty" (the floor only), "static" (no
     # movable objects) or "none".
     control: str = "empty"
-    actions: str = "velocity"  # what an action commands: "velocity" targets or "position" displacements
     action_scale: float = 1.0  # action values uniform in [-action_scale, action_scale]
     # Per DOF name, a further scale (an RL environment's grip-limited scales, scpcore.envs.scales); None: 1 each.
     dof_action_scales: dict[str, float] | None = None
-    solver: str = "sequential_impulse"  # engine.options.SOLVERS: sequential_impulse or direct (docs/physics.md)
-    camera_offset: list[float] | None = None  # the camera's pose in its link's frame (Model's camera_offset)
     start_attempts: int | None = None  # the sampler's max_attempts (None: the start distribution's)
     joint_limit_margin_s: float | None = None  # the sampler's joint-limit margin (None: the distribution's)
-    # How the joints are driven (Model's drives, docs/drives.md): "urdf", "paper" or "real". An SCP run reproduces
-    # the paper, so it drives as the paper's simulator did (studies/drives/protocol.md, "The default profile").
-    drives: str = "paper"
+
+    @classmethod
+    def of(cls, **settings: Any) -> "RunParameters":
+        """Parameters from flat settings: the run's own by name, and any model option (robot="jackrabbot",
+        solver="direct", ...) applied to the SCP run's preset (or to model=, where given)."""
+        spec, rest = split_model_settings(settings, MODEL_PRESETS["scp_run"])
+        return cls(model=spec, **rest)
+
+    def changed(self, **settings: Any) -> "RunParameters":
+        """A copy with these settings changed, model options among them (as of takes them)."""
+        spec, rest = split_model_settings(settings, self.model)
+        return replace(self, model=spec, **rest)
 
     @classmethod
     def from_stored(cls, stored: dict[str, Any]) -> "RunParameters":
-        """A run's parameters as run.json keeps them; runs from before the drive profiles (0.13) drove "urdf"."""
-        return cls(**with_drives_of_before(stored))
+        """A run's parameters as run.json keeps them: the model nested (0.21 on), or its options among the others
+        (before), where runs from before the drive profiles (0.13) drove "urdf"."""
+        return cls.of(**(stored if "model" in stored else with_drives_of_before(stored)))
 
     def validate(self) -> None:
         """InvalidArgumentError, naming the parameter and what it accepts, for the first value out of range."""
@@ -96,8 +101,8 @@ class RunParameters:
             raise InvalidArgumentError(f"length must be >= 2 (a permutation needs two actions), got {self.length}")
         if not 0 <= self.seed < 2**63:
             raise InvalidArgumentError(f"seed must lie in [0, 2**63), got {self.seed}")
-        if not 0 <= self.scene_seed < 2**64:
-            raise InvalidArgumentError(f"scene_seed must lie in [0, 2**64), got {self.scene_seed}")
+        if not isinstance(self.model, ModelSpec):
+            raise InvalidArgumentError(f"model: expected a ModelSpec, got {type(self.model).__name__}")
         check_distance(self.features)
         if self.threshold is not None and not (math.isfinite(self.threshold) and self.threshold >= 0):
             raise InvalidArgumentError(f"threshold (--threshold): expected a finite number >= 0, got {self.threshold}")
@@ -109,15 +114,7 @@ class RunParameters:
         if not (isinstance(self.settle_s, (int, float)) and 0 <= self.settle_s <= 60):
             raise InvalidArgumentError(f"settle_s: expected seconds in [0, 60], got {self.settle_s!r}")
         check_control(self.control)
-        if self.actions not in ACTION_INTERFACES:
-            raise InvalidArgumentError(f"actions (--actions): expected one of {', '.join(ACTION_INTERFACES)}, "
-                                       f"got {self.actions!r}")
         check_action_scale(self.action_scale)
-        if self.solver not in SOLVERS:
-            raise InvalidArgumentError(f"solver (--solver): expected one of {', '.join(SOLVERS)}, got {self.solver!r}")
-        if self.drives not in DRIVE_PROFILES:
-            raise InvalidArgumentError(f"drives (--drives): expected one of {', '.join(DRIVE_PROFILES)}, got "
-                                       f"{self.drives!r}")
 
     def sampler_options(self) -> SamplerOptions:
         """The start sampler's options these parameters ask for (starts, start_attempts, joint_limit_margin_s)."""
@@ -128,12 +125,13 @@ class RunParameters:
 def default_run_directory(parameters: RunParameters) -> Path:
     """scp_runs/ROBOT_SCENE (file stems for paths), with _sceneN when the objects are moved and _reach for reach
     starts."""
-    robot, scene = Path(parameters.robot).stem, Path(parameters.scene).stem
-    suffix = f"_scene{parameters.scene_seed}" if parameters.scene_seed else ""
+    spec = parameters.model
+    robot, scene = Path(spec.robot).stem, Path(spec.scene).stem
+    suffix = f"_scene{spec.scene_seed}" if spec.scene_seed else ""
     suffix += "_reach" if parameters.starts == "reach" else ""
-    suffix += "_position" if parameters.actions == "position" else ""
-    suffix += "_direct" if parameters.solver == "direct" else ""
-    suffix += f"_{parameters.drives}" if parameters.drives != RunParameters.drives else ""
+    suffix += "_position" if spec.actions == "position" else ""
+    suffix += "_direct" if spec.solver == "direct" else ""
+    suffix += f"_{spec.drives}" if spec.drives != MODEL_PRESETS["scp_run"].drives else ""
     return Path("scp_runs") / f"{robot}_{scene}{suffix}"
 
 
@@ -209,9 +207,7 @@ def drive_description(model: Model) -> dict[str, Any]:
 
 
 def build_model(p: RunParameters) -> Model:
-    return Model(p.robot, p.scene, camera_link=p.camera_link, dofs=p.dofs, scene_seed=p.scene_seed,
-                 fixed_base=p.fixed_base or None, actions=p.actions, solver=p.solver, camera_offset=p.camera_offset,
-                 drives=p.drives)
+    return Model(spec=p.model)
 
 
 def build_distance(p: RunParameters) -> Any:

@@ -161,7 +161,7 @@ if(SCPCORE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   foreach(test_name test_model test_meshes_and_scenes test_physics test_determinism test_render test_capi test_pool
-                    test_envs test_schedules test_shipped_urdfs test_generalized)
+                    test_envs test_schedules test_shipped_urdfs test_generalized test_closed_form)
     add_executable(${test_name} cpp/tests/${test_name}.cpp)
     target_compile_options(${test_name} PRIVATE ${SCPCORE_WARNINGS})
     target_compile_definitions(${test_name} PRIVATE SCPCORE_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/assets")

@@ -12,7 +12,6 @@ import subprocess
 import sys
 import threading
 import time
-from dataclasses import replace
 from pathlib import Path
 from typing import Iterator
 
@@ -142,7 +141,7 @@ def test_actors_that_load_another_model_are_refused(cluster, tmp_path) -> None:
     scene = tmp_path / "room.json"
     shutil.copy(scpcore.assets.scene_path("apartment"), scene)
     with RayExecutor(actors=1) as executor:
-        run = ScpRun(tmp_path / "ray", replace(PARAMETERS, scene=str(scene)), progress=False, executor=executor)
+        run = ScpRun(tmp_path / "ray", PARAMETERS.changed(scene=str(scene)), progress=False, executor=executor)
         # the scene file changes after the driver loaded it (the floor repainted): the actors load another model
         data = json.loads(scene.read_text())
         data["elements"][0]["colour"] = [0.2, 0.6, 0.2]

@@ -267,11 +267,11 @@ def test_a_run_under_each_profile_gives_the_same_bytes_on_one_or_two_threads_and
     ScpRun(tmp_path / "two", RunParameters.of(**fast, threads=2), progress=False).run()
     log = (tmp_path / "one" / "experiments.jsonl").read_bytes()
     assert (tmp_path / "two" / "experiments.jsonl").read_bytes() == log
-    assert json.loads((tmp_path / "one" / "run.json").read_text())["parameters"]["drives"] == drives
+    assert json.loads((tmp_path / "one" / "run.json").read_text())["parameters"]["model"]["drives"] == drives
     assert f"Drives: {drives}" in (tmp_path / "one" / "index.html").read_text()
     # A resume after the last trial was lost gives the same log again.
     (tmp_path / "one" / "experiments.jsonl").write_bytes(b"".join(log.splitlines(keepends=True)[:-1]))
     (tmp_path / "one" / "scp.json").unlink()
     ScpRun(tmp_path / "one", resume=True, progress=False).run()
     assert (tmp_path / "one" / "experiments.jsonl").read_bytes() == log
-    assert one.summary["parameters"]["drives"] == drives
+    assert one.summary["parameters"]["model"]["drives"] == drives

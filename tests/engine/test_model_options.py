@@ -112,10 +112,25 @@ def test_the_python_spec_converts_types_and_names_the_option_it_refuses():
     assert ModelSpec(camera_offset=[0, 0, 1, 0, 0, 0]).camera_offset == (0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
 
 
-def test_the_presets_differ_where_run_kinds_do():
+def test_the_presets_differ_where_run_kinds_do_and_a_run_kinds_settings_apply_to_its_preset():
+    from scpcore.objects import DiscoveryParameters
+    from scpcore.rl.parameters import RlParameters
+    from scpcore.sc.run import RunParameters
+
     assert MODEL_PRESETS["scp_run"].changed() == {"drives": "paper"}
     assert MODEL_PRESETS["discovery"].changed() == {}
     assert MODEL_PRESETS["environment"].changed() == {}
+    run = RunParameters.of(robot="jackrabbot", solver="direct", drives=None, trials=7)
+    assert (run.trials, run.model.robot, run.model.solver, run.model.drives) == (7, "jackrabbot", "direct", "paper")
+    assert RunParameters.of(scene=None).model.scene is None  # a text option's None is a value: a bare floor
+    assert DiscoveryParameters.of(dofs=["wrist_roll_joint"]).model.dofs is None  # discovery chooses its DOFs
+    # An RL run's model options are its task's unless given: push_clear steps with the generalized solver.
+    assert RlParameters.of(task="push_clear").model_spec.solver == "generalized"
+    assert RlParameters.of(task="push_clear", solver="direct").model_spec.solver == "direct"
+    # Stored before 0.21, flat: the same parameters.
+    flat = {"robot": "jackrabbot", "scene": "apartment", "solver": "direct", "drives": "paper", "trials": 7,
+            "camera_offset": None, "fixed_base": False, "dofs": None}
+    assert RunParameters.from_stored(flat) == RunParameters.of(robot="jackrabbot", solver="direct", trials=7)
 
 
 # A second accepted value per option, to see whether the fingerprints hash it.

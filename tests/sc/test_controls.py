@@ -147,7 +147,7 @@ def test_a_run_stores_the_decomposition_and_reads_it_back_on_resume(tmp_path: Pa
     result = ScpRun(tmp_path / "run", parameters, progress=False).run()
     control = result.summary["control"]
     assert control["control"] == "empty" and control["scene_content"] == "floor"
-    assert [row["dof"] for row in control["dofs"]] == parameters.dofs
+    assert [row["dof"] for row in control["dofs"]] == list(parameters.model.dofs)
     for row, estimate in zip(control["dofs"], result.estimates):
         assert row["scp_scene"]["rate"] == pytest.approx(estimate.scp)
         assert 1 - row["scp_scene"]["rate"] == pytest.approx(

@@ -125,7 +125,8 @@ std::vector<ModelOptionField> make_table() {
         hashed(real(SCP_FIELD(solver_warm_start), 1.0, within(0.0, 1.0)), OptionHash::Robot),
         hashed(integer(SCP_FIELD(solver_motor_sweeps), 1, within(1, 1000)), OptionHash::Robot),
         hashed(real(SCP_FIELD(friction_cfm), 1e-5, within(0.0, 1.0)), OptionHash::Robot),
-        hashed_since(choice(SCP_FIELD(solver), "scp_solver_kind", "SCP_SOLVER_", solvers, SCP_SOLVER_SEQUENTIAL_IMPULSE),
+        hashed_since(choice(SCP_FIELD(solver), "scp_solver_kind", "SCP_SOLVER_", solvers,
+                            SCP_SOLVER_SEQUENTIAL_IMPULSE),
                      OptionHash::Robot, SCP_SOLVER_SEQUENTIAL_IMPULSE),
         // Softness exists only in the generalized solver, which had it from its first release.
         only_where(hashed(real(SCP_FIELD(generalized_softness), 1e-3, within(1e-12, 1.0)), OptionHash::Robot),
@@ -150,11 +151,13 @@ std::vector<ModelOptionField> make_table() {
                       SCP_ACTIONS_VELOCITY),
                OptionHash::Robot),
         // The drive description's text is hashed with it (load_model), where a profile reads one.
-        hashed_since(choice(SCP_FIELD(drives), "scp_drive_profile", "SCP_DRIVES_", {"urdf", "paper", "real"}, SCP_DRIVES_URDF),
+        hashed_since(choice(SCP_FIELD(drives), "scp_drive_profile", "SCP_DRIVES_", {"urdf", "paper", "real"},
+                            SCP_DRIVES_URDF),
                      OptionHash::Robot, SCP_DRIVES_URDF),
         hashed(text(SCP_FIELD(scene_path)), OptionHash::Contents),
         hashed(seed(SCP_FIELD(scene_seed)), OptionHash::Scene),
-        hashed(choice(SCP_FIELD(scene_content), "scp_scene_content", "SCP_SCENE_", {"all", "static", "floor"}, SCP_SCENE_ALL),
+        hashed(choice(SCP_FIELD(scene_content), "scp_scene_content", "SCP_SCENE_", {"all", "static", "floor"},
+                      SCP_SCENE_ALL),
                OptionHash::Scene),
         text(SCP_FIELD(camera_link), "eyes"),
         reals(SCP_FIELD(camera_offset), 6, within(-100.0, 100.0), 3, within(-10.0, 10.0), "m, m, m, rad, rad, rad"),
@@ -254,8 +257,8 @@ void check_field(const scp_model_options& options, const ModelOptionField& field
             for (int32_t i = 0; i < field.length; ++i) {
                 const OptionRange& range = i < field.split ? field.range : field.rest_range;
                 if (!in_range(values[i], range))
-                    refuse(std::string(field.name) + "[" + std::to_string(i) + "]", range_text(range) + unit_text(field),
-                           number_text(values[i]));
+                    refuse(std::string(field.name) + "[" + std::to_string(i) + "]",
+                           range_text(range) + unit_text(field), number_text(values[i]));
             }
             return;
         }

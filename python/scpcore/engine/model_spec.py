@@ -241,9 +241,10 @@ MODEL_PRESETS: dict[str, Any] = {
 def split_model_settings(settings: dict[str, Any], preset: Any) -> tuple[Any, dict[str, Any]]:
     """A run kind's settings given flat (keyword arguments, or parameters stored before they held a ModelSpec,
     0.21): the model options among them applied to preset (a "model" entry, a ModelSpec or its dict, replaces
-    preset), and the other settings as given."""
+    preset; None for an option but a text option's: preset's value), and the other settings as given."""
     rest = dict(settings)
     model = rest.pop("model", None)
     spec = preset if model is None else model if isinstance(model, ModelSpec) else ModelSpec(**model)
     changes = {name: rest.pop(name) for name in list(rest) if name in _TABLE}
+    changes = {name: value for name, value in changes.items() if value is not None or _TABLE[name].kind == "text"}
     return spec.replace(**changes), rest

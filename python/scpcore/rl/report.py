@@ -58,7 +58,8 @@ def summarise(parameters: RlParameters, conditions: dict[str, Any], runs: list[d
     gate = {"condition": "all", "final_success": gate_value, "required": p.gate_success,
             "passed": gate_value is not None and gate_value >= p.gate_success}
     # The model as run: the task's options where the parameters leave it to the task.
-    return {"parameters": {**asdict(p), "model": asdict(p.model_spec), "net_arch": list(p.net_arch)}, "conditions": conditions, "gate": gate,
+    parameters = {**asdict(p), "model": asdict(p.model_spec), "net_arch": list(p.net_arch)}
+    return {"parameters": parameters, "conditions": conditions, "gate": gate,
             "checkpoints": checkpoints, "table": table, "contrasts": contrasts,
             "runs": {c: per_run[c] for c in CONDITIONS},
             "verdicts": verdicts(gate, contrasts),

@@ -44,20 +44,10 @@ ModelOptions options_for(scp_solver_kind solver, const Setting& setting) {
     return options;
 }
 
-// A pendulum on a fixed stand: a 1 kg bob 0.5 m below a hinge about y (inertia 0.01 kg m^2 about its centre), no
-// collision shapes, its drive's effort (1e-9 N m) too small to matter.
-const char* kPendulum = R"(<robot name="pendulum">
-  <link name="world"/>
-  <link name="stand"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <joint name="weld" type="fixed"><parent link="world"/><child link="stand"/><origin xyz="0 0 2"/></joint>
-  <link name="bob"><inertial><origin xyz="0 0 -0.5"/><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <joint name="hinge" type="continuous"><parent link="stand"/><child link="bob"/><axis xyz="0 1 0"/><limit effort="1e-9" velocity="10"/></joint>
-</robot>
-)";
 
 // The pendulum's period from 0.05 rad, over five periods (upward zero crossings, interpolated between samples).
 double pendulum_period(scp_solver_kind solver, const Setting& setting) {
-    TempFile urdf(".urdf", kPendulum);
+    TempFile urdf(".urdf", kPendulumUrdf);
     ModelOptions options = options_for(solver, setting);
     options.camera_link = "bob";
     options.self_collision = 0;
@@ -105,7 +95,7 @@ struct Slide {
 
 // The pendulum hanging still as the robot a scene needs: nothing of it touches the scene, or moves.
 std::shared_ptr<const Model> stand_with(const std::string& scene_path, scp_solver_kind solver, const Setting& setting) {
-    TempFile urdf(".urdf", kPendulum);
+    TempFile urdf(".urdf", kPendulumUrdf);
     ModelOptions options = options_for(solver, setting);
     options.camera_link = "bob";
     options.self_collision = 0;

@@ -114,16 +114,6 @@ std::string floor_and_box(double mass, const std::string& position, const std::s
            R"(, "parts": [{"shape": "box", "size": )" + size + "}]}]}";
 }
 
-// A pendulum on a fixed stand: a 1 kg bob 0.5 m below a hinge about y, no collision shapes. Its drive is there
-// because a robot needs one, with an effort (1e-9 N m) that cannot matter.
-const char* kPendulum = R"(<robot name="pendulum">
-  <link name="world"/>
-  <link name="stand"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <joint name="weld" type="fixed"><parent link="world"/><child link="stand"/><origin xyz="0 0 2"/></joint>
-  <link name="bob"><inertial><origin xyz="0 0 -0.5"/><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <joint name="hinge" type="continuous"><parent link="stand"/><child link="bob"/><axis xyz="0 1 0"/><limit effort="1e-9" velocity="10"/></joint>
-</robot>
-)";
 
 }  // namespace
 
@@ -164,7 +154,7 @@ TEST(Generalized, ABoxOnTheFloorRestsAtItsHeightWithoutSliding) {
 }
 
 TEST(Generalized, APendulumKeepsTheEnergyItsOwnEquationsOfMotionKeep) {
-    TempFile urdf(".urdf", kPendulum);
+    TempFile urdf(".urdf", kPendulumUrdf);
     ModelOptions options = generalized();
     options.camera_link = "bob";
     options.self_collision = false;

@@ -56,6 +56,17 @@ inline std::string table_scene_json() {
   ]})";
 }
 
+// A pendulum on a fixed stand: a 1 kg bob 0.5 m below a hinge about y (inertia 0.01 kg m^2 about its centre), no
+// collision shapes. Its drive is there because a robot needs one, with an effort (1e-9 N m) that cannot matter.
+inline const char* const kPendulumUrdf = R"(<robot name="pendulum">
+  <link name="world"/>
+  <link name="stand"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="weld" type="fixed"><parent link="world"/><child link="stand"/><origin xyz="0 0 2"/></joint>
+  <link name="bob"><inertial><origin xyz="0 0 -0.5"/><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="hinge" type="continuous"><parent link="stand"/><child link="bob"/><axis xyz="0 1 0"/><limit effort="1e-9" velocity="10"/></joint>
+</robot>
+)";
+
 inline std::shared_ptr<const Model> make_model(const std::string& urdf, const std::string& scene,
                                                ModelOptions options = ModelOptions()) {
     options.set_text(&scp_model_options::robot_path, urdf);

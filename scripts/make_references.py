@@ -50,7 +50,7 @@ REFERENCES: dict[str, tuple[str, Any, str]] = {
         "Fetch in the office, 30 trials, VGG16: ranks its DOFs as in the apartment"),
     "fetch_wheels_empty_control": (
         "scp", RunParameters.of(features="pixel", trials=20, seed=11, control="empty", drives="urdf",
-                             dofs=["r_wheel_joint", "l_wheel_joint", "torso_lift_joint"]),
+                                dofs=["r_wheel_joint", "l_wheel_joint", "torso_lift_joint"]),
         "Fetch's wheels and torso with the empty control, 20 trials, pixel distance: the wheels fail without a "
         "world, the torso never does"),
     "fetch_apartment_discovery_seed2026": (

@@ -63,7 +63,7 @@ def main() -> int:
 
     scp = out / "scp"
     ScpRun(scp, RunParameters.of(features="pixel", trials=4, length=4, seed=5, control="empty", threads=2, **drives,
-                              **solver), progress=False).run()
+                                 **solver), progress=False).run()
     print(f"scp.json           {json_hash(scp / 'scp.json')}")
     print(f"experiments.jsonl  {lines_hash(scp / 'experiments.jsonl')}")
 

@@ -23,7 +23,7 @@ from .distances import DISTANCES
 from .distances.vgg16 import DEVICES, PRECISIONS
 from .engine import assets
 from .engine.model import Model
-from .engine.model_spec import MODEL_PRESETS, model_option_table
+from .engine.model_spec import MODEL_PRESETS, ModelSpec, model_option_table
 from .engine.options import GL_BACKENDS
 from .engine.renderer import Renderer
 from .engine.world import World
@@ -152,7 +152,7 @@ def command_run(args: argparse.Namespace) -> int:
     started = time.perf_counter()
 
     def new_run() -> tuple[str | Path, RunParameters]:
-        parameters = RunParameters.of(
+        parameters = RunParameters(
             model=_model_spec(args, MODEL_PRESETS["scp_run"]), trials=args.trials, length=args.length,
             seed=args.seed, features=args.features, vgg_weights=args.vgg_weights, layer=args.layer,
             device=args.device, precision=args.precision, threshold=args.threshold, sweep=args.sweep,
@@ -202,7 +202,7 @@ def command_objects(args: argparse.Namespace) -> int:
 
     def new_run() -> tuple[str | Path, DiscoveryParameters]:
         spec = _model_spec(args, MODEL_PRESETS["discovery"], leave_out=("dofs",))
-        parameters = DiscoveryParameters.of(
+        parameters = DiscoveryParameters(
             model=spec, trials=args.trials, length=args.length, seed=args.seed,
             dofs=args.dofs.split(",") if args.dofs else None, starts=args.starts, threads=args.threads,
             backend=args.backend, self_model_gain_error=args.self_model_gain_error, rgb_only=args.rgb_only,
@@ -237,10 +237,8 @@ def command_rl(args: argparse.Namespace) -> int:
                                      ("library", args.library), ("envs_per_learner", args.envs_per_learner),
                                      ("gradient_steps", args.gradient_steps))
                    if v is not None}
-        # The model flags given, by option name; the others stay the task's (scpcore.envs.gym.environment_preset).
-        _model_spec(args, MODEL_PRESETS["environment"])  # each given value checked, the error naming its flag
-        changes.update({name: getattr(args, name) for name in model_option_table()
-                        if getattr(args, name, None) is not None})
+        # The model flags given; the other options stay the task's (scpcore.envs.gym.environment_preset).
+        changes.update(_model_flags(args))
         return out, RlParameters.quick_version(**changes) if args.quick else RlParameters.of(**changes)
 
     args.out = str(out)  # an RL experiment has a default directory, so --resume needs no --out
@@ -294,7 +292,7 @@ def command_compare(args: argparse.Namespace) -> int:
 
     started = time.perf_counter()
     combinations = [Combination.parse(text) for text in args.runs] if args.runs else list(DEFAULT_COMBINATIONS)
-    base = RunParameters.of(model=_model_spec(args, MODEL_PRESETS["scp_run"], COMBINATION_OPTIONS), trials=args.trials,
+    base = RunParameters(model=_model_spec(args, MODEL_PRESETS["scp_run"], COMBINATION_OPTIONS), trials=args.trials,
                          length=args.length, seed=args.seed, features=args.features, vgg_weights=args.vgg_weights,
                          device=args.device, precision=args.precision, backend=args.backend, threads=args.threads,
                          control=args.control, action_scale=args.action_scale)
@@ -368,20 +366,25 @@ def _add_model_options(parser: argparse.ArgumentParser, preset: Any, leave_out: 
                            help=f"{accepted} (default: {said})", **kind_arguments)
 
 
-def _model_spec(args: argparse.Namespace, preset: Any, leave_out: Sequence[str] = ()) -> Any:
-    """preset with the model flags that were given (InvalidArgumentError naming the flag for a value the option
-    does not take)."""
-    spec = preset
+def _model_flags(args: argparse.Namespace, leave_out: Sequence[str] = ()) -> dict[str, Any]:
+    """The model flags that were given, by option name, each converted as ModelSpec takes it (InvalidArgumentError
+    naming the flag for a value the option does not take)."""
+    given = {}
     for name in model_option_table():
         value = getattr(args, name, None)
         if name in leave_out or value is None:
             continue
         try:
-            spec = spec.replace(**{name: value})
+            given[name] = getattr(ModelSpec(**{name: value}), name)
         except InvalidArgumentError as error:
             reason = str(error).removeprefix(f"{name}: ")
             raise InvalidArgumentError(f"--{name.replace('_', '-')}: {reason}") from None
-    return spec
+    return given
+
+
+def _model_spec(args: argparse.Namespace, preset: Any, leave_out: Sequence[str] = ()) -> Any:
+    """preset with the model flags that were given."""
+    return preset.replace(**_model_flags(args, leave_out))
 
 
 def _name_list(text: str) -> tuple[str, ...]:

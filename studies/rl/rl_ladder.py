@@ -41,7 +41,7 @@ def parameters(task: str, learner: str) -> Any:
     from scpcore.rl.parameters import RlParameters
 
     return RlParameters.of(task=task, library="sbx", envs_per_learner=8, solver="generalized",
-                        **LEARNERS[learner])
+                           **LEARNERS[learner])
 
 
 def run_one(task: str, learner: str, start: int, budget_s: float) -> dict[str, Any]:

@@ -61,7 +61,7 @@ def main() -> int:
     changes = dict(learner_change(text) for text in args.set)
     bank, dofs = RUNGS[args.rung]
     parameters = RlParameters.of(task=args.task, steps=args.steps, checkpoints=args.steps // args.interval,
-                              start_bank_size=bank, **changes)
+                                 start_bank_size=bank, **changes)
     model = parameters.make_model()
     parameters.validate(len(model.dof_names))
     acting = list(dofs) if dofs is not None else list(model.dof_names)

@@ -48,9 +48,9 @@ def main() -> None:
     runs = {
         "stretch": RunParameters.of(robot=str(stretch), camera_link="camera_link", trials=30, drives="urdf"),
         "husky": RunParameters.of(robot=str(husky_urdf()), camera_link="base_link",
-                               camera_offset=[0.5, 0.0, 0.4, 0.0, 0.0, 0.0], trials=30, drives="urdf"),
+                                  camera_offset=[0.5, 0.0, 0.4, 0.0, 0.0, 0.0], trials=30, drives="urdf"),
         "r2d2": RunParameters.of(robot=str(Path(pybullet_data.getDataPath()) / "r2d2.urdf"), camera_link="head",
-                              joint_limit_margin_s=0.0, trials=30, drives="urdf"),
+                                 joint_limit_margin_s=0.0, trials=30, drives="urdf"),
     }
     lines = [f"# Shipped robots (scpcore {__version__}), 30 trials, apartment, VGG16, empty control", ""]
     for name, parameters in runs.items():

@@ -30,7 +30,7 @@ def run(directory: Path, robot: str, scene: str) -> dict[str, Any]:
         return json.loads((directory / "scp.json").read_text())
     resume = (directory / "run.json").is_file()
     parameters = None if resume else RunParameters.of(robot=robot, scene=scene, trials=30, seed=0, control="empty",
-                                                   drives="urdf")
+                                                      drives="urdf")
     ScpRun(directory, parameters, resume=resume).run()
     return json.loads((directory / "scp.json").read_text())
 

@@ -181,7 +181,7 @@ def test_a_distance_registered_by_name_is_offered_by_the_command_line_and_used_b
     monkeypatch.setitem(distances.DISTANCES, "mean", lambda weights, device, precision, layer: MeanDistance())
     assert build_parser().parse_args(["run", "--features", "mean"]).features == "mean"
     result = ScpRun(tmp_path / "run", RunParameters.of(trials=2, length=2, features="mean", control="none",
-                                                    threads=1, dofs=["torso_lift_joint"])).run()
+                                                       threads=1, dofs=["torso_lift_joint"])).run()
     assert result.summary["distance"]["features"] == "mean"
     assert result.summary["resolved"]["features"] == "mean"
     with pytest.raises(scpcore.InvalidArgumentError, match=r"features \(--features\): expected one of .*mean"):

@@ -108,7 +108,7 @@ def test_the_arm_joint_that_reaches_the_box_commutes_less(tmp_path: Path, table_
     urdf = tmp_path / "arm.urdf"
     urdf.write_text(TWO_JOINT_ARM)
     parameters = RunParameters.of(robot=str(urdf), scene=str(table_scene_path), camera_link="eye", trials=40,
-                               seed=7, features="pixel", drives="urdf")  # the robot file's drives, tracked
+                                  seed=7, features="pixel", drives="urdf")  # the robot file's drives, tracked
     result = ScpRun(tmp_path / "run", parameters, progress=False).run()
     scp = {e.name: e for e in result.estimates}
     assert scp["turn"].scp == 1.0  # nothing in its reach: its sequences always end alike

@@ -78,7 +78,7 @@ class Interrupted(Exception):
 @pytest.mark.slow  # two discoveries, 14 s
 def test_a_resumed_run_classifies_as_an_uninterrupted_one(tmp_path: Path, bench_files, reference) -> None:
     parameters = DiscoveryParameters.of(robot=str(bench_files[0]), scene=str(bench_files[1]), trials=TRIALS,
-                                     starts="anywhere", threads=2, fixed_base=True)
+                                        starts="anywhere", threads=2, fixed_base=True)
 
     def stop_after_ten(trial: int) -> None:
         if trial == 9:

@@ -191,8 +191,8 @@ def test_sbx_learners_train_with_hindsight_replay_on_several_environments_per_ca
 
     model = scpcore.Model("fetch", "apartment")
     parameters = RlParameters.of(library="sbx", algorithm=algorithm, envs_per_learner=2, steps=300, checkpoints=2,
-                              learning_starts=120, batch_size=32, eval_starts=2,
-                              gradient_steps=2 if algorithm == "droq" else 1)
+                                 learning_starts=120, batch_size=32, eval_starts=2,
+                                 gradient_steps=2 if algorithm == "droq" else 1)
     parameters.validate(len(model.dof_names))
     dofs = ["shoulder_pan_joint", "elbow_flex_joint"]
     learner, env = make_learner(model, parameters, dofs, 0)
@@ -208,7 +208,7 @@ def test_sbx_learners_train_with_hindsight_replay_on_several_environments_per_ca
 def test_tqc_with_hindsight_replay_trains_and_reports_each_checkpoint_as_it_comes() -> None:
     model = scpcore.Model("fetch", "apartment")
     parameters = RlParameters.of(algorithm="tqc", n_critics=1, steps=300, checkpoints=2, learning_starts=100,
-                              batch_size=32, eval_starts=2, start_bank_size=4)
+                                 batch_size=32, eval_starts=2, start_bank_size=4)
     parameters.validate(len(model.dof_names))
     seen: list[dict] = []
     record = train_and_evaluate(model, parameters, ["shoulder_pan_joint", "elbow_flex_joint"], 0,

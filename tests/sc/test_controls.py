@@ -143,7 +143,7 @@ def test_the_claims_are_tested_on_the_scp_and_on_its_environmental_part() -> Non
 @pytest.mark.slow  # 25 s
 def test_a_run_stores_the_decomposition_and_reads_it_back_on_resume(tmp_path: Path) -> None:
     parameters = RunParameters.of(features="pixel", trials=3, length=4, seed=3, control="empty",
-                               dofs=["r_wheel_joint", "shoulder_pan_joint", "wrist_flex_joint"])
+                                  dofs=["r_wheel_joint", "shoulder_pan_joint", "wrist_flex_joint"])
     result = ScpRun(tmp_path / "run", parameters, progress=False).run()
     control = result.summary["control"]
     assert control["control"] == "empty" and control["scene_content"] == "floor"
@@ -211,6 +211,6 @@ def test_fetchs_wheels_fail_to_commute_without_a_world_and_its_torso_never_does(
     """Measured with 0.7.0 (VGG16, 30 trials, four apartment runs): the wheels' intrinsic rate was 0.67-0.90,
     all of it effort saturation. Checked here with the pixel distance on 20 trials."""
     parameters = RunParameters.of(features="pixel", trials=20, seed=11, control="empty", drives="urdf",
-                               dofs=["r_wheel_joint", "l_wheel_joint", "torso_lift_joint"])
+                                  dofs=["r_wheel_joint", "l_wheel_joint", "torso_lift_joint"])
     ScpRun(tmp_path / "run", parameters, progress=False).run()
     check_wheels_fail_without_a_world(recompute(tmp_path / "run"))

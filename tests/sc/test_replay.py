@@ -15,7 +15,7 @@ from scpcore.sc.replay import check_verdicts, pin, recompute, replay
 from scpcore.sc.run import RunParameters, ScpRun
 
 SMALL = RunParameters.of(features="pixel", trials=4, length=4, seed=7, control="empty",
-                      dofs=["r_wheel_joint", "shoulder_pan_joint", "wrist_flex_joint"])
+                         dofs=["r_wheel_joint", "shoulder_pan_joint", "wrist_flex_joint"])
 
 
 @pytest.fixture(scope="module")

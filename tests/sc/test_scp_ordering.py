@@ -34,7 +34,7 @@ def test_fetch_in_the_apartment_reproduces_the_scp_hierarchy(tmp_path: Path, see
 @pytest.mark.parametrize("seed", SEEDS)
 def test_jackrabbot_in_the_apartment_reaches_the_same_conclusions(tmp_path: Path, seed: int) -> None:
     parameters = RunParameters.of(robot="jackrabbot", trials=40, seed=seed, control="none", dofs=PAPER_JACKRABBOT_DOFS,
-                               drives="urdf")
+                                  drives="urdf")
     check_jackrabbot_conclusions(rerun(tmp_path / "jackrabbot", parameters))
 
 

@@ -12,8 +12,8 @@ import numpy as np
 from ..errors import InvalidArgumentError
 from . import assets
 from .binding import OwnedHandle, check, ffi, lib
-from .model_spec import ModelSpec
-from .options import BODY_KINDS, JOINT_TYPES, model_options_record
+from .model_spec import ModelSpec, model_options_record
+from .options import BODY_KINDS, JOINT_TYPES
 
 __all__ = ["Model", "DofInfo"]
 
@@ -82,9 +82,9 @@ class Model(OwnedHandle):
         keep: list[Any] = []
         files = {"robot": self.robot_path, "scene": self.scene_path}
         self.spec.fill(options_struct, keep, lambda name, value: str(files.get(name) or value))
-        self.camera_offset = tuple(float(options_struct.camera_offset[i]) for i in range(6))
-        self.physics_dt = float(options_struct.physics_dt)
-        self.steps_per_action = int(options_struct.steps_per_action)
+        self.camera_offset = self.spec.camera_offset
+        self.physics_dt = self.spec.physics_dt
+        self.steps_per_action = self.spec.steps_per_action
         # Every option the model is made with, defaults included (run.json records it).
         self.options = model_options_record(options_struct, shown_path=_shown_path)
         out = ffi.new("scp_model**")

@@ -8,13 +8,14 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 from pathlib import PurePath
-from typing import Any, Callable
+from typing import Any, Callable, Sequence
 
 from ..errors import InvalidArgumentError
 from .binding import check, ffi, lib
 from .options import enum_names
 
-__all__ = ["ModelOption", "model_option_table", "ModelSpec", "PYTHON_NAMES", "MODEL_PRESETS", "split_model_settings"]
+__all__ = ["ModelOption", "model_option_table", "model_options_record", "ModelSpec", "PYTHON_NAMES", "MODEL_PRESETS",
+           "take_model_options", "split_model_settings"]
 
 OPTION_KINDS = enum_names("scp_option_kind", "SCP_OPTION_")
 _KIND_NAMES = {number: name for name, number in OPTION_KINDS.items()}
@@ -70,12 +71,13 @@ class ModelOption:
         return text + (f" ({self.unit})" if self.unit else "")
 
 
-def _python_default(kind: str, value: Any, field_type: Any, choices: dict[str, int]) -> Any:
-    """A field of a defaulted scp_model_options in Python form."""
+def _python_form(kind: str, value: Any, length: int, choices: dict[str, int]) -> Any:
+    """A field of a filled scp_model_options in Python form: text decoded (NULL: None), an array as a tuple, a
+    choice by name."""
     if kind == "text":
         return None if value == ffi.NULL else ffi.string(value).decode()
     if kind == "reals":
-        return tuple(float(value[i]) for i in range(field_type.length))
+        return tuple(float(value[i]) for i in range(length))
     if kind == "choice":
         return next(name for name, number in choices.items() if number == value)
     if kind == "switch":
@@ -96,7 +98,7 @@ def _read_table() -> dict[str, ModelOption]:
         choices = (enum_names(ffi.string(info.enum_type).decode(), ffi.string(info.enum_prefix).decode())
                    if kind == "choice" else {})
         name = PYTHON_NAMES.get(c_name, c_name)
-        default = _python_default(kind, getattr(defaults, c_name), field_types[c_name].type, choices)
+        default = _python_form(kind, getattr(defaults, c_name), int(info.length), choices)
         table[name] = ModelOption(
             c_name=c_name, name=name, kind=kind, length=int(info.length), minimum=float(info.minimum),
             maximum=float(info.maximum), minimum_open=bool(info.minimum_open), split=int(info.split),
@@ -112,6 +114,25 @@ def _read_table() -> dict[str, ModelOption]:
 
 
 _TABLE = _read_table()
+
+
+def model_options_record(options: Any, shown_path: Callable[[str], str] = str) -> dict[str, Any]:
+    """Every field of a filled scp_model_options by its C name, in the header's order, as a run records what its
+    model was made with (run.json's model_options): each in Python form, arrays as lists, switches 0 or 1;
+    shown_path(text) gives how a file path is written (a bundled file relative to the assets, say)."""
+    by_c_name = {option.c_name: option for option in _TABLE.values()}
+    record: dict[str, Any] = {}
+    for c_name, _ in ffi.typeof("scp_model_options").fields:
+        option = by_c_name[c_name]
+        value = _python_form(option.kind, getattr(options, c_name), option.length, option.choices)
+        if option.kind == "reals":
+            value = list(value)
+        elif option.kind == "switch":
+            value = int(value)  # as the C field holds it (0 or 1), as runs have always recorded it
+        elif value is not None and c_name.endswith("_path"):
+            value = shown_path(value)
+        record[c_name] = value
+    return record
 
 
 def model_option_table() -> dict[str, ModelOption]:
@@ -238,13 +259,21 @@ MODEL_PRESETS: dict[str, Any] = {
 }
 
 
-def split_model_settings(settings: dict[str, Any], preset: Any) -> tuple[Any, dict[str, Any]]:
-    """A run kind's settings given flat (keyword arguments, or parameters stored before they held a ModelSpec,
-    0.21): the model options among them applied to preset (a "model" entry, a ModelSpec or its dict, replaces
-    preset; None for an option but a text option's: preset's value), and the other settings as given."""
+def take_model_options(settings: dict[str, Any], leave_out: Sequence[str] = ()) -> tuple[dict[str, Any],
+                                                                                       dict[str, Any]]:
+    """The model options among flat settings (but those left out, which are the run kind's own) and the other
+    settings; None for an option is "not given", but for a text option, where it is a value."""
     rest = dict(settings)
+    changes = {name: rest.pop(name) for name in list(rest) if name in _TABLE and name not in leave_out}
+    return {name: value for name, value in changes.items() if value is not None or _TABLE[name].kind == "text"}, rest
+
+
+def split_model_settings(settings: dict[str, Any], preset: Any, leave_out: Sequence[str] = ()) -> tuple[Any,
+                                                                                                        dict[str, Any]]:
+    """A run kind's settings given flat (keyword arguments, or parameters stored before they held a ModelSpec,
+    0.21): the model options among them (take_model_options) applied to preset (a "model" entry, a ModelSpec or
+    its dict, replaces preset), and the other settings as given."""
+    changes, rest = take_model_options(settings, leave_out)
     model = rest.pop("model", None)
     spec = preset if model is None else model if isinstance(model, ModelSpec) else ModelSpec(**model)
-    changes = {name: rest.pop(name) for name in list(rest) if name in _TABLE}
-    changes = {name: value for name, value in changes.items() if value is not None or _TABLE[name].kind == "text"}
     return spec.replace(**changes), rest

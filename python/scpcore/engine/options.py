@@ -14,7 +14,7 @@ from .binding import check, ffi, lib
 
 __all__ = ["enum_names", "AUTORESETS", "BODY_KINDS", "JOINT_TYPES", "GL_BACKENDS", "SCENE_CONTENTS", "SOLVERS",
            "FRICTION_SHAPES", "ACTION_INTERFACES", "DRIVE_PROFILES", "SamplerOptions", "c_defaults", "sampler_options_struct",
-           "renderer_options", "task_names", "goal_conditioned_task_names", "model_options_record",
+           "renderer_options", "task_names", "goal_conditioned_task_names",
            "TaskRegistration", "task_registrations"]
 
 
@@ -47,31 +47,6 @@ ACTION_INTERFACES = enum_names("scp_action_interface", "SCP_ACTIONS_")
 DRIVE_PROFILES = enum_names("scp_drive_profile", "SCP_DRIVES_")
 # When an ended episode restarts (scp_autoreset): at the next step call (gymnasium's), or in the step that ended it.
 AUTORESETS = enum_names("scp_autoreset", "SCP_AUTORESET_")
-
-
-# The scp_model_options fields that hold one of the enumerations above, recorded by name.
-_MODEL_OPTION_ENUMS = {"solver": SOLVERS, "scene_content": SCENE_CONTENTS, "action_interface": ACTION_INTERFACES,
-                       "drives": DRIVE_PROFILES, "friction_shape": FRICTION_SHAPES}
-
-
-def model_options_record(options: Any, shown_path: Any = str) -> dict[str, Any]:
-    """Every field of a filled scp_model_options, in the header's order, as a run records what its model was made
-    with: the fields read from the struct itself (so that a field added to the header is recorded without a change
-    here), strings decoded (NULL: None), arrays as lists, the enumerations by name; shown_path(text) gives how a
-    file path is written (a bundled file relative to the assets, say)."""
-    record: dict[str, Any] = {}
-    for name, field in ffi.typeof("scp_model_options").fields:
-        value = getattr(options, name)
-        if field.type.kind == "pointer":
-            value = None if value == ffi.NULL else ffi.string(value).decode()
-            if value is not None and name.endswith("_path"):
-                value = shown_path(value)
-        elif field.type.kind == "array":
-            value = [value[i] for i in range(field.type.length)]
-        elif name in _MODEL_OPTION_ENUMS:
-            value = next(key for key, number in _MODEL_OPTION_ENUMS[name].items() if number == value)
-        record[name] = value
-    return record
 
 
 @dataclass(frozen=True)

@@ -39,7 +39,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 
 from ..engine.model import Model
-from ..engine.model_spec import MODEL_PRESETS, model_option_table
+from ..engine.model_spec import MODEL_PRESETS, split_model_settings, take_model_options
 from ..engine.options import TaskRegistration, goal_conditioned_task_names, task_names, task_registrations
 from ..engine.starts import START_DISTRIBUTIONS
 from ..errors import InvalidArgumentError
@@ -141,21 +141,22 @@ class EnvSettings:
         ModelSpec given as model; not with a Model, which fixes them)."""
         merged = {**class_defaults, **settings}
         # dofs are the environment's acting DOFs, chosen among the model's (which keeps every DOF).
-        options = {name: merged.pop(name) for name in list(merged) if name in model_option_table() and name != "dofs"}
-        unknown = sorted(set(merged) - set(cls.__dataclass_fields__))
-        if unknown:
-            raise InvalidArgumentError(f"{', '.join(unknown)}: neither an environment setting (EnvSettings) nor a "
-                                       "model option (scpcore.engine.model_spec)")
-        given = {name: value for name, value in options.items() if value is not None}  # None: the task's
-        model = merged.pop("model", None)
+        model = merged.get("model")
         if isinstance(model, Model):
+            given, rest = take_model_options(merged, leave_out=("dofs",))
             if given:
                 raise InvalidArgumentError(f"{', '.join(given)}: set by the model when one is given (Model(...))")
         else:
-            model = (model if model is not None else environment_preset(merged.get("task", cls.task))).replace(**given)
-        if merged.get("dofs") is not None:
-            merged["dofs"] = tuple(merged["dofs"])
-        return cls(model=model, **merged)
+            model, rest = split_model_settings(merged, environment_preset(merged.get("task", cls.task)),
+                                               leave_out=("dofs",))
+        rest.pop("model", None)
+        unknown = sorted(set(rest) - set(cls.__dataclass_fields__))
+        if unknown:
+            raise InvalidArgumentError(f"{', '.join(unknown)}: neither an environment setting (EnvSettings) nor a "
+                                       "model option (scpcore.engine.model_spec)")
+        if rest.get("dofs") is not None:
+            rest["dofs"] = tuple(rest["dofs"])
+        return cls(model=model, **rest)
 
     def make_model(self) -> Model:
         return self.model if isinstance(self.model, Model) else Model(spec=self.model)

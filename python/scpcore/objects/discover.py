@@ -173,9 +173,8 @@ class DiscoveryParameters:
         """Parameters from flat settings: the run's own by name (dofs among them: the DOFs discovery acts on), and
         any other model option (robot="jackrabbot", drives="paper", ...) applied to the discovery preset (or to
         model=, where given)."""
-        dofs = settings.pop("dofs", None)
-        spec, rest = split_model_settings(settings, MODEL_PRESETS["discovery"])
-        return cls(model=spec, dofs=dofs, **rest)
+        spec, rest = split_model_settings(settings, MODEL_PRESETS["discovery"], leave_out=("dofs",))
+        return cls(model=spec, **rest)
 
     @classmethod
     def from_stored(cls, stored: dict[str, Any]) -> "DiscoveryParameters":

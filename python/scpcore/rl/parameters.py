@@ -86,18 +86,12 @@ class RlParameters:
     def of(cls, **settings: Any) -> "RlParameters":
         """Parameters from flat settings: the experiment's own by name, and any model option (robot="jackrabbot",
         solver="direct", ...; None: the task's) applied to the task's options (or to model=, where given)."""
-        from ..engine.model_spec import ModelSpec, model_option_table
+        from ..engine.model_spec import split_model_settings
+        from ..envs.gym import environment_preset
 
-        given = {name: settings.pop(name) for name in list(settings) if name in model_option_table()}
-        given = {name: value for name, value in given.items() if value is not None}
-        model = settings.pop("model", None)
-        if isinstance(model, dict):
-            model = ModelSpec(**model)
-        if given:
-            from ..envs.gym import environment_preset
-
-            model = (model or environment_preset(settings.get("task", cls.task))).replace(**given)
-        return cls(model=model, **settings)
+        preset = environment_preset(settings.get("task", cls.task))
+        spec, rest = split_model_settings(settings, preset)
+        return cls(model=None if spec == preset else spec, **rest)
 
     @classmethod
     def from_stored(cls, data: dict[str, Any]) -> "RlParameters":

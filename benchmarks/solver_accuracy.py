@@ -33,16 +33,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import scpcore
+from scpcore.bench.accuracy import ERROR_KEYS, commute_threshold, commutes, cpu_model, distances, percentiles, play
 from scpcore.bench.creep import creep
-from scpcore.bench.throughput import make_plan, restamped
-from scpcore.distances import PixelDistance
+from scpcore.bench.throughput import make_plan
 from scpcore.engine.pool import Pool
 from scpcore.runs.files import software_versions
 
@@ -59,95 +58,25 @@ SETTINGS = {
     "sequential impulse, warm, 50 iterations (default)": {},
     "sequential impulse, warm, 30 iterations": {"solver_iterations": 30},
     "sequential impulse, warm, 50 iterations, dt 1/120": {"physics_dt": 1 / 120, "steps_per_action": 12},
-    "sequential impulse, warm, 50 iterations, contact_cfm 1e-9": {"contact_cfm": 1e-9},
-    "direct, rigid contacts": {"solver": "direct", "contact_cfm": 0.0},
-    "direct, contact_cfm 1e-9": {"solver": "direct", "contact_cfm": 1e-9},
-    "direct, contact_cfm 1e-7": {"solver": "direct", "contact_cfm": 1e-7},
-    "direct, contact_cfm 1e-9, dt 1/160": {"solver": "direct", "contact_cfm": 1e-9, "physics_dt": 1 / 160,
-                                          "steps_per_action": 16},
-    "direct, contact_cfm 1e-9, dt 1/120": {"solver": "direct", "contact_cfm": 1e-9, "physics_dt": 1 / 120,
-                                          "steps_per_action": 12},
-    "direct, contact_cfm 1e-9, dt 1/80": {"solver": "direct", "contact_cfm": 1e-9, "physics_dt": 1 / 80,
-                                         "steps_per_action": 8},
+    "sequential impulse, warm, 50 iterations, contact stiffness 4.8e10": {"contact_stiffness": 4.8e10},
+    "direct, rigid contacts": {"solver": "direct", "contact_stiffness": 0.0},
+    "direct, contact stiffness 4.8e10": {"solver": "direct", "contact_stiffness": 4.8e10},
+    "direct, contact stiffness 4.8e8": {"solver": "direct", "contact_stiffness": 4.8e8},
+    "direct, dt 1/160": {"solver": "direct", "physics_dt": 1 / 160, "steps_per_action": 16},
+    "direct, dt 1/120": {"solver": "direct", "physics_dt": 1 / 120, "steps_per_action": 12},
+    "direct, dt 1/80": {"solver": "direct", "physics_dt": 1 / 80, "steps_per_action": 8},
     "generalized (softness 1e-3, its default)": {"solver": "generalized"},
     "generalized, softness 1e-6": {"solver": "generalized", "generalized_softness": 1e-6},
     "generalized, dt 1/120": {"solver": "generalized", "physics_dt": 1 / 120, "steps_per_action": 12},
     "generalized, dt 1/80": {"solver": "generalized", "physics_dt": 1 / 80, "steps_per_action": 8},
-    # Finer steps than the default's: how far the model itself moves with the step (the drives' tracking and
-    # the contacts' and friction anchors' error reduction act per step), beside what a solver leaves unsolved.
+    # Finer steps than the default's: how far the answer moves with the step, beside what a solver leaves
+    # unsolved (until 0.22 the model itself moved too: its rows were stated per step).
     "generalized, dt 1/480": {"solver": "generalized", "physics_dt": 1 / 480, "steps_per_action": 48},
     "generalized, dt 1/960": {"solver": "generalized", **FINE_STEP},
     "converged solve, dt 1/480": {**CONVERGED, "physics_dt": 1 / 480, "steps_per_action": 48},
     "converged solve, dt 1/1920": {**CONVERGED, "physics_dt": 1 / 1920, "steps_per_action": 192},
 }
 DEFAULT = "sequential impulse, warm, 50 iterations (default)"
-COMMUTE_FRACTION = 0.05  # of the calibration scale, as scpcore.sc.estimate.DEFAULT_FRACTION
-ERROR_KEYS = ("base_mm", "yaw_mrad", "joints_mrad_or_mm", "objects_mm")
-
-
-def cpu_model() -> str:
-    """The processor's name: the timings (not the errors) depend on it."""
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
-
-
-def play(options: dict[str, object], starts: np.ndarray, plan: dict[str, np.ndarray]) -> dict[str, object]:
-    model = scpcore.Model("fetch", "apartment", **options)
-    stamped = restamped(starts, model)
-    with Pool(model, num_threads=1) as pool:
-        result = pool.run(stamped, plan["start_index"], plan["dofs"], plan["values"], plan["permutations"])
-        counters = pool.physics_counters()
-    return {"base": result.base_poses, "objects": result.object_poses, "joints": result.joint_positions,
-            "images": result.images, "model": model,
-            "iterations_per_solve": counters.iterations / max(1, counters.island_solves),
-            "fallback_share": counters.solver_fallbacks / max(1, counters.island_solves),
-            "unconverged_share": counters.unconverged_solves / max(1, counters.island_solves),
-            "physics_us_per_step": counters.step_s / max(1, counters.steps) * 1e6,
-            "physics_ms_per_experiment": counters.step_s / len(plan["dofs"]) * 1e3}
-
-
-def yaw(poses: np.ndarray) -> np.ndarray:
-    x, y, z, w = (poses[..., i] for i in range(3, 7))
-    return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-
-
-def percentiles(values: np.ndarray) -> dict[str, float]:
-    return {"median": float(np.median(values)), "p90": float(np.percentile(values, 90)), "max": float(values.max())}
-
-
-def distances(run: dict[str, object], reference: dict[str, object], held_joints: np.ndarray) -> dict[str, np.ndarray]:
-    base, ref_base = run["base"], reference["base"]
-    joint_error = np.abs(run["joints"] - reference["joints"])[..., held_joints]
-    return {"base_mm": np.linalg.norm(base[..., :2] - ref_base[..., :2], axis=-1).ravel() * 1e3,
-            "yaw_mrad": np.abs(np.angle(np.exp(1j * (yaw(base) - yaw(ref_base))))).ravel() * 1e3,
-            "joints_mrad_or_mm": joint_error.max(axis=-1).ravel() * 1e3,
-            "objects_mm": np.linalg.norm(run["objects"][..., :3] - reference["objects"][..., :3],
-                                         axis=-1).max(axis=-1).ravel() * 1e3}
-
-
-def commute_threshold(reference: dict[str, object], start_index: np.ndarray) -> float:
-    """COMMUTE_FRACTION x the median pixel distance between the reference's first end views of experiments
-    from different starts (each experiment against the next one with another start)."""
-    first, second = [], []
-    for i in range(len(start_index)):
-        others = np.nonzero(start_index != start_index[i])[0]
-        later = others[others > i]
-        if len(later):
-            first.append(reference["images"][i, 0])
-            second.append(reference["images"][later[0], 0])
-    if not first:
-        raise SystemExit("solver_accuracy: the plan needs experiments from at least two starts")
-    return COMMUTE_FRACTION * float(np.median(PixelDistance().distances(np.stack(first), np.stack(second))))
-
-
-def commutes(run: dict[str, object], threshold: float) -> np.ndarray:
-    images = run["images"]
-    return PixelDistance().distances(images[:, 0], images[:, 1]) <= threshold
 
 
 def main(argv: list[str] | None = None) -> int:

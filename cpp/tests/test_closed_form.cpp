@@ -144,6 +144,101 @@ Rest box_at_rest(scp_solver_kind solver, const Setting& setting) {
     return {(end - start).head<2>().norm(), std::fabs(end.z() - 0.1), world.body_velocity(box).first.norm()};
 }
 
+// A cart, its root frame on the floor: a 4 kg chassis on two 1 kg wheels (radius 0.1 m, 0.005 kg m^2 about the
+// axle, friction 1) and a frictionless caster in front, so that the floor pushes it forward only through the
+// wheels. Three supports carry it (a fourth would leave the split of its weight to the solver, which may take it
+// off the wheels). Each wheel's motor is told a velocity it never reaches, so it gives its full effort, 0.2 N m,
+// every step.
+constexpr double kWheelRadius = 0.1, kWheelInertia = 0.005, kWheelTorque = 0.2;
+constexpr double kCartMass = 4.0 + 2.0 * 1.0 + 0.01;
+const char* const kCartUrdf = R"(<?xml version="1.0"?>
+<robot name="cart">
+  <link name="chassis">
+    <inertial><origin xyz="0.05 0 0.1"/><mass value="4"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.06"/></inertial>
+    <collision><origin xyz="0 0 0.1"/><geometry><box size="0.4 0.2 0.05"/></geometry></collision>
+  </link>
+  <joint name="left_wheel_joint" type="continuous">
+    <parent link="chassis"/><child link="left_wheel"/><origin xyz="0 0.15 0.1"/><axis xyz="0 1 0"/>
+    <limit effort="0.2" velocity="1000"/>
+  </joint>
+  <link name="left_wheel">
+    <inertial><mass value="1"/><inertia ixx="0.0025" ixy="0" ixz="0" iyy="0.005" iyz="0" izz="0.0025"/></inertial>
+    <collision><origin rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.1" length="0.04"/></geometry></collision>
+    <contact><lateral_friction value="1.0"/></contact>
+  </link>
+  <joint name="right_wheel_joint" type="continuous">
+    <parent link="chassis"/><child link="right_wheel"/><origin xyz="0 -0.15 0.1"/><axis xyz="0 1 0"/>
+    <limit effort="0.2" velocity="1000"/>
+  </joint>
+  <link name="right_wheel">
+    <inertial><mass value="1"/><inertia ixx="0.0025" ixy="0" ixz="0" iyy="0.005" iyz="0" izz="0.0025"/></inertial>
+    <collision><origin rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.1" length="0.04"/></geometry></collision>
+    <contact><lateral_friction value="1.0"/></contact>
+  </link>
+  <joint name="front_caster_joint" type="fixed">
+    <parent link="chassis"/><child link="front_caster"/><origin xyz="0.15 0 0.05"/>
+  </joint>
+  <link name="front_caster">
+    <inertial><mass value="0.01"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <collision><geometry><sphere radius="0.05"/></geometry></collision>
+    <contact><lateral_friction value="0.0"/></contact>
+  </link>
+</robot>
+)";
+
+// The rolling cart's forward speed and travel after `seconds` from rest, in closed form up to a quadrature: with
+// no slip, (m + 2 I / r^2) dv/dt = 2 torque / r - damping(v), where damping(v) is Bullet's multibody damping
+// (0.04 (1 + |v|) times each link's momentum, and the same of each wheel's spin, I w (0.04 (1 + |w|)) at w = v /
+// r, through the wheel's radius), a force of the model. Integrated by RK4 at 1e-5 s (error below 1e-12).
+std::pair<double, double> rolling_cart(double seconds) {
+    const double k = 0.04, r = kWheelRadius, m = kCartMass, inertia = kWheelInertia;
+    auto acceleration = [&](double v) {
+        const double w = v / r;
+        const double damping = m * v * (k + k * std::fabs(v)) + 2.0 * inertia * w * (k + k * std::fabs(w)) / r;
+        return (2.0 * kWheelTorque / r - damping) / (m + 2.0 * inertia / (r * r));
+    };
+    double v = 0.0, x = 0.0;
+    const double h = 1e-5;
+    for (int i = 0; i < static_cast<int>(std::lround(seconds / h)); ++i) {
+        const double k1 = acceleration(v), k2 = acceleration(v + 0.5 * h * k1), k3 = acceleration(v + 0.5 * h * k2),
+                     k4 = acceleration(v + h * k3);
+        x += h * (v + h * (k1 + k2 + k3) / 6.0);
+        v += h * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0;
+    }
+    return {v, x};
+}
+
+struct Roll {
+    double speed;   // forward, m/s, after 1 s of full torque
+    double travel;  // forward, m
+    double slip;    // wheel angle x r - travel, m
+};
+
+Roll cart_rolling(scp_solver_kind solver, const Setting& setting) {
+    const std::string scene_text = R"({"schema": "scpcore-scene/1", "name": "flat",
+  "elements": [
+    {"name": "floor", "category": "floor", "pos": [0, 0, 0], "friction": 1.0, "parts": [{"shape": "box", "size": [20, 20, 0.1], "offset": [0, 0, -0.05]}]}]})";
+    TempFile urdf(".urdf", kCartUrdf);
+    TempFile scene(".json", scene_text);
+    ModelOptions options = options_for(solver, setting);
+    options.camera_link = "chassis";
+    options.self_collision = 0;
+    auto model = make_model(urdf.path(), scene.path(), options);
+    World world(model);
+    std::vector<double> actions(model->dof_joints.size(), 0.0);
+    for (int action = 0; action < 60; ++action) world.step(actions.data(), actions.size());  // settle, 0.25 s
+    const int chassis = body(*model, "chassis");
+    const Eigen::Vector3d start = world.body_pose(chassis).translation();
+    std::vector<double> q0(actions.size()), q1(actions.size());
+    world.joint_positions(q0.data());
+    actions.assign(actions.size(), 1.0);
+    for (int action = 0; action < 240; ++action) world.step(actions.data(), actions.size());
+    world.joint_positions(q1.data());
+    const double travel = (world.body_pose(chassis).translation() - start).x();
+    const double rolled = 0.5 * (q1[0] - q0[0] + q1[1] - q0[1]) * kWheelRadius;
+    return {world.body_velocity(chassis).first.x(), travel, rolled - travel};
+}
+
 }  // namespace
 
 TEST(ClosedForm, APendulumSwingsAtItsSmallAnglePeriod) {
@@ -193,6 +288,28 @@ TEST(ClosedForm, ABoxAtRestOnTheFloorStaysAtRest) {
             EXPECT_LT(rest.drift, 5e-5) << solver_name(solver) << ", " << setting.name;
             EXPECT_LT(rest.height_error, 1e-5) << solver_name(solver) << ", " << setting.name;
             EXPECT_LT(rest.speed, 1e-6) << solver_name(solver) << ", " << setting.name;
+        }
+    }
+}
+
+TEST(ClosedForm, AWheeledCartRollsWithoutSlipUnderAKnownTorque) {
+    const auto [expected_speed, expected_travel] = rolling_cart(1.0);
+    for (scp_solver_kind solver : kSolvers) {
+        for (const Setting& setting : {kDefault, kConverged}) {
+            const Roll roll = cart_rolling(solver, setting);
+            const double speed_error = roll.speed / expected_speed - 1.0;
+            const double travel_error = roll.travel / expected_travel - 1.0;
+            std::printf("cart, %s, %s: speed %.5f m/s (closed form %.5f, %+.3f %%), travel %.5f m (%.5f, %+.3f %%), "
+                        "slip %.3g m\n",
+                        solver_name(solver), setting.name, roll.speed, expected_speed, 100.0 * speed_error, roll.travel,
+                        expected_travel, 100.0 * travel_error, roll.slip);
+            // Measured: converged within 0.2 % (slip under 1 mm); at 1/240 s travel within 0.53 % (the integrator's
+            // first-order error), speed within 0.14 % but the generalized solver's -1.96 % (its soft friction rows
+            // let the wheels slip 4.7 mm).
+            const std::string where = std::string(solver_name(solver)) + ", " + setting.name;
+            EXPECT_LT(std::fabs(speed_error), setting.converged ? 0.01 : 0.025) << where;
+            EXPECT_LT(std::fabs(travel_error), 0.01) << where;
+            EXPECT_LT(std::fabs(roll.slip), setting.converged ? 1e-3 : 1e-2) << where;
         }
     }
 }

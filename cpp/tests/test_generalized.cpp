@@ -230,7 +230,7 @@ TEST(Generalized, WheelsDriveTheBaseAsUnderTheDefaultSolverWithAndWithoutFrictio
     const Eigen::Vector3d reference = drive(ModelOptions());
     ModelOptions compliant = generalized();
     ModelOptions rigid = generalized();
-    rigid.friction_cfm = 0.0;
+    rigid.friction_stiffness = SCP_STIFFNESS_RIGID;
     const Eigen::Vector3d with_compliance = drive(compliant), without = drive(rigid);
     for (const Eigen::Vector3d& moved : {with_compliance, without}) {
         EXPECT_GT(moved.x(), 0.5);

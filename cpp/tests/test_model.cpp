@@ -152,7 +152,7 @@ TEST(ModelOptions, DefaultsAreTheTablesAndEveryDefaultPassesTheCheck) {
     fill_model_option_defaults(defaults);
     EXPECT_EQ(defaults.physics_dt, 1.0 / 240.0);
     EXPECT_EQ(defaults.solver_iterations, 50);
-    EXPECT_EQ(defaults.contact_cfm, SCP_CONTACT_CFM_SOLVER_DEFAULT);
+    EXPECT_EQ(defaults.contact_stiffness, SCP_CONTACT_STIFFNESS_SOLVER_DEFAULT);
     EXPECT_STREQ(defaults.camera_link, "eyes");
     EXPECT_EQ(defaults.robot_path, nullptr);
     const std::string robot = asset("robots/fetch.urdf");

@@ -141,7 +141,7 @@ TEST(Physics, IdleApartmentStaysStillForTenSeconds) {
             EXPECT_LT(moved, 1e-3) << body_info.name;
             EXPECT_LT(turned, 1e-2) << body_info.name;
         } else if (body_info.index == model->robot.root_link) {
-            // Bound from before the wheels held (friction anchors and friction_cfm, 0.3): the held base
+            // Bound from before the wheels held (friction anchors and friction compliance, 0.3): the held base
             // then crept 0.8-1.7 mm over 10 s; test_base_holds.py checks the tighter bounds of today.
             EXPECT_LT(moved, 5e-3);
             EXPECT_LT(turned, 3e-2);
@@ -334,10 +334,10 @@ TEST(Physics, WarmStartingConvergesInFewerIterationsThanAColdStart) {
 
 TEST(Physics, TheDirectSolverPushesTheBoxRarelyFallsBackAndReplaysBitForBit) {
     ModelOptions options;
-    options.solver = SCP_SOLVER_DIRECT;  // its default contact_cfm: 1e-9
+    options.solver = SCP_SOLVER_DIRECT;  // its default contact stiffness: 4.8e10 N/m
     TempFile scene(".json", table_scene_json());
     auto model = make_model(asset("robots/fetch.urdf"), scene.path(), options);
-    EXPECT_EQ(model->options.contact_cfm, 1e-9);
+    EXPECT_EQ(model->options.contact_stiffness, 4.8e10);
     World world(model);
     const std::vector<uint8_t> start = state_of(world);
     const int box = body(*model, "box");

@@ -3,7 +3,7 @@ OpenGL engine driven through a C ABI."""
 
 from __future__ import annotations
 
-__version__ = "0.21.0"
+__version__ = "0.22.0"
 
 from .engine import assets
 from .engine.binding import ffi as _ffi_module_ffi

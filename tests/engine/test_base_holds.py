@@ -56,17 +56,17 @@ def test_the_shoulder_pan_no_longer_slides_the_base_from_the_starts_where_it_sli
 
 
 def test_rigid_friction_rows_let_the_wheels_fight_and_the_base_slide_from_such_a_start() -> None:
-    # The cause, shown: the same start with Bullet's rigid friction (friction_cfm 0) slides by millimetres.
-    world = scpcore.World(scpcore.Model("fetch", "apartment", friction_cfm=0.0))
+    # The cause, shown: the same start with Bullet's rigid friction (friction stiffness 0) slides by millimetres.
+    world = scpcore.World(scpcore.Model("fetch", "apartment", friction_stiffness=0.0))
     world.sample_start(WORST_PAN_STARTS[0][1])
     moved, _ = hold_or_swing(world, "shoulder_pan_joint")
     assert moved > 1e-3
 
 
-@pytest.mark.parametrize("value", [-1e-5, 2.0, float("nan"), float("inf")])
-def test_a_friction_cfm_outside_zero_to_one_is_refused_naming_the_option(value: float) -> None:
-    with pytest.raises(scpcore.InvalidArgumentError, match="friction_cfm"):
-        scpcore.Model("fetch", "apartment", friction_cfm=value)
+@pytest.mark.parametrize("value", [-1e-5, float("nan"), float("inf")])
+def test_a_friction_stiffness_below_zero_or_not_finite_is_refused_naming_the_option(value: float) -> None:
+    with pytest.raises(scpcore.InvalidArgumentError, match="friction_stiffness"):
+        scpcore.Model("fetch", "apartment", friction_stiffness=value)
 
 
 WALL_SCENE = {

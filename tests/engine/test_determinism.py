@@ -94,7 +94,7 @@ open(spec["out"], "wb").write(world.get_state() + renderer.render(world).tobytes
 """
 
 
-@pytest.mark.parametrize("options", [{}, {"solver": "direct", "contact_cfm": 1e-9}, {"solver": "generalized"}],
+@pytest.mark.parametrize("options", [{}, {"solver": "direct", "contact_stiffness": 4.8e10}, {"solver": "generalized"}],
                          ids=["default", "direct", "generalized"])
 def test_a_state_written_to_a_file_replays_identically_in_a_fresh_process(tmp_path: Path, options: dict) -> None:
     model = scpcore.Model("fetch", "apartment", **options)

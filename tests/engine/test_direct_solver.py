@@ -18,15 +18,16 @@ WORST_PAN_START = 19
 
 @pytest.fixture(scope="module")
 def direct() -> scpcore.Model:
-    return scpcore.Model("fetch", "apartment", solver="direct")  # its default contact_cfm, 1e-9
+    return scpcore.Model("fetch", "apartment", solver="direct")  # its default contact stiffness, 4.8e10 N/m
 
 
 def test_fallbacks_are_counted_and_a_rigid_contact_falls_back_where_a_compliant_one_does_not() -> None:
-    """Fetch's base on the floor has redundant contacts: with rigid normals (contact_cfm 0) the pivoting fails on
-    some island solves and falls back; with 1e-9 it does not (measured: 120 of 480 and 0 of 480)."""
+    """Fetch's base on the floor has redundant contacts: with rigid normals (contact stiffness 0) the pivoting
+    fails on some island solves and falls back; with 4.8e10 N/m (mixing 1e-9 at 1/240 s) it does not (measured:
+    120 of 480 and 0 of 480)."""
     counts = {}
-    for cfm in (0.0, 1e-9):
-        model = scpcore.Model("fetch", "apartment", solver="direct", contact_cfm=cfm)
+    for stiffness in (0.0, 4.8e10):
+        model = scpcore.Model("fetch", "apartment", solver="direct", contact_stiffness=stiffness)
         world = scpcore.World(model)
         world.sample_start(3)
         rng = np.random.default_rng(3)
@@ -36,19 +37,19 @@ def test_fallbacks_are_counted_and_a_rigid_contact_falls_back_where_a_compliant_
             world.step(actions)
         counters = world.physics_counters()
         assert counters.island_solves >= counters.steps
-        counts[cfm] = counters.solver_fallbacks
-    assert counts[0.0] > 0 and counts[1e-9] == 0
+        counts[stiffness] = counters.solver_fallbacks
+    assert counts[0.0] > 0 and counts[4.8e10] == 0
 
 
 def test_the_friction_compliance_still_stops_the_wheels_fighting_and_without_it_the_base_slides() -> None:
-    """Measured: 0.004 mm with the default friction_cfm, 1.95 mm with rigid friction rows (sequential impulse:
-    0.005 and 15.3 mm)."""
+    """Measured: 0.004 mm with the default friction stiffness, 1.95 mm with rigid friction rows (sequential
+    impulse: 0.005 and 15.3 mm)."""
     moved = {}
-    for friction_cfm in (None, 0.0):  # None: the model's default
-        model = scpcore.Model("fetch", "apartment", solver="direct", friction_cfm=friction_cfm)
+    for stiffness in (None, 0.0):  # None: the model's default
+        model = scpcore.Model("fetch", "apartment", solver="direct", friction_stiffness=stiffness)
         world = scpcore.World(model)
         world.sample_start(WORST_PAN_START)
-        moved[friction_cfm], _ = hold_or_swing(world, "shoulder_pan_joint")
+        moved[stiffness], _ = hold_or_swing(world, "shoulder_pan_joint")
         assert touched_only_the_floor(world)
     compliant, rigid = moved.values()
     assert compliant < SWING_BOUND_M and rigid > 1e-3, moved
@@ -73,19 +74,20 @@ def test_a_settle_with_every_object_awake_solves_each_island_on_its_own(direct) 
     assert default.physics_counters().island_solves == default.physics_counters().steps
 
 
-def test_the_direct_solvers_default_contact_compliance_is_1e_9_and_sequential_impulse_keeps_rigid_contacts(
+def test_the_direct_solvers_default_contact_stiffness_is_4_8e10_and_sequential_impulse_keeps_rigid_contacts(
         direct) -> None:
     # Equal fingerprints, equal physics: the default resolves to the value given explicitly.
-    assert direct.fingerprint == scpcore.Model("fetch", "apartment", solver="direct", contact_cfm=1e-9).fingerprint
+    assert direct.fingerprint == scpcore.Model("fetch", "apartment", solver="direct",
+                                               contact_stiffness=4.8e10).fingerprint
     default = scpcore.Model("fetch", "apartment")
-    assert default.fingerprint == scpcore.Model("fetch", "apartment", contact_cfm=0.0).fingerprint
-    assert default.fingerprint != scpcore.Model("fetch", "apartment", contact_cfm=1e-9).fingerprint
+    assert default.fingerprint == scpcore.Model("fetch", "apartment", contact_stiffness=0.0).fingerprint
+    assert default.fingerprint != scpcore.Model("fetch", "apartment", contact_stiffness=4.8e10).fingerprint
 
 
-@pytest.mark.parametrize("value", [-0.5, 2.0, float("nan"), float("inf")])
-def test_a_contact_cfm_outside_zero_to_one_is_refused_naming_the_option(value: float) -> None:
-    with pytest.raises(scpcore.InvalidArgumentError, match="contact_cfm"):
-        scpcore.Model("fetch", None, contact_cfm=value)
+@pytest.mark.parametrize("value", [-0.5, float("nan"), float("inf")])
+def test_a_contact_stiffness_below_zero_or_not_finite_is_refused_naming_the_option(value: float) -> None:
+    with pytest.raises(scpcore.InvalidArgumentError, match="contact_stiffness"):
+        scpcore.Model("fetch", None, contact_stiffness=value)
 
 
 def test_an_unknown_solver_is_refused_by_name() -> None:

@@ -97,8 +97,8 @@ def test_an_array_element_outside_its_range_is_refused_by_index():
 
 
 def test_the_contact_compliance_also_takes_the_solvers_default_and_nothing_else_below_zero():
-    assert engine_error(contact_cfm=-1.0) == ""
-    assert "or -1 (SCP_CONTACT_CFM_SOLVER_DEFAULT)" in engine_error(contact_cfm=-0.5)
+    assert engine_error(contact_stiffness=-1.0) == ""
+    assert "or -1 (SCP_CONTACT_STIFFNESS_SOLVER_DEFAULT)" in engine_error(contact_stiffness=-0.5)
 
 
 def test_the_python_spec_converts_types_and_names_the_option_it_refuses():
@@ -133,11 +133,21 @@ def test_the_presets_differ_where_run_kinds_do_and_a_run_kinds_settings_apply_to
     assert RunParameters.from_stored(flat) == RunParameters.of(robot="jackrabbot", solver="direct", trials=7)
 
 
+def test_a_run_stored_with_the_per_step_options_of_0_21_loads_with_their_stiffnesses():
+    from scpcore.sc.run import RunParameters
+
+    stored = {"trials": 7, "model": {**MODEL_PRESETS["scp_run"].changed(), "friction_cfm": 1e-5, "contact_cfm": 1e-9}}
+    loaded = RunParameters.from_stored(stored)
+    assert (loaded.model.friction_stiffness, loaded.model.contact_stiffness) == (4.8e6, 4.8e10)
+    flat = RunParameters.from_stored({"trials": 7, "friction_cfm": 0.0, "contact_cfm": -1.0})
+    assert (flat.model.friction_stiffness, flat.model.contact_stiffness) == (0.0, -1.0)
+
+
 # A second accepted value per option, to see whether the fingerprints hash it.
 OTHER_VALUE = {"physics_dt": 1 / 480, "steps_per_action": 12, "solver_iterations": 20, "solver_residual": 1e-6,
-               "solver_warm_start": 0.5, "solver_motor_sweeps": 2, "friction_cfm": 1e-6, "gravity": 9.0,
+               "solver_warm_start": 0.5, "solver_motor_sweeps": 2, "friction_stiffness": 4.8e7, "gravity": 9.0,
                "motor_effort_scale": 2.0, "self_collision": False, "actions": "position", "drives": "paper",
-               "solver": "direct", "contact_cfm": 1e-8, "friction_shape": "box", "scene_seed": 7,
+               "solver": "direct", "contact_stiffness": 4.8e9, "constraint_time_constant": 0.02, "friction_shape": "box", "scene_seed": 7,
                "scene_content": "static", "camera_link": "head_tilt_link", "camera_offset": (0, 0, 0.1, 0, 0, 0),
                "grip_link": "wrist_roll_link", "grip_offset": (0.1, 0, 0), "dofs": ("torso_lift_joint",)}
 
@@ -156,12 +166,12 @@ def test_the_fingerprints_hash_exactly_the_options_the_table_says(name):
 
 def test_an_option_added_later_at_its_value_from_before_it_existed_keeps_the_fingerprint():
     base = Model("fetch", None)
-    # contact_cfm's default resolves to 0 under sequential impulse: what the physics was before it existed.
-    assert Model("fetch", None, contact_cfm=TABLE["contact_cfm"].before).fingerprint == base.fingerprint
+    # contact_stiffness's default resolves to rigid under sequential impulse: the physics before it existed.
+    assert Model("fetch", None, contact_stiffness=TABLE["contact_stiffness"].before).fingerprint == base.fingerprint
     # Softness exists only in the generalized solver; friction_shape "box" is what that solver always does.
     assert Model("fetch", None, generalized_softness=1e-4).fingerprint == base.fingerprint
     generalized = Model("fetch", None, solver="generalized")
     assert Model("fetch", None, solver="generalized", friction_shape="box").fingerprint == generalized.fingerprint
     assert Model("fetch", None, solver="generalized", generalized_softness=1e-4).fingerprint != generalized.fingerprint
     assert all(not option.hashed_since_start for option in TABLE.values()
-               if option.name in ("solver", "friction_shape", "contact_cfm", "drives"))
+               if option.name in ("solver", "friction_shape", "contact_stiffness", "drives"))

@@ -67,8 +67,8 @@ def test_the_friction_shape_is_part_of_the_fingerprint_only_where_it_changes_the
     assert fingerprint(solver="direct", friction_shape="box") != fingerprint(solver="direct")
     assert fingerprint(solver="generalized", friction_shape="box") == fingerprint(solver="generalized")
     # Not the bytes another option gives: the solver's value is hashed just before the shape.
-    assert fingerprint(friction_shape="box") != fingerprint(solver="direct", contact_cfm=0.0)
-    assert fingerprint(friction_shape="box", contact_cfm=1e-9) != fingerprint(solver="direct")
+    assert fingerprint(friction_shape="box") != fingerprint(solver="direct", contact_stiffness=0.0)
+    assert fingerprint(friction_shape="box", contact_stiffness=4.8e10) != fingerprint(solver="direct")
 
 
 @pytest.mark.parametrize(("options", "refusal"), [

@@ -116,8 +116,10 @@ typedef enum scp_drive_profile {
                              the real limits; velocity actions only */
 } scp_drive_profile;
 
-/* scp_model_options.contact_cfm: the solver's own default (see there). */
-#define SCP_CONTACT_CFM_SOLVER_DEFAULT (-1.0)
+/* scp_model_options.contact_stiffness: the solver's own default (see there). */
+#define SCP_CONTACT_STIFFNESS_SOLVER_DEFAULT (-1.0)
+/* A row stiffness of 0 (contact_stiffness, friction_stiffness): rigid, no compliance. */
+#define SCP_STIFFNESS_RIGID (0.0)
 
 typedef struct scp_model_options {
     const char* robot_path;       /* robot description file; required. The loader is chosen by its extension, see
@@ -142,17 +144,22 @@ typedef struct scp_model_options {
                                      closer to exactly against the contacts of the moment; measured at 4 and 40
                                      they cut the iterations by 23-25 % but cost more than they save
                                      (docs/benchmarks.md). Default 1 */
-    double friction_cfm;          /* constraint force mixing of every friction row (Bullet's m_frictionCFM): a
-                                     tangential contact compliance; with friction anchors (ERP 0.2) 1e-5 is a
-                                     4.8e6 N/m spring and 1e5 N s/m damper per contact. It makes the split of
-                                     friction between two wheels on one rigid axle unique; 0: rigid (Bullet's
-                                     default), where the solver may let the wheels fight. Default 1e-5 */
-    double contact_cfm;           /* constraint force mixing of every normal contact row (Bullet's m_globalCfm): a
-                                     normal contact compliance; 0: rigid. Redundant contacts (four corners of a
-                                     box on the floor) make the direct solver's system singular, where its
-                                     pivoting fails and falls back; a small compliance makes it regular.
-                                     Default SCP_CONTACT_CFM_SOLVER_DEFAULT: 0 under sequential impulse, 1e-9
-                                     under the direct solver */
+    double friction_stiffness;    /* N/m: every friction row is a spring of this stiffness and a damper of stiffness
+                                     x constraint_time_constant (with the default 1/60 s, 8e4 N s/m): a tangential
+                                     contact compliance, stiffer than a car tyre sideways (of the order of 1e5
+                                     N/m). It makes the split of friction between two wheels on one rigid axle
+                                     unique; SCP_STIFFNESS_RIGID (0): rigid rows (Bullet's default), where the
+                                     solver may let the wheels fight. Each step's constraint force mixing is
+                                     1 / (stiffness (dt + time constant)): at 1/240 s 1e-5, the value of 0.21 and
+                                     before. Default 4.8e6 */
+    double contact_stiffness;     /* N/m: every normal contact row (but a link's own <contact><stiffness/>) is a
+                                     spring of this stiffness and a damper of stiffness x constraint_time_constant;
+                                     SCP_STIFFNESS_RIGID (0): rigid. Redundant contacts (four corners of a box on
+                                     the floor) make the direct solver's system singular, where its pivoting fails
+                                     and falls back; a stiff but finite contact makes it regular. Default
+                                     SCP_CONTACT_STIFFNESS_SOLVER_DEFAULT: rigid under sequential impulse and the
+                                     generalized solver, 4.8e10 under the direct solver (constraint force mixing
+                                     1e-9 at 1/240 s) */
     double generalized_softness;  /* SCP_SOLVER_GENERALIZED only: the regularisation of the rows Bullet solves without
                                      constraint force mixing (motors, limits, rigid contacts), as a fraction of
                                      each row's inverse effective mass, in [1e-12, 1]. Smaller is closer to rigid
@@ -191,6 +198,12 @@ typedef struct scp_model_options {
                                      of its friction directions (which Bullet picks from the normal alone), a
                                      circle the same in every direction (studies/generalized_solver). With a
                                      box, sequential impulse solves no rolling or spinning friction (refused) */
+    double constraint_time_constant; /* s: how fast contacts, joint limits and friction anchors take back their
+                                     position error, the damping of each compliant row over its stiffness. Each
+                                     step takes back dt / (dt + time constant) of it (Bullet's error reduction
+                                     erp, erp2 and frictionERP: 0.2 at 1/240 s, as before 0.22), so the model does
+                                     not change with its step (docs/physics.md, "The model in physical units").
+                                     Default 1/60 */
 } scp_model_options;
 
 /* The kind of value a model option holds (scp_model_option_info.kind). */

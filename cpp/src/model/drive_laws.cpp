@@ -22,7 +22,7 @@ double braked_for_limits(const RobotJoint& joint, double a, double velocity, dou
 double limited_drive_velocity(const RobotJoint& joint, double target, double lag, double q, double previous,
                               double dt) {
     const double a = joint.max_acceleration;
-    const double catch_up = std::min(kTrackingGain * std::fabs(lag) / dt, std::sqrt(2.0 * a * std::fabs(lag)));
+    const double catch_up = std::min(tracking_gain(dt) * std::fabs(lag) / dt, std::sqrt(2.0 * a * std::fabs(lag)));
     // A drive never runs faster than its velocity limit, also while making up a lag.
     const double velocity = braked_for_limits(
         joint, a, std::clamp(target + std::copysign(catch_up, lag), -joint.max_velocity, joint.max_velocity), q);
@@ -49,7 +49,7 @@ MotorCommand trajectory_law(const RobotJoint& joint, double target, double q, do
         braked_for_limits(joint, a, previous + std::clamp(target - previous, -a * dt, a * dt), reference);
     const double window = tracking_window(joint);
     reference = std::clamp(reference, q - window, q + window);
-    const MotorCommand command{q, 0.0, velocity + kTrackingGain * (reference - q) / dt};
+    const MotorCommand command{q, 0.0, velocity + tracking_gain(dt) * (reference - q) / dt};
     reference += velocity * dt;
     if (joint.has_limits) reference = std::clamp(reference, joint.lower, joint.upper);
     drive.tracked_position = reference;
@@ -64,7 +64,7 @@ MotorCommand position_servo_law(const RobotJoint& joint, double q, double dt, Dr
         velocity = limited_drive_velocity(joint, 0.0, lag, q, drive.velocity, dt);
         drive.velocity = velocity;
     } else {
-        velocity = std::clamp(kTrackingGain * lag / dt, -joint.max_velocity, joint.max_velocity);
+        velocity = std::clamp(tracking_gain(dt) * lag / dt, -joint.max_velocity, joint.max_velocity);
     }
     return {q, 0.0, velocity};
 }
@@ -76,7 +76,7 @@ MotorCommand velocity_tracking_law(const RobotJoint& joint, double target, doubl
     // sequence would then depend on its last action.
     double tracked = std::clamp(drive.tracked_position, q - window, q + window);
     if (joint.has_limits) tracked = std::clamp(tracked, joint.lower, joint.upper);
-    MotorCommand command{tracked, kTrackingGain, target};
+    MotorCommand command{tracked, tracking_gain(dt), target};
     if (joint.max_acceleration > 0.0) {
         const double velocity = limited_drive_velocity(joint, target, tracked - q, q, drive.velocity, dt);
         drive.velocity = velocity;

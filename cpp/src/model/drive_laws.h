@@ -7,14 +7,18 @@
 #include <vector>
 
 #include "model/model.h"
+#include "model/row_constants.h"
 
 namespace scp {
 
 // Motors track the integral of their velocity target (so a joint told to hold still does not creep under
-// gravity): velocity goal = target + kTrackingGain * (tracked - q) / dt. The tracked position stays within
-// max_velocity * kTrackingWindow of q so a blocked joint does not wind up and lunge when released.
-constexpr double kTrackingGain = 0.2;
-constexpr double kTrackingWindow = 0.05;
+// gravity): velocity goal = target + tracking_gain(dt) * (tracked - q) / dt, the lag taken back with the time
+// constant kTrackingTimeConstant whatever the step (0.2 of it per step at 1/240 s, the gain of 0.21 and before).
+// The tracked position stays within max_velocity * kTrackingWindow of q so a blocked joint does not wind up and
+// lunge when released.
+constexpr double kTrackingTimeConstant = 1.0 / 60.0;  // s
+constexpr double kTrackingWindow = 0.05;              // s
+inline double tracking_gain(double dt) { return error_reduction(dt, kTrackingTimeConstant); }
 
 // What a joint motor is set to for one physics step: a position target with its gain, and a velocity target
 // (gain 1).

@@ -72,8 +72,8 @@ Model load_model(const ModelOptions& options) {
     model.options = options;
     // Sequential impulse keeps rigid normals (as before the option existed); the direct solver needs a little
     // compliance where contacts are redundant (its pivoting fails on a quarter of the island solves without).
-    if (options.contact_cfm == SCP_CONTACT_CFM_SOLVER_DEFAULT)
-        model.options.contact_cfm = options.solver == SCP_SOLVER_DIRECT ? 1e-9 : 0.0;
+    if (options.contact_stiffness == SCP_CONTACT_STIFFNESS_SOLVER_DEFAULT)
+        model.options.contact_stiffness = options.solver == SCP_SOLVER_DIRECT ? 4.8e10 : SCP_STIFFNESS_RIGID;
     const RobotLoader& loader = robot_loader_for(robot_path);
     model.robot = loader.load(robot_path, options.fixed_base == 1);
     model.drives = apply_drive_profile(model.robot, static_cast<scp_drive_profile>(options.drives), robot_path,

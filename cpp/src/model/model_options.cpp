@@ -9,6 +9,7 @@
 
 #include "common/error.h"
 #include "common/fnv.h"
+#include "model/row_constants.h"
 
 namespace scp {
 namespace {
@@ -100,6 +101,12 @@ ModelOptionField as_tag(ModelOptionField field) {
     field.hashed_as_tag = true;
     return field;
 }
+// Hashed as hashed_value(value): an option that restates one from before in other units hashes as the value it
+// replaces, where the physics is the same.
+ModelOptionField hashed_through(ModelOptionField field, double (*hashed_value)(double)) {
+    field.hashed_value = hashed_value;
+    return field;
+}
 // One value outside the range also accepted, named in the message.
 ModelOptionField or_sentinel(ModelOptionField field, double sentinel, const char* sentinel_name) {
     field.has_sentinel = true;
@@ -109,6 +116,15 @@ ModelOptionField or_sentinel(ModelOptionField field, double sentinel, const char
 }
 
 bool generalized_solver(const scp_model_options& options) { return options.solver == SCP_SOLVER_GENERALIZED; }
+// Until 0.22 every row was stated per step, and its physics changed with the step; since, a stiffness and a time
+// constant fix it. The two agree at the reference step with the default time constant, and only there.
+bool rows_differ_from_per_step(const scp_model_options& options) {
+    return options.physics_dt != kReferenceStep || options.constraint_time_constant != kDefaultConstraintTimeConstant;
+}
+// The constraint force mixing a stiffness gave at the reference step: what friction_cfm and contact_cfm held.
+double mixing_at_reference_step(double stiffness) {
+    return constraint_mixing(stiffness, kReferenceStep, kDefaultConstraintTimeConstant);
+}
 bool not_generalized_solver(const scp_model_options& options) { return options.solver != SCP_SOLVER_GENERALIZED; }
 
 #define SCP_FIELD(name) #name, offsetof(scp_model_options, name)
@@ -124,7 +140,10 @@ std::vector<ModelOptionField> make_table() {
         hashed(real(SCP_FIELD(solver_residual), 1e-7, within(0.0, kInfinity)), OptionHash::Robot),
         hashed(real(SCP_FIELD(solver_warm_start), 1.0, within(0.0, 1.0)), OptionHash::Robot),
         hashed(integer(SCP_FIELD(solver_motor_sweeps), 1, within(1, 1000)), OptionHash::Robot),
-        hashed(real(SCP_FIELD(friction_cfm), 1e-5, within(0.0, 1.0)), OptionHash::Robot),
+        // Stated per step as friction_cfm (1e-5 by default) until 0.22, and hashed as that value.
+        hashed_through(hashed(real(SCP_FIELD(friction_stiffness), 4.8e6, within(0.0, kInfinity), "N/m"),
+                              OptionHash::Robot),
+                       mixing_at_reference_step),
         hashed_since(choice(SCP_FIELD(solver), "scp_solver_kind", "SCP_SOLVER_", solvers,
                             SCP_SOLVER_SEQUENTIAL_IMPULSE),
                      OptionHash::Robot, SCP_SOLVER_SEQUENTIAL_IMPULSE),
@@ -137,10 +156,13 @@ std::vector<ModelOptionField> make_table() {
                                               {"solver_default", "box"}, SCP_FRICTION_SOLVER_DEFAULT),
                                        OptionHash::Robot, SCP_FRICTION_SOLVER_DEFAULT),
                           not_generalized_solver)),
-        // Hashed as resolved (load_model): the solver's default is 0 under sequential impulse, as before it existed.
-        or_sentinel(hashed_since(real(SCP_FIELD(contact_cfm), SCP_CONTACT_CFM_SOLVER_DEFAULT, within(0.0, 1.0)),
-                                 OptionHash::Robot, 0.0),
-                    SCP_CONTACT_CFM_SOLVER_DEFAULT, "SCP_CONTACT_CFM_SOLVER_DEFAULT"),
+        // Hashed as resolved (load_model): the solver's default is rigid under sequential impulse, as before it
+        // existed. Stated per step as contact_cfm until 0.22, and hashed as that value.
+        or_sentinel(hashed_through(hashed_since(real(SCP_FIELD(contact_stiffness), SCP_CONTACT_STIFFNESS_SOLVER_DEFAULT,
+                                                     within(0.0, kInfinity), "N/m"),
+                                                OptionHash::Robot, SCP_STIFFNESS_RIGID),
+                                   mixing_at_reference_step),
+                    SCP_CONTACT_STIFFNESS_SOLVER_DEFAULT, "SCP_CONTACT_STIFFNESS_SOLVER_DEFAULT"),
         hashed(real(SCP_FIELD(gravity), 9.81, within(0.0, kInfinity), "m/s^2"), OptionHash::Robot),
         hashed(real(SCP_FIELD(motor_effort_scale), 1.0, above(0.0, kInfinity)), OptionHash::Robot),
         hashed(toggle(SCP_FIELD(self_collision), true), OptionHash::Robot),
@@ -163,6 +185,11 @@ std::vector<ModelOptionField> make_table() {
         reals(SCP_FIELD(camera_offset), 6, within(-100.0, 100.0), 3, within(-10.0, 10.0), "m, m, m, rad, rad, rad"),
         text(SCP_FIELD(grip_link)),
         reals(SCP_FIELD(grip_offset), 3, within(-kInfinity, kInfinity), 3, within(0.0, 0.0), "m"),
+        // Hashed wherever the rows are not what their per-step statement was (another step or time constant).
+        only_where(hashed(real(SCP_FIELD(constraint_time_constant), kDefaultConstraintTimeConstant,
+                               above(0.0, 1.0), "s"),
+                          OptionHash::Robot),
+                   rows_differ_from_per_step),
     };
 }
 
@@ -284,7 +311,11 @@ void hash_field(Fnv1a64& hash, const scp_model_options& options, const ModelOpti
         return;
     }
     switch (field.kind) {
-        case SCP_OPTION_REAL: hash.add_value(at<double>(options, field)); return;
+        case SCP_OPTION_REAL: {
+            const double value = at<double>(options, field);
+            hash.add_value(field.hashed_value ? field.hashed_value(value) : value);
+            return;
+        }
         case SCP_OPTION_INTEGER:
         case SCP_OPTION_CHOICE: hash.add_value(at<int32_t>(options, field)); return;
         case SCP_OPTION_SEED: hash.add_value(at<uint64_t>(options, field)); return;

@@ -56,6 +56,7 @@ struct ModelOptionField {
     double before = 0.0;
     bool (*applies)(const scp_model_options&) = nullptr;  // nullptr: always
     bool hashed_as_tag = false;      // hashed as the text "name=choice" (no bare number that could collide)
+    double (*hashed_value)(double) = nullptr;  // REAL: hashed as this of its value (nullptr: as it is)
 };
 
 // Every option, in the order the fingerprints hash them (new ones go at the end).

@@ -5,7 +5,7 @@
 //
 // Two changes to Bullet's MLCP path:
 // - Each row touching the robot keeps its own constraint force mixing, as sequential impulse applies it
-//   (friction rows: the model's friction_cfm; normal rows: the global CFM; motors and limits: none). Bullet's
+//   (friction rows: the model's friction_stiffness; normal rows: the global CFM; motors and limits: none). Bullet's
 //   MLCP instead adds the global CFM divided by the time step to every row and ignores the rows' own; rows
 //   between rigid objects alone (Bullet's separate rigid block) still get that.
 // - The Dantzig solve is serialised across threads: Bullet's Dantzig LCP keeps its failure flag in one

@@ -110,7 +110,7 @@ void GeneralizedStepper::add_contact_rows(btPersistentManifold& manifold, double
             continue;
         }
         // Bullet's friction: two directions (btPlaneSpace1 of the normal), each bounded by mu times the normal's
-        // impulse, with the friction rows' compliance (friction_cfm: what keeps two wheels on one axle from
+        // impulse, with the friction rows' compliance (friction_stiffness: what keeps two wheels on one axle from
         // fighting) and, where a link asks for it, a friction anchor pulling the point back at frictionERP.
         btPlaneSpace1(point.m_normalWorldOnB, point.m_lateralFrictionDir1, point.m_lateralFrictionDir2);
         point.m_lateralFrictionDir1.normalize();
@@ -204,7 +204,7 @@ void GeneralizedStepper::solve_island(const std::vector<int>& nodes, int root, d
 
     rows_.index_nonzeros();
     newton_.prepare(mass_);
-    // Rows Bullet solves without constraint force mixing (motors, limits, contacts at contact_cfm 0) still get
+    // Rows Bullet solves without constraint force mixing (motors, limits, rigid contacts) still get
     // a regularisation, a small fraction of their inverse effective mass (a velocity error of that fraction of
     // the velocity change their impulse makes): it keeps the Newton system positive definite whatever the rows.
     const double softness = world_.model->options.generalized_softness;

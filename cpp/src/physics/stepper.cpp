@@ -1,11 +1,15 @@
 #include "physics/stepper.h"
 
+#include "model/row_constants.h"
 #include "physics/generalized_stepper.h"
 #include "physics/world_impl.h"
 
 namespace scp {
 
 namespace {
+
+// Bullet's split-impulse turn error reduction, 0.1 at 1/240 s, as a time constant (9 steps of 1/240 s).
+constexpr double kSplitImpulseTurnTimeConstant = 9.0 / 240.0;
 
 // Sequential impulse and the direct solver: Bullet's own step, with the constraint solver the dynamics were made
 // with.
@@ -37,11 +41,18 @@ std::unique_ptr<btMultiBodyConstraintSolver> make_constraint_solver(const ModelO
 void configure_constraint_solver(btContactSolverInfo& info, const ModelOptions& options) {
     info.m_numIterations = options.solver_iterations;
     info.m_leastSquaresResidualThreshold = options.solver_residual;
-    // Two wheels on one rigid axle are statically indeterminate sideways: without compliance the solver may
-    // settle on any split, and a pair of opposite wheel forces it picks can use up one wheel's friction (see
-    // scp_model_options.friction_cfm).
-    info.m_frictionCFM = options.friction_cfm;
-    info.m_globalCfm = options.contact_cfm;
+    // Every row's per-step constants from the model's physical ones at this step (model/row_constants.h): the
+    // error reduction of contacts (erp2), of joint limits (erp2, and erp past the split-impulse depth) and of
+    // friction anchors, and the mixing of friction and contact rows. Two wheels on one rigid axle are
+    // statically indeterminate sideways: without friction compliance the solver may settle on any split, and a
+    // pair of opposite wheel forces it picks can use up one wheel's friction (scp_model_options.friction_stiffness).
+    const double dt = options.physics_dt, time_constant = options.constraint_time_constant;
+    info.m_erp = info.m_erp2 = info.m_frictionERP = error_reduction(dt, time_constant);
+    info.m_frictionCFM = constraint_mixing(options.friction_stiffness, dt, time_constant);
+    info.m_globalCfm = constraint_mixing(options.contact_stiffness, dt, time_constant);
+    // A rigid object pushed deeper than the split-impulse depth (4 cm) is moved out without gaining velocity,
+    // and its rotation by this fraction per step (Bullet's 0.1 at 1/240 s).
+    info.m_splitImpulseTurnErp = error_reduction(dt, kSplitImpulseTurnTimeConstant);
     info.m_numNonContactInnerIterations = options.solver_motor_sweeps;
     info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // randomised order would make replays diverge
     // Bullet's multibody world bounds the robot contacts' two friction impulses jointly by a circle unless told

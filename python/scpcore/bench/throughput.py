@@ -77,7 +77,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="scpcore's warm-start fraction (default: the model's, 1; 0 and 50 iterations: 0.3's)")
     parser.add_argument("--solver", default=None, choices=list(SOLVERS),
                         help="scpcore's solver (default: the model's)")
-    parser.add_argument("--contact-cfm", type=float, default=None, help="scpcore's contact_cfm (default: the model's)")
+    parser.add_argument("--contact-stiffness", type=float, default=None,
+                        help="scpcore's contact_stiffness in N/m, 0 rigid (default: the model's)")
     parser.add_argument("--physics-dt", type=float, default=None,
                         help="scpcore's physics step in s (default: the model's; actions stay 0.1 s). The peers "
                              "keep 1/240 s: solver_accuracy.py says what a step costs in accuracy")
@@ -88,7 +89,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="also time scpcore at 1 thread with 0.3's solver (50 cold iterations) from the same "
                              "starts, to show the warm start's effect side by side")
     parser.add_argument("--direct-too", action="store_true",
-                        help="also time scpcore at 1 thread with the direct solver (contact_cfm 1e-9), side by "
+                        help="also time scpcore at 1 thread with the direct solver (its default contact stiffness, 4.8e10 N/m), side by "
                              "side with the default and the peers")
     parser.add_argument("--generalized-too", action="store_true",
                         help="also time scpcore at 1 thread with the generalized-coordinate solver, side by side "
@@ -114,7 +115,8 @@ def main(argv: list[str] | None = None) -> int:
     steps_per_action = None if args.physics_dt is None else int(round(0.1 / args.physics_dt))
     model = scpcore.Model("fetch", "apartment", solver_iterations=args.solver_iterations,
                           solver_warm_start=args.solver_warm_start, solver=args.solver or "sequential_impulse",
-                          contact_cfm=args.contact_cfm, physics_dt=args.physics_dt, steps_per_action=steps_per_action)
+                          contact_stiffness=args.contact_stiffness, physics_dt=args.physics_dt,
+                          steps_per_action=steps_per_action)
     plan = make_plan(model, args.experiments, args.seed)
     settle_steps = 0 if args.no_settle else int(round(scpcore.SamplerOptions().settle_s / DT))
     baseline_rss = rss_mb()
@@ -141,7 +143,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.cold_solver_too:
         variants["scpcore 1 thread, 0.3 solver"] = {"solver_iterations": 50, "solver_warm_start": 0.0}
     if args.direct_too:
-        variants["scpcore 1 thread, direct"] = {"solver": "direct", "contact_cfm": 1e-9}
+        variants["scpcore 1 thread, direct"] = {"solver": "direct"}
     if args.generalized_too:
         variants["scpcore 1 thread, generalized"] = {"solver": "generalized"}
     if args.generalized_softness is not None:
@@ -351,7 +353,7 @@ def main(argv: list[str] | None = None) -> int:
                                            "settle_steps": settle_steps, "scpcore_model": {
                                                "solver": model.solver, "physics_dt": model.physics_dt,
                                                "steps_per_action": model.steps_per_action,
-                                               "contact_cfm": args.contact_cfm},
+                                               "contact_stiffness": args.contact_stiffness},
                                            "experiments_per_s": rates, "ratios": ratios, "scpcore_stage_ms": stages,
                                            "sanity_mm": sanity_figures, "solver": solver,
                                            "memory": memory, "machine": platform.platform()}, indent=1))

@@ -273,7 +273,29 @@ def split_model_settings(settings: dict[str, Any], preset: Any, leave_out: Seque
     """A run kind's settings given flat (keyword arguments, or parameters stored before they held a ModelSpec,
     0.21): the model options among them (take_model_options) applied to preset (a "model" entry, a ModelSpec or
     its dict, replaces preset), and the other settings as given."""
-    changes, rest = take_model_options(settings, leave_out)
+    changes, rest = take_model_options(_restated(settings), leave_out)
     model = rest.pop("model", None)
-    spec = preset if model is None else model if isinstance(model, ModelSpec) else ModelSpec(**model)
+    spec = preset if model is None else model if isinstance(model, ModelSpec) else ModelSpec(**_restated(model))
     return spec.replace(**changes), rest
+
+
+# The options 0.21 stated per step (a constraint force mixing at 1/240 s), by the option that states them in
+# physical units since 0.22; at 1/240 s with the default time constant the two are the same physics (a model of
+# 0.21 at another step had rows that 0.22 does not make).
+_PER_STEP_OPTIONS = {"friction_cfm": "friction_stiffness", "contact_cfm": "contact_stiffness"}
+_REFERENCE_STEP, _DEFAULT_TIME_CONSTANT = 1 / 240, 1 / 60
+
+
+def _restated(options: dict[str, Any]) -> dict[str, Any]:
+    """options with a per-step option of 0.21 replaced by its stiffness (mixing 0: rigid; the solver's-default
+    sentinel -1 stays)."""
+    if not any(name in options for name in _PER_STEP_OPTIONS):
+        return options
+    restated = dict(options)
+    for old, new in _PER_STEP_OPTIONS.items():
+        if old not in restated:
+            continue
+        mixing = restated.pop(old)
+        restated[new] = (mixing if mixing is None or mixing <= 0.0 else
+                         1.0 / (mixing * (_REFERENCE_STEP + _DEFAULT_TIME_CONSTANT)))
+    return restated

@@ -12,9 +12,11 @@ import pytest
 import scpcore
 from scpcore.engine.pool import Pool
 
+from scpcore.bench import accuracy
+from scpcore.bench.throughput import make_plan
+
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
 import solver_accuracy  # noqa: E402
-from scpcore.bench.throughput import make_plan  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -26,27 +28,27 @@ def small_case() -> dict:
     with Pool(model, num_threads=1) as pool:
         starts = pool.sample_starts(plan["seeds"])
     held = np.array([d.type != "continuous" for d in model.dofs])
-    reference = solver_accuracy.play(solver_accuracy.REFERENCE, starts, plan)
+    reference = accuracy.play(solver_accuracy.REFERENCE, starts, plan)
     return {"plan": plan, "starts": starts, "held": held, "reference": reference}
 
 
 def test_the_reference_is_at_zero_distance_from_itself_and_flips_no_decision(small_case) -> None:
     reference, plan = small_case["reference"], small_case["plan"]
-    figures = solver_accuracy.distances(reference, reference, small_case["held"])
+    figures = accuracy.distances(reference, reference, small_case["held"])
     assert all(np.all(values == 0.0) for values in figures.values())
-    threshold = solver_accuracy.commute_threshold(reference, plan["start_index"])
+    threshold = accuracy.commute_threshold(reference, plan["start_index"])
     assert threshold > 0
-    assert len(solver_accuracy.commutes(reference, threshold)) == len(plan["dofs"])
+    assert len(accuracy.commutes(reference, threshold)) == len(plan["dofs"])
 
 
 def test_a_coarser_time_step_lands_away_from_the_reference(small_case) -> None:
-    coarse = solver_accuracy.play({"physics_dt": 1 / 80, "steps_per_action": 8}, small_case["starts"],
+    coarse = accuracy.play({"physics_dt": 1 / 80, "steps_per_action": 8}, small_case["starts"],
                                   small_case["plan"])
-    figures = solver_accuracy.distances(coarse, small_case["reference"], small_case["held"])
+    figures = accuracy.distances(coarse, small_case["reference"], small_case["held"])
     assert figures["joints_mrad_or_mm"].max() > 0.01  # mrad
     assert coarse["physics_ms_per_experiment"] > 0 and coarse["fallback_share"] == 0.0
 
 
 def test_the_threshold_needs_experiments_from_two_starts(small_case) -> None:
-    with pytest.raises(SystemExit, match="two starts"):
-        solver_accuracy.commute_threshold(small_case["reference"], np.zeros(2, dtype=int))
+    with pytest.raises(ValueError, match="two starts"):
+        accuracy.commute_threshold(small_case["reference"], np.zeros(2, dtype=int))

@@ -74,3 +74,27 @@ def test_the_pybullet_push_env_observes_the_gripper_and_object_where_scpcore_doe
         np.testing.assert_allclose(observation[2 * k + 3:2 * k + 6], nearest, atol=1e-3)
         assert 0.05 - 1e-9 <= np.linalg.norm(observation[-3:][:2]) <= 0.10 + 1e-9  # object - goal
     env.close()
+
+
+def test_the_mujoco_peer_plays_0_1_s_actions_at_any_step_and_reads_its_end_state_as_scpcore_lays_it_out(
+        fetch_starts) -> None:
+    pytest.importorskip("mujoco")
+    model, states = fetch_starts
+    peer = peers.MujocoPeer(model, dt=1 / 480)
+    try:
+        assert peer.steps_per_action == 48
+        peer.rendering = False
+        peer.prepare(peers.start_poses(model, states))
+        torso = model.dof_index("torso_lift_joint")
+        peer.restore(0)
+        before = peer.end_state()
+        time_before = peer.data.time
+        peer.branch(0, torso, np.array([1.0]))
+        after = peer.end_state()
+        assert peer.data.time - time_before == pytest.approx(0.1)
+    finally:
+        peer.close()
+    assert after["base"].shape == (7,) and after["joints"].shape == (model.dof_count,)
+    assert after["objects"].shape == (model.object_count, 7)
+    assert after["joints"][torso] - before["joints"][torso] > 0.003  # the torso rose
+    assert np.allclose(np.linalg.norm(after["base"][3:]), 1.0)

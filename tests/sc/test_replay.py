@@ -152,3 +152,20 @@ def test_a_model_that_changed_fails_the_replay_even_where_every_experiment_is_as
     with pytest.raises(scpcore.ReplayMismatchError, match=r"reference 'r': its 4 replayed experiments are as logged, "
                                                            r"but the model .*\n  setup: the model's fingerprint is bbbb"):
         findings.raise_if_any()
+
+
+def test_a_run_replayed_under_its_own_physics_gives_its_logged_distances_and_under_other_physics_other_ones(
+        small_reference: Path) -> None:
+    from scpcore.sc.replay import replay_sample, replay_under
+
+    sample = replay_sample(small_reference)
+    assert len({dof for _, dof in sample}) == 3 and len(sample) == 3  # one experiment per DOF
+    logged = {(r["trial"], r["dof_name"]): r["distance"] for t in
+              (json.loads(line) for line in (small_reference / "experiments.jsonl").read_text().splitlines())
+              for r in t["records"]}
+    same = replay_under(small_reference, sample)
+    scene = [d for d in same if d.world == "scene"]
+    assert len(scene) == 3 and len(same) == 6  # the control world too
+    assert all(d.distance == pytest.approx(logged[(d.trial, d.dof)], abs=1e-9) for d in scene)
+    coarser = replay_under(small_reference, sample, physics_dt=1 / 80, steps_per_action=8)
+    assert [d.distance for d in coarser] != [d.distance for d in same]

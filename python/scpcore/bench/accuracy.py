@@ -16,7 +16,7 @@ from ..distances import PixelDistance
 from ..engine.pool import Pool
 from .throughput import restamped
 
-__all__ = ["COMMUTE_FRACTION", "ERROR_KEYS", "cpu_model", "play", "yaw", "percentiles", "distances",
+__all__ = ["COMMUTE_FRACTION", "ERROR_KEYS", "cpu_model", "play", "play_mujoco", "yaw", "percentiles", "distances",
            "commute_threshold", "commutes"]
 
 COMMUTE_FRACTION = 0.05  # of the calibration scale, as scpcore.sc.estimate.DEFAULT_FRACTION
@@ -50,6 +50,30 @@ def play(options: dict[str, object], starts: np.ndarray, plan: dict[str, np.ndar
             "unconverged_share": counters.unconverged_solves / max(1, counters.island_solves),
             "physics_us_per_step": counters.step_s / max(1, counters.steps) * 1e6,
             "physics_ms_per_experiment": counters.step_s / len(plan["dofs"]) * 1e3}
+
+
+def play_mujoco(model: scpcore.Model, starts: np.ndarray, plan: dict[str, np.ndarray],
+                dt: float) -> dict[str, object]:
+    """The plan's experiments on the benchmark's fair MuJoCo peer (peers.MujocoPeer: the same URDF, scene and
+    starts) at step dt with 0.1 s actions: end states in play's layout (no images)."""
+    from .peers import MujocoPeer, start_poses
+
+    peer = MujocoPeer(model, dt=dt)
+    peer.rendering = False
+    try:
+        peer.prepare(start_poses(model, starts))
+        ends: dict[str, list[list[np.ndarray]]] = {"base": [], "joints": [], "objects": []}
+        for i in range(len(plan["dofs"])):
+            start, dof = int(plan["start_index"][i]), int(plan["dofs"][i])
+            branches = []
+            for values in (plan["values"][i], plan["values"][i][plan["permutations"][i]]):
+                peer.branch(start, dof, values)
+                branches.append(peer.end_state())
+            for key in ends:
+                ends[key].append([branch[key] for branch in branches])
+    finally:
+        peer.close()
+    return {key: np.array(values) for key, values in ends.items()}
 
 
 def yaw(poses: np.ndarray) -> np.ndarray:

@@ -238,11 +238,13 @@ class PybulletPeer:
 class MujocoPeer:
     name = "mujoco"
 
-    def __init__(self, model: scpcore.Model) -> None:
+    def __init__(self, model: scpcore.Model, dt: float = DT) -> None:
         import mujoco
 
         self.stage_s = StageSeconds()
         self.mj = mujoco
+        self.dt = dt
+        self.steps_per_action = int(round(STEPS_PER_ACTION * DT / dt))  # 0.1 s actions at any step
         spec = self._spec(model)
         self.model = spec.compile()
         self.data = mujoco.MjData(self.model)
@@ -268,7 +270,7 @@ class MujocoPeer:
             '<robot name="fetch"><mujoco><compiler fusestatic="false" discardvisual="false" '
             'balanceinertia="true"/></mujoco>', 1)
         spec = mujoco.MjSpec.from_string(text)
-        spec.option.timestep = DT
+        spec.option.timestep = self.dt
         spec.option.gravity = [0, 0, -9.81]
         spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
         spec.visual.quality.shadowsize = 0
@@ -371,7 +373,7 @@ class MujocoPeer:
         for value in values:
             d.ctrl[:] = 0.0
             d.ctrl[self.actuators[dof]] = value * self.velocities[dof]
-            for _ in range(STEPS_PER_ACTION):
+            for _ in range(self.steps_per_action):
                 mj.mj_step(m, d)
         simulated = time.perf_counter()
         image = np.empty(0)
@@ -382,6 +384,19 @@ class MujocoPeer:
         self.stage_s.add(started, restored, simulated, time.perf_counter())
         return image
 
+    def end_state(self) -> dict[str, np.ndarray]:
+        """The base pose (x, y, z, qx, qy, qz, qw, as scpcore's), the DOFs' positions and the objects' poses now."""
+        mj, m, d = self.mj, self.model, self.data
+        mj.mj_forward(m, d)
+
+        def pose(name: str) -> np.ndarray:
+            body = mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, name)
+            w, x, y, z = d.xquat[body]
+            return np.concatenate([d.xpos[body], [x, y, z, w]])
+
+        return {"base": pose("base_link"), "joints": np.array([d.qpos[a] for a in self.qpos_address]),
+                "objects": np.array([pose(n) for n in self.object_names]).reshape(-1, 7)}
+
     def solver_work(self, start: int, dof: int, values: np.ndarray) -> dict[str, float]:
         """Constraint rows (nefc) and solver iterations per step over one branch, untimed."""
         mj, m, d = self.mj, self.model, self.data
@@ -390,7 +405,7 @@ class MujocoPeer:
         for value in values:
             d.ctrl[:] = 0.0
             d.ctrl[self.actuators[dof]] = value * self.velocities[dof]
-            for _ in range(STEPS_PER_ACTION):
+            for _ in range(self.steps_per_action):
                 mj.mj_step(m, d)
                 rows += int(d.nefc)
                 iterations += int(d.solver_niter[0])

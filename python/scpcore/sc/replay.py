@@ -211,3 +211,54 @@ def replay(directory: str | Path, *, seed: int | None = None, fraction: float | 
                               sorted(found, key=_field_rank))
     findings.raise_if_any()
     return findings
+
+
+@dataclass
+class ReplayedDecision:
+    """One replayed experiment's distance and commute decision (at the run's own threshold), in one world."""
+
+    trial: int
+    dof: str
+    world: str  # "scene" or "control"
+    distance: float
+    commutes: bool
+
+
+def replay_sample(directory: str | Path, *, per_dof: int = 1, seed: int | None = None) -> list[tuple[int, int]]:
+    """A fixed sample of an SCP run's (trial, DOF index) experiments, per_dof from each DOF (runs.reference's
+    sample_units), for replaying it under other physics (replay_under)."""
+    directory = Path(directory)
+    stored = read_run_file(directory)
+    logged, _ = _logged(directory, RunParameters.from_stored(stored["parameters"]).control)
+    groups: dict[Any, list[tuple[int, int]]] = {}
+    for key in logged:
+        groups.setdefault(key[1], []).append(key)
+    options = {"seed": seed} if seed is not None else {}
+    return sample_units(groups, fraction=1e-9, minimum=per_dof * len(groups), **options)  # type: ignore[return-value]
+
+
+def replay_under(directory: str | Path, experiments: Sequence[tuple[int, int]], *, threads: int = 0,
+                 **model_changes: Any) -> list[ReplayedDecision]:
+    """Replays the given experiments of an SCP run with its model options changed (e.g. solver, physics_dt,
+    steps_per_action): each experiment's distance, with the run's own distance, and its commute decision at the
+    run's own threshold, in the scene and, with a control, in the control world. Nothing is compared with the
+    log: the physics differs (what a solver setting changes in what the SCP reads)."""
+    directory = Path(directory)
+    stored = read_run_file(directory)
+    p = RunParameters.from_stored(stored["parameters"])
+    p = p.changed(**model_changes)
+    threshold, _ = run_thresholds(p, _calibration_scale(directory))
+    model = build_model(p)
+    runner = build_runner(model, p, threads)
+    distance = build_distance(p)
+    try:
+        simulated = runner.run_experiments(p.seed, list(experiments))
+    finally:
+        runner.close()
+    decisions = []
+    for trial in simulated:
+        for world, part in [("scene", trial)] + ([("control", trial.control)] if trial.control is not None else []):
+            for record, d in zip(part.records, distance.distances(part.first, part.second)):
+                decisions.append(ReplayedDecision(record.trial, record.dof_name, world, float(d),
+                                                  bool(float(d) <= threshold)))
+    return decisions

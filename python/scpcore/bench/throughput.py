@@ -32,6 +32,7 @@ from scpcore.distances import Vgg16Distance
 from scpcore.engine.options import SOLVERS
 from scpcore.engine.pool import Pool
 from scpcore.engine.starts import start_seed
+from scpcore.runs.files import software_versions
 from scpcore.sc.experiment import sample_sequence
 
 
@@ -349,7 +350,8 @@ def main(argv: list[str] | None = None) -> int:
           + ", ".join(f"{v:.0f}" for v in rss_after) + " MB; after a 1-thread pool ran "
           + ", ".join(f"{g['experiments_run']}" for g in growth) + " more experiments: "
           + ", ".join(f"{g['rss_mb']:.0f}" for g in growth) + " MB")
-    Path(args.json).write_text(json.dumps({"experiments": n, "rounds": args.rounds, "seconds": times, "cpu_seconds": cpu_times,
+    Path(args.json).write_text(json.dumps({"software": software_versions(), "experiments": n, "rounds": args.rounds,
+                                           "seconds": times, "cpu_seconds": cpu_times,
                                            "settle_steps": settle_steps, "scpcore_model": {
                                                "solver": model.solver, "physics_dt": model.physics_dt,
                                                "steps_per_action": model.steps_per_action,

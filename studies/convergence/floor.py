@@ -4,7 +4,7 @@ land apart on the accuracy plan: the convergence study's cold solve (at most 100
 step differ as much as successive steps do, a finer step cannot converge the answer further.
 
 Usage: python studies/convergence/floor.py [--rate 3840] [--experiments 60] [--threads 2]
-       [--json studies/convergence/results/floor_3840.json]
+       [--contact-stiffness N_PER_M] [--json studies/convergence/results/floor_3840.json]
 """
 
 from __future__ import annotations
@@ -30,9 +30,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--experiments", type=int, default=60)
     parser.add_argument("--seed", type=int, default=7)
     parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("--contact-stiffness", type=float, default=None,
+                        help="normal contacts' stiffness, N/m (default: the model's, rigid)")
     parser.add_argument("--json", default=None)
     args = parser.parse_args(argv)
     step = {"physics_dt": 1.0 / args.rate, "steps_per_action": int(round(0.1 * args.rate))}
+    if args.contact_stiffness is not None:
+        step["contact_stiffness"] = args.contact_stiffness
 
     model = scpcore.Model("fetch", "apartment")
     plan = make_plan(model, args.experiments, args.seed)
@@ -49,9 +53,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"1/{args.rate} s, two converged solves, {group}: " +
               "  ".join(f"{k} {v:.4g}" for k, v in row.items()))
     print(f"iterations per solve: cold {cold['iterations_per_solve']:.0f}, warm {warm['iterations_per_solve']:.0f}")
-    out = Path(args.json or f"studies/convergence/results/floor_{args.rate}.json")
+    suffix = "" if args.contact_stiffness is None else f"_contact_{args.contact_stiffness:g}"
+    out = Path(args.json or f"studies/convergence/results/floor_{args.rate}{suffix}.json")
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps({"software": software_versions(), "exploratory": True, "step": f"1/{args.rate}",
+                               "model_options": step,
                                "cold": COLD, "warm": WARM, "experiments": len(plan["dofs"]), "p90": p90,
                                "iterations_per_solve": {"cold": cold["iterations_per_solve"],
                                                         "warm": warm["iterations_per_solve"]}}, indent=1))

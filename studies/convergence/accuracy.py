@@ -21,10 +21,9 @@ from pathlib import Path
 
 import numpy as np
 import scpcore
-from scpcore.bench.accuracy import ERROR_KEYS, commute_threshold, commutes, distances, play, play_mujoco
-from scpcore.bench.throughput import make_plan
+from scpcore.bench.accuracy import (ERROR_KEYS, accuracy_plan, commute_threshold, commutes, distances, play,
+                                    play_mujoco)
 from scpcore.distances import PixelDistance
-from scpcore.engine.pool import Pool
 from scpcore.runs.files import software_versions
 from scpcore.sc.replay import replay_sample, replay_under
 
@@ -68,14 +67,10 @@ def main(argv: list[str] | None = None) -> int:
         f"{convergence['steps'][-2]} vs {convergence['steps'][-1]}"]
     reference_options = {**CONVERGED, **at_step(rate)}
 
-    model = scpcore.Model("fetch", "apartment")
-    plan = make_plan(model, args.experiments, args.seed)
+    setup = accuracy_plan(args.experiments, args.seed, args.threads)
+    model, plan, starts, held, wheels, groups = (setup.model, setup.plan, setup.starts, setup.held, setup.wheels,
+                                                 setup.groups)
     n = len(plan["dofs"])
-    with Pool(model, num_threads=args.threads) as pool:
-        starts = pool.sample_starts(plan["seeds"])
-    held = np.array([d.type != "continuous" for d in model.dofs])
-    wheels = np.repeat(np.isin(plan["dofs"], [model.dof_index("r_wheel_joint"), model.dof_index("l_wheel_joint")]), 2)
-    groups = {"all": np.ones_like(wheels), "wheel experiments": wheels, "other experiments": ~wheels}
     runs_dirs = scp_reference_runs()
     samples = {d.name: replay_sample(d) for d in runs_dirs}
     print(f"scpcore {scpcore.__version__}: reference {reference_step} s, converged solve "

@@ -22,9 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import scpcore
-from scpcore.bench.accuracy import ERROR_KEYS, commute_threshold, commutes, distances, play
-from scpcore.bench.throughput import make_plan
-from scpcore.engine.pool import Pool
+from scpcore.bench.accuracy import ERROR_KEYS, accuracy_plan, commute_threshold, commutes, distances, play
 from scpcore.runs.files import software_versions
 
 STEPS = (240, 480, 960, 1920, 3840)  # steps per second
@@ -55,15 +53,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", default="studies/convergence/results/convergence.json")
     args = parser.parse_args(argv)
 
-    model = scpcore.Model("fetch", "apartment")
-    plan = make_plan(model, args.experiments, args.seed)
+    setup = accuracy_plan(args.experiments, args.seed, args.threads)
+    model, plan, starts, held, wheels, groups = (setup.model, setup.plan, setup.starts, setup.held, setup.wheels,
+                                                 setup.groups)
     n = len(plan["dofs"])
-    with Pool(model, num_threads=args.threads) as pool:
-        starts = pool.sample_starts(plan["seeds"])
-    held = np.array([d.type != "continuous" for d in model.dofs])
-    wheel_dofs = [model.dof_index("r_wheel_joint"), model.dof_index("l_wheel_joint")]
-    wheels = np.repeat(np.isin(plan["dofs"], wheel_dofs), 2)
-    groups = {"all": np.ones_like(wheels), "wheel experiments": wheels, "other experiments": ~wheels}
     print(f"scpcore {scpcore.__version__}: {n} SC-experiments x 2 branches from {len(starts)} starts, "
           f"{int(wheels.sum() // 2)} of them driving a wheel; each step solved to convergence {CONVERGED}")
 
@@ -101,8 +94,10 @@ def main(argv: list[str] | None = None) -> int:
     orders = {key: [math.log2(differences[a]["all"][key] / differences[b]["all"][key])
                     if differences[b]["all"][key] > 0 and differences[a]["all"][key] > 0 else float("nan")
                     for a, b in zip(pairs, pairs[1:])] for key in ERROR_KEYS}
-    converges = {key: bool(all(differences[b]["all"][key] < differences[a]["all"][key] for a, b in zip(pairs, pairs[1:]))
-                           and np.nanmean(orders[key]) >= MEAN_ORDER_RULE) for key in ERROR_KEYS}
+    def shrinking(key: str) -> bool:
+        return all(differences[b]["all"][key] < differences[a]["all"][key] for a, b in zip(pairs, pairs[1:]))
+
+    converges = {key: bool(shrinking(key) and np.nanmean(orders[key]) >= MEAN_ORDER_RULE) for key in ERROR_KEYS}
     reference = None
     for coarse, pair in zip(STEPS, pairs):
         if all(differences[pair]["all"][key] < REFERENCE_SHARE * default_error["all"][key] for key in ERROR_KEYS):
@@ -116,7 +111,8 @@ def main(argv: list[str] | None = None) -> int:
                           f"{row['other experiments'][key]:.4g}" for key in ERROR_KEYS)
         print(f"    {pair}: {cells}; flips {row['commute_flips']} of {n}")
     cells = "  ".join(f"{key} {default_error['all'][key]:.4g}" for key in ERROR_KEYS)
-    print(f"    default (50 warm iterations, 1/240 s) vs 1/{STEPS[-1]}: {cells}; flips {default_error['commute_flips']}")
+    print(f"    default (50 warm iterations, 1/240 s) vs 1/{STEPS[-1]}: {cells}; "
+          f"flips {default_error['commute_flips']}")
     for key in ERROR_KEYS:
         print(f"  {key}: observed orders {', '.join(f'{o:.2f}' for o in orders[key])} (promised {PROMISED_ORDER}); "
               f"rule 1: {'converges' if converges[key] else 'does not converge'} at the integrator's rate")

@@ -43,7 +43,8 @@ def convergence_table(data: dict) -> str:
     lines.append(f"| default (50 warm iterations, 1/240 s) vs {data['steps'][-1]} s | " +
                  " | ".join(" / ".join(f"{d[g][k]:.3g}" for g in GROUPS) for k in KEYS) +
                  f" | {d['commute_flips']} of {data['experiments']} |")
-    lines += ["", "| p90 (all experiments) | observed orders at 1/240, 1/480, 1/960 s | rule 1 |", "| --- | --- | --- |"]
+    lines += ["", "| p90 (all experiments) | observed orders at 1/240, 1/480, 1/960 s | rule 1 |",
+              "| --- | --- | --- |"]
     for k, label in KEYS.items():
         orders = ", ".join(f"{o:.2f}" for o in data["observed_orders"][k])
         lines.append(f"| {label} | {orders} | {'converges' if data['rule_1_converges'][k] else 'does not converge'} |")

@@ -14,10 +14,7 @@ import json
 from pathlib import Path
 
 import numpy as np
-import scpcore
-from scpcore.bench.accuracy import ERROR_KEYS, distances, play
-from scpcore.bench.throughput import make_plan
-from scpcore.engine.pool import Pool
+from scpcore.bench.accuracy import ERROR_KEYS, accuracy_plan, distances, play
 from scpcore.runs.files import software_versions
 
 COLD = {"solver_iterations": 1000, "solver_residual": 1e-14, "solver_warm_start": 0.0}
@@ -38,17 +35,12 @@ def main(argv: list[str] | None = None) -> int:
     if args.contact_stiffness is not None:
         step["contact_stiffness"] = args.contact_stiffness
 
-    model = scpcore.Model("fetch", "apartment")
-    plan = make_plan(model, args.experiments, args.seed)
-    with Pool(model, num_threads=args.threads) as pool:
-        starts = pool.sample_starts(plan["seeds"])
-    held = np.array([d.type != "continuous" for d in model.dofs])
-    wheels = np.repeat(np.isin(plan["dofs"], [model.dof_index("r_wheel_joint"), model.dof_index("l_wheel_joint")]), 2)
+    setup = accuracy_plan(args.experiments, args.seed, args.threads)
+    plan, starts, held = setup.plan, setup.starts, setup.held
     cold = play({**COLD, **step}, starts, plan, threads=args.threads)
     warm = play({**WARM, **step}, starts, plan, threads=args.threads)
     figures = distances(warm, cold, held)
-    groups = {"all": np.ones_like(wheels), "wheel experiments": wheels, "other experiments": ~wheels}
-    p90 = {g: {k: float(np.percentile(figures[k][m], 90)) for k in ERROR_KEYS} for g, m in groups.items()}
+    p90 = {g: {k: float(np.percentile(figures[k][m], 90)) for k in ERROR_KEYS} for g, m in setup.groups.items()}
     for group, row in p90.items():
         print(f"1/{args.rate} s, two converged solves, {group}: " +
               "  ".join(f"{k} {v:.4g}" for k, v in row.items()))

@@ -147,7 +147,8 @@ def test_a_run_stored_with_the_per_step_options_of_0_21_loads_with_their_stiffne
 OTHER_VALUE = {"physics_dt": 1 / 480, "steps_per_action": 12, "solver_iterations": 20, "solver_residual": 1e-6,
                "solver_warm_start": 0.5, "solver_motor_sweeps": 2, "friction_stiffness": 4.8e7, "gravity": 9.0,
                "motor_effort_scale": 2.0, "self_collision": False, "actions": "position", "drives": "paper",
-               "solver": "direct", "contact_stiffness": 4.8e9, "constraint_time_constant": 0.02, "friction_shape": "box", "scene_seed": 7,
+               "solver": "direct", "contact_stiffness": 4.8e9, "constraint_time_constant": 0.02,
+               "friction_shape": "box", "scene_seed": 7,
                "scene_content": "static", "camera_link": "head_tilt_link", "camera_offset": (0, 0, 0.1, 0, 0, 0),
                "grip_link": "wrist_roll_link", "grip_offset": (0.1, 0, 0), "dofs": ("torso_lift_joint",)}
 

@@ -7,6 +7,7 @@ different starts: the pipeline's calibration rule on this plan)."""
 from __future__ import annotations
 
 import platform
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -14,10 +15,10 @@ import scpcore
 
 from ..distances import PixelDistance
 from ..engine.pool import Pool
-from .throughput import restamped
+from .throughput import make_plan, restamped
 
-__all__ = ["COMMUTE_FRACTION", "ERROR_KEYS", "cpu_model", "play", "play_mujoco", "yaw", "percentiles", "distances",
-           "commute_threshold", "commutes"]
+__all__ = ["COMMUTE_FRACTION", "ERROR_KEYS", "AccuracyPlan", "accuracy_plan", "cpu_model", "play", "play_mujoco",
+           "yaw", "percentiles", "distances", "commute_threshold", "commutes"]
 
 COMMUTE_FRACTION = 0.05  # of the calibration scale, as scpcore.sc.estimate.DEFAULT_FRACTION
 ERROR_KEYS = ("base_mm", "yaw_mrad", "joints_mrad_or_mm", "objects_mm")
@@ -32,6 +33,34 @@ def cpu_model() -> str:
     except OSError:
         pass
     return platform.processor() or platform.machine()
+
+
+@dataclass
+class AccuracyPlan:
+    """The accuracy plan's experiments and their starts (sampled and settled under the default model), with the
+    masks the comparisons group by."""
+
+    model: scpcore.Model
+    plan: dict[str, np.ndarray]
+    starts: np.ndarray
+    held: np.ndarray    # per DOF: a joint with limits (the continuous ones are left out of the joints' distance)
+    wheels: np.ndarray  # per branch end (experiment-major, two each): its experiment drives a wheel
+
+    @property
+    def groups(self) -> dict[str, np.ndarray]:
+        return {"all": np.ones_like(self.wheels), "wheel experiments": self.wheels,
+                "other experiments": ~self.wheels}
+
+
+def accuracy_plan(experiments: int, seed: int, threads: int = 1) -> AccuracyPlan:
+    """throughput.make_plan's plan for Fetch in the apartment, its starts sampled on a pool."""
+    model = scpcore.Model("fetch", "apartment")
+    plan = make_plan(model, experiments, seed)
+    with Pool(model, num_threads=threads) as pool:
+        starts = pool.sample_starts(plan["seeds"])
+    held = np.array([d.type != "continuous" for d in model.dofs])
+    wheel_dofs = [model.dof_index("r_wheel_joint"), model.dof_index("l_wheel_joint")]
+    return AccuracyPlan(model, plan, starts, held, np.repeat(np.isin(plan["dofs"], wheel_dofs), 2))
 
 
 def play(options: dict[str, object], starts: np.ndarray, plan: dict[str, np.ndarray],

@@ -157,6 +157,15 @@ def distance_bound(stored_software: dict[str, Any]) -> tuple[str, float]:
     return kind, DISTANCE_BOUNDS[kind]
 
 
+def _simulate(model: Any, p: RunParameters, threads: int, experiments: Sequence[tuple[int, int]]) -> list[Any]:
+    """The given (trial, DOF) experiments of a run with parameters p, simulated on the model."""
+    runner = build_runner(model, p, threads)
+    try:
+        return runner.run_experiments(p.seed, list(experiments))
+    finally:
+        runner.close()
+
+
 def replay(directory: str | Path, *, seed: int | None = None, fraction: float | None = None,
            minimum: int | None = None, threads: int = 0, experiments: Sequence[tuple[int, int]] | None = None
            ) -> ReplayFindings:
@@ -183,12 +192,8 @@ def replay(directory: str | Path, *, seed: int | None = None, fraction: float | 
                               "distance_bound": bound * scale, "distance_bound_rule": f"{bound:g} x calibration "
                               f"scale {scale:.6g} ({bound_kind}: {stored.get('software', {}).get('cpu', 'not recorded')})",
                               "largest_distance_difference": 0.0})
-    runner = build_runner(model, p, threads)
+    simulated = _simulate(model, p, threads, experiments)
     distance = build_distance(p)
-    try:
-        simulated = runner.run_experiments(p.seed, list(experiments))
-    finally:
-        runner.close()
     for trial in simulated:
         worlds = [("scene", trial, logged)]
         if trial.control is not None:
@@ -248,13 +253,8 @@ def replay_under(directory: str | Path, experiments: Sequence[tuple[int, int]], 
     p = RunParameters.from_stored(stored["parameters"])
     p = p.changed(**model_changes)
     threshold, _ = run_thresholds(p, _calibration_scale(directory))
-    model = build_model(p)
-    runner = build_runner(model, p, threads)
+    simulated = _simulate(build_model(p), p, threads, experiments)
     distance = build_distance(p)
-    try:
-        simulated = runner.run_experiments(p.seed, list(experiments))
-    finally:
-        runner.close()
     decisions = []
     for trial in simulated:
         for world, part in [("scene", trial)] + ([("control", trial.control)] if trial.control is not None else []):

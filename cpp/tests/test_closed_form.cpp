@@ -151,30 +151,31 @@ Rest box_at_rest(scp_solver_kind solver, const Setting& setting) {
 // every step.
 constexpr double kWheelRadius = 0.1, kWheelInertia = 0.005, kWheelTorque = 0.2;
 constexpr double kCartMass = 4.0 + 2.0 * 1.0 + 0.01;
-const char* const kCartUrdf = R"(<?xml version="1.0"?>
+// One driven wheel on the chassis, `side` metres to its left.
+std::string cart_wheel(const std::string& name, double side) {
+    char text[1024];
+    std::snprintf(text, sizeof text, R"(
+  <joint name="%s_joint" type="continuous">
+    <parent link="chassis"/><child link="%s"/><origin xyz="0 %.17g 0.1"/><axis xyz="0 1 0"/>
+    <limit effort="0.2" velocity="1000"/>
+  </joint>
+  <link name="%s">
+    <inertial><mass value="1"/><inertia ixx="0.0025" ixy="0" ixz="0" iyy="0.005" iyz="0" izz="0.0025"/></inertial>
+    <collision><origin rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.1" length="0.04"/></geometry></collision>
+    <contact><lateral_friction value="1.0"/></contact>
+  </link>)",
+                  name.c_str(), name.c_str(), side, name.c_str());
+    return text;
+}
+
+std::string cart_urdf() {
+    return std::string(R"(<?xml version="1.0"?>
 <robot name="cart">
   <link name="chassis">
     <inertial><origin xyz="0.05 0 0.1"/><mass value="4"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.05" iyz="0" izz="0.06"/></inertial>
     <collision><origin xyz="0 0 0.1"/><geometry><box size="0.4 0.2 0.05"/></geometry></collision>
-  </link>
-  <joint name="left_wheel_joint" type="continuous">
-    <parent link="chassis"/><child link="left_wheel"/><origin xyz="0 0.15 0.1"/><axis xyz="0 1 0"/>
-    <limit effort="0.2" velocity="1000"/>
-  </joint>
-  <link name="left_wheel">
-    <inertial><mass value="1"/><inertia ixx="0.0025" ixy="0" ixz="0" iyy="0.005" iyz="0" izz="0.0025"/></inertial>
-    <collision><origin rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.1" length="0.04"/></geometry></collision>
-    <contact><lateral_friction value="1.0"/></contact>
-  </link>
-  <joint name="right_wheel_joint" type="continuous">
-    <parent link="chassis"/><child link="right_wheel"/><origin xyz="0 -0.15 0.1"/><axis xyz="0 1 0"/>
-    <limit effort="0.2" velocity="1000"/>
-  </joint>
-  <link name="right_wheel">
-    <inertial><mass value="1"/><inertia ixx="0.0025" ixy="0" ixz="0" iyy="0.005" iyz="0" izz="0.0025"/></inertial>
-    <collision><origin rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.1" length="0.04"/></geometry></collision>
-    <contact><lateral_friction value="1.0"/></contact>
-  </link>
+  </link>)") +
+           cart_wheel("left_wheel", 0.15) + cart_wheel("right_wheel", -0.15) + R"(
   <joint name="front_caster_joint" type="fixed">
     <parent link="chassis"/><child link="front_caster"/><origin xyz="0.15 0 0.05"/>
   </joint>
@@ -185,6 +186,7 @@ const char* const kCartUrdf = R"(<?xml version="1.0"?>
   </link>
 </robot>
 )";
+}
 
 // The rolling cart's forward speed and travel after `seconds` from rest, in closed form up to a quadrature: with
 // no slip, (m + 2 I / r^2) dv/dt = 2 torque / r - damping(v), where damping(v) is Bullet's multibody damping
@@ -218,7 +220,7 @@ Roll cart_rolling(scp_solver_kind solver, const Setting& setting) {
     const std::string scene_text = R"({"schema": "scpcore-scene/1", "name": "flat",
   "elements": [
     {"name": "floor", "category": "floor", "pos": [0, 0, 0], "friction": 1.0, "parts": [{"shape": "box", "size": [20, 20, 0.1], "offset": [0, 0, -0.05]}]}]})";
-    TempFile urdf(".urdf", kCartUrdf);
+    TempFile urdf(".urdf", cart_urdf());
     TempFile scene(".json", scene_text);
     ModelOptions options = options_for(solver, setting);
     options.camera_link = "chassis";

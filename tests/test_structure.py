@@ -63,7 +63,8 @@ FLOORS: dict[str, set[str]] = {
     "sc": {"errors", "stats", "engine", "distances", "runs"},
     "objects": {"errors", "stats", "engine", "distances", "runs", "sc"},
     "rl": {"errors", "stats", "engine", "envs", "runs", "sc"},
-    "bench": {"errors", "stats", "engine", "distances", "sc"},  # scp-bench bench and its peers
+    "bench": {"errors", "stats", "engine", "distances", "runs", "sc"},  # scp-bench bench and its peers (runs: the
+    # software block its results record)
     "cli": {"errors", "stats", "engine", "scpcore", "distances", "runs", "cluster", "envs", "sc", "objects", "rl",
             "bench"},
 }

@@ -116,6 +116,7 @@ ModelOptionField or_sentinel(ModelOptionField field, double sentinel, const char
 }
 
 bool generalized_solver(const scp_model_options& options) { return options.solver == SCP_SOLVER_GENERALIZED; }
+bool not_generalized_solver(const scp_model_options& options) { return options.solver != SCP_SOLVER_GENERALIZED; }
 // Until 0.22 every row was stated per step, and its physics changed with the step; since, a stiffness and a time
 // constant fix it. The two agree at the reference step with the default time constant, and only there.
 bool rows_differ_from_per_step(const scp_model_options& options) {
@@ -125,7 +126,6 @@ bool rows_differ_from_per_step(const scp_model_options& options) {
 double mixing_at_reference_step(double stiffness) {
     return constraint_mixing(stiffness, kReferenceStep, kDefaultConstraintTimeConstant);
 }
-bool not_generalized_solver(const scp_model_options& options) { return options.solver != SCP_SOLVER_GENERALIZED; }
 
 #define SCP_FIELD(name) #name, offsetof(scp_model_options, name)
 

@@ -39,10 +39,9 @@ from pathlib import Path
 
 import numpy as np
 import scpcore
-from scpcore.bench.accuracy import ERROR_KEYS, commute_threshold, commutes, cpu_model, distances, percentiles, play
+from scpcore.bench.accuracy import (ERROR_KEYS, accuracy_plan, commute_threshold, commutes, cpu_model, distances,
+                                    percentiles, play)
 from scpcore.bench.creep import creep
-from scpcore.bench.throughput import make_plan
-from scpcore.engine.pool import Pool
 from scpcore.runs.files import software_versions
 
 CONVERGED = {"solver_iterations": 1000, "solver_residual": 1e-14, "solver_warm_start": 0.0}
@@ -93,19 +92,13 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     shape = {} if args.friction_shape == "solver_default" else {"friction_shape": args.friction_shape}
 
-    model = scpcore.Model("fetch", "apartment")
-    plan = make_plan(model, args.experiments, args.seed)
+    setup = accuracy_plan(args.experiments, args.seed)
+    plan, starts, held, wheels = setup.plan, setup.starts, setup.held, setup.wheels
     n = len(plan["dofs"])
-    with Pool(model, num_threads=1) as pool:
-        starts = pool.sample_starts(plan["seeds"])
-    held = np.array([d.type != "continuous" for d in model.dofs])
 
     started = time.perf_counter()
     reference = play({**REFERENCE, **shape}, starts, plan)
     reference_s = time.perf_counter() - started
-    # Per end state (experiment-major, two branches each): whether its experiment drives a wheel.
-    wheel_dofs = [model.dof_index("r_wheel_joint"), model.dof_index("l_wheel_joint")]
-    wheels = np.repeat(np.isin(plan["dofs"], wheel_dofs), 2)
     threshold = commute_threshold(reference, plan["start_index"])
     reference_commutes = commutes(reference, threshold)
     rows = {**FLOORS, **SETTINGS}

@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 import scpcore
-from scpcore.bench.accuracy import (ERROR_KEYS, accuracy_plan, commute_threshold, commutes, distances, play,
-                                    play_mujoco)
+from scpcore.bench.accuracy import (ERROR_KEYS, accuracy_plan, commute_threshold, commutes, distances, group_p90s,
+                                    p90, play, play_mujoco)
 from scpcore.distances import PixelDistance
 from scpcore.runs.files import software_versions
 from scpcore.sc.replay import replay_sample, replay_under
@@ -39,10 +39,6 @@ REFERENCE_RUNS = Path("results/reference")
 
 def at_step(rate: int) -> dict[str, object]:
     return {"physics_dt": 1.0 / rate, "steps_per_action": int(round(0.1 * rate))}
-
-
-def p90(values: np.ndarray) -> float:
-    return float(np.percentile(values, 90)) if len(values) else float("nan")
 
 
 def scp_reference_runs() -> list[Path]:
@@ -109,8 +105,7 @@ def main(argv: list[str] | None = None) -> int:
                     replay_flips += int(mine.commutes != theirs.commutes)
                     replay_d.append(abs(mine.distance - theirs.distance))
             rows[name] = {
-                "options": options, "state_p90": {g: {k: p90(figures[k][m]) for k in ERROR_KEYS}
-                                                  for g, m in groups.items()},
+                "options": options, "state_p90": group_p90s(figures, groups),
                 "plan_flips": plan_flips, "replay_flips": replay_flips,
                 "replay_decisions": sum(len(v) for v in got["replays"].values()),
                 "distance_difference_over_threshold": {"median": float(np.median(d)), "p90": p90(d)},
@@ -126,7 +121,7 @@ def main(argv: list[str] | None = None) -> int:
     mujoco_coarse = play_mujoco(model, starts, plan, 1 / 240)
     mujoco_fine = play_mujoco(model, starts, plan, 1 / 3840)
     mujoco_figures = distances(mujoco_coarse, mujoco_fine, held)
-    mujoco = {g: {k: p90(mujoco_figures[k][m]) for k in ERROR_KEYS} for g, m in groups.items()}
+    mujoco = group_p90s(mujoco_figures, groups)
     print("  MuJoCo (fair peer) 1/240 s against its 1/3840 s: " +
           "  ".join(f"{k} {mujoco['all'][k]:.4g}" for k in ERROR_KEYS))
     if floor is not None:

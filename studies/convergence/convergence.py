@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import scpcore
-from scpcore.bench.accuracy import ERROR_KEYS, accuracy_plan, commute_threshold, commutes, distances, play
+from scpcore.bench.accuracy import ERROR_KEYS, accuracy_plan, commute_threshold, commutes, distances, group_p90s, play
 from scpcore.runs.files import software_versions
 
 STEPS = (240, 480, 960, 1920, 3840)  # steps per second
@@ -35,14 +35,6 @@ REFERENCE_SHARE = 0.10  # of the default's error
 
 def step_options(rate: int) -> dict[str, object]:
     return {**CONVERGED, "physics_dt": 1.0 / rate, "steps_per_action": int(round(ACTION_S * rate))}
-
-
-def p90(values: np.ndarray) -> float:
-    return float(np.percentile(values, 90)) if len(values) else float("nan")
-
-
-def p90s(figures: dict[str, np.ndarray], mask: np.ndarray) -> dict[str, float]:
-    return {key: p90(figures[key][mask]) for key in ERROR_KEYS}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -84,10 +76,10 @@ def main(argv: list[str] | None = None) -> int:
     for coarse, fine in zip(STEPS, STEPS[1:]):
         figures = distances(runs[coarse], runs[fine], held)
         differences[f"1/{coarse} vs 1/{fine}"] = {
-            **{name: p90s(figures, mask) for name, mask in groups.items()},
+            **group_p90s(figures, groups),
             "commute_flips": int((decisions[coarse] != decisions[fine]).sum())}
     default_figures = distances(default, finest, held)
-    default_error = {name: p90s(default_figures, mask) for name, mask in groups.items()}
+    default_error: dict[str, object] = dict(group_p90s(default_figures, groups))
     default_error["commute_flips"] = int((commutes(default, threshold) != decisions[STEPS[-1]]).sum())
 
     pairs = list(differences)

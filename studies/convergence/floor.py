@@ -13,8 +13,7 @@ import argparse
 import json
 from pathlib import Path
 
-import numpy as np
-from scpcore.bench.accuracy import ERROR_KEYS, accuracy_plan, distances, play
+from scpcore.bench.accuracy import accuracy_plan, distances, group_p90s, play
 from scpcore.runs.files import software_versions
 
 COLD = {"solver_iterations": 1000, "solver_residual": 1e-14, "solver_warm_start": 0.0}
@@ -40,7 +39,7 @@ def main(argv: list[str] | None = None) -> int:
     cold = play({**COLD, **step}, starts, plan, threads=args.threads)
     warm = play({**WARM, **step}, starts, plan, threads=args.threads)
     figures = distances(warm, cold, held)
-    p90 = {g: {k: float(np.percentile(figures[k][m], 90)) for k in ERROR_KEYS} for g, m in setup.groups.items()}
+    p90 = group_p90s(figures, setup.groups)
     for group, row in p90.items():
         print(f"1/{args.rate} s, two converged solves, {group}: " +
               "  ".join(f"{k} {v:.4g}" for k, v in row.items()))

@@ -18,7 +18,7 @@ from ..engine.pool import Pool
 from .throughput import make_plan, restamped
 
 __all__ = ["COMMUTE_FRACTION", "ERROR_KEYS", "AccuracyPlan", "accuracy_plan", "cpu_model", "play", "play_mujoco",
-           "yaw", "percentiles", "distances", "commute_threshold", "commutes"]
+           "yaw", "percentiles", "p90", "group_p90s", "distances", "commute_threshold", "commutes"]
 
 COMMUTE_FRACTION = 0.05  # of the calibration scale, as scpcore.sc.estimate.DEFAULT_FRACTION
 ERROR_KEYS = ("base_mm", "yaw_mrad", "joints_mrad_or_mm", "objects_mm")
@@ -112,6 +112,16 @@ def yaw(poses: np.ndarray) -> np.ndarray:
 
 def percentiles(values: np.ndarray) -> dict[str, float]:
     return {"median": float(np.median(values)), "p90": float(np.percentile(values, 90)), "max": float(values.max())}
+
+
+def p90(values: np.ndarray) -> float:
+    """The 90th percentile (nan for no values: a group with no experiments)."""
+    return float(np.percentile(values, 90)) if len(values) else float("nan")
+
+
+def group_p90s(figures: dict[str, np.ndarray], groups: dict[str, np.ndarray]) -> dict[str, dict[str, float]]:
+    """Each distance's 90th percentile (ERROR_KEYS) over the branch ends of each group (AccuracyPlan.groups)."""
+    return {group: {key: p90(figures[key][mask]) for key in ERROR_KEYS} for group, mask in groups.items()}
 
 
 def distances(run: dict[str, object], reference: dict[str, object], held_joints: np.ndarray) -> dict[str, np.ndarray]:

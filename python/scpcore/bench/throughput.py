@@ -90,8 +90,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="also time scpcore at 1 thread with 0.3's solver (50 cold iterations) from the same "
                              "starts, to show the warm start's effect side by side")
     parser.add_argument("--direct-too", action="store_true",
-                        help="also time scpcore at 1 thread with the direct solver (its default contact stiffness, 4.8e10 N/m), side by "
-                             "side with the default and the peers")
+                        help="also time scpcore at 1 thread with the direct solver (its default contact stiffness, "
+                             "4.8e10 N/m), side by side with the default and the peers")
     parser.add_argument("--generalized-too", action="store_true",
                         help="also time scpcore at 1 thread with the generalized-coordinate solver, side by side "
                              "with the default and the peers")

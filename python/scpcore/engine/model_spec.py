@@ -283,7 +283,6 @@ def split_model_settings(settings: dict[str, Any], preset: Any, leave_out: Seque
 # physical units since 0.22; at 1/240 s with the default time constant the two are the same physics (a model of
 # 0.21 at another step had rows that 0.22 does not make).
 _PER_STEP_OPTIONS = {"friction_cfm": "friction_stiffness", "contact_cfm": "contact_stiffness"}
-_REFERENCE_STEP, _DEFAULT_TIME_CONSTANT = 1 / 240, 1 / 60
 
 
 def _restated(options: dict[str, Any]) -> dict[str, Any]:
@@ -292,10 +291,12 @@ def _restated(options: dict[str, Any]) -> dict[str, Any]:
     if not any(name in options for name in _PER_STEP_OPTIONS):
         return options
     restated = dict(options)
+    # The per-step values were stated at the default step, which the default time constant reproduces exactly.
+    step_and_time_constant = _TABLE["physics_dt"].default + _TABLE["constraint_time_constant"].default
     for old, new in _PER_STEP_OPTIONS.items():
         if old not in restated:
             continue
         mixing = restated.pop(old)
         restated[new] = (mixing if mixing is None or mixing <= 0.0 else
-                         1.0 / (mixing * (_REFERENCE_STEP + _DEFAULT_TIME_CONSTANT)))
+                         1.0 / (mixing * step_and_time_constant))
     return restated

@@ -157,6 +157,14 @@ def distance_bound(stored_software: dict[str, Any]) -> tuple[str, float]:
     return kind, DISTANCE_BOUNDS[kind]
 
 
+def _by_dof(logged: dict[tuple[int, int], dict]) -> dict[int, list[tuple[int, int]]]:
+    """A run's logged (trial, DOF) experiments grouped by DOF: the groups a replay sample covers."""
+    groups: dict[int, list[tuple[int, int]]] = {}
+    for key in logged:
+        groups.setdefault(key[1], []).append(key)
+    return groups
+
+
 def _simulate(model: Any, p: RunParameters, threads: int, experiments: Sequence[tuple[int, int]]) -> list[Any]:
     """The given (trial, DOF) experiments of a run with parameters p, simulated on the model."""
     runner = build_runner(model, p, threads)
@@ -177,9 +185,7 @@ def replay(directory: str | Path, *, seed: int | None = None, fraction: float | 
     p = RunParameters.from_stored(stored["parameters"])
     logged, logged_control = _logged(directory, p.control)
     if experiments is None:
-        groups: dict[Any, list[tuple[int, int]]] = {}
-        for key in logged:
-            groups.setdefault(key[1], []).append(key)
+        groups = _by_dof(logged)
         options = {k: v for k, v in (("seed", seed), ("fraction", fraction), ("minimum", minimum)) if v is not None}
         experiments = sample_units(groups, **options)  # type: ignore[assignment]
     findings = ReplayFindings(directory.name, units_total=len(logged) + len(logged_control))
@@ -235,9 +241,7 @@ def replay_sample(directory: str | Path, *, per_dof: int = 1, seed: int | None =
     directory = Path(directory)
     stored = read_run_file(directory)
     logged, _ = _logged(directory, RunParameters.from_stored(stored["parameters"]).control)
-    groups: dict[Any, list[tuple[int, int]]] = {}
-    for key in logged:
-        groups.setdefault(key[1], []).append(key)
+    groups = _by_dof(logged)
     options = {"seed": seed} if seed is not None else {}
     return sample_units(groups, fraction=1e-9, minimum=per_dof * len(groups), **options)  # type: ignore[return-value]
 
